@@ -1,0 +1,30 @@
+import { z } from 'zod';
+
+/** Field builders with the messages the document contract promises (`expected an integer ≥ 1`). */
+export function int(min: number, max?: number) {
+  const atLeast = `expected an integer ≥ ${min}`;
+  let schema = z.number({ error: atLeast }).int({ error: atLeast }).min(min, { error: atLeast });
+  if (max !== undefined) schema = schema.max(max, { error: `expected an integer ≤ ${max}` });
+  return schema;
+}
+
+export function num(min?: number, max?: number, opts: { exclusiveMin?: boolean } = {}) {
+  const parts: string[] = [];
+  if (min !== undefined) parts.push(`${opts.exclusiveMin ? '>' : '≥'} ${min}`);
+  if (max !== undefined) parts.push(`≤ ${max}`);
+  const message = `expected a number${parts.length ? ' ' + parts.join(' and ') : ''}`;
+  let schema = z.number({ error: message }).refine(Number.isFinite, { message });
+  if (min !== undefined) schema = schema.refine((v) => (opts.exclusiveMin ? v > min : v >= min), { message });
+  if (max !== undefined) schema = schema.refine((v) => v <= max, { message });
+  return schema;
+}
+
+export const complexNumber = z.tuple([num(), num()], { error: 'expected a pair [re, im] of numbers' });
+
+export const color = z
+  .string({ error: 'expected a color like "#ff8800"' })
+  .regex(/^#[0-9a-fA-F]{6}$/, { error: 'expected a color like "#ff8800"' });
+
+export function oneOf<const T extends readonly [string, ...string[]]>(values: T) {
+  return z.enum(values, { error: `expected one of ${values.map((v) => `"${v}"`).join(', ')}` });
+}

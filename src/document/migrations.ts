@@ -1,0 +1,61 @@
+/**
+ * Numbered migrations: migration k turns a version k−1 document into version k. The list must grow by one
+ * each time the format changes; an old file always loads by running the steps after its version.
+ */
+type Json = Record<string, unknown>;
+
+export interface Migration {
+  readonly version: number;
+  readonly description: string;
+  up(doc: Json): Json;
+}
+
+function object(value: unknown): Json {
+  return typeof value === 'object' && value !== null && !Array.isArray(value) ? (value as Json) : {};
+}
+
+export const MIGRATIONS: readonly Migration[] = [
+  {
+    version: 1,
+    description:
+      'Version 0 (the pre-release draft) kept the view as `center: {x, y}` numbers with a `zoom` magnification ' +
+      '(1 = a view 2.5 high) and named colorings `shader.name`; version 1 uses decimal strings, `scale` and `type`.',
+    up(doc) {
+      const keyframes = Array.isArray(doc.keyframes) ? doc.keyframes : [];
+      return {
+        ...doc,
+        version: 1,
+        keyframes: keyframes.map((raw) => {
+          const keyframe = object(raw);
+          const render = { ...object(keyframe.render) };
+          if (render.center !== undefined && !Array.isArray(render.center)) {
+            const c = object(render.center);
+            render.center = [String(c.x ?? 0), String(c.y ?? 0)];
+          }
+          if (render.zoom !== undefined) {
+            render.scale = String(2.5 / Number(render.zoom));
+            delete render.zoom;
+          }
+          const out: Json = { ...keyframe };
+          if (keyframe.render !== undefined) out.render = render;
+          if (keyframe.shader !== undefined) {
+            const { name, ...rest } = object(keyframe.shader);
+            out.shader = name === undefined ? rest : { type: name, ...rest };
+          }
+          return out;
+        }),
+      };
+    },
+  },
+];
+
+/** Runs every migration after `from`; throws with a message naming `version` when it cannot. */
+export function migrate(doc: Json, from: number, to: number): Json {
+  let current = doc;
+  for (let v = from + 1; v <= to; v++) {
+    const step = MIGRATIONS.find((m) => m.version === v);
+    if (!step) throw new Error(`version: no migration to version ${v}`);
+    current = step.up(current);
+  }
+  return current;
+}

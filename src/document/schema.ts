@@ -1,0 +1,91 @@
+import { z } from 'zod';
+import { colorings, fractals, renderMethods } from '../plugins/registry.ts';
+import { int, oneOf } from './fields.ts';
+import { pluginUnion } from './pluginUnion.ts';
+
+export const FORMAT = 'chaos';
+export const VERSION = 1;
+
+export const BACKENDS = ['auto', 'webgl2', 'webgpu'] as const;
+export type Backend = (typeof BACKENDS)[number];
+
+export const settingsSchema = z.strictObject({
+  width: int(1, 65536).default(1280),
+  height: int(1, 65536).default(720),
+  fps: int(1, 240).default(30),
+  framesPerKeyframe: int(1, 100000).default(60),
+  backend: oneOf(BACKENDS).default('auto'),
+});
+export type Settings = z.output<typeof settingsSchema>;
+
+/** Parameters of one plugin: its discriminator plus its own fields, validated by its schema. */
+export type FractalParams = { readonly type: string; readonly [key: string]: unknown };
+export type RenderParams = { readonly method: string; readonly [key: string]: unknown };
+export type ShaderParams = { readonly type: string; readonly [key: string]: unknown };
+
+const fractalParams = pluginUnion('type', 'fractal', fractals, () => 'mandelbrot');
+const renderParams = pluginUnion('method', 'render method', renderMethods, () => 'complexPlot');
+const shaderParams = pluginUnion('type', 'coloring', colorings, () => 'smooth');
+
+/** A keyframe: fractal + render method + coloring. Missing parts take the fractal's defaults. */
+export const keyframeSchema = z
+  .unknown()
+  .transform((value, ctx) => {
+    if (value !== undefined && (typeof value !== 'object' || value === null || Array.isArray(value))) {
+      ctx.addIssue({ code: 'custom', message: 'expected an object' });
+      return z.NEVER;
+    }
+    const record = (value ?? {}) as Record<string, unknown>;
+    const unknownKeys = Object.keys(record).filter((k) => !['fractal', 'render', 'shader'].includes(k));
+    if (unknownKeys.length) {
+      ctx.addIssue({ code: 'custom', message: `unknown field${unknownKeys.length > 1 ? 's' : ''} ${unknownKeys.map((k) => `"${k}"`).join(', ')}` });
+      return z.NEVER;
+    }
+    const fractal = fractalParams.safeParse(record.fractal);
+    const plugin = fractal.success ? fractals.require(fractal.data.type as string) : undefined;
+    const render = renderParams.safeParse(record.render ?? (plugin ? { method: plugin.methods[0] } : undefined));
+    const shader = shaderParams.safeParse(record.shader ?? (plugin ? { type: plugin.defaultColoring } : undefined));
+    if (!fractal.success) forward(ctx, 'fractal', fractal.error);
+    if (!render.success) forward(ctx, 'render', render.error);
+    if (!shader.success) forward(ctx, 'shader', shader.error);
+    if (!fractal.success || !render.success || !shader.success || !plugin) return z.NEVER;
+    const method = render.data.method as string;
+    if (!plugin.methods.includes(method as never)) {
+      ctx.addIssue({
+        code: 'custom',
+        path: ['render', 'method'],
+        message: `${plugin.id} cannot be rendered with ${method}; use ${plugin.methods.join(' or ')}`,
+      });
+      return z.NEVER;
+    }
+    const coloring = colorings.require(shader.data.type as string);
+    if (!coloring.appliesTo.includes(plugin.kind)) {
+      ctx.addIssue({
+        code: 'custom',
+        path: ['shader', 'type'],
+        message: `coloring ${coloring.id} does not apply to ${plugin.kind} fractals like ${plugin.id}`,
+      });
+      return z.NEVER;
+    }
+    return {
+      fractal: fractal.data as FractalParams,
+      render: render.data as RenderParams,
+      shader: shader.data as ShaderParams,
+    };
+  });
+export type Keyframe = z.output<typeof keyframeSchema>;
+
+function forward(ctx: z.RefinementCtx, key: string, error: z.ZodError): void {
+  for (const issue of error.issues) ctx.addIssue({ code: 'custom', path: [key, ...issue.path], message: issue.message });
+}
+
+export const documentSchema = z.strictObject({
+  format: z.literal(FORMAT, { error: `expected "${FORMAT}"` }).default(FORMAT),
+  version: z.literal(VERSION, { error: `expected ${VERSION}` }).default(VERSION),
+  settings: settingsSchema.default(() => settingsSchema.parse({})),
+  keyframes: z
+    .array(keyframeSchema, { error: 'expected a list of keyframes' })
+    .min(1, { error: 'expected at least one keyframe' })
+    .default(() => [keyframeSchema.parse({})]),
+});
+export type ChaosDocument = z.output<typeof documentSchema>;

@@ -1,0 +1,2 @@
+// Headless render entry for the command line (filled in by the export module).
+export {};

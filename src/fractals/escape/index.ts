@@ -1,0 +1,6 @@
+import type { EscapeFractalPlugin } from '../../plugins/types.ts';
+import { julia } from './julia.ts';
+import { mandelbrot } from './mandelbrot.ts';
+
+/** Escape-time fractals of the complex plot. */
+export const escapeFractals: readonly EscapeFractalPlugin[] = [mandelbrot, julia];

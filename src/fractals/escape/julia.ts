@@ -1,0 +1,79 @@
+import { z } from 'zod';
+import { complexNumber, int, num } from '../../document/fields.ts';
+import type { EscapeChannels, EscapeFractalPlugin } from '../../plugins/types.ts';
+import { cpow, smoothCount } from './complex.ts';
+import { orbitShaderSlots } from './orbit.ts';
+
+export const juliaSchema = z.strictObject({
+  type: z.literal('julia'),
+  c: complexNumber.default([-0.8, 0.156]),
+  /** Any real power > 1; integer powers take the exact repeated-multiplication path. */
+  power: num(1, 64, { exclusiveMin: true }).default(2),
+  iterations: int(1, 10_000_000).default(1000),
+  bailout: num(1, 1e18, { exclusiveMin: true }).default(2),
+  periodicity: z.boolean().default(true),
+});
+export type JuliaParams = z.output<typeof juliaSchema>;
+
+export const julia: EscapeFractalPlugin<typeof juliaSchema> = {
+  id: 'julia',
+  kind: 'escape',
+  label: 'Julia',
+  description: 'z ← z^p + c from z = the point, for a fixed c.',
+  schema: juliaSchema,
+  interpolation: { c: 'linear', power: 'linear', iterations: 'step', bailout: 'log', periodicity: 'step' },
+  methods: ['complexPlot'],
+  defaultColoring: 'smooth',
+  iterations: (p) => p.iterations,
+  shader: (p, ctx) => {
+    const integer = Number.isInteger(p.power);
+    return {
+      chunks: ['complex/math', 'fractal/julia'],
+      defines: { F_POWER: integer ? p.power : 0, F_PERIODICITY: p.periodicity },
+      slots: orbitShaderSlots(ctx.needs),
+      uniforms: {
+        f_c: p.c,
+        f_power: p.power,
+        f_iterations: p.iterations,
+        f_bailout2: p.bailout * p.bailout,
+        f_logBailout: Math.log(p.bailout),
+      },
+    };
+  },
+  reference: (p, ctx) => {
+    const bailout2 = p.bailout * p.bailout;
+    const trap = ctx.needs.includes('trap');
+    const [cx, cy] = p.c;
+    return (px: number, py: number): EscapeChannels => {
+      let x = px;
+      let y = py;
+      let r2 = x * x + y * y;
+      let minTrap = Math.sqrt(r2);
+      if (r2 > bailout2) return { count: 0, cls: 0, nu: smoothCount(0, x, y, p.bailout, p.power), trap: trap ? minTrap : 0 };
+      let savedX = x;
+      let savedY = y;
+      let since = 0;
+      let window = 8;
+      for (let n = 1; n <= p.iterations; n++) {
+        [x, y] = cpow(x, y, p.power);
+        x += cx;
+        y += cy;
+        r2 = x * x + y * y;
+        if (trap) minTrap = Math.min(minTrap, Math.sqrt(r2));
+        if (r2 > bailout2) {
+          return { count: n, cls: 0, nu: smoothCount(n, x, y, p.bailout, p.power), trap: trap ? minTrap : 0 };
+        }
+        if (p.periodicity) {
+          if (x === savedX && y === savedY) break;
+          if (++since === window) {
+            savedX = x;
+            savedY = y;
+            since = 0;
+            window *= 2;
+          }
+        }
+      }
+      return { count: -1, cls: 1, nu: -1, trap: trap ? minTrap : 0 };
+    };
+  },
+};

@@ -1,0 +1,84 @@
+import { z } from 'zod';
+import { int, num } from '../../document/fields.ts';
+import type { EscapeChannels, EscapeFractalPlugin } from '../../plugins/types.ts';
+import { cpowi, smoothCount } from './complex.ts';
+import { orbitShaderSlots } from './orbit.ts';
+
+export const mandelbrotSchema = z.strictObject({
+  type: z.literal('mandelbrot'),
+  power: int(2, 32).default(2),
+  iterations: int(1, 10_000_000).default(1000),
+  bailout: num(1, 1e18, { exclusiveMin: true }).default(2),
+  /** Skip the main cardioid and period-2 bulb analytically (power 2 only): exact, and far cheaper. */
+  interiorCheck: z.boolean().default(true),
+  /** Stop when the orbit repeats exactly (Brent's cycle detection); the count cannot change. */
+  periodicity: z.boolean().default(true),
+});
+export type MandelbrotParams = z.output<typeof mandelbrotSchema>;
+
+/** Inside the main cardioid or the period-2 bulb: bounded in exact arithmetic. */
+export function inMainComponents(x: number, y: number): boolean {
+  const xq = x - 0.25;
+  const q = xq * xq + y * y;
+  if (q * (q + xq) < 0.25 * y * y) return true;
+  const xb = x + 1;
+  return xb * xb + y * y < 0.0625;
+}
+
+export const mandelbrot: EscapeFractalPlugin<typeof mandelbrotSchema> = {
+  id: 'mandelbrot',
+  kind: 'escape',
+  label: 'Mandelbrot',
+  description: 'z ← z^p + c from z = 0, c the point; p = 2 is the Mandelbrot set, higher p the multibrots.',
+  schema: mandelbrotSchema,
+  interpolation: { power: 'step', iterations: 'step', bailout: 'log', interiorCheck: 'step', periodicity: 'step' },
+  methods: ['complexPlot'],
+  defaultColoring: 'smooth',
+  iterations: (p) => p.iterations,
+  shader: (p, ctx) => ({
+    chunks: ['complex/math', 'fractal/mandelbrot'],
+    defines: {
+      F_POWER: p.power,
+      // An orbit trap needs the interior orbits too, so the shortcut is off then.
+      F_INTERIOR_CHECK: p.interiorCheck && p.power === 2 && !ctx.needs.includes('trap'),
+      F_PERIODICITY: p.periodicity,
+    },
+    slots: orbitShaderSlots(ctx.needs),
+    uniforms: { f_iterations: p.iterations, f_bailout2: p.bailout * p.bailout, f_logBailout: Math.log(p.bailout) },
+  }),
+  reference: (p, ctx) => {
+    const bailout2 = p.bailout * p.bailout;
+    const trap = ctx.needs.includes('trap');
+    const interior = p.interiorCheck && p.power === 2 && !trap;
+    return (cx: number, cy: number): EscapeChannels => {
+      let minTrap = Infinity;
+      if (interior && inMainComponents(cx, cy)) return { count: -1, cls: 1, nu: -1, trap: 0 };
+      let x = 0;
+      let y = 0;
+      let savedX = 0;
+      let savedY = 0;
+      let since = 0;
+      let window = 8;
+      for (let n = 1; n <= p.iterations; n++) {
+        [x, y] = cpowi(x, y, p.power);
+        x += cx;
+        y += cy;
+        const r2 = x * x + y * y;
+        if (trap) minTrap = Math.min(minTrap, Math.sqrt(r2));
+        if (r2 > bailout2) {
+          return { count: n, cls: 0, nu: smoothCount(n, x, y, p.bailout, p.power), trap: trap ? minTrap : 0 };
+        }
+        if (p.periodicity) {
+          if (x === savedX && y === savedY) break;
+          if (++since === window) {
+            savedX = x;
+            savedY = y;
+            since = 0;
+            window *= 2;
+          }
+        }
+      }
+      return { count: -1, cls: 1, nu: -1, trap: trap ? minTrap : 0 };
+    };
+  },
+};

@@ -1,0 +1,115 @@
+import type { z } from 'zod';
+
+/**
+ * The plugin API. Every fractal, render method and coloring is one object of these shapes, registered in
+ * `plugins/registry.ts`. A plugin owns its parameter schema (zod, with defaults), how each parameter
+ * interpolates between keyframes, the shader chunks it contributes and a CPU reference the tests compare with.
+ */
+
+/** How one parameter moves between keyframes (see `document/interpolate.ts`). */
+export type InterpolationKind = 'linear' | 'log' | 'angle' | 'color' | 'step' | 'decimal' | 'logDecimal';
+
+export type Interpolation<P> = { readonly [K in keyof P]?: InterpolationKind };
+
+export type UniformValue = number | boolean | readonly number[] | readonly (readonly number[])[];
+export type Uniforms = Readonly<Record<string, UniformValue>>;
+
+/**
+ * A plugin's share of a GPU program. Chunks are paths under `src/shaders/` without extension; the assembler
+ * includes each once, in order. Slots let a chunk contribute lines inside another chunk's function body (an
+ * orbit trap's per-iteration update, say) so a scene that does not need it carries none of its code.
+ */
+export interface ShaderPart {
+  readonly chunks: readonly string[];
+  readonly defines?: Readonly<Record<string, string | number | boolean>>;
+  readonly slots?: Readonly<Record<string, readonly string[]>>;
+  readonly uniforms: Uniforms;
+}
+
+export type RenderMethodId = 'complexPlot' | 'rayMarch' | 'draw';
+export type RendererId = 'webgl2' | 'canvas2d';
+export type FractalKind = 'escape' | 'distance' | 'line';
+
+/** Channels a complex-plot fractal writes per pixel; colorings read only these (the seed's section 7.4). */
+export interface EscapeChannels {
+  /** iterations to escape (or to converge, for Newton); -1 when it did not */
+  count: number;
+  /** 0 escaped, 1 bounded; for root finders the index of the root, -1 none */
+  cls: number;
+  /** continuous (normalized) iteration count, for smooth coloring */
+  nu: number;
+  /** minimum distance of the orbit to the trap (only computed when a coloring needs it) */
+  trap: number;
+}
+
+/** Optional channels a coloring can ask the fractal to compute. */
+export type ChannelNeed = 'trap';
+
+export interface PluginBase<S extends z.ZodType = z.ZodType> {
+  readonly id: string;
+  readonly label: string;
+  readonly description: string;
+  /** Strict object schema of the parameters, discriminator included, every field defaulted. */
+  readonly schema: S;
+  readonly interpolation: Interpolation<z.output<S>>;
+}
+
+export interface FractalContext {
+  /** Optional per-iteration work requested by the coloring. */
+  readonly needs: readonly ChannelNeed[];
+}
+
+export interface EscapeFractalPlugin<S extends z.ZodType = z.ZodType> extends PluginBase<S> {
+  readonly kind: 'escape';
+  readonly methods: readonly RenderMethodId[];
+  readonly defaultColoring: string;
+  /** The iteration cap of the given parameters; colorings normalize counts by it. */
+  iterations(params: z.output<S>): number;
+  shader(params: z.output<S>, ctx: FractalContext): ShaderPart;
+  /** CPU reference in double precision, following the same conventions as the GPU chunk. */
+  reference(params: z.output<S>, ctx: FractalContext): (x: number, y: number) => EscapeChannels;
+}
+
+export interface DistanceFractalPlugin<S extends z.ZodType = z.ZodType> extends PluginBase<S> {
+  readonly kind: 'distance';
+  readonly methods: readonly RenderMethodId[];
+  readonly defaultColoring: string;
+  iterations(params: z.output<S>): number;
+  shader(params: z.output<S>, ctx: FractalContext): ShaderPart;
+  /** CPU distance estimate at a point (the tests march rays with it). */
+  distance(params: z.output<S>): (x: number, y: number, z: number) => number;
+}
+
+export interface LineFractalPlugin<S extends z.ZodType = z.ZodType> extends PluginBase<S> {
+  readonly kind: 'line';
+  readonly methods: readonly RenderMethodId[];
+  readonly defaultColoring: string;
+}
+
+export type FractalPlugin = EscapeFractalPlugin | DistanceFractalPlugin | LineFractalPlugin;
+
+export interface ColoringContext {
+  /** iteration cap of the fractal, to normalize counts */
+  readonly iterations: number;
+}
+
+export interface ColoringPlugin<S extends z.ZodType = z.ZodType> extends PluginBase<S> {
+  readonly appliesTo: readonly FractalKind[];
+  readonly needs: readonly ChannelNeed[];
+  /** Defines `vec3 coloring(Channels ch, vec2 pixel)` for GPU render methods. */
+  shader?(params: z.output<S>, ctx: ColoringContext): ShaderPart;
+  /** CPU reference of the same mapping: channels and pixel (i, j) to linear RGB in [0, 1]. */
+  reference?(params: z.output<S>, ctx: ColoringContext): (ch: EscapeChannels, i: number, j: number) => [number, number, number];
+}
+
+export interface ViewSize {
+  readonly width: number;
+  readonly height: number;
+}
+
+export interface RenderMethodPlugin<S extends z.ZodType = z.ZodType> extends PluginBase<S> {
+  readonly renderer: RendererId;
+  readonly fractalKinds: readonly FractalKind[];
+  /** The program's `main()` and whatever it needs, for GPU methods. */
+  shader?(params: z.output<S>, size: ViewSize): ShaderPart;
+}

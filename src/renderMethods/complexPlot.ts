@@ -1,0 +1,36 @@
+import { z } from 'zod';
+import { complexDecimalSchema, positiveDecimalSchema } from '../document/decimal.ts';
+import { num, oneOf } from '../document/fields.ts';
+import type { RenderMethodPlugin } from '../plugins/types.ts';
+
+export const PRECISIONS = ['auto', 'f32'] as const;
+export type Precision = (typeof PRECISIONS)[number];
+
+export const complexPlotSchema = z.strictObject({
+  method: z.literal('complexPlot'),
+  center: complexDecimalSchema.default(['-0.5', '0']),
+  /** height of the view in the complex plane */
+  scale: positiveDecimalSchema.default('2.5'),
+  /** radians, counter-clockwise */
+  rotation: num().default(0),
+  precision: oneOf(PRECISIONS).default('auto'),
+});
+export type ComplexPlotParams = z.output<typeof complexPlotSchema>;
+
+export const complexPlot: RenderMethodPlugin<typeof complexPlotSchema> = {
+  id: 'complexPlot',
+  label: 'Complex plot',
+  description: 'Each pixel is a point of the complex plane, evaluated on a full-screen pass.',
+  schema: complexPlotSchema,
+  interpolation: { center: 'decimal', scale: 'logDecimal', rotation: 'angle', precision: 'step' },
+  renderer: 'webgl2',
+  fractalKinds: ['escape'],
+  shader: (p, size) => ({
+    chunks: ['method/complexPlot'],
+    uniforms: {
+      r_center: [Number(p.center[0]), Number(p.center[1])],
+      r_pixelSize: Number(p.scale) / size.height,
+      r_rotation: [Math.cos(p.rotation), Math.sin(p.rotation)],
+    },
+  }),
+};

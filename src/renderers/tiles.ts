@@ -1,0 +1,41 @@
+/**
+ * Splits an image into draws small enough that none runs long enough to trip a GPU watchdog (Windows
+ * resets a GPU after 2 s of one draw): each tile gets at most `budget` pixel-iterations. Rects are in GL
+ * orientation (y from the bottom), rows of tiles ordered from the top so progress reads like a page.
+ */
+export interface TileRect {
+  readonly x: number;
+  readonly y: number;
+  readonly width: number;
+  readonly height: number;
+}
+
+export interface TilePlanOptions {
+  /** largest side of a tile (texture and canvas limits) */
+  readonly maxSide?: number;
+  /** pixel-iterations one draw may cost */
+  readonly budget?: number;
+}
+
+export const DEFAULT_TILE_BUDGET = 1.5e8;
+
+export function planTiles(width: number, height: number, costPerPixel: number, opts: TilePlanOptions = {}): TileRect[] {
+  const maxSide = Math.max(1, Math.floor(opts.maxSide ?? 4096));
+  const budget = opts.budget ?? DEFAULT_TILE_BUDGET;
+  const maxPixels = Math.max(64 * 64, Math.floor(budget / Math.max(1, costPerPixel)));
+  let tileW = Math.min(width, maxSide);
+  let tileH = Math.min(height, maxSide);
+  // Halve the longer side until the tile fits the budget; keeps tiles close to square.
+  while (tileW * tileH > maxPixels && (tileW > 1 || tileH > 1)) {
+    if (tileW >= tileH) tileW = Math.ceil(tileW / 2);
+    else tileH = Math.ceil(tileH / 2);
+  }
+  const tiles: TileRect[] = [];
+  for (let top = 0; top < height; top += tileH) {
+    const h = Math.min(tileH, height - top);
+    for (let x = 0; x < width; x += tileW) {
+      tiles.push({ x, y: height - top - h, width: Math.min(tileW, width - x), height: h });
+    }
+  }
+  return tiles;
+}

@@ -1,0 +1,310 @@
+import * as THREE from 'three';
+import type { UniformValue } from '../../plugins/types.ts';
+import { assemble, type AssembledProgram } from '../../shaders/assemble.ts';
+import { chunkLibraries } from '../../shaders/library.ts';
+import type { OutputMode, SceneSpec } from '../../scene/sceneSpec.ts';
+import { planTiles, type TileRect } from '../tiles.ts';
+
+const VERTEX = `in vec2 position;
+void main() { gl_Position = vec4(position, 0.0, 1.0); }
+`;
+
+export interface RenderOptions {
+  readonly signal?: AbortSignal;
+  readonly onProgress?: (done: number, total: number) => void;
+  /** pixel-iterations per draw (see `planTiles`) */
+  readonly tileBudget?: number;
+}
+
+export interface RenderStats {
+  /** wall time from the first draw to the finished last tile */
+  readonly ms: number;
+  /** time spent compiling and linking programs for this render */
+  readonly compileMs: number;
+  readonly tiles: number;
+}
+
+export class RenderAborted extends Error {
+  override name = 'AbortError';
+  constructor() {
+    super('render cancelled');
+  }
+}
+
+interface CachedProgram {
+  readonly material: THREE.RawShaderMaterial;
+  compiled: boolean;
+  lastUsed: number;
+}
+
+/** The GL resources of one WebGL2 context: a full-screen triangle, a program cache and readback targets. */
+export class GLRenderer {
+  readonly three: THREE.WebGLRenderer;
+  readonly canvas: HTMLCanvasElement | OffscreenCanvas;
+  readonly #scene = new THREE.Scene();
+  readonly #camera = new THREE.Camera();
+  readonly #mesh: THREE.Mesh;
+  readonly #programs = new Map<string, CachedProgram>();
+  #shaderError: string | undefined;
+  #useCounter = 0;
+  #lost = false;
+  readonly #restoreListeners = new Set<() => void>();
+
+  constructor(canvas: HTMLCanvasElement | OffscreenCanvas) {
+    this.canvas = canvas;
+    this.three = new THREE.WebGLRenderer({
+      canvas,
+      antialias: false,
+      alpha: false,
+      depth: false,
+      stencil: false,
+      preserveDrawingBuffer: true,
+      powerPreference: 'high-performance',
+    });
+    this.three.autoClear = false;
+    this.three.setPixelRatio(1);
+    this.three.debug.checkShaderErrors = true;
+    this.three.debug.onShaderError = (gl, program, vs, fs) => {
+      this.#shaderError =
+        (gl.getShaderInfoLog(fs) || '') + (gl.getShaderInfoLog(vs) || '') + (gl.getProgramInfoLog(program) || '');
+    };
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array([-1, -1, 3, -1, -1, 3]), 2));
+    // 2D positions: three cannot derive bounds from them, and a full-screen pass needs none.
+    geometry.boundingSphere = new THREE.Sphere(new THREE.Vector3(), Infinity);
+    this.#mesh = new THREE.Mesh(geometry);
+    this.#mesh.frustumCulled = false;
+    this.#scene.add(this.#mesh);
+    canvas.addEventListener('webglcontextlost', () => {
+      this.#lost = true;
+    });
+    canvas.addEventListener('webglcontextrestored', () => {
+      this.#lost = false;
+      for (const program of this.#programs.values()) program.compiled = false;
+      for (const listener of this.#restoreListeners) listener();
+    });
+  }
+
+  get contextLost(): boolean {
+    return this.#lost;
+  }
+
+  /** Called after the GPU context comes back; the app re-renders then. */
+  onContextRestored(listener: () => void): () => void {
+    this.#restoreListeners.add(listener);
+    return () => this.#restoreListeners.delete(listener);
+  }
+
+  get maxTextureSize(): number {
+    return this.three.capabilities.maxTextureSize;
+  }
+
+  /** The assembled program of a scene (pure; exposed for tests and diagnostics). */
+  static program(spec: SceneSpec, output: OutputMode): AssembledProgram {
+    if (!spec.program) throw new Error(`${spec.method.id} does not render on the GPU`);
+    return assemble(chunkLibraries.glsl, { language: 'glsl', parts: spec.program[output] });
+  }
+
+  /** Renders into the canvas, resized to the spec's size, in watchdog-sized tiles. */
+  async renderToCanvas(spec: SceneSpec, opts: RenderOptions = {}): Promise<RenderStats> {
+    const program = GLRenderer.program(spec, 'color');
+    const size = new THREE.Vector2();
+    this.three.getSize(size);
+    if (size.x !== spec.width || size.y !== spec.height) this.three.setSize(spec.width, spec.height, false);
+    this.three.setRenderTarget(null);
+    this.three.setViewport(0, 0, spec.width, spec.height);
+    const tiles = planTiles(spec.width, spec.height, Math.max(1, spec.iterations), { budget: opts.tileBudget, maxSide: 4096 });
+    const start = performance.now();
+    const compileMs = this.#prepare(program, spec);
+    this.three.setScissorTest(true);
+    try {
+      for (let k = 0; k < tiles.length; k++) {
+        if (opts.signal?.aborted) throw new RenderAborted();
+        const tile = tiles[k]!;
+        this.three.setScissor(tile.x, tile.y, tile.width, tile.height);
+        this.#draw(program, spec, { x: 0, y: 0 });
+        this.#sync();
+        opts.onProgress?.(k + 1, tiles.length);
+        if (k + 1 < tiles.length) await yieldToBrowser();
+      }
+    } finally {
+      this.three.setScissorTest(false);
+    }
+    return { ms: performance.now() - start, compileMs, tiles: tiles.length };
+  }
+
+  /** Renders off screen and returns RGBA8 rows from the top, tile by tile (`onTile` may consume them). */
+  async renderPixels(
+    spec: SceneSpec,
+    opts: RenderOptions & { onTile?: (tile: TileRect, rgbaTopDown: Uint8Array) => void } = {},
+  ): Promise<{ pixels: Uint8Array | undefined; stats: RenderStats }> {
+    return this.#renderOffscreen(spec, 'color', THREE.UnsignedByteType, opts) as Promise<{
+      pixels: Uint8Array | undefined;
+      stats: RenderStats;
+    }>;
+  }
+
+  /** Raw channels `[count, class, nu, trap]` as float32 RGBA rows from the top. */
+  async renderRaw(spec: SceneSpec, opts: RenderOptions = {}): Promise<{ pixels: Float32Array; stats: RenderStats }> {
+    const out = await this.#renderOffscreen(spec, 'raw', THREE.FloatType, opts);
+    return out as { pixels: Float32Array; stats: RenderStats };
+  }
+
+  async #renderOffscreen(
+    spec: SceneSpec,
+    output: OutputMode,
+    type: THREE.TextureDataType,
+    opts: RenderOptions & { onTile?: (tile: TileRect, data: Uint8Array) => void },
+  ): Promise<{ pixels: Uint8Array | Float32Array | undefined; stats: RenderStats }> {
+    const program = GLRenderer.program(spec, output);
+    const float = type === THREE.FloatType;
+    const maxSide = Math.min(this.maxTextureSize, 4096);
+    const tiles = planTiles(spec.width, spec.height, Math.max(1, spec.iterations), { budget: opts.tileBudget, maxSide });
+    const tileW = Math.max(...tiles.map((t) => t.width));
+    const tileH = Math.max(...tiles.map((t) => t.height));
+    const target = new THREE.WebGLRenderTarget(tileW, tileH, {
+      type,
+      format: THREE.RGBAFormat,
+      depthBuffer: false,
+      stencilBuffer: false,
+      minFilter: THREE.NearestFilter,
+      magFilter: THREE.NearestFilter,
+      generateMipmaps: false,
+    });
+    const keep = !opts.onTile;
+    const all = keep ? (float ? new Float32Array(spec.width * spec.height * 4) : new Uint8Array(spec.width * spec.height * 4)) : undefined;
+    const start = performance.now();
+    this.three.setRenderTarget(target);
+    try {
+      const compileMs = this.#prepare(program, spec);
+      for (let k = 0; k < tiles.length; k++) {
+        if (opts.signal?.aborted) throw new RenderAborted();
+        const tile = tiles[k]!;
+        this.three.setRenderTarget(target);
+        this.three.setViewport(0, 0, tile.width, tile.height);
+        this.#draw(program, spec, tile);
+        const data = float ? new Float32Array(tile.width * tile.height * 4) : new Uint8Array(tile.width * tile.height * 4);
+        this.three.readRenderTargetPixels(target, 0, 0, tile.width, tile.height, data);
+        const flipped = flipRows(data, tile.width, tile.height);
+        if (all) {
+          const top = spec.height - tile.y - tile.height;
+          for (let row = 0; row < tile.height; row++) {
+            all.set(flipped.subarray(row * tile.width * 4, (row + 1) * tile.width * 4), ((top + row) * spec.width + tile.x) * 4);
+          }
+        } else {
+          opts.onTile!(tile, flipped as Uint8Array);
+        }
+        opts.onProgress?.(k + 1, tiles.length);
+        if (k + 1 < tiles.length) await yieldToBrowser();
+      }
+      return { pixels: all, stats: { ms: performance.now() - start, compileMs, tiles: tiles.length } };
+    } finally {
+      this.three.setRenderTarget(null);
+      target.dispose();
+    }
+  }
+
+  /** Compiles (once per source) and returns the milliseconds spent. */
+  #prepare(program: AssembledProgram, spec: SceneSpec): number {
+    const cached = this.#material(program);
+    this.#mesh.material = cached.material;
+    this.#setUniforms(cached.material, program, spec, { x: 0, y: 0 });
+    if (cached.compiled) return 0;
+    const start = performance.now();
+    this.#shaderError = undefined;
+    this.three.compile(this.#scene, this.#camera);
+    // Drawing one pixel forces the link; three reports errors through onShaderError.
+    this.three.setScissorTest(true);
+    this.three.setScissor(0, 0, 1, 1);
+    this.three.render(this.#scene, this.#camera);
+    this.three.setScissorTest(false);
+    this.#sync();
+    if (this.#shaderError !== undefined) {
+      this.#programs.delete(program.source);
+      cached.material.dispose();
+      throw new Error(`shader failed to compile: ${this.#shaderError}`);
+    }
+    cached.compiled = true;
+    return performance.now() - start;
+  }
+
+  #material(program: AssembledProgram): CachedProgram {
+    let cached = this.#programs.get(program.source);
+    if (!cached) {
+      const uniforms: Record<string, THREE.IUniform> = {};
+      for (const name of [...Object.keys(program.uniforms), 'u_imageSize', 'u_tileOrigin']) uniforms[name] = { value: 0 };
+      const material = new THREE.RawShaderMaterial({
+        glslVersion: THREE.GLSL3,
+        vertexShader: VERTEX,
+        fragmentShader: program.source,
+        uniforms,
+        depthTest: false,
+        depthWrite: false,
+      });
+      cached = { material, compiled: false, lastUsed: 0 };
+      this.#programs.set(program.source, cached);
+      this.#evict();
+    }
+    cached.lastUsed = ++this.#useCounter;
+    return cached;
+  }
+
+  /** Keeps the 24 most recently used programs; older ones free their GL objects. */
+  #evict(): void {
+    if (this.#programs.size <= 24) return;
+    const oldest = [...this.#programs.entries()].sort((a, b) => a[1].lastUsed - b[1].lastUsed)[0]!;
+    oldest[1].material.dispose();
+    this.#programs.delete(oldest[0]);
+  }
+
+  #setUniforms(material: THREE.RawShaderMaterial, program: AssembledProgram, spec: SceneSpec, origin: { x: number; y: number }): void {
+    for (const [name, value] of Object.entries(program.uniforms)) material.uniforms[name]!.value = uniformValue(value);
+    material.uniforms.u_imageSize!.value = new THREE.Vector2(spec.width, spec.height);
+    material.uniforms.u_tileOrigin!.value = new THREE.Vector2(origin.x, origin.y);
+  }
+
+  #draw(program: AssembledProgram, spec: SceneSpec, origin: { x: number; y: number }): void {
+    const cached = this.#material(program);
+    this.#mesh.material = cached.material;
+    this.#setUniforms(cached.material, program, spec, origin);
+    this.three.render(this.#scene, this.#camera);
+  }
+
+  /** Waits for the GPU: a 1-pixel read cannot return before the draws before it finish. */
+  #sync(): void {
+    const gl = this.three.getContext();
+    const pixel = new Uint8Array(4);
+    const target = this.three.getRenderTarget();
+    if (target && target.texture.type === THREE.FloatType) {
+      const f = new Float32Array(4);
+      this.three.readRenderTargetPixels(target, 0, 0, 1, 1, f);
+    } else {
+      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
+    }
+  }
+
+  dispose(): void {
+    for (const program of this.#programs.values()) program.material.dispose();
+    this.#programs.clear();
+    this.#mesh.geometry.dispose();
+    this.three.dispose();
+  }
+}
+
+function uniformValue(value: UniformValue): unknown {
+  if (typeof value === 'number' || typeof value === 'boolean') return value;
+  if (value.length > 0 && Array.isArray(value[0])) return new Float32Array((value as readonly (readonly number[])[]).flat());
+  return Float32Array.from(value as readonly number[]);
+}
+
+function flipRows<T extends Uint8Array | Float32Array>(data: T, width: number, height: number): T {
+  const out = new (data.constructor as { new (n: number): T })(data.length);
+  const row = width * 4;
+  for (let y = 0; y < height; y++) out.set(data.subarray((height - 1 - y) * row, (height - y) * row), y * row);
+  return out;
+}
+
+/** Lets input, progress and other frames in between tiles. */
+function yieldToBrowser(): Promise<void> {
+  return new Promise((resolve) => setTimeout(resolve, 0));
+}

@@ -1,0 +1,103 @@
+import type { ChaosDocument, Keyframe } from '../document/schema.ts';
+import { complexPlotSchema } from '../renderMethods/complexPlot.ts';
+import { colorings, fractals, renderMethods } from '../plugins/registry.ts';
+import type {
+  ColoringPlugin,
+  FractalPlugin,
+  RendererId,
+  RenderMethodPlugin,
+  ShaderPart,
+  ViewSize,
+} from '../plugins/types.ts';
+
+export type OutputMode = 'color' | 'raw';
+
+/**
+ * Everything a renderer needs for one image, computed purely from a keyframe and a size: which plugins,
+ * which chunks, which uniforms, which notices. Renderers never read the document.
+ */
+export interface SceneSpec {
+  readonly width: number;
+  readonly height: number;
+  readonly keyframe: Keyframe;
+  readonly fractal: FractalPlugin;
+  readonly coloring: ColoringPlugin;
+  readonly method: RenderMethodPlugin;
+  readonly renderer: RendererId;
+  /** iteration cap of the fractal */
+  readonly iterations: number;
+  /** Shader parts per output mode, for GPU render methods. */
+  readonly program?: { readonly color: readonly ShaderPart[]; readonly raw: readonly ShaderPart[] };
+  /** Plain-language warnings for the status bar (a precision limit, say). */
+  readonly notices: readonly string[];
+  /** Precision actually used. */
+  readonly precision: string;
+}
+
+/** float32 carries 24 significant bits. */
+const F32_EPSILON = 2 ** -23;
+
+/** How many float32 steps a pixel spans at this view: below ~2 the image turns into blocks. */
+export function float32Margin(center: readonly [string, string], scale: string, height: number): number {
+  const pixel = Number(scale) / height;
+  const magnitude = Math.max(Math.abs(Number(center[0])), Math.abs(Number(center[1])), pixel * height);
+  return pixel / (magnitude * F32_EPSILON);
+}
+
+export function keyframeScene(keyframe: Keyframe, size: ViewSize): SceneSpec {
+  const fractal = fractals.require(keyframe.fractal.type);
+  const coloring = colorings.require(keyframe.shader.type);
+  const method = renderMethods.require(keyframe.render.method);
+  const notices: string[] = [];
+  const precision = 'f32';
+
+  // Plugins parse their own parameter types: the keyframe was validated with these very schemas.
+  const fractalParams = fractal.schema.parse(keyframe.fractal);
+  const coloringParams = coloring.schema.parse(keyframe.shader);
+  const methodParams = method.schema.parse(keyframe.render);
+  const iterations = fractal.kind === 'line' ? 0 : fractal.iterations(fractalParams);
+
+  if (method.id === 'complexPlot') {
+    const render = complexPlotSchema.parse(keyframe.render);
+    const margin = float32Margin(render.center, render.scale, size.height);
+    if (margin < 2) {
+      const pixel = Number(render.scale) / size.height;
+      notices.push(
+        `float32 limit: pixels are ${pixel.toPrecision(2)} apart here, finer than float32 resolves at this ` +
+          `center (about ${((2 * pixel) / margin).toPrecision(2)}), so the image shows blocks.`,
+      );
+    }
+  }
+
+  let program: SceneSpec['program'];
+  if (method.renderer === 'webgl2' && fractal.kind !== 'line' && method.shader && coloring.shader) {
+    const needs = coloring.needs;
+    const fractalPart = fractal.shader(fractalParams, { needs });
+    const methodPart = method.shader(methodParams, size);
+    const coloringPart = coloring.shader(coloringParams, { iterations });
+    program = {
+      color: [fractalPart, coloringPart, methodPart, { chunks: [], slots: { output: ['output/color'] }, uniforms: {} }],
+      raw: [fractalPart, methodPart, { chunks: [], slots: { output: ['output/raw'] }, uniforms: {} }],
+    };
+  }
+
+  return {
+    width: size.width,
+    height: size.height,
+    keyframe,
+    fractal,
+    coloring,
+    method,
+    renderer: method.renderer,
+    iterations,
+    ...(program ? { program } : {}),
+    notices,
+    precision,
+  };
+}
+
+export function documentScene(doc: ChaosDocument, index = 0, size?: ViewSize): SceneSpec {
+  const keyframe = doc.keyframes[index];
+  if (!keyframe) throw new Error(`keyframes[${index}]: no such keyframe`);
+  return keyframeScene(keyframe, size ?? { width: doc.settings.width, height: doc.settings.height });
+}

@@ -1,0 +1,10 @@
+// A cyclic gradient through up to 8 colors (sRGB), t wraps around.
+uniform vec3 c_palette[8];
+uniform int c_paletteSize;
+
+vec3 palette(float t) {
+  float x = fract(t) * float(c_paletteSize);
+  int i = int(floor(x));
+  int j = i + 1 == c_paletteSize ? 0 : i + 1;
+  return mix(c_palette[i], c_palette[j], x - floor(x));
+}

@@ -1,0 +1,9 @@
+// Smooth: the continuous iteration count through a cyclic palette; bounded points take the interior color.
+uniform float c_density;
+uniform float c_offset;
+uniform vec3 c_interior;
+
+vec3 coloring(Channels ch, vec2 pixel) {
+  if (ch.count < 0.0) return c_interior;
+  return palette(c_offset + c_density * 0.25 * log(max(ch.nu, 0.0) + 1.0));
+}

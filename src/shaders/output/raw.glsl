@@ -1,0 +1,1 @@
+  fragColor = vec4(ch.count, ch.cls, ch.nu, ch.trap);
