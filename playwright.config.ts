@@ -7,6 +7,7 @@ const outDir = process.env.CHAOS_OUT_DIR ?? 'dist';
 
 export default defineConfig({
   testDir: 'e2e',
+  outputDir: 'test-results/playwright-artifacts',
   testMatch: '**/*.spec.ts',
   timeout: 120_000,
   expect: { timeout: 30_000 },
@@ -14,13 +15,13 @@ export default defineConfig({
   workers: 1,
   forbidOnly: !!process.env.CI,
   retries: process.env.CI ? 1 : 0,
-  reporter: [['list']],
+  reporter: [['list'], ['json', { outputFile: 'test-results/playwright.json' }]],
   use: {
     baseURL: `http://127.0.0.1:${port}`,
     launchOptions: chromiumLaunchOptions(),
   },
   webServer: {
-    command: `npx vite preview --host 127.0.0.1 --port ${port} --strictPort --outDir ${outDir}`,
+    command: `npx vite preview --host 127.0.0.1 --port ${port} --strictPort --bypass-lock --outDir ${outDir}`,
     url: `http://127.0.0.1:${port}`,
     reuseExistingServer: !process.env.CI,
     timeout: 60_000,

@@ -29,9 +29,14 @@ export function paletteUniforms(name: PaletteName): { c_palette: number[][]; c_p
 }
 
 /** CPU twin of `palette(t)`. */
-export function samplePalette(stops: readonly (readonly [number, number, number])[], t: number): [number, number, number] {
-  const x = (t - Math.floor(t)) * stops.length;
-  const i = Math.floor(x);
+export function samplePalette(
+  stops: readonly (readonly [number, number, number])[],
+  t: number,
+): [number, number, number] {
+  // A NaN or infinite t (bad channels) falls back to the first stop instead of indexing out of range.
+  const f0 = Number.isFinite(t) ? t - Math.floor(t) : 0;
+  const x = f0 * stops.length;
+  const i = Math.min(Math.floor(x), stops.length - 1);
   const j = i + 1 === stops.length ? 0 : i + 1;
   const f = x - i;
   const a = stops[i]!;

@@ -22,12 +22,20 @@ export const smooth: ColoringPlugin<typeof smoothSchema> = {
   needs: [],
   shader: (p) => ({
     chunks: ['coloring/palette', 'coloring/smooth'],
-    uniforms: { ...paletteUniforms(p.palette), c_density: p.density, c_offset: p.offset, c_interior: hexToRgb(p.interior) },
+    uniforms: {
+      ...paletteUniforms(p.palette),
+      c_density: p.density,
+      c_offset: p.offset,
+      c_interior: hexToRgb(p.interior),
+    },
   }),
   reference: (p) => {
     const stops = paletteStops(p.palette);
     const interior = hexToRgb(p.interior);
-    return (ch) =>
-      ch.count < 0 ? interior : samplePalette(stops, p.offset + p.density * 0.25 * Math.log(Math.max(ch.nu, 0) + 1));
+    return (ch) => {
+      if (!(ch.count >= 0)) return interior;
+      const nu = ch.nu >= 0 ? Math.min(ch.nu, 1e30) : 0;
+      return samplePalette(stops, p.offset + p.density * 0.25 * Math.log(nu + 1));
+    };
   },
 };

@@ -16,7 +16,11 @@ export function num(min?: number, max?: number, opts: { exclusiveMin?: boolean }
   let schema = z.number({ error: message }).refine(Number.isFinite, { message });
   if (min !== undefined) schema = schema.refine((v) => (opts.exclusiveMin ? v > min : v >= min), { message });
   if (max !== undefined) schema = schema.refine((v) => v <= max, { message });
-  return schema;
+  // Refinements are opaque to z.toJSONSchema; the range as JSON Schema metadata lets panels build sliders.
+  const range: Record<string, number> = {};
+  if (min !== undefined) range[opts.exclusiveMin ? 'exclusiveMinimum' : 'minimum'] = min;
+  if (max !== undefined) range.maximum = max;
+  return schema.meta(range);
 }
 
 export const complexNumber = z.tuple([num(), num()], { error: 'expected a pair [re, im] of numbers' });
@@ -24,6 +28,8 @@ export const complexNumber = z.tuple([num(), num()], { error: 'expected a pair [
 export const color = z
   .string({ error: 'expected a color like "#ff8800"' })
   .regex(/^#[0-9a-fA-F]{6}$/, { error: 'expected a color like "#ff8800"' });
+
+export const flag = z.boolean({ error: 'expected true or false' });
 
 export function oneOf<const T extends readonly [string, ...string[]]>(values: T) {
   return z.enum(values, { error: `expected one of ${values.map((v) => `"${v}"`).join(', ')}` });

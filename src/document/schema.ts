@@ -1,12 +1,15 @@
 import { z } from 'zod';
 import { colorings, fractals, renderMethods } from '../plugins/registry.ts';
 import { int, oneOf } from './fields.ts';
+import { EASINGS, type Easing } from './interpolate.ts';
 import { pluginUnion } from './pluginUnion.ts';
 
 export const FORMAT = 'chaos';
 export const VERSION = 1;
 
 export const BACKENDS = ['auto', 'webgl2', 'webgpu'] as const;
+export const VIDEO_CODECS = ['h264', 'vp9', 'gif'] as const;
+export type VideoCodecId = (typeof VIDEO_CODECS)[number];
 export type Backend = (typeof BACKENDS)[number];
 
 export const settingsSchema = z.strictObject({
@@ -15,6 +18,16 @@ export const settingsSchema = z.strictObject({
   fps: int(1, 240).default(30),
   framesPerKeyframe: int(1, 100000).default(60),
   backend: oneOf(BACKENDS).default('auto'),
+  // Video export (optional, so older documents stay as they are; defaults in `export/video/videoSettings.ts`).
+  /** bits per second */
+  bitrate: int(10_000, 500_000_000).optional(),
+  /** h264 → MP4, vp9 → WebM, gif → GIF */
+  codec: oneOf(VIDEO_CODECS).optional(),
+  /** video frame size; default width × height rounded down to even */
+  resolution: z
+    .tuple([int(2, 8192), int(2, 8192)], { error: 'expected [width, height] in pixels' })
+    .refine(([w, h]) => w % 2 === 0 && h % 2 === 0, { message: 'expected even numbers (video frames are 4:2:0)' })
+    .optional(),
 });
 export type Settings = z.output<typeof settingsSchema>;
 
@@ -27,6 +40,8 @@ const fractalParams = pluginUnion('type', 'fractal', fractals, () => 'mandelbrot
 const renderParams = pluginUnion('method', 'render method', renderMethods, () => 'complexPlot');
 const shaderParams = pluginUnion('type', 'coloring', colorings, () => 'smooth');
 
+const easingSchema = oneOf(EASINGS).optional();
+
 /** A keyframe: fractal + render method + coloring. Missing parts take the fractal's defaults. */
 export const keyframeSchema = z
   .unknown()
@@ -36,14 +51,14 @@ export const keyframeSchema = z
       return z.NEVER;
     }
     const record = (value ?? {}) as Record<string, unknown>;
-    const unknownKeys = Object.keys(record).filter((k) => !['fractal', 'render', 'shader'].includes(k));
+    const unknownKeys = Object.keys(record).filter((k) => !['fractal', 'render', 'shader', 'easing'].includes(k));
     if (unknownKeys.length) {
       ctx.addIssue({ code: 'custom', message: `unknown field${unknownKeys.length > 1 ? 's' : ''} ${unknownKeys.map((k) => `"${k}"`).join(', ')}` });
       return z.NEVER;
     }
     const fractal = fractalParams.safeParse(record.fractal);
     const plugin = fractal.success ? fractals.require(fractal.data.type as string) : undefined;
-    const render = renderParams.safeParse(record.render ?? (plugin ? { method: plugin.methods[0] } : undefined));
+    const render = renderParams.safeParse(record.render ?? (plugin ? { method: plugin.methods[0], ...(plugin.kind === 'distance' ? plugin.defaultRender : {}) } : undefined));
     const shader = shaderParams.safeParse(record.shader ?? (plugin ? { type: plugin.defaultColoring } : undefined));
     if (!fractal.success) forward(ctx, 'fractal', fractal.error);
     if (!render.success) forward(ctx, 'render', render.error);
@@ -67,10 +82,17 @@ export const keyframeSchema = z
       });
       return z.NEVER;
     }
+    const easing = easingSchema.safeParse(record.easing);
+    if (!easing.success) {
+      ctx.addIssue({ code: 'custom', path: ['easing'], message: easing.error.issues[0]!.message });
+      return z.NEVER;
+    }
     return {
       fractal: fractal.data as FractalParams,
       render: render.data as RenderParams,
       shader: shader.data as ShaderParams,
+      // How the segment to the next keyframe moves; absent means linear (older documents).
+      ...(easing.data ? { easing: easing.data as Easing } : {}),
     };
   });
 export type Keyframe = z.output<typeof keyframeSchema>;

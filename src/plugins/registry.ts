@@ -1,8 +1,12 @@
 import { escapeColorings } from '../colorings/index.ts';
+import { lineColorings } from '../colorings/line/index.ts';
+import { surfaceColorings } from '../colorings/surface/index.ts';
 import { distanceFractals } from '../fractals/distance/index.ts';
 import { escapeFractals } from '../fractals/escape/index.ts';
 import { lineFractals } from '../fractals/line/index.ts';
 import { complexPlot } from '../renderMethods/complexPlot.ts';
+import { draw } from '../renderMethods/draw.ts';
+import { rayMarch } from '../renderMethods/rayMarch.ts';
 import type { ColoringPlugin, FractalPlugin, RenderMethodPlugin } from './types.ts';
 
 /**
@@ -38,5 +42,5 @@ export const colorings = new Registry<ColoringPlugin>('coloring');
 export const renderMethods = new Registry<RenderMethodPlugin>('render method');
 
 for (const plugin of [...escapeFractals, ...distanceFractals, ...lineFractals]) fractals.register(plugin);
-for (const plugin of [...escapeColorings]) colorings.register(plugin);
-for (const plugin of [complexPlot]) renderMethods.register(plugin);
+for (const plugin of [...escapeColorings, ...lineColorings, ...surfaceColorings]) colorings.register(plugin);
+for (const plugin of [complexPlot, draw, rayMarch]) renderMethods.register(plugin);

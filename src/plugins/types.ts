@@ -1,4 +1,5 @@
 import type { z } from 'zod';
+import type { LineSink, LineView } from '../fractals/line/primitives.ts';
 
 /**
  * The plugin API. Every fractal, render method and coloring is one object of these shapes, registered in
@@ -78,12 +79,22 @@ export interface DistanceFractalPlugin<S extends z.ZodType = z.ZodType> extends 
   shader(params: z.output<S>, ctx: FractalContext): ShaderPart;
   /** CPU distance estimate at a point (the tests march rays with it). */
   distance(params: z.output<S>): (x: number, y: number, z: number) => number;
+  /** Radius of a sphere about the origin holding the whole surface: rays start where they enter it. */
+  bound(params: z.output<S>): number;
+  /** Render parameters a new keyframe of this fractal starts with (a camera that frames it). */
+  readonly defaultRender?: Readonly<Record<string, unknown>>;
 }
 
 export interface LineFractalPlugin<S extends z.ZodType = z.ZodType> extends PluginBase<S> {
   readonly kind: 'line';
   readonly methods: readonly RenderMethodId[];
   readonly defaultColoring: string;
+  /** Emits the primitives a view shows: culled to the view, recursing until pieces are about half a pixel. */
+  draw(params: z.output<S>, view: LineView, sink: LineSink): void;
+  /** Named parameter sets worth a menu entry (the tree that forms a Sierpiński triangle). */
+  readonly presets?: Readonly<Record<string, Readonly<Partial<z.output<S>>>>>;
+  /** Plain-language warnings about the parameters (a curve that is no longer nowhere differentiable, say). */
+  notices?(params: z.output<S>): readonly string[];
 }
 
 export type FractalPlugin = EscapeFractalPlugin | DistanceFractalPlugin | LineFractalPlugin;
@@ -100,6 +111,13 @@ export interface ColoringPlugin<S extends z.ZodType = z.ZodType> extends PluginB
   shader?(params: z.output<S>, ctx: ColoringContext): ShaderPart;
   /** CPU reference of the same mapping: channels and pixel (i, j) to linear RGB in [0, 1]. */
   reference?(params: z.output<S>, ctx: ColoringContext): (ch: EscapeChannels, i: number, j: number) => [number, number, number];
+  /** For line fractals: the background and a color (0xRRGGBB) per primitive from its depth, branch and t. */
+  lineStyle?(params: z.output<S>): LineStyle;
+}
+
+export interface LineStyle {
+  readonly background: number;
+  color(depth: number, branch: number, t: number): number;
 }
 
 export interface ViewSize {
@@ -112,4 +130,6 @@ export interface RenderMethodPlugin<S extends z.ZodType = z.ZodType> extends Plu
   readonly fractalKinds: readonly FractalKind[];
   /** The program's `main()` and whatever it needs, for GPU methods. */
   shader?(params: z.output<S>, size: ViewSize): ShaderPart;
+  /** Chunks for `main()`'s output slot per output mode, when not `output/color` and `output/raw`. */
+  readonly outputChunks?: { readonly color: string; readonly raw: string };
 }

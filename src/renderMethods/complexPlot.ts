@@ -3,7 +3,8 @@ import { complexDecimalSchema, positiveDecimalSchema } from '../document/decimal
 import { num, oneOf } from '../document/fields.ts';
 import type { RenderMethodPlugin } from '../plugins/types.ts';
 
-export const PRECISIONS = ['auto', 'f32'] as const;
+/** `auto` picks per view (see `precision/choosePrecision.ts`); the others force a mode. */
+export const PRECISIONS = ['auto', 'f32', 'perturbation'] as const;
 export type Precision = (typeof PRECISIONS)[number];
 
 export const complexPlotSchema = z.strictObject({

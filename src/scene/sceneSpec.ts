@@ -1,5 +1,8 @@
 import type { ChaosDocument, Keyframe } from '../document/schema.ts';
 import { complexPlotSchema } from '../renderMethods/complexPlot.ts';
+import { orbitShaderSlots } from '../fractals/escape/orbit.ts';
+import { choosePrecision, deepCapability } from '../precision/choosePrecision.ts';
+import { deepColorParts, deepPlan, deepRawPart, type DeepPlan } from '../precision/deepScene.ts';
 import { colorings, fractals, renderMethods } from '../plugins/registry.ts';
 import type {
   ColoringPlugin,
@@ -32,6 +35,8 @@ export interface SceneSpec {
   readonly notices: readonly string[];
   /** Precision actually used. */
   readonly precision: string;
+  /** Present when the view renders by perturbation (`renderers/webgl2/deepRenderer.ts`). */
+  readonly deep?: DeepPlan;
 }
 
 /** float32 carries 24 significant bits. */
@@ -49,18 +54,29 @@ export function keyframeScene(keyframe: Keyframe, size: ViewSize): SceneSpec {
   const coloring = colorings.require(keyframe.shader.type);
   const method = renderMethods.require(keyframe.render.method);
   const notices: string[] = [];
-  const precision = 'f32';
+  let precision = 'f32';
+  let deep: DeepPlan | undefined;
 
   // Plugins parse their own parameter types: the keyframe was validated with these very schemas.
   const fractalParams = fractal.schema.parse(keyframe.fractal);
   const coloringParams = coloring.schema.parse(keyframe.shader);
   const methodParams = method.schema.parse(keyframe.render);
   const iterations = fractal.kind === 'line' ? 0 : fractal.iterations(fractalParams);
+  if (fractal.kind === 'line' && fractal.notices) notices.push(...fractal.notices(fractalParams));
 
   if (method.id === 'complexPlot') {
     const render = complexPlotSchema.parse(keyframe.render);
+    const fp = fractalParams as { power?: number; bailout?: number; c?: readonly [number, number] };
+    const capability = deepCapability(fractal.id, fp.power ?? 2);
+    const choice = choosePrecision(render.precision, capability, render.center, render.scale, size.height);
+    precision = choice.precision;
+    notices.push(...choice.notices);
+    if (choice.precision === 'perturbation' && typeof capability !== 'string') {
+      deep = deepPlan(capability, { ...render, c: fp.c, iterations, bailout: fp.bailout ?? 2 });
+    }
     const margin = float32Margin(render.center, render.scale, size.height);
-    if (margin < 2) {
+    // choosePrecision already reported an inadequate float32; this older notice covers the rest
+    if (margin < 2 && !deep && choice.notices.length === 0) {
       const pixel = Number(render.scale) / size.height;
       notices.push(
         `float32 limit: pixels are ${pixel.toPrecision(2)} apart here, finer than float32 resolves at this ` +
@@ -75,9 +91,9 @@ export function keyframeScene(keyframe: Keyframe, size: ViewSize): SceneSpec {
     const fractalPart = fractal.shader(fractalParams, { needs });
     const methodPart = method.shader(methodParams, size);
     const coloringPart = coloring.shader(coloringParams, { iterations });
-    program = {
-      color: [fractalPart, coloringPart, methodPart, { chunks: [], slots: { output: ['output/color'] }, uniforms: {} }],
-      raw: [fractalPart, methodPart, { chunks: [], slots: { output: ['output/raw'] }, uniforms: {} }],
+    program = deep ? { color: deepColorParts(coloringPart), raw: deepRawPart(deep, orbitShaderSlots(needs)) } : {
+      color: [fractalPart, coloringPart, methodPart, { chunks: [], slots: { output: [method.outputChunks?.color ?? 'output/color'] }, uniforms: {} }],
+      raw: [fractalPart, methodPart, { chunks: [], slots: { output: [method.outputChunks?.raw ?? 'output/raw'] }, uniforms: {} }],
     };
   }
 
@@ -93,6 +109,7 @@ export function keyframeScene(keyframe: Keyframe, size: ViewSize): SceneSpec {
     ...(program ? { program } : {}),
     notices,
     precision,
+    ...(deep ? { deep } : {}),
   };
 }
 

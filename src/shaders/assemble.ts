@@ -7,7 +7,7 @@ import type { ChunkLibrary, ShaderLanguage } from './library.ts';
  *
  * - `#include <name>` inside a chunk pulls another chunk in, once per program.
  * - `#slot name` is replaced by the chunks the parts contribute to that slot, or by nothing.
- * - defines become `#define` lines (GLSL) or `const` declarations (WGSL); `false` leaves a define out.
+ * - defines become `#define` lines (GLSL, booleans as 1/0) or `const` declarations (WGSL).
  * A missing chunk fails loudly, naming the chunk and who asked for it.
  */
 export interface AssembleInput {
@@ -57,14 +57,22 @@ export function assemble(library: ChunkLibrary, input: AssembleInput): Assembled
     return text;
   };
 
+  // Chunks being expanded, outermost first: an include of one of them is a cycle, which include-once alone
+  // would hide by emitting a chunk before the one it needs.
+  const expanding: string[] = [];
   const expand = (name: string, by: string, depth: number): string => {
     if (depth > 32) throw new ShaderAssemblyError(`chunk include cycle at "${name}"`);
     const lines = chunkText(name, by).split('\n');
     const out: string[] = [];
+    expanding.push(name);
     for (const line of lines) {
       const include = /^\s*#include\s+<([\w/.-]+)>\s*$/.exec(line);
       if (include) {
         const dep = include[1]!;
+        if (expanding.includes(dep)) {
+          const path = [...expanding.slice(expanding.indexOf(dep)), dep];
+          throw new ShaderAssemblyError(`chunk include cycle: ${path.join(' → ')}`);
+        }
         if (!included.has(dep)) {
           included.add(dep);
           out.push(expand(dep, name, depth + 1));
@@ -79,6 +87,7 @@ export function assemble(library: ChunkLibrary, input: AssembleInput): Assembled
       }
       out.push(line);
     }
+    expanding.pop();
     return out.join('\n');
   };
 
@@ -92,9 +101,10 @@ export function assemble(library: ChunkLibrary, input: AssembleInput): Assembled
     body.push(`// ---- ${name}\n${text.replace(/\n+$/, '')}`);
   }
 
-  const defineLines = [...defines.entries()]
-    .filter(([, v]) => v !== false)
-    .map(([k, v]) => (input.language === 'glsl' ? `#define ${k} ${v === true ? 1 : v}` : `const ${k} = ${v === true ? 'true' : v};`));
+  // Booleans become 1/0 rather than defined/undefined: GLSL ES rejects an undefined name in `#if`.
+  const defineLines = [...defines.entries()].map(([k, v]) =>
+    input.language === 'glsl' ? `#define ${k} ${v === true ? 1 : v === false ? 0 : v}` : `const ${k} = ${v};`,
+  );
 
   return {
     language: input.language,

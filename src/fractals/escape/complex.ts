@@ -35,7 +35,7 @@ export function cpow(x: number, y: number, p: number): Complex {
   return Number.isInteger(p) && p >= 1 ? cpowi(x, y, p) : cpowf(x, y, p);
 }
 
-/** Normalized iteration count: continuous in (n − 1, n], independent of the bailout radius. */
+/** Normalized iteration count: continuous, and in (n − 1, n] up to an O(|c|/bailout^p) shift. */
 export function smoothCount(n: number, zx: number, zy: number, bailout: number, power: number): number {
   const logZ = 0.5 * Math.log(zx * zx + zy * zy);
   return n - Math.log(logZ / Math.log(bailout)) / Math.log(power);

@@ -49,7 +49,8 @@ export const julia: EscapeFractalPlugin<typeof juliaSchema> = {
       let y = py;
       let r2 = x * x + y * y;
       let minTrap = Math.sqrt(r2);
-      if (r2 > bailout2) return { count: 0, cls: 0, nu: smoothCount(0, x, y, p.bailout, p.power), trap: trap ? minTrap : 0 };
+      if (r2 > bailout2)
+        return { count: 0, cls: 0, nu: smoothCount(0, x, y, p.bailout, p.power), trap: trap ? minTrap : 0 };
       let savedX = x;
       let savedY = y;
       let since = 0;

@@ -31,7 +31,13 @@ export const mandelbrot: EscapeFractalPlugin<typeof mandelbrotSchema> = {
   label: 'Mandelbrot',
   description: 'z ← z^p + c from z = 0, c the point; p = 2 is the Mandelbrot set, higher p the multibrots.',
   schema: mandelbrotSchema,
-  interpolation: { power: 'step', iterations: 'step', bailout: 'log', interiorCheck: 'step', periodicity: 'step' },
+  interpolation: {
+    power: 'step',
+    iterations: 'step',
+    bailout: 'log',
+    interiorCheck: 'step',
+    periodicity: 'step',
+  },
   methods: ['complexPlot'],
   defaultColoring: 'smooth',
   iterations: (p) => p.iterations,
@@ -44,7 +50,11 @@ export const mandelbrot: EscapeFractalPlugin<typeof mandelbrotSchema> = {
       F_PERIODICITY: p.periodicity,
     },
     slots: orbitShaderSlots(ctx.needs),
-    uniforms: { f_iterations: p.iterations, f_bailout2: p.bailout * p.bailout, f_logBailout: Math.log(p.bailout) },
+    uniforms: {
+      f_iterations: p.iterations,
+      f_bailout2: p.bailout * p.bailout,
+      f_logBailout: Math.log(p.bailout),
+    },
   }),
   reference: (p, ctx) => {
     const bailout2 = p.bailout * p.bailout;

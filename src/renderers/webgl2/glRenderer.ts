@@ -107,6 +107,8 @@ export class GLRenderer {
 
   /** Renders into the canvas, resized to the spec's size, in watchdog-sized tiles. */
   async renderToCanvas(spec: SceneSpec, opts: RenderOptions = {}): Promise<RenderStats> {
+    // perturbation views load their renderer (worker, BigInt orbit) only when one is shown
+    if (spec.deep) return (await import('./deepRenderer.ts')).renderDeepToCanvas(this, spec, opts);
     const program = GLRenderer.program(spec, 'color');
     const size = new THREE.Vector2();
     this.three.getSize(size);
@@ -156,6 +158,15 @@ export class GLRenderer {
     type: THREE.TextureDataType,
     opts: RenderOptions & { onTile?: (tile: TileRect, data: Uint8Array) => void },
   ): Promise<{ pixels: Uint8Array | Float32Array | undefined; stats: RenderStats }> {
+    if (spec.deep) {
+      const deep = await import('./deepRenderer.ts');
+      if (output === 'raw') return deep.renderDeepRaw(this, spec, opts);
+      const out = await deep.renderDeepPixels(this, spec, opts);
+      if (!opts.onTile) return out;
+      // the correction pass needs the whole image, so a deep render arrives as one tile
+      opts.onTile({ x: 0, y: 0, width: spec.width, height: spec.height }, out.pixels);
+      return { pixels: undefined, stats: out.stats };
+    }
     const program = GLRenderer.program(spec, output);
     const float = type === THREE.FloatType;
     const maxSide = Math.min(this.maxTextureSize, 4096);
@@ -202,6 +213,16 @@ export class GLRenderer {
       this.three.setRenderTarget(null);
       target.dispose();
     }
+  }
+
+  /** Draws a scene's color program once, untiled, into `target` of the scene's size (accumulation passes). */
+  drawToTarget(spec: SceneSpec, target: THREE.WebGLRenderTarget): void {
+    const program = GLRenderer.program(spec, 'color');
+    this.three.setRenderTarget(target);
+    this.#prepare(program, spec);
+    this.three.setRenderTarget(target);
+    this.three.setViewport(0, 0, spec.width, spec.height);
+    this.#draw(program, spec, { x: 0, y: 0 });
   }
 
   /** Compiles (once per source) and returns the milliseconds spent. */

@@ -4,7 +4,7 @@ uniform int c_paletteSize;
 
 vec3 palette(float t) {
   float x = fract(t) * float(c_paletteSize);
-  int i = int(floor(x));
+  int i = min(int(floor(x)), c_paletteSize - 1); // fract(t) * size can round up to size
   int j = i + 1 == c_paletteSize ? 0 : i + 1;
   return mix(c_palette[i], c_palette[j], x - floor(x));
 }

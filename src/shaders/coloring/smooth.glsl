@@ -4,6 +4,8 @@ uniform float c_offset;
 uniform vec3 c_interior;
 
 vec3 coloring(Channels ch, vec2 pixel) {
-  if (ch.count < 0.0) return c_interior;
-  return palette(c_offset + c_density * 0.25 * log(max(ch.nu, 0.0) + 1.0));
+  if (!(ch.count >= 0.0)) return c_interior;
+  // NaN fails the comparison and infinity is capped, so bad channels never reach log() or fract().
+  float nu = ch.nu >= 0.0 ? min(ch.nu, 1.0e30) : 0.0;
+  return palette(c_offset + c_density * 0.25 * log(nu + 1.0));
 }

@@ -1,0 +1,159 @@
+/**
+ * `npm run bench`: the foundation benchmark (issue 2). In one browser run: the app's render time against a
+ * minimal hand-written single-shader Mandelbrot, the compile time of every scene program, the time to the
+ * first frame of the default scene, and XaoS (a native real-time zoomer) on the same machine.
+ */
+import { execFileSync, spawnSync } from 'node:child_process';
+import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { chromium } from '@playwright/test';
+import { build, createServer, preview } from 'vite';
+import { chromiumLaunchOptions } from '../e2e/browser.ts';
+import type { ViewCase } from './gpuBench.ts';
+import { writeSection } from './results.ts';
+
+const REPEATS = 5;
+const FULL: Omit<ViewCase, 'iterations' | 'name'> = { center: ['-0.5', '0'], scale: '2.5', width: 1920, height: 1080 };
+// Seahorse valley between the cardioid and the period-2 bulb: almost every pixel escapes, so the
+// interior shortcuts cannot help and the comparison measures the app's own overhead.
+const ESCAPE_HEAVY: Omit<ViewCase, 'iterations' | 'name'> = { center: ['-0.7453', '0.1127'], scale: '0.0065', width: 1920, height: 1080 };
+
+const views: ViewCase[] = [
+  { name: 'full view', ...FULL, iterations: 256 },
+  { name: 'full view', ...FULL, iterations: 1024 },
+  { name: 'escape-heavy', ...ESCAPE_HEAVY, iterations: 256 },
+  { name: 'escape-heavy', ...ESCAPE_HEAVY, iterations: 1024 },
+  { name: 'full view 1280×720', ...FULL, width: 1280, height: 720, iterations: 1000 },
+];
+
+interface BenchRow extends ViewCase {
+  appMs: number;
+  minimalMs: number;
+  boundedFraction: number;
+}
+
+async function gpuBench() {
+  // Pre-bundle from the bench page up front, so the dev server never reloads the page mid-run.
+  const server = await createServer({
+    server: { host: '127.0.0.1', port: 5199, strictPort: false, hmr: false, watch: null },
+    optimizeDeps: { entries: ['bench/gpu.html'] },
+    logLevel: 'error',
+  });
+  await server.listen();
+  const url = server.resolvedUrls!.local[0]!;
+  const browser = await chromium.launch(chromiumLaunchOptions());
+  try {
+    const page = await browser.newPage();
+    await page.goto(`${url}bench/gpu.html`);
+    await page.waitForFunction(() => typeof window.runBench === 'function', undefined, { timeout: 60_000 });
+    return (await page.evaluate(([v, r]) => window.runBench(v, r), [views, REPEATS] as const)) as {
+      comparison: BenchRow[];
+      compile: { fractal: string; coloring: string; compileMs: number; sourceBytes: number }[];
+      renderer: string;
+      ablation: { view: string; iterations: number; variant: string; ms: number }[];
+    };
+  } finally {
+    await browser.close();
+    await server.close();
+  }
+}
+
+/** Milliseconds from navigation start to the first finished render of the built app's default scene. */
+async function firstFrame(): Promise<number[]> {
+  const outDir = 'dist-bench';
+  await build({ logLevel: 'error', build: { outDir } });
+  const server = await preview({ preview: { host: '127.0.0.1', port: 5198, strictPort: false }, build: { outDir }, logLevel: 'error' });
+  const url = server.resolvedUrls!.local[0]!;
+  const browser = await chromium.launch(chromiumLaunchOptions());
+  const times: number[] = [];
+  try {
+    for (let k = 0; k < 3; k++) {
+      const context = await browser.newContext({ viewport: { width: 1280, height: 720 } });
+      const page = await context.newPage();
+      await page.addInitScript(() => {
+        const observer = new MutationObserver(() => {
+          const done = document.querySelector('canvas[data-render-state="done"]');
+          if (done && !('chaosFirstFrame' in window)) {
+            (window as unknown as { chaosFirstFrame: number }).chaosFirstFrame = performance.now();
+            observer.disconnect();
+          }
+        });
+        observer.observe(document, { subtree: true, attributes: true, childList: true, attributeFilter: ['data-render-state'] });
+      });
+      await page.goto(url);
+      await page.waitForFunction(() => 'chaosFirstFrame' in window, undefined, { timeout: 60_000 });
+      times.push(await page.evaluate(() => (window as unknown as { chaosFirstFrame: number }).chaosFirstFrame));
+      await context.close();
+    }
+  } finally {
+    await browser.close();
+    server.httpServer.close();
+    rmSync(outDir, { recursive: true, force: true });
+  }
+  return times;
+}
+
+/** XaoS 4.2.1 renders the same full view to PNG; the process time with maxiter 1 is its start-up. */
+function xaos(): { ms: number; startupMs: number } | undefined {
+  if (spawnSync('which', ['xaos']).status !== 0) return undefined;
+  const dir = mkdtempSync(join(tmpdir(), 'xaos-'));
+  const run = (maxiter: number): number => {
+    const script = join(dir, `view${maxiter}.xaf`);
+    writeFileSync(script, `(initstate)\n(formula 'mandel)\n(maxiter ${maxiter})\n(view -0.5 0 4.444444 2.5)\n(usleep 1000000)\n`);
+    const times: number[] = [];
+    for (let k = 0; k < REPEATS; k++) {
+      const start = performance.now();
+      execFileSync('xaos', ['-render', script, '-size', '1280x720', '-renderframerate', '1', '-basename', join(dir, `f${maxiter}`), '-alwaysrecalc'], {
+        env: { ...process.env, QT_QPA_PLATFORM: 'offscreen' },
+        stdio: 'ignore',
+      });
+      times.push(performance.now() - start);
+    }
+    return times.sort((a, b) => a - b)[Math.floor(times.length / 2)]!;
+  };
+  const ms = run(1000);
+  const startupMs = run(1);
+  rmSync(dir, { recursive: true, force: true });
+  return { ms, startupMs };
+}
+
+const fmt = (ms: number) => `${ms.toFixed(ms < 10 ? 1 : 0)} ms`;
+
+const gpu = await gpuBench();
+const first = process.argv.includes('--gpu-only') ? [] : await firstFrame();
+const native = process.argv.includes('--gpu-only') ? undefined : xaos();
+
+const lines: string[] = [];
+lines.push('## Foundation: escape-time renderer (issue 2)', '');
+lines.push(`Run ${new Date().toISOString()}, renderer: ${gpu.renderer}. Median of ${REPEATS} renders after a warm-up, app and baseline interleaved.`, '');
+lines.push('| view | size | iterations | bounded pixels | app | minimal shader | app / minimal |', '|---|---|---|---|---|---|---|');
+for (const row of gpu.comparison) {
+  lines.push(
+    `| ${row.name} | ${row.width}×${row.height} | ${row.iterations} | ${(row.boundedFraction * 100).toFixed(1)} % | ${fmt(row.appMs)} | ${fmt(row.minimalMs)} | ${(row.appMs / row.minimalMs).toFixed(2)} |`,
+  );
+}
+lines.push('');
+lines.push('Targets: overhead on the escape-heavy view ≤ 5 % (ratio ≤ 1.05); full view at 1024 iterations app ≥ 2× faster (ratio ≤ 0.5).', '');
+if (native) {
+  const full720 = gpu.comparison.find((r) => r.width === 1280);
+  lines.push(
+    `XaoS 4.2.1, same full view, 1280×720, 1000 iterations, rendered to PNG: ${fmt(native.ms)} for the whole process (${fmt(native.startupMs)} of it start-up with maxiter 1). ` +
+      `The app: ${full720 ? fmt(full720.appMs) : 'n/a'} for the render.`,
+    '',
+  );
+} else {
+  lines.push('XaoS is not installed here (`apt-get install xaos`), so it was not measured in this run.', '');
+}
+lines.push(`First frame of the default scene (1280×720 window, built app): ${first.map(fmt).join(', ')} after navigation start (target ≤ 500 ms).`, '');
+lines.push('Ablation (1920×1080, 1024 iterations): what each speed feature buys.', '');
+lines.push('| view | variant | render |', '|---|---|---|');
+for (const a of gpu.ablation) lines.push(`| ${a.view} | ${a.variant} | ${fmt(a.ms)} |`);
+lines.push('');
+const worst = Math.max(...gpu.compile.map((c) => c.compileMs));
+lines.push(`Program compile + link per scene (64×64 first render), worst ${fmt(worst)} (target ≤ 300 ms):`, '');
+lines.push('| fractal | coloring | compile | program size |', '|---|---|---|---|');
+for (const c of gpu.compile) lines.push(`| ${c.fractal} | ${c.coloring} | ${fmt(c.compileMs)} | ${(c.sourceBytes / 1024).toFixed(1)} KB |`);
+
+writeSection('bench/results.md', 'foundation', lines.join('\n'));
+console.log(lines.join('\n'));

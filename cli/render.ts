@@ -1,0 +1,131 @@
+import { mkdir, writeFile } from 'node:fs/promises';
+import { dirname, resolve } from 'node:path';
+import type { Browser } from '@playwright/test';
+import { chromiumLaunchOptions } from '../e2e/browser.ts';
+import { prepareRender } from '../src/export/prepare.ts';
+import type { RenderRequestOptions } from '../src/export/renderApi.ts';
+import type { ServedApp } from './app.ts';
+import { parseCliArgs, USAGE, type CliArgs } from './args.ts';
+import { loadDocument } from './source.ts';
+
+/**
+ * `npm run render -- DOC --out FILE.png`: renders a document with the built app in headless Chromium and
+ * prints one JSON line, `{"ok":true,…}` or `{"ok":false,"error":…}` (exit code 1).
+ */
+
+type Outcome = Record<string, unknown> & { ok: boolean };
+
+class CliError extends Error {}
+
+async function render(args: CliArgs): Promise<Outcome> {
+  const loaded = await loadDocument(args.doc);
+  if (!loaded.ok) throw new CliError(loaded.error);
+  const options: RenderRequestOptions = {
+    ...(args.keyframe !== undefined ? { keyframe: args.keyframe } : {}),
+    ...(args.width !== undefined ? { width: args.width } : {}),
+    ...(args.height !== undefined ? { height: args.height } : {}),
+    ...(args.precision !== undefined ? { precision: args.precision } : {}),
+    ...(args.backend !== undefined ? { backend: args.backend } : {}),
+  };
+  // The same checks the page makes, here first so bad input costs no build and no browser.
+  const prepared = prepareRender(loaded.doc, options);
+  if (!prepared.ok) throw new CliError(prepared.error);
+  const drawsLines = prepared.spec.renderer === 'canvas2d';
+  if (args.format === 'svg' && !drawsLines) {
+    throw new CliError(
+      `--out: .svg is for line drawings; this document renders pixels with ${prepared.spec.method.id} (use .png)`,
+    );
+  }
+  if (args.raw !== undefined && drawsLines) {
+    throw new CliError(
+      `--raw: raw data needs an escape-time scene; render method ${prepared.spec.method.id} draws lines`,
+    );
+  }
+
+  // Loaded only now: vite and Playwright take seconds to import, and bad input needs neither.
+  const [{ ensureBuilt, serveApp }, { chromium }] = await Promise.all([
+    import('./app.ts'),
+    import('@playwright/test'),
+  ]);
+  try {
+    await ensureBuilt();
+  } catch (error) {
+    throw new CliError(`could not build the app: ${(error as Error).message}`);
+  }
+  let app: ServedApp | undefined;
+  let browser: Browser | undefined;
+  try {
+    app = await serveApp();
+    browser = await chromium.launch({ ...chromiumLaunchOptions(), headless: true });
+    const page = await browser.newPage();
+    const pageErrors: string[] = [];
+    page.on('pageerror', (error) => pageErrors.push(error.message));
+    await page.goto(`${app.url}/render.html`);
+    try {
+      await page.waitForFunction(() => window.chaosRender !== undefined, undefined, { timeout: 60_000 });
+    } catch {
+      throw new CliError(
+        `the render page did not start${pageErrors.length ? `: ${pageErrors.join('; ')}` : ''}`,
+      );
+    }
+    const doc = loaded.doc;
+    const image =
+      args.format === 'svg'
+        ? await page.evaluate(([d, o]) => window.chaosRender!.svg(d, o), [doc, options] as const)
+        : await page.evaluate(([d, o]) => window.chaosRender!.png(d, o), [doc, options] as const);
+    if (!image.ok) throw new CliError(image.error);
+    const out = resolve(args.out);
+    await mkdir(dirname(out), { recursive: true });
+    await writeFile(out, 'svg' in image ? image.svg : Buffer.from(image.base64, 'base64'));
+    const outcome: Outcome = {
+      ok: true,
+      out,
+      width: image.width,
+      height: image.height,
+      backend: image.backend,
+      precision: image.precision,
+      renderMs: Math.round(image.renderMs * 10) / 10,
+    };
+    if (args.raw !== undefined) {
+      const raw = await page.evaluate(([d, o]) => window.chaosRender!.raw(d, o), [doc, options] as const);
+      if (!raw.ok) throw new CliError(`--raw: ${raw.error}`);
+      const rawPath = resolve(args.raw);
+      await mkdir(dirname(rawPath), { recursive: true });
+      await writeFile(rawPath, Buffer.from(raw.base64, 'base64'));
+      outcome.raw = rawPath;
+      outcome.rawRenderMs = Math.round(raw.renderMs * 10) / 10;
+    }
+    if (image.notices.length) outcome.notices = image.notices;
+    return outcome;
+  } finally {
+    await browser?.close();
+    await app?.close();
+  }
+}
+
+async function main(argv: readonly string[]): Promise<number> {
+  // Whole animations: H8's video export, with its own flags (`--video OUT.mp4`).
+  if (argv.includes('--video') || argv.some((a) => a.startsWith('--video=')))
+    return (await import('./video.ts')).videoMain(argv);
+  const parsed = parseCliArgs(argv);
+  if (parsed.ok && 'help' in parsed) {
+    process.stdout.write(`${USAGE}\n`);
+    return 0;
+  }
+  let outcome: Outcome;
+  if (!parsed.ok) outcome = { ok: false, error: parsed.error };
+  else {
+    try {
+      outcome = await render(parsed.args);
+    } catch (error) {
+      outcome = {
+        ok: false,
+        error: error instanceof CliError ? error.message : `render failed: ${(error as Error).message}`,
+      };
+    }
+  }
+  process.stdout.write(`${JSON.stringify(outcome)}\n`);
+  return outcome.ok ? 0 : 1;
+}
+
+process.exitCode = await main(process.argv.slice(2));

@@ -1,0 +1,149 @@
+import { mkdir, writeFile } from 'node:fs/promises';
+import { dirname, resolve } from 'node:path';
+import { parseArgs } from 'node:util';
+import { chromium, type Browser } from '@playwright/test';
+import { chromiumLaunchOptions } from '../e2e/browser.ts';
+import { timeline } from '../src/animation/timeline.ts';
+import type { EncoderChoice } from '../src/export/video/exportVideo.ts';
+import type { VideoFormat } from '../src/export/video/videoConfig.ts';
+import type { VideoRequestOptions } from '../src/export/video/videoRequest.ts';
+import { ensureBuilt, serveApp, type ServedApp } from './app.ts';
+import { loadDocument } from './source.ts';
+
+/**
+ * `npm run render -- DOC --video OUT.mp4|OUT.webm|OUT.gif [--encoder auto|webcodecs|ffmpeg] [--width W
+ * --height H]`: exports the whole animation with the built app in headless Chromium and prints one JSON
+ * line like the image export's, with `frames` and `ms`.
+ */
+export const VIDEO_USAGE =
+  'usage: npm run render -- DOC --video OUT.mp4|OUT.webm|OUT.gif [--encoder auto|webcodecs|ffmpeg] [--width W --height H]';
+
+export interface VideoCliArgs {
+  readonly doc: string;
+  readonly out: string;
+  readonly options: VideoRequestOptions;
+}
+
+const ENCODERS: readonly EncoderChoice[] = ['auto', 'webcodecs', 'ffmpeg'];
+
+export function parseVideoArgs(
+  argv: readonly string[],
+): { ok: true; args: VideoCliArgs } | { ok: false; error: string } {
+  let parsed;
+  try {
+    parsed = parseArgs({
+      args: [...argv],
+      allowPositionals: true,
+      strict: true,
+      options: {
+        video: { type: 'string' },
+        encoder: { type: 'string' },
+        width: { type: 'string' },
+        height: { type: 'string' },
+      },
+    });
+  } catch (error) {
+    return { ok: false, error: `${(error as Error).message}; ${VIDEO_USAGE}` };
+  }
+  const { values, positionals } = parsed;
+  if (positionals.length !== 1)
+    return { ok: false, error: `expected one DOC (a .json file or a share URL); ${VIDEO_USAGE}` };
+  const format = /\.(mp4|webm|gif)$/i.exec(values.video ?? '')?.[1]?.toLowerCase() as VideoFormat | undefined;
+  if (!values.video || !format) {
+    return {
+      ok: false,
+      error: `--video: expected a file name ending in .mp4, .webm or .gif, got ${JSON.stringify(values.video ?? '')}`,
+    };
+  }
+  const encoder = values.encoder ?? 'auto';
+  if (!(ENCODERS as readonly string[]).includes(encoder)) {
+    return {
+      ok: false,
+      error: `--encoder: expected one of ${ENCODERS.join(', ')}, got ${JSON.stringify(encoder)}`,
+    };
+  }
+  const sizes: { width?: number; height?: number } = {};
+  for (const key of ['width', 'height'] as const) {
+    const text = values[key];
+    if (text === undefined) continue;
+    if (!/^\d+$/.test(text) || Number(text) < 2 || Number(text) > 8192) {
+      return {
+        ok: false,
+        error: `--${key}: expected an integer from 2 to 8192, got ${JSON.stringify(text)}`,
+      };
+    }
+    sizes[key] = Number(text);
+  }
+  return {
+    ok: true,
+    args: {
+      doc: positionals[0]!,
+      out: values.video,
+      options: { format, encoder: encoder as EncoderChoice, ...sizes },
+    },
+  };
+}
+
+type Outcome = Record<string, unknown> & { ok: boolean };
+
+async function exportClip(args: VideoCliArgs): Promise<Outcome> {
+  const loaded = await loadDocument(args.doc);
+  if (!loaded.ok) return { ok: false, error: loaded.error };
+  const start = performance.now();
+  try {
+    await ensureBuilt();
+  } catch (error) {
+    return { ok: false, error: `could not build the app: ${(error as Error).message}` };
+  }
+  let app: ServedApp | undefined;
+  let browser: Browser | undefined;
+  try {
+    app = await serveApp();
+    browser = await chromium.launch({ ...chromiumLaunchOptions(), headless: true });
+    const page = await browser.newPage();
+    await page.goto(`${app.url}/render.html`);
+    await page.waitForFunction(() => window.chaosRender !== undefined, undefined, { timeout: 60_000 });
+    const video = await page.evaluate(([d, o]) => window.chaosRender!.video(d, o), [
+      JSON.stringify(loaded.doc),
+      args.options,
+    ] as const);
+    if (!video.ok) return { ok: false, error: video.error };
+    const out = resolve(args.out);
+    await mkdir(dirname(out), { recursive: true });
+    await writeFile(out, Buffer.from(video.base64, 'base64'));
+    const round = (ms: number) => Math.round(ms * 10) / 10;
+    return {
+      ok: true,
+      out,
+      width: video.width,
+      height: video.height,
+      format: video.format,
+      encoder: video.encoder,
+      frames: video.frames,
+      fps: video.fps,
+      duration: timeline(loaded.doc).duration,
+      renderMs: round(video.renderMs),
+      encodeMs: round(video.encodeMs),
+      ms: round(performance.now() - start),
+    };
+  } finally {
+    await browser?.close();
+    await app?.close();
+  }
+}
+
+/** Entry from `cli/render.ts` when `--video` is given; returns the exit code after printing the JSON line. */
+export async function videoMain(argv: readonly string[]): Promise<number> {
+  const parsed = parseVideoArgs(argv);
+  let outcome: Outcome;
+  if (!parsed.ok) outcome = { ok: false, error: parsed.error };
+  else {
+    try {
+      outcome = await exportClip(parsed.args);
+    } catch (error) {
+      outcome = { ok: false, error: `video export failed: ${(error as Error).message}` };
+    }
+  }
+  process.stdout.write(`${JSON.stringify(outcome)}\n`);
+  return outcome.ok ? 0 : 1;
+}

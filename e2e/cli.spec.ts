@@ -1,0 +1,83 @@
+import { execFile } from 'node:child_process';
+import { mkdtempSync, readFileSync, statSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
+import { promisify } from 'node:util';
+import { expect, test } from '@playwright/test';
+import { parseDocument } from '../src/document/document.ts';
+import { encodeShareHash } from '../src/document/shareUrl.ts';
+import { pngSize } from './renderPageClient.ts';
+
+/** The command line end to end: it builds (if needed), serves, drives Chromium and prints one JSON line. */
+
+const run = promisify(execFile);
+const ROOT = resolve(import.meta.dirname, '..');
+const dir = mkdtempSync(join(tmpdir(), 'chaos-cli-e2e-'));
+
+async function cli(args: string[]): Promise<{ code: number; stdout: string; json: Record<string, unknown> }> {
+  // CHAOS_OUT_DIR passes through, so the CLI uses the build these tests run against.
+  const result = await run('npx', ['tsx', 'cli/render.ts', ...args], { cwd: ROOT, env: process.env }).then(
+    (r) => ({ code: 0, stdout: r.stdout }),
+    (error: { code: number; stdout: string }) => ({ code: error.code, stdout: error.stdout }),
+  );
+  const lines = result.stdout.trim().split('\n');
+  expect(lines).toHaveLength(1);
+  return { ...result, json: JSON.parse(lines[0]!) as Record<string, unknown> };
+}
+
+test.describe('command line', () => {
+  test.setTimeout(180_000);
+
+  test('renders a document file to PNG and raw data', async () => {
+    const doc = join(dir, 'scene.json');
+    writeFileSync(doc, JSON.stringify({ keyframes: [{ fractal: { type: 'mandelbrot', iterations: 100 } }] }));
+    const out = join(dir, 'out', 'scene.png');
+    const raw = join(dir, 'out', 'scene.raw');
+    const { code, json } = await cli([doc, '--out', out, '--raw', raw, '--width', '120', '--height', '80']);
+    expect(code).toBe(0);
+    expect(json).toMatchObject({
+      ok: true,
+      out,
+      width: 120,
+      height: 80,
+      backend: 'webgl2',
+      precision: 'f32',
+      raw,
+    });
+    expect(typeof json.renderMs).toBe('number');
+    expect(pngSize(readFileSync(out))).toEqual({ width: 120, height: 80 });
+    expect(statSync(raw).size).toBe(120 * 80 * 2 * 4);
+  });
+
+  test('renders a share URL of a line drawing to SVG', async () => {
+    const parsed = parseDocument({
+      settings: { width: 64, height: 40 },
+      keyframes: [{ fractal: { type: 'tree' } }],
+    });
+    if (!parsed.ok) throw new Error(parsed.errors.join('; '));
+    const out = join(dir, 'shared.svg');
+    const { code, json } = await cli([`http://127.0.0.1:5173/${encodeShareHash(parsed.doc)}`, '--out', out]);
+    expect(code).toBe(0);
+    expect(json).toMatchObject({ ok: true, out, width: 64, height: 40, backend: 'canvas2d' });
+    expect(readFileSync(out, 'utf8')).toMatch(/^<svg [^>]*width="64" height="40"/);
+  });
+
+  test('rejects a bad document and a bad flag with a clear message', async () => {
+    const bad = join(dir, 'bad.json');
+    writeFileSync(bad, JSON.stringify({ keyframes: [{ fractal: { type: 'mandelbrot', iterations: 0 } }] }));
+    const invalid = await cli([bad, '--out', join(dir, 'bad.png')]);
+    expect(invalid.code).toBe(1);
+    expect(invalid.json).toEqual({
+      ok: false,
+      error: `${bad}: keyframes[0].fractal.iterations: expected an integer ≥ 1`,
+    });
+
+    const missing = await cli([join(dir, 'nope.json'), '--out', join(dir, 'nope.png')]);
+    expect(missing.code).toBe(1);
+    expect(missing.json.error).toBe(`DOC: no such file ${JSON.stringify(join(dir, 'nope.json'))}`);
+
+    const flag = await cli([bad, '--out', join(dir, 'x.png'), '--width', 'wide']);
+    expect(flag.code).toBe(1);
+    expect(flag.json.error).toBe('--width: expected an integer ≥ 1, got "wide"');
+  });
+});

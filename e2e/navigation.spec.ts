@@ -1,0 +1,112 @@
+import { expect, test, type Page } from '@playwright/test';
+import { screenToPlane, type PlaneView } from '../src/ui/navigation/viewMath.ts';
+import { canvasPixels, differingFraction, waitRendered } from './appHelpers.ts';
+
+const size = { width: 640, height: 400 };
+test.use({ viewport: size });
+
+async function view(page: Page): Promise<PlaneView> {
+  const render = await page.evaluate(() => window.chaos!.getDocument().keyframes[0]!.render);
+  return { center: render.center as [string, string], scale: render.scale as string, rotation: render.rotation as number };
+}
+
+async function open(page: Page, rotation: number): Promise<void> {
+  await page.goto('/');
+  await waitRendered(page);
+  await page.evaluate((rotation) => {
+    const doc = window.chaos!.getDocument();
+    doc.keyframes[0]!.render = { ...doc.keyframes[0]!.render, rotation, center: ['-0.6', '0.1'], scale: '2' };
+    window.chaos!.setDocument(doc);
+  }, rotation);
+  await waitRendered(page);
+  // the panel and toolbar float over the canvas: collapse the panel so drags land on the view
+  await page.locator('[data-action="panel"]').click();
+}
+
+function expectSamePoint(a: [number, number], b: [number, number], scale: number) {
+  // a millionth of a pixel: the decimal center keeps that many digits
+  const pixel = scale / size.height;
+  expect(Math.abs(a[0] - b[0])).toBeLessThan(1e-6 * pixel + 1e-15);
+  expect(Math.abs(a[1] - b[1])).toBeLessThan(1e-6 * pixel + 1e-15);
+}
+
+for (const rotation of [0, 0.7]) {
+  test(`a drag moves the view by exactly the dragged distance (rotation ${rotation}, 640×400)`, async ({ page }) => {
+    await open(page, rotation);
+    const before = await view(page);
+    const pixelsBefore = await canvasPixels(page);
+    const from = { x: 200, y: 150 };
+    const to = { x: 260, y: 190 };
+    await page.mouse.move(from.x, from.y);
+    await page.mouse.down();
+    await page.mouse.move(230, 170, { steps: 3 });
+    await page.mouse.move(to.x, to.y, { steps: 3 });
+    await page.mouse.up();
+    await waitRendered(page);
+    const after = await view(page);
+    expect(after.rotation).toBeCloseTo(rotation, 12);
+    expect(after.scale).toBe(before.scale);
+    expectSamePoint(screenToPlane(after, size, to), screenToPlane(before, size, from), 2);
+    // the picture moved by (60, 40) pixels: compare the overlapping part
+    const pixelsAfter = await canvasPixels(page);
+    const crop = (img: typeof pixelsBefore, x0: number, y0: number) => {
+      const data: number[] = [];
+      for (let y = y0; y < y0 + 300; y++) for (let x = x0; x < x0 + 500; x++) data.push(...img.data.slice((y * img.width + x) * 4, (y * img.width + x) * 4 + 4));
+      return { data };
+    };
+    expect(differingFraction(crop(pixelsBefore, 20, 20), crop(pixelsAfter, 80, 60), 24)).toBeLessThan(0.02);
+    // one drag is one undo step
+    await page.locator('[data-action="undo"]').click();
+    expect(await view(page)).toEqual(before);
+  });
+}
+
+test('a wheel step keeps the point under the cursor fixed', async ({ page }) => {
+  await open(page, 0.7);
+  const before = await view(page);
+  const cursor = { x: 450, y: 120 };
+  await page.mouse.move(cursor.x, cursor.y);
+  await page.mouse.wheel(0, -120);
+  await waitRendered(page);
+  const after = await view(page);
+  expect(Number(after.scale)).toBeLessThan(Number(before.scale));
+  expectSamePoint(screenToPlane(after, size, cursor), screenToPlane(before, size, cursor), Number(after.scale));
+});
+
+test('keys pan, zoom, rotate and reset the view', async ({ page }) => {
+  await open(page, 0);
+  await page.locator('.view').focus();
+  const before = await view(page);
+  await page.keyboard.press('ArrowRight');
+  const panned = await view(page);
+  expect(Number(panned.center[0])).toBeCloseTo(Number(before.center[0]) + 0.1 * 2, 9);
+  await page.keyboard.press('+');
+  expect(Number((await view(page)).scale)).toBeCloseTo(2 / 1.25, 12);
+  await page.keyboard.press(']');
+  expect((await view(page)).rotation).not.toBe(0);
+  await page.keyboard.press('0');
+  expect(await view(page)).toEqual({ center: ['-0.5', '0'], scale: '2.5', rotation: 0 });
+});
+
+test.describe('touch', () => {
+  test.use({ hasTouch: true });
+  test('a two-finger pinch zooms about the midpoint', async ({ page }) => {
+    await open(page, 0.7);
+    const before = await view(page);
+    const cdp = await page.context().newCDPSession(page);
+    const touch = async (type: 'touchStart' | 'touchMove' | 'touchEnd', points: { x: number; y: number }[]) =>
+      cdp.send('Input.dispatchTouchEvent', { type, touchPoints: points.map((p, id) => ({ x: p.x, y: p.y, id })) });
+    const a0 = { x: 260, y: 200 };
+    const b0 = { x: 360, y: 200 };
+    await touch('touchStart', [a0, b0]);
+    for (let k = 1; k <= 4; k++) await touch('touchMove', [{ x: 260 - 25 * k, y: 200 }, { x: 360 + 25 * k, y: 200 }]);
+    await touch('touchEnd', []);
+    await waitRendered(page);
+    const after = await view(page);
+    // fingers 100 px apart went to 300 px apart: three times closer, about the unchanged midpoint
+    expect(Number(after.scale)).toBeCloseTo(Number(before.scale) / 3, 9);
+    const mid = { x: 310, y: 200 };
+    expectSamePoint(screenToPlane(after, size, mid), screenToPlane(before, size, mid), Number(after.scale));
+    expect(after.rotation).toBeCloseTo(0.7, 9);
+  });
+});

@@ -1,0 +1,24 @@
+import { z } from 'zod';
+import { color } from '../../document/fields.ts';
+import type { ColoringPlugin } from '../../plugins/types.ts';
+import { background, packHex } from './lineColor.ts';
+
+export const solidSchema = z.strictObject({
+  type: z.literal('solid'),
+  color: color.default('#f2efe6'),
+  background,
+});
+
+export const solid: ColoringPlugin<typeof solidSchema> = {
+  id: 'solid',
+  label: 'Solid',
+  description: 'One color for every line, the way the drawing method of the seed paints.',
+  schema: solidSchema,
+  interpolation: { color: 'color', background: 'color' },
+  appliesTo: ['line'],
+  needs: [],
+  lineStyle: (p) => {
+    const rgb = packHex(p.color);
+    return { background: packHex(p.background), color: () => rgb };
+  },
+};

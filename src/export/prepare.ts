@@ -1,0 +1,92 @@
+import { z } from 'zod';
+import { parseDocument } from '../document/document.ts';
+import type { ChaosDocument } from '../document/schema.ts';
+import { formatIssues } from '../document/errors.ts';
+import type { RendererId } from '../plugins/types.ts';
+import { documentScene, type SceneSpec } from '../scene/sceneSpec.ts';
+import type { RenderFailure, RenderRequestOptions } from './renderApi.ts';
+
+/** A validated request: the scene to draw and the backend that will draw it. */
+export interface PreparedRender {
+  readonly ok: true;
+  readonly doc: ChaosDocument;
+  readonly keyframe: number;
+  readonly spec: SceneSpec;
+  readonly backend: RendererId;
+  readonly notices: readonly string[];
+}
+
+const optionsSchema = z.strictObject({
+  keyframe: z.number().int().min(0, { error: 'expected an integer ≥ 0' }).optional(),
+  // Checked by the document schema once placed, so they get the document's messages.
+  width: z.unknown().optional(),
+  height: z.unknown().optional(),
+  precision: z.unknown().optional(),
+  backend: z.unknown().optional(),
+});
+
+/**
+ * Turns whatever a caller sends (a document object or its JSON text, plus overrides) into a scene, or one
+ * message naming the problem. Pure: no DOM, no GPU, so the command line and the page agree on every check.
+ */
+export function prepareRender(
+  input: unknown,
+  options: RenderRequestOptions = {},
+): PreparedRender | RenderFailure {
+  let json = input;
+  if (typeof input === 'string') {
+    try {
+      json = JSON.parse(input);
+    } catch (error) {
+      return fail(`not valid JSON: ${(error as Error).message}`);
+    }
+  }
+  const opts = optionsSchema.safeParse(options ?? {});
+  if (!opts.success) return fail(formatIssues(opts.error).join('; '));
+
+  const first = parseDocument(json);
+  if (!first.ok) return fail(first.errors.join('; '));
+  const index = opts.data.keyframe ?? 0;
+  if (index >= first.doc.keyframes.length) {
+    const n = first.doc.keyframes.length;
+    return fail(`keyframe: no keyframe ${index}; the document has ${n} (0 to ${n - 1})`);
+  }
+
+  const { width, height, backend, precision } = opts.data;
+  let doc = first.doc;
+  if (width !== undefined || height !== undefined || backend !== undefined || precision !== undefined) {
+    // Overrides go into the document and through the same schema, so they get the same checks and messages.
+    const copy = structuredClone(doc) as ChaosDocument & { keyframes: Record<string, unknown>[] };
+    const settings = copy.settings as Record<string, unknown>;
+    if (width !== undefined) settings.width = width;
+    if (height !== undefined) settings.height = height;
+    if (backend !== undefined) settings.backend = backend;
+    if (precision !== undefined) {
+      const render = copy.keyframes[index]!.render as Record<string, unknown>;
+      if (!('precision' in render)) {
+        return fail(`precision: render method ${String(render.method)} has no precision setting`);
+      }
+      render.precision = precision;
+    }
+    const second = parseDocument(copy);
+    if (!second.ok) return fail(second.errors.join('; '));
+    doc = second.doc;
+  }
+
+  let spec: SceneSpec;
+  try {
+    spec = documentScene(doc, index);
+  } catch (error) {
+    return fail((error as Error).message);
+  }
+  const notices = [...spec.notices];
+  const requested = doc.settings.backend;
+  if (spec.renderer === 'webgl2' && requested === 'webgpu') {
+    notices.push('backend webgpu: no WebGPU path for this scene yet; rendered with webgl2');
+  }
+  return { ok: true, doc, keyframe: index, spec, backend: spec.renderer, notices };
+}
+
+function fail(error: string): RenderFailure {
+  return { ok: false, error };
+}

@@ -1,0 +1,73 @@
+import type { RendererId } from '../plugins/types.ts';
+import type { VideoRequestOptions, VideoResult } from './video/videoRequest.ts';
+
+/**
+ * The contract of `render.html`: `window.chaosRender`, driven by the command line, the browser tests and
+ * any other batch tool. Results are plain JSON (bytes travel as base64) so they cross `page.evaluate`.
+ */
+
+/** Overrides applied to the document before it is validated; each lands on the field it names. */
+export interface RenderRequestOptions {
+  /** index into `keyframes` (default 0) */
+  readonly keyframe?: number;
+  /** `settings.width` */
+  readonly width?: number;
+  /** `settings.height` */
+  readonly height?: number;
+  /** `keyframes[k].render.precision` */
+  readonly precision?: string;
+  /** `settings.backend` */
+  readonly backend?: string;
+}
+
+export interface RenderFailure {
+  readonly ok: false;
+  /** one line naming the field or the problem, e.g. `keyframes[0].fractal.iterations: expected an integer ≥ 1` */
+  readonly error: string;
+}
+
+export interface RenderInfo {
+  readonly ok: true;
+  readonly width: number;
+  readonly height: number;
+  /** the render itself (draws and read-back), without page start-up or encoding */
+  readonly renderMs: number;
+  /** shader compile and link time inside this render (0 when the program was cached) */
+  readonly compileMs: number;
+  readonly tiles: number;
+  /** the backend that actually drew ('webgl2', 'canvas2d') */
+  readonly backend: string;
+  /** the precision actually used ('f32', ...) */
+  readonly precision: string;
+  readonly renderer: RendererId;
+  readonly notices: readonly string[];
+}
+
+export type RenderResult<T> = (RenderInfo & T) | RenderFailure;
+
+export interface Base64Payload {
+  readonly base64: string;
+}
+
+export interface ChaosRenderApi {
+  readonly version: 1;
+  /** PNG file bytes at the document's resolution (or the overrides'). */
+  png(doc: unknown, opts?: RenderRequestOptions): Promise<RenderResult<Base64Payload>>;
+  /** "Export data": little-endian float32, W×H×2 interleaved `[count, class]`, rows from the top. */
+  raw(doc: unknown, opts?: RenderRequestOptions): Promise<RenderResult<Base64Payload>>;
+  /** RGBA8 pixels, rows from the top (what the PNG holds, undecoded). */
+  rgba(doc: unknown, opts?: RenderRequestOptions): Promise<RenderResult<Base64Payload>>;
+  /** Little-endian float32, W×H×4 `[count, class, nu, trap]`, rows from the top. */
+  channels(doc: unknown, opts?: RenderRequestOptions): Promise<RenderResult<Base64Payload>>;
+  /** SVG text of a line drawing (render method `draw`). */
+  svg(doc: unknown, opts?: RenderRequestOptions): Promise<RenderResult<{ readonly svg: string }>>;
+  /** The whole animation as a video file (see `video/videoRequest.ts`). */
+  video(doc: unknown, opts?: VideoRequestOptions): Promise<VideoResult>;
+}
+
+declare global {
+  interface Window {
+    /** Set by `render.html` once the page is ready to take requests. */
+    chaosRender?: ChaosRenderApi;
+  }
+}

@@ -1,0 +1,47 @@
+import { decimalToFloatExp } from './bigFixed.ts';
+import { offsetOf, type PixelOffset } from './perturb.ts';
+import { orbitBits } from './referenceOrbit.ts';
+
+/**
+ * A view at any depth: center and scale stay decimal strings; the pixel size is carried as mant · 2^exp so
+ * 1e-1000 is as representable as 1. Pixel offsets from the center follow the pixel contract.
+ */
+export interface DeepView {
+  readonly center: readonly [string, string];
+  readonly scale: string;
+  readonly rotation: number;
+  readonly width: number;
+  readonly height: number;
+}
+
+export interface PixelGeometry {
+  /** pixel size = mant · 2^exp */
+  readonly mant: number;
+  readonly exp: number;
+  readonly cos: number;
+  readonly sin: number;
+  /** fixed-point bits the reference orbit needs */
+  readonly bits: number;
+}
+
+export function pixelGeometry(view: DeepView): PixelGeometry {
+  const scale = decimalToFloatExp(view.scale);
+  const mant = scale.mant / view.height;
+  // pixel size exponent: scale's, less log2(H)
+  const pixelExp2 = scale.exp + Math.log2(mant);
+  const centerMag = Math.max(Math.abs(Number(view.center[0])), Math.abs(Number(view.center[1])), 1);
+  return {
+    mant,
+    exp: scale.exp,
+    cos: Math.cos(view.rotation),
+    sin: Math.sin(view.rotation),
+    bits: orbitBits(pixelExp2) + Math.ceil(Math.log2(centerMag)),
+  };
+}
+
+/** δc of pixel (i, j): its point minus the view center. */
+export function pixelOffset(view: DeepView, g: PixelGeometry, i: number, j: number): PixelOffset {
+  const u = (i + 0.5 - view.width / 2) * g.mant;
+  const v = (view.height / 2 - j - 0.5) * g.mant;
+  return offsetOf(u * g.cos - v * g.sin, u * g.sin + v * g.cos, g.exp);
+}

@@ -1,0 +1,147 @@
+import * as THREE from 'three';
+import type { ShaderPart } from '../../plugins/types.ts';
+import type { SceneSpec } from '../../scene/sceneSpec.ts';
+import { RenderAborted, type GLRenderer } from './glRenderer.ts';
+
+/**
+ * Progressive anti-aliasing for ray-marched scenes: the first sample is the pixel centre (the fast preview
+ * while the camera moves), then jittered samples (R2 low-discrepancy sequence) are averaged on the GPU in
+ * float targets, running mean mix(mean, sample, 1/(k+1)), and the mean is shown after each sample.
+ */
+
+const VERTEX = `in vec2 position;
+out vec2 v_uv;
+void main() { v_uv = 0.5 * position + 0.5; gl_Position = vec4(position, 0.0, 1.0); }
+`;
+
+const BLEND = `precision highp float;
+in vec2 v_uv;
+out vec4 fragColor;
+uniform sampler2D u_mean;
+uniform sampler2D u_sample;
+uniform float u_weight;
+void main() { fragColor = mix(texture(u_mean, v_uv), texture(u_sample, v_uv), u_weight); }
+`;
+
+const COPY = `precision highp float;
+in vec2 v_uv;
+out vec4 fragColor;
+uniform sampler2D u_image;
+void main() { fragColor = vec4(texture(u_image, v_uv).rgb, 1.0); }
+`;
+
+/** Sub-pixel offset of sample k in (−0.5, 0.5)², sample 0 at the centre (Roberts' R2 sequence). */
+export function sampleJitter(k: number): [number, number] {
+  if (k === 0) return [0, 0];
+  const g = 1.324717957244746; // the plastic number
+  const x = (0.5 + k / g) % 1;
+  const y = (0.5 + k / (g * g)) % 1;
+  return [x - 0.5, y - 0.5];
+}
+
+/** The same scene with the ray marcher's sample offset replaced (same program, other uniform). */
+export function jitteredScene(spec: SceneSpec, jitter: readonly [number, number]): SceneSpec {
+  if (!spec.program) return spec;
+  const withJitter = (parts: readonly ShaderPart[]) =>
+    parts.map((part) =>
+      'r_jitter' in part.uniforms ? { ...part, uniforms: { ...part.uniforms, r_jitter: [...jitter] } } : part,
+    );
+  return { ...spec, program: { color: withJitter(spec.program.color), raw: spec.program.raw } };
+}
+
+export interface AccumulateOptions {
+  readonly samples: number;
+  readonly signal?: AbortSignal;
+  /** after each sample is shown: samples done so far */
+  readonly onSample?: (done: number) => void;
+}
+
+export class Accumulator {
+  readonly #gl: GLRenderer;
+  readonly #scene = new THREE.Scene();
+  readonly #camera = new THREE.Camera();
+  readonly #mesh: THREE.Mesh;
+  readonly #blend: THREE.RawShaderMaterial;
+  readonly #copy: THREE.RawShaderMaterial;
+  #targets: THREE.WebGLRenderTarget[] = [];
+
+  constructor(gl: GLRenderer) {
+    this.#gl = gl;
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array([-1, -1, 3, -1, -1, 3]), 2));
+    geometry.boundingSphere = new THREE.Sphere(new THREE.Vector3(), Infinity);
+    const material = (fragmentShader: string, uniforms: Record<string, THREE.IUniform>) =>
+      new THREE.RawShaderMaterial({
+        glslVersion: THREE.GLSL3,
+        vertexShader: VERTEX,
+        fragmentShader,
+        uniforms,
+        depthTest: false,
+        depthWrite: false,
+      });
+    this.#blend = material(BLEND, {
+      u_mean: { value: null },
+      u_sample: { value: null },
+      u_weight: { value: 1 },
+    });
+    this.#copy = material(COPY, { u_image: { value: null } });
+    this.#mesh = new THREE.Mesh(geometry, this.#blend);
+    this.#mesh.frustumCulled = false;
+    this.#scene.add(this.#mesh);
+  }
+
+  /** Renders `samples` jittered passes of the scene into the canvas, showing the running mean. */
+  async render(spec: SceneSpec, opts: AccumulateOptions): Promise<number> {
+    const three = this.#gl.three;
+    const [sample, meanA, meanB] = this.#ensureTargets(spec.width, spec.height);
+    let mean = meanA!;
+    let spare = meanB!;
+    three.setSize(spec.width, spec.height, false);
+    for (let k = 0; k < opts.samples; k++) {
+      if (opts.signal?.aborted) throw new RenderAborted();
+      this.#gl.drawToTarget(jitteredScene(spec, sampleJitter(k)), sample!);
+      this.#blend.uniforms.u_mean!.value = mean.texture;
+      this.#blend.uniforms.u_sample!.value = sample!.texture;
+      this.#blend.uniforms.u_weight!.value = 1 / (k + 1);
+      this.#pass(this.#blend, spare, spec);
+      [mean, spare] = [spare, mean];
+      this.#copy.uniforms.u_image!.value = mean.texture;
+      this.#pass(this.#copy, null, spec);
+      opts.onSample?.(k + 1);
+      if (k + 1 < opts.samples) await new Promise((resolve) => setTimeout(resolve, 0));
+    }
+    return opts.samples;
+  }
+
+  #pass(material: THREE.RawShaderMaterial, target: THREE.WebGLRenderTarget | null, spec: SceneSpec): void {
+    const three = this.#gl.three;
+    this.#mesh.material = material;
+    three.setRenderTarget(target);
+    three.setViewport(0, 0, spec.width, spec.height);
+    three.render(this.#scene, this.#camera);
+  }
+
+  #ensureTargets(width: number, height: number): THREE.WebGLRenderTarget[] {
+    const current = this.#targets[0];
+    if (!current || current.width !== width || current.height !== height) {
+      for (const t of this.#targets) t.dispose();
+      const make = () =>
+        new THREE.WebGLRenderTarget(width, height, {
+          type: THREE.FloatType,
+          depthBuffer: false,
+          minFilter: THREE.NearestFilter,
+          magFilter: THREE.NearestFilter,
+          generateMipmaps: false,
+        });
+      this.#targets = [make(), make(), make()];
+    }
+    return this.#targets;
+  }
+
+  dispose(): void {
+    for (const t of this.#targets) t.dispose();
+    this.#blend.dispose();
+    this.#copy.dispose();
+    this.#mesh.geometry.dispose();
+  }
+}

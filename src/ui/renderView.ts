@@ -1,0 +1,263 @@
+import type { Keyframe } from '../document/schema.ts';
+import type { DocumentStore } from '../document/store.ts';
+import type { GLRenderer } from '../renderers/webgl2/glRenderer.ts';
+import { keyframeScene, type SceneSpec } from '../scene/sceneSpec.ts';
+import type { KeyframeSelection } from './selection.ts';
+
+export type Quality = 'preview' | 'full';
+export type RenderState = 'rendering' | 'done' | 'error';
+
+export interface RenderStatus {
+  readonly state: RenderState;
+  readonly quality: Quality;
+  /** tiles drawn / tiles in this render */
+  readonly progress: readonly [number, number];
+  /** draw time of the last finished full-resolution render, ms */
+  readonly lastMs: number | undefined;
+  /** the scene drawn last (precision, notices, size) */
+  readonly spec: SceneSpec | undefined;
+  readonly error: string | undefined;
+}
+
+/** Preview frames aim at this draw time, so a moving view stays above 20 frames per second. */
+const PREVIEW_TARGET_MS = 30;
+const MAX_PREVIEW_FACTOR = 16;
+
+type Waiter = { resolve: (v: { ms: number }) => void; reject: (e: Error) => void };
+
+/**
+ * The main view: draws the shown keyframe into one of two canvases (WebGL2, or Canvas2D for drawings: a
+ * canvas that gave out a WebGL context cannot give a 2D one). One render is in flight at a time and only the
+ * newest request waits behind it, so a moving view never queues stale frames. While the view moves it
+ * draws at reduced resolution, sized from the measured cost of the last preview; when it settles it refines.
+ */
+export class RenderView {
+  readonly element: HTMLElement;
+  readonly glCanvas: HTMLCanvasElement;
+  readonly drawCanvas: HTMLCanvasElement;
+  #gl: Promise<GLRenderer> | undefined;
+  #running = false;
+  #pending: Quality | undefined;
+  #controller: AbortController | undefined;
+  #runningQuality: Quality = 'full';
+  #moving = false;
+  #drawn = false;
+  #previewFactor = 4;
+  #override: Keyframe | undefined;
+  #overrideSize: { width: number; height: number } | undefined;
+  #status: RenderStatus = { state: 'rendering', quality: 'full', progress: [0, 0], lastMs: undefined, spec: undefined, error: undefined };
+  readonly #statusListeners = new Set<(status: RenderStatus) => void>();
+  #waiters: Waiter[] = [];
+  readonly #idleTasks: (() => Promise<void>)[] = [];
+
+  constructor(
+    host: HTMLElement,
+    readonly store: DocumentStore,
+    readonly selection: KeyframeSelection,
+  ) {
+    this.element = host;
+    this.glCanvas = document.createElement('canvas');
+    this.drawCanvas = document.createElement('canvas');
+    for (const canvas of [this.glCanvas, this.drawCanvas]) {
+      canvas.className = 'view-canvas';
+      host.append(canvas);
+    }
+    this.glCanvas.dataset.role = 'main';
+    this.drawCanvas.hidden = true;
+    this.#setState('rendering');
+    store.subscribe(() => this.request());
+    selection.subscribe(() => this.request());
+    new ResizeObserver(() => this.request()).observe(host);
+  }
+
+  /** The canvas showing the current scene (it carries `data-render-state`). */
+  get canvas(): HTMLCanvasElement {
+    return this.drawCanvas.hidden ? this.glCanvas : this.drawCanvas;
+  }
+
+  get status(): RenderStatus {
+    return this.#status;
+  }
+
+  onStatus(listener: (status: RenderStatus) => void): () => void {
+    this.#statusListeners.add(listener);
+    listener(this.#status);
+    return () => this.#statusListeners.delete(listener);
+  }
+
+  /** The keyframe on screen: the selected one, or a frame between keyframes during playback. */
+  shownKeyframe(): Keyframe {
+    return this.#override ?? this.store.document.keyframes[this.selection.index]!;
+  }
+
+  /**
+   * Shows a frame between keyframes instead of the selected keyframe (playback), optionally at a reduced
+   * size; resolves once it is drawn. `undefined` returns to the selected keyframe.
+   */
+  showFrame(keyframe: Keyframe | undefined, size?: { width: number; height: number }): Promise<void> {
+    this.#override = keyframe;
+    this.#overrideSize = keyframe ? size : undefined;
+    this.request('full');
+    return this.whenRendered().then(() => undefined);
+  }
+
+  setMoving(moving: boolean): void {
+    if (this.#moving === moving) return;
+    this.#moving = moving;
+    if (!moving) this.request('full');
+  }
+
+  /** Asks for a frame of the current state; the newest request replaces any that has not started. */
+  request(quality: Quality = this.#moving ? 'preview' : 'full'): void {
+    this.#pending = quality === 'full' || this.#pending === 'full' ? (this.#moving ? 'preview' : 'full') : 'preview';
+    // A full render in flight is now stale: cancel it at its next tile. A preview is one short draw.
+    if (this.#running && this.#runningQuality === 'full') this.#controller?.abort();
+    this.#setState('rendering');
+    queueMicrotask(() => void this.#pump());
+  }
+
+  /** Resolves with the draw time of the next finished full-resolution render (now, if one is on screen). */
+  whenRendered(): Promise<{ ms: number }> {
+    if (this.#status.state === 'done' && !this.#running && this.#pending === undefined) {
+      return Promise.resolve({ ms: this.#status.lastMs ?? 0 });
+    }
+    return new Promise((resolve, reject) => this.#waiters.push({ resolve, reject }));
+  }
+
+  /** Runs a task (a thumbnail) when no frame of the main view is waiting. */
+  whenIdle<T>(task: (gl: () => Promise<GLRenderer>) => Promise<T>): Promise<T> {
+    return new Promise((resolve, reject) => {
+      this.#idleTasks.push(() => task(() => this.#renderer()).then(resolve, reject));
+      queueMicrotask(() => void this.#pump());
+    });
+  }
+
+  #renderer(): Promise<GLRenderer> {
+    this.#gl ??= import('../renderers/webgl2/glRenderer.ts').then(({ GLRenderer }) => {
+      const renderer = new GLRenderer(this.glCanvas);
+      renderer.onContextRestored(() => this.request('full'));
+      this.glCanvas.addEventListener('webglcontextlost', (event) => {
+        // Without preventDefault the browser never restores the context.
+        event.preventDefault();
+        this.#controller?.abort();
+        this.#setState('rendering'); // the picture is gone until the context returns and redraws
+      });
+      return renderer;
+    });
+    return this.#gl;
+  }
+
+  #size(quality: Quality): { width: number; height: number } {
+    if (this.#overrideSize && this.#override) return this.#overrideSize;
+    const ratio = Math.min(window.devicePixelRatio || 1, 2);
+    const width = Math.max(1, Math.round(this.element.clientWidth * ratio));
+    const height = Math.max(1, Math.round(this.element.clientHeight * ratio));
+    if (quality === 'full') return { width, height };
+    const f = this.#previewFactor;
+    return { width: Math.max(1, Math.round(width / f)), height: Math.max(1, Math.round(height / f)) };
+  }
+
+  async #pump(): Promise<void> {
+    if (this.#running) return;
+    const quality = this.#pending;
+    if (quality === undefined) {
+      const task = this.#idleTasks.shift();
+      if (!task) return;
+      this.#running = true;
+      try {
+        await task();
+      } finally {
+        this.#running = false;
+        void this.#pump();
+      }
+      return;
+    }
+    this.#pending = undefined;
+    this.#running = true;
+    this.#runningQuality = quality;
+    const controller = new AbortController();
+    this.#controller = controller;
+    let spec: SceneSpec | undefined;
+    try {
+      spec = keyframeScene(this.shownKeyframe(), this.#size(quality));
+      this.#emit({ quality, progress: [0, 0], spec, error: undefined });
+      const ms = await this.#draw(spec, quality, controller.signal);
+      if (ms === undefined) return; // cancelled, or the GPU context is gone until it returns
+      if (!this.#drawn) {
+        this.#drawn = true;
+        performance.mark('chaos:first-frame'); // for measuring the time to first picture
+      }
+      if (quality === 'preview') {
+        // pixel cost goes with the square of the factor
+        const f = this.#previewFactor * Math.sqrt(Math.max(ms, 1) / PREVIEW_TARGET_MS);
+        this.#previewFactor = Math.min(MAX_PREVIEW_FACTOR, Math.max(1, f));
+        if (!this.#moving && this.#pending === undefined) this.#pending = 'full';
+        return;
+      }
+      this.#emit({ lastMs: ms });
+      if (this.#pending === undefined) {
+        this.#setState('done');
+        const waiters = this.#waiters;
+        this.#waiters = [];
+        for (const waiter of waiters) waiter.resolve({ ms });
+      }
+    } catch (error) {
+      const message = error instanceof Error ? error.message : String(error);
+      console.error('render failed', error);
+      this.#emit({ error: message, ...(spec ? { spec } : {}) });
+      if (this.#pending === undefined) {
+        this.#setState('error');
+        const waiters = this.#waiters;
+        this.#waiters = [];
+        for (const waiter of waiters) waiter.reject(new Error(message));
+      }
+    } finally {
+      this.#running = false;
+      void this.#pump();
+    }
+  }
+
+  /** Draws one frame; the draw time in ms, or undefined when it was cancelled. */
+  async #draw(spec: SceneSpec, quality: Quality, signal: AbortSignal): Promise<number | undefined> {
+    const onProgress = (done: number, total: number) => this.#emit({ progress: [done, total], quality });
+    if (spec.renderer === 'canvas2d') {
+      const { renderDrawing } = await import('../renderers/canvas2d/index.ts');
+      if (signal.aborted) return undefined;
+      const { ms } = await renderDrawing(spec, this.drawCanvas);
+      this.#show(this.drawCanvas);
+      onProgress(1, 1);
+      return ms;
+    }
+    const gl = await this.#renderer();
+    if (gl.contextLost || signal.aborted) return undefined;
+    try {
+      const stats = await gl.renderToCanvas(spec, { signal, onProgress });
+      this.#show(this.glCanvas);
+      return stats.ms - stats.compileMs;
+    } catch (error) {
+      if (signal.aborted || gl.contextLost) return undefined;
+      throw error;
+    }
+  }
+
+  #show(canvas: HTMLCanvasElement): void {
+    const other = canvas === this.glCanvas ? this.drawCanvas : this.glCanvas;
+    if (!canvas.hidden && other.hidden) return;
+    canvas.hidden = false;
+    other.hidden = true;
+    canvas.dataset.role = 'main';
+    delete other.dataset.role;
+    canvas.dataset.renderState = this.#status.state;
+    delete other.dataset.renderState;
+  }
+
+  #setState(state: RenderState): void {
+    this.canvas.dataset.renderState = state;
+    if (state !== this.#status.state) this.#emit({ state });
+  }
+
+  #emit(patch: Partial<RenderStatus>): void {
+    this.#status = { ...this.#status, ...patch };
+    for (const listener of [...this.#statusListeners]) listener(this.#status);
+  }
+}

@@ -1,0 +1,47 @@
+import { decodeShareHash, encodeShareHash, hasSharedDocument } from '../document/shareUrl.ts';
+import type { DocumentStore } from '../document/store.ts';
+import type { Messages } from './messages.ts';
+
+/**
+ * Keeps the URL hash equal to the open document (replaceState: editing does not fill the back button), and
+ * opens a document pasted into the address bar. A bad link leaves the open document alone.
+ */
+export function syncShareHash(store: DocumentStore, messages: Messages, opts: { keepHash: boolean }): () => void {
+  let written = location.hash;
+  let scheduled = false;
+  const write = () => {
+    scheduled = false;
+    written = encodeShareHash(store.document);
+    if (location.hash !== written) history.replaceState(history.state, '', written);
+  };
+  // A link that failed to open stays in the address bar until the first edit, so it can be inspected.
+  if (!opts.keepHash) write();
+  const unsubscribe = store.subscribe(() => {
+    if (scheduled) return;
+    scheduled = true;
+    // one write per task, however many changes a gesture sends in it
+    setTimeout(write, 0);
+  });
+  const onHashChange = () => {
+    if (location.hash === written || !hasSharedDocument(location.hash)) return;
+    const parsed = decodeShareHash(location.hash);
+    if (!parsed.ok) {
+      messages.show('error', 'This link could not be opened; your document is unchanged.', parsed.errors);
+      return;
+    }
+    written = location.hash;
+    store.load(parsed.doc, 'link');
+  };
+  window.addEventListener('hashchange', onHashChange);
+  return () => {
+    unsubscribe();
+    window.removeEventListener('hashchange', onHashChange);
+  };
+}
+
+/** The share link of the open document. */
+export function shareLink(store: DocumentStore): string {
+  const url = new URL(location.href);
+  url.hash = encodeShareHash(store.document);
+  return url.toString();
+}

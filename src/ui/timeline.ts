@@ -1,0 +1,134 @@
+import { addKeyframe, deleteKeyframe, duplicateKeyframe, moveKeyframe } from '../document/commands.ts';
+import type { Keyframe } from '../document/schema.ts';
+import { keyframeScene } from '../scene/sceneSpec.ts';
+import type { AppContext } from './appContext.ts';
+import { el } from './dom.ts';
+
+const THUMB_WIDTH = 96;
+const THUMB_HEIGHT = 54;
+
+/**
+ * The keyframe strip: select, add, duplicate, delete and reorder keyframes (buttons, or drag a thumbnail).
+ * Thumbnails are drawn small by the same renderers when the main view is idle, and only again when their
+ * keyframe changes. The empty `data-slot="playback"` is filled by the playback feature.
+ */
+export function mountTimeline(app: AppContext, host: HTMLElement): void {
+  const { store, selection } = app;
+  const strip = el('ol', { class: 'keyframes', 'aria-label': 'Keyframes' });
+  const button = (action: string, text: string, title: string, run: () => void) => {
+    const b = el('button', { type: 'button', 'data-action': action, title, 'aria-label': title, text });
+    b.addEventListener('click', () => {
+      try {
+        run();
+      } catch (error) {
+        app.messages.show('error', `${title} failed.`, [(error as Error).message]);
+      }
+    });
+    return b;
+  };
+  const add = button('add-keyframe', '+ Add', 'Add keyframe', () => {
+    const at = store.document.keyframes.length;
+    store.dispatch(addKeyframe(at, structuredClone(store.document.keyframes[selection.index])));
+    selection.set(at);
+  });
+  const duplicate = button('duplicate-keyframe', 'Duplicate', 'Duplicate keyframe', () => {
+    store.dispatch(duplicateKeyframe(selection.index));
+    selection.set(selection.index + 1);
+  });
+  const remove = button('delete-keyframe', 'Delete', 'Delete keyframe', () => store.dispatch(deleteKeyframe(selection.index)));
+  const earlier = button('move-earlier', '◀', 'Move keyframe earlier', () => move(selection.index, selection.index - 1));
+  const later = button('move-later', '▶', 'Move keyframe later', () => move(selection.index, selection.index + 1));
+  const move = (from: number, to: number) => {
+    if (to < 0 || to >= store.document.keyframes.length) return;
+    store.dispatch(moveKeyframe(from, to));
+    selection.set(to);
+  };
+  host.replaceChildren(
+    el('div', { 'data-slot': 'playback', class: 'playback-slot' }),
+    strip,
+    el('div', { class: 'keyframe-actions' }, [add, duplicate, remove, earlier, later]),
+  );
+
+  // thumbnails by keyframe content: an unchanged keyframe keeps its picture when others change
+  const thumbnails = new Map<string, HTMLCanvasElement>();
+  let generation = 0;
+  const thumbnail = (keyframe: Keyframe): HTMLCanvasElement => {
+    const key = JSON.stringify(keyframe);
+    let canvas = thumbnails.get(key);
+    if (!canvas) {
+      canvas = el('canvas', { width: THUMB_WIDTH, height: THUMB_HEIGHT, class: 'thumbnail' });
+      thumbnails.set(key, canvas);
+      void drawThumbnail(app, keyframe, canvas).catch((error) => {
+        canvas!.title = `thumbnail failed: ${(error as Error).message}`;
+      });
+    }
+    return canvas;
+  };
+
+  const render = () => {
+    const keyframes = store.document.keyframes;
+    const mine = ++generation;
+    const used = new Set<string>();
+    strip.replaceChildren(
+      ...keyframes.map((keyframe, i) => {
+        used.add(JSON.stringify(keyframe));
+        const item = el('li', { class: 'keyframe', draggable: 'true', 'data-index': i });
+        const pick = el('button', {
+          type: 'button',
+          'aria-label': `Keyframe ${i + 1}`,
+          'aria-pressed': String(i === selection.index),
+        }, [thumbnail(keyframe), el('span', { text: String(i + 1) })]);
+        pick.addEventListener('click', () => selection.set(i));
+        item.append(pick);
+        item.addEventListener('dragstart', (e) => e.dataTransfer?.setData('text/x-chaos-keyframe', String(i)));
+        item.addEventListener('dragover', (e) => {
+          if ([...(e.dataTransfer?.types ?? [])].includes('text/x-chaos-keyframe')) e.preventDefault();
+        });
+        item.addEventListener('drop', (e) => {
+          const from = Number(e.dataTransfer?.getData('text/x-chaos-keyframe'));
+          if (!Number.isInteger(from)) return;
+          e.preventDefault();
+          e.stopPropagation();
+          move(from, i);
+        });
+        return item;
+      }),
+    );
+    if (mine === generation) for (const key of thumbnails.keys()) if (!used.has(key)) thumbnails.delete(key);
+    remove.disabled = keyframes.length <= 1;
+    earlier.disabled = selection.index === 0;
+    later.disabled = selection.index >= keyframes.length - 1;
+  };
+  let scheduled = false;
+  // a drag sends many changes: rebuild the strip once they pause for a frame
+  const schedule = () => {
+    if (scheduled) return;
+    scheduled = true;
+    requestAnimationFrame(() => {
+      scheduled = false;
+      render();
+    });
+  };
+  store.subscribe(schedule);
+  selection.subscribe(schedule);
+  render();
+}
+
+/** Renders a keyframe into a thumbnail canvas with the renderer its method uses, once the view is idle. */
+async function drawThumbnail(app: AppContext, keyframe: Keyframe, canvas: HTMLCanvasElement): Promise<void> {
+  const spec = keyframeScene(keyframe, { width: THUMB_WIDTH, height: THUMB_HEIGHT });
+  await app.view.whenIdle(async (gl) => {
+    if (!canvas.isConnected) return;
+    if (spec.renderer === 'canvas2d') {
+      const { renderDrawing } = await import('../renderers/canvas2d/index.ts');
+      await renderDrawing(spec, canvas);
+      return;
+    }
+    const renderer = await gl();
+    if (renderer.contextLost) return;
+    const { pixels } = await renderer.renderPixels(spec);
+    if (!pixels) return;
+    const ctx = canvas.getContext('2d');
+    ctx?.putImageData(new ImageData(Uint8ClampedArray.from(pixels), spec.width, spec.height), 0, 0);
+  });
+}

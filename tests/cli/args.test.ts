@@ -1,0 +1,83 @@
+import { describe, expect, it } from 'vitest';
+import { parseCliArgs } from '../../cli/args.ts';
+
+function error(argv: string[]): string {
+  const parsed = parseCliArgs(argv);
+  if (parsed.ok) throw new Error('expected a failure');
+  return parsed.error;
+}
+
+describe('command line arguments', () => {
+  it('parses DOC, --out and every option', () => {
+    const parsed = parseCliArgs([
+      'scene.json',
+      '--out',
+      'out/a.png',
+      '--raw',
+      'out/a.raw',
+      '--width',
+      '800',
+      '--height',
+      '600',
+      '--precision',
+      'f32',
+      '--backend',
+      'webgl2',
+      '--keyframe',
+      '0',
+    ]);
+    expect(parsed).toEqual({
+      ok: true,
+      args: {
+        doc: 'scene.json',
+        out: 'out/a.png',
+        format: 'png',
+        raw: 'out/a.raw',
+        width: 800,
+        height: 600,
+        precision: 'f32',
+        backend: 'webgl2',
+        keyframe: 0,
+      },
+    });
+  });
+
+  it('accepts --flag=value, a share URL and .svg output', () => {
+    const parsed = parseCliArgs(['http://127.0.0.1:5173/#doc=abc', '--out=tree.SVG']);
+    expect(parsed).toEqual({
+      ok: true,
+      args: { doc: 'http://127.0.0.1:5173/#doc=abc', out: 'tree.SVG', format: 'svg' },
+    });
+  });
+
+  it('answers --help', () => {
+    expect(parseCliArgs(['--help'])).toEqual({ ok: true, help: true });
+  });
+
+  it('names the missing or bad part', () => {
+    expect(error([])).toMatch(/^missing DOC/);
+    expect(error(['a.json'])).toMatch(/^--out: required/);
+    expect(error(['a.json', 'b.json', '--out', 'x.png'])).toBe('expected one DOC, got 2: "a.json", "b.json"');
+    expect(error(['a.json', '--out', 'x.jpg'])).toBe(
+      '--out: expected a file name ending in .png or .svg, got "x.jpg"',
+    );
+    expect(error(['a.json', '--out', 'x.png', '--width', '0'])).toBe(
+      '--width: expected an integer ≥ 1, got "0"',
+    );
+    expect(error(['a.json', '--out', 'x.png', '--height', '12.5'])).toBe(
+      '--height: expected an integer ≥ 1, got "12.5"',
+    );
+    expect(error(['a.json', '--out', 'x.png', '--width', 'wide'])).toBe(
+      '--width: expected an integer ≥ 1, got "wide"',
+    );
+    expect(error(['a.json', '--out', 'x.png', '--keyframe', '-1'])).toMatch(/--keyframe/);
+    expect(error(['a.json', '--out', 'x.png', '--backend', 'metal'])).toBe(
+      '--backend: expected one of auto, webgl2, webgpu, got "metal"',
+    );
+    expect(error(['a.json', '--out', 'x.png', '--raw', 'x.png'])).toBe(
+      '--raw: must be a different file from --out',
+    );
+    expect(error(['a.json', '--out', 'x.png', '--colour', 'red'])).toMatch(/^Unknown option '--colour'/);
+    expect(error(['a.json', '--out'])).toMatch(/--out/);
+  });
+});

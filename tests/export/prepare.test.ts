@@ -1,0 +1,81 @@
+import { describe, expect, it } from 'vitest';
+import { prepareRender } from '../../src/export/prepare.ts';
+
+const doc = {
+  settings: { width: 320, height: 180 },
+  keyframes: [
+    { fractal: { type: 'mandelbrot', iterations: 100 } },
+    {
+      fractal: { type: 'julia', iterations: 50 },
+      render: { method: 'complexPlot', scale: '1e-9', center: ['0.3', '0'] },
+    },
+  ],
+};
+
+function error(input: unknown, opts?: Parameters<typeof prepareRender>[1]): string {
+  const result = prepareRender(input, opts);
+  if (result.ok) throw new Error('expected a failure');
+  return result.error;
+}
+
+describe('prepareRender', () => {
+  it('takes the size from the document and the first keyframe by default', () => {
+    const result = prepareRender(doc);
+    expect(result.ok).toBe(true);
+    if (!result.ok) return;
+    expect([result.spec.width, result.spec.height]).toEqual([320, 180]);
+    expect(result.spec.fractal.id).toBe('mandelbrot');
+    expect(result.backend).toBe('webgl2');
+    expect(result.spec.precision).toBe('f32');
+  });
+
+  it('accepts JSON text as well as an object', () => {
+    const result = prepareRender(JSON.stringify(doc), { keyframe: 1 });
+    expect(result.ok && result.spec.fractal.id).toBe('julia');
+  });
+
+  it('applies size, precision and backend overrides through the document schema', () => {
+    const result = prepareRender(doc, { width: 64, height: 48, precision: 'f32', backend: 'webgl2' });
+    expect(result.ok).toBe(true);
+    if (!result.ok) return;
+    expect([result.spec.width, result.spec.height]).toEqual([64, 48]);
+    expect(result.doc.settings.backend).toBe('webgl2');
+    expect(result.doc.keyframes[0]!.render.precision).toBe('f32');
+    // The original document is not modified.
+    expect(doc.settings.width).toBe(320);
+  });
+
+  it('passes the float32 limit notice through', () => {
+    // Forced to float32 at a view deeper than float32 resolves ('auto' would choose a deeper precision).
+    const result = prepareRender(doc, { keyframe: 1, precision: 'f32' });
+    expect(result.ok && result.notices.some((n) => n.includes('float32'))).toBe(true);
+  });
+
+  it('says when webgpu is asked for but the scene renders with webgl2', () => {
+    const result = prepareRender(doc, { backend: 'webgpu' });
+    expect(result.ok && result.backend).toBe('webgl2');
+    expect(result.ok && result.notices.join()).toContain('backend webgpu');
+  });
+
+  it('rejects invalid documents with the path of the field', () => {
+    expect(error({ keyframes: [{ fractal: { type: 'mandelbrot', iterations: 0 } }] })).toBe(
+      'keyframes[0].fractal.iterations: expected an integer ≥ 1',
+    );
+    expect(error('{"settings":')).toMatch(/^not valid JSON: /);
+    expect(error(42)).toBe('expected a Chaos document (a JSON object)');
+  });
+
+  it('rejects bad overrides naming the field they land on', () => {
+    expect(error(doc, { width: 0 })).toBe('settings.width: expected an integer ≥ 1');
+    expect(error(doc, { height: 2.5 })).toBe('settings.height: expected an integer ≥ 1');
+    expect(error(doc, { backend: 'metal' })).toBe(
+      'settings.backend: expected one of "auto", "webgl2", "webgpu"',
+    );
+    expect(error(doc, { precision: 'f128' })).toMatch(
+      /^keyframes\[0\]\.render\.precision: expected one of "auto", "f32"/,
+    );
+    expect(error(doc, { keyframe: 2 })).toBe('keyframe: no keyframe 2; the document has 2 (0 to 1)');
+    expect(error(doc, { keyframe: -1 })).toBe('keyframe: expected an integer ≥ 0');
+    expect(error(doc, { colour: 'red' } as never)).toMatch(/colour/);
+  });
+});

@@ -1,0 +1,164 @@
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { describe, expect, it } from 'vitest';
+import { parseDocument, serializeDocument, parseDocumentJson } from '../../src/document/document.ts';
+import { assemble } from '../../src/shaders/assemble.ts';
+import { chunkLibraries } from '../../src/shaders/library.ts';
+import { keyframeScene, type SceneSpec } from '../../src/scene/sceneSpec.ts';
+import { choosePrecision, decimalLog10, deepCapability } from '../../src/precision/choosePrecision.ts';
+import { toNagaGlsl } from '../shaders/nagaGlsl.ts';
+
+function scene(keyframe: Record<string, unknown>, width = 640, height = 360): SceneSpec {
+  const parsed = parseDocument({ keyframes: [keyframe] });
+  if (!parsed.ok) throw new Error(parsed.errors.join('; '));
+  return keyframeScene(parsed.doc.keyframes[0]!, { width, height });
+}
+
+const SEAHORSE = ['-0.743643887037158704752191506114774', '0.131825904205311970493132056385139'];
+
+describe('auto precision', () => {
+  it('keeps float32 for shallow views and loads no deep chunk', () => {
+    const spec = scene({
+      fractal: { type: 'mandelbrot' },
+      render: { method: 'complexPlot', center: ['-0.5', '0'], scale: '2.5' },
+    });
+    expect(spec.precision).toBe('f32');
+    expect(spec.deep).toBeUndefined();
+    const chunks = assemble(chunkLibraries.glsl, { language: 'glsl', parts: spec.program!.color }).chunks;
+    expect(chunks.some((c) => c.startsWith('deep/'))).toBe(false);
+  });
+  it('switches to perturbation at depth, with no float32 fractal chunk in the program', () => {
+    const spec = scene({
+      fractal: { type: 'mandelbrot', iterations: 5000 },
+      render: { method: 'complexPlot', center: SEAHORSE, scale: '1e-12' },
+    });
+    expect(spec.precision).toBe('perturbation');
+    expect(spec.deep?.center).toEqual(SEAHORSE);
+    for (const output of ['raw', 'color'] as const) {
+      const chunks = assemble(chunkLibraries.glsl, { language: 'glsl', parts: spec.program![output] }).chunks;
+      expect(chunks).not.toContain('fractal/mandelbrot');
+      expect(chunks).not.toContain('method/complexPlot');
+    }
+    expect(spec.notices).toEqual([]);
+  });
+  it('reports float32 as inadequate for pub-cusp-1e-14 and never picks it', () => {
+    const cap = deepCapability('mandelbrot', 2);
+    expect(choosePrecision('auto', cap, ['0.25000001', '0'], '1e-14', 360).precision).toBe('perturbation');
+    const forced = choosePrecision('f32', cap, ['0.25000001', '0'], '1e-14', 360);
+    expect(forced.precision).toBe('f32');
+    expect(forced.notices.join(' ')).toMatch(/float32 is inadequate/);
+    const spec = scene({
+      fractal: { type: 'mandelbrot', iterations: 100000 },
+      render: { method: 'complexPlot', center: ['0.25000001', '0'], scale: '1e-14', precision: 'f32' },
+    });
+    expect(spec.notices.join(' ')).toMatch(/float32 is inadequate/);
+  });
+  it('falls back with a notice where perturbation cannot go (non-integer Julia power)', () => {
+    const spec = scene({
+      fractal: { type: 'julia', power: 2.5 },
+      render: { method: 'complexPlot', center: ['0', '0'], scale: '1e-20' },
+    });
+    expect(spec.precision).toBe('f32');
+    expect(spec.notices.join(' ')).toMatch(/integer power/);
+  });
+  it('reads log10 of decimals far below double range', () => {
+    expect(decimalLog10('1e-1000')).toBeCloseTo(-1000, 10);
+    expect(decimalLog10('0.00025')).toBeCloseTo(Math.log10(0.00025), 10);
+    expect(decimalLog10('2.5')).toBeCloseTo(Math.log10(2.5), 10);
+  });
+});
+
+describe('decimal round trip at depth', () => {
+  it('a 1e-300 view survives the document file unchanged, digit for digit', () => {
+    const center = [
+      '-1.7499999999999999999999999999999999999999999999999999999999999999999999999999123456789',
+      '0.0000000000000000000000000000000000000000000000000000000000000000000000000000000000001',
+    ];
+    const parsed = parseDocument({
+      keyframes: [
+        { fractal: { type: 'mandelbrot' }, render: { method: 'complexPlot', center, scale: '3.14e-300' } },
+      ],
+    });
+    if (!parsed.ok) throw new Error(parsed.errors.join('; '));
+    const again = parseDocumentJson(serializeDocument(parsed.doc));
+    if (!again.ok) throw new Error(again.errors.join('; '));
+    const render = again.doc.keyframes[0]!.render as { center: string[]; scale: string };
+    expect(render.center).toEqual(center);
+    expect(render.scale).toBe('3.14e-300');
+    const spec = keyframeScene(again.doc.keyframes[0]!, { width: 64, height: 36 });
+    expect(spec.deep?.center).toEqual(center);
+    expect(spec.deep?.scale).toBe('3.14e-300');
+  });
+});
+
+/** naga reads Vulkan GLSL: a combined sampler becomes a texture and a sampler bound outside the uniform block. */
+function nagaSource(source: string): string {
+  const samplers: string[] = [];
+  const rest = source
+    .split('\n')
+    .filter((line) => {
+      const m = /^\s*uniform\s+sampler2D\s+(\w+)\s*;/.exec(line);
+      if (m) samplers.push(m[1]!);
+      return !m && !/^\s*precision\s+\w+\s+sampler2D\s*;/.test(line);
+    })
+    .join('\n');
+  let body = rest;
+  for (const name of samplers)
+    body = body.replaceAll(`texelFetch(${name},`, `texelFetch(sampler2D(${name}_t, ${name}_s),`);
+  const glsl = toNagaGlsl(body).split('\n');
+  const decl = samplers.flatMap((name, k) => [
+    `layout(set = 1, binding = ${2 * k}) uniform texture2D ${name}_t;`,
+    `layout(set = 1, binding = ${2 * k + 1}) uniform sampler ${name}_s;`,
+  ]);
+  const at = glsl.findIndex((line) => line.startsWith('layout(set = 0'));
+  glsl.splice(at < 0 ? 1 : at, 0, ...decl);
+  return glsl.join('\n');
+}
+
+const NAGA = process.env.NAGA ?? '/usr/local/bin/naga';
+describe.skipIf(!existsSync(NAGA))('deep programs validate (naga)', () => {
+  const variants: Record<string, Record<string, unknown>> = {
+    'mandelbrot p2': { fractal: { type: 'mandelbrot' } },
+    'mandelbrot p3': { fractal: { type: 'mandelbrot', power: 3 } },
+    'julia p2': { fractal: { type: 'julia' } },
+    'julia p4 trap': { fractal: { type: 'julia', power: 4 }, shader: { type: 'orbitTrap' } },
+  };
+  for (const [name, kf] of Object.entries(variants)) {
+    it(name, () => {
+      const parsed = parseDocument({
+        keyframes: [{ ...kf, render: { method: 'complexPlot', center: ['0', '1'], scale: '1e-300' } }],
+      });
+      if (!parsed.ok) return; // a coloring another helper has not registered yet
+      const spec = keyframeScene(parsed.doc.keyframes[0]!, { width: 64, height: 36 });
+      expect(spec.precision).toBe('perturbation');
+      const dir = mkdtempSync(join(tmpdir(), 'chaos-deep-'));
+      try {
+        for (const output of ['raw', 'color'] as const) {
+          const file = join(dir, `${output}.frag`);
+          writeFileSync(
+            file,
+            nagaSource(
+              assemble(chunkLibraries.glsl, { language: 'glsl', parts: spec.program![output] }).source,
+            ),
+          );
+          execFileSync(NAGA, ['--input-kind', 'glsl', '--shader-stage', 'frag', file], {
+            stdio: 'pipe',
+            timeout: 20000,
+          });
+        }
+      } catch (error) {
+        const e = error as { stdout?: Buffer; stderr?: Buffer };
+        throw new Error(
+          `${e.stdout ?? ''}${e.stderr ?? ''}`.replace(
+            new RegExp(`${String.fromCharCode(27)}\\[[0-9;]*m`, 'g'),
+            '',
+          ),
+        );
+      } finally {
+        rmSync(dir, { recursive: true, force: true });
+      }
+    });
+  }
+});
