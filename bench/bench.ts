@@ -14,10 +14,20 @@ import type { ViewCase } from './gpuBench.ts';
 import { writeSection } from './results.ts';
 
 const REPEATS = 5;
-const FULL: Omit<ViewCase, 'iterations' | 'name'> = { center: ['-0.5', '0'], scale: '2.5', width: 1920, height: 1080 };
-// Seahorse valley between the cardioid and the period-2 bulb: almost every pixel escapes, so the
-// interior shortcuts cannot help and the comparison measures the app's own overhead.
-const ESCAPE_HEAVY: Omit<ViewCase, 'iterations' | 'name'> = { center: ['-0.7453', '0.1127'], scale: '0.0065', width: 1920, height: 1080 };
+const FULL: Omit<ViewCase, 'iterations' | 'name'> = {
+  center: ['-0.5', '0'],
+  scale: '2.5',
+  width: 1920,
+  height: 1080,
+};
+// Deep in seahorse valley: 99.9 % of pixels escape (mean count ~180), so the interior shortcuts cannot
+// help and the comparison measures the app's own overhead per iteration.
+const ESCAPE_HEAVY: Omit<ViewCase, 'iterations' | 'name'> = {
+  center: ['-0.74529', '0.11307'],
+  scale: '0.0002',
+  width: 1920,
+  height: 1080,
+};
 
 const views: ViewCase[] = [
   { name: 'full view', ...FULL, iterations: 256 },
@@ -63,7 +73,11 @@ async function gpuBench() {
 async function firstFrame(): Promise<number[]> {
   const outDir = 'dist-bench';
   await build({ logLevel: 'error', build: { outDir } });
-  const server = await preview({ preview: { host: '127.0.0.1', port: 5198, strictPort: false }, build: { outDir }, logLevel: 'error' });
+  const server = await preview({
+    preview: { host: '127.0.0.1', port: 5198, strictPort: false },
+    build: { outDir },
+    logLevel: 'error',
+  });
   const url = server.resolvedUrls!.local[0]!;
   const browser = await chromium.launch(chromiumLaunchOptions());
   const times: number[] = [];
@@ -79,11 +93,18 @@ async function firstFrame(): Promise<number[]> {
             observer.disconnect();
           }
         });
-        observer.observe(document, { subtree: true, attributes: true, childList: true, attributeFilter: ['data-render-state'] });
+        observer.observe(document, {
+          subtree: true,
+          attributes: true,
+          childList: true,
+          attributeFilter: ['data-render-state'],
+        });
       });
       await page.goto(url);
       await page.waitForFunction(() => 'chaosFirstFrame' in window, undefined, { timeout: 60_000 });
-      times.push(await page.evaluate(() => (window as unknown as { chaosFirstFrame: number }).chaosFirstFrame));
+      times.push(
+        await page.evaluate(() => (window as unknown as { chaosFirstFrame: number }).chaosFirstFrame),
+      );
       await context.close();
     }
   } finally {
@@ -100,14 +121,31 @@ function xaos(): { ms: number; startupMs: number } | undefined {
   const dir = mkdtempSync(join(tmpdir(), 'xaos-'));
   const run = (maxiter: number): number => {
     const script = join(dir, `view${maxiter}.xaf`);
-    writeFileSync(script, `(initstate)\n(formula 'mandel)\n(maxiter ${maxiter})\n(view -0.5 0 4.444444 2.5)\n(usleep 1000000)\n`);
+    writeFileSync(
+      script,
+      `(initstate)\n(formula 'mandel)\n(maxiter ${maxiter})\n(view -0.5 0 4.444444 2.5)\n(usleep 1000000)\n`,
+    );
     const times: number[] = [];
     for (let k = 0; k < REPEATS; k++) {
       const start = performance.now();
-      execFileSync('xaos', ['-render', script, '-size', '1280x720', '-renderframerate', '1', '-basename', join(dir, `f${maxiter}`), '-alwaysrecalc'], {
-        env: { ...process.env, QT_QPA_PLATFORM: 'offscreen' },
-        stdio: 'ignore',
-      });
+      execFileSync(
+        'xaos',
+        [
+          '-render',
+          script,
+          '-size',
+          '1280x720',
+          '-renderframerate',
+          '1',
+          '-basename',
+          join(dir, `f${maxiter}`),
+          '-alwaysrecalc',
+        ],
+        {
+          env: { ...process.env, QT_QPA_PLATFORM: 'offscreen' },
+          stdio: 'ignore',
+        },
+      );
       times.push(performance.now() - start);
     }
     return times.sort((a, b) => a - b)[Math.floor(times.length / 2)]!;
@@ -126,15 +164,24 @@ const native = process.argv.includes('--gpu-only') ? undefined : xaos();
 
 const lines: string[] = [];
 lines.push('## Foundation: escape-time renderer (issue 2)', '');
-lines.push(`Run ${new Date().toISOString()}, renderer: ${gpu.renderer}. Median of ${REPEATS} renders after a warm-up, app and baseline interleaved.`, '');
-lines.push('| view | size | iterations | bounded pixels | app | minimal shader | app / minimal |', '|---|---|---|---|---|---|---|');
+lines.push(
+  `Run ${new Date().toISOString()}, renderer: ${gpu.renderer}. Median of ${REPEATS} renders after a warm-up, app and baseline interleaved.`,
+  '',
+);
+lines.push(
+  '| view | size | iterations | bounded pixels | app | minimal shader | app / minimal |',
+  '|---|---|---|---|---|---|---|',
+);
 for (const row of gpu.comparison) {
   lines.push(
     `| ${row.name} | ${row.width}×${row.height} | ${row.iterations} | ${(row.boundedFraction * 100).toFixed(1)} % | ${fmt(row.appMs)} | ${fmt(row.minimalMs)} | ${(row.appMs / row.minimalMs).toFixed(2)} |`,
   );
 }
 lines.push('');
-lines.push('Targets: overhead on the escape-heavy view ≤ 5 % (ratio ≤ 1.05); full view at 1024 iterations app ≥ 2× faster (ratio ≤ 0.5).', '');
+lines.push(
+  'Targets: overhead on the escape-heavy view ≤ 5 % (ratio ≤ 1.05); full view at 1024 iterations app ≥ 2× faster (ratio ≤ 0.5).',
+  '',
+);
 if (native) {
   const full720 = gpu.comparison.find((r) => r.width === 1280);
   lines.push(
@@ -145,15 +192,24 @@ if (native) {
 } else {
   lines.push('XaoS is not installed here (`apt-get install xaos`), so it was not measured in this run.', '');
 }
-lines.push(`First frame of the default scene (1280×720 window, built app): ${first.map(fmt).join(', ')} after navigation start (target ≤ 500 ms).`, '');
+lines.push(
+  `First frame of the default scene (1280×720 window, built app): ${first.map(fmt).join(', ')} after navigation start (target ≤ 500 ms).`,
+  '',
+);
 lines.push('Ablation (1920×1080, 1024 iterations): what each speed feature buys.', '');
 lines.push('| view | variant | render |', '|---|---|---|');
 for (const a of gpu.ablation) lines.push(`| ${a.view} | ${a.variant} | ${fmt(a.ms)} |`);
 lines.push('');
 const worst = Math.max(...gpu.compile.map((c) => c.compileMs));
-lines.push(`Program compile + link per scene (64×64 first render), worst ${fmt(worst)} (target ≤ 300 ms):`, '');
+lines.push(
+  `Program compile + link per scene (64×64 first render), worst ${fmt(worst)} (target ≤ 300 ms):`,
+  '',
+);
 lines.push('| fractal | coloring | compile | program size |', '|---|---|---|---|');
-for (const c of gpu.compile) lines.push(`| ${c.fractal} | ${c.coloring} | ${fmt(c.compileMs)} | ${(c.sourceBytes / 1024).toFixed(1)} KB |`);
+for (const c of gpu.compile)
+  lines.push(
+    `| ${c.fractal} | ${c.coloring} | ${fmt(c.compileMs)} | ${(c.sourceBytes / 1024).toFixed(1)} KB |`,
+  );
 
 writeSection('bench/results.md', 'foundation', lines.join('\n'));
 console.log(lines.join('\n'));

@@ -21,7 +21,12 @@ function median(values: number[]): number {
 
 function sceneOf(view: ViewCase) {
   const parsed = parseDocument({
-    keyframes: [{ fractal: { type: 'mandelbrot', iterations: view.iterations }, render: { center: view.center, scale: view.scale } }],
+    keyframes: [
+      {
+        fractal: { type: 'mandelbrot', iterations: view.iterations },
+        render: { center: view.center, scale: view.scale },
+      },
+    ],
   });
   if (!parsed.ok) throw new Error(parsed.errors.join('; '));
   return keyframeScene(parsed.doc.keyframes[0]!, { width: view.width, height: view.height });
@@ -36,18 +41,39 @@ async function compareWithMinimal(views: readonly ViewCase[], repeats: number) {
   for (const view of views) {
     const spec = sceneOf(view);
     await app.renderToCanvas(spec); // warm-up: compile
-    minimal.render(view.width, view.height, [Number(view.center[0]), Number(view.center[1])], Number(view.scale), view.iterations);
+    minimal.render(
+      view.width,
+      view.height,
+      [Number(view.center[0]), Number(view.center[1])],
+      Number(view.scale),
+      view.iterations,
+    );
     const appMs: number[] = [];
     const minimalMs: number[] = [];
     for (let k = 0; k < repeats; k++) {
       // Interleaved so drift on a noisy machine hits both alike.
       appMs.push((await app.renderToCanvas(spec)).ms);
-      minimalMs.push(minimal.render(view.width, view.height, [Number(view.center[0]), Number(view.center[1])], Number(view.scale), view.iterations));
+      minimalMs.push(
+        minimal.render(
+          view.width,
+          view.height,
+          [Number(view.center[0]), Number(view.center[1])],
+          Number(view.scale),
+          view.iterations,
+        ),
+      );
     }
-    const raw = await app.renderRaw(sceneOf({ ...view, width: Math.round(view.width / 4), height: Math.round(view.height / 4) }));
+    const raw = await app.renderRaw(
+      sceneOf({ ...view, width: Math.round(view.width / 4), height: Math.round(view.height / 4) }),
+    );
     let bounded = 0;
     for (let p = 0; p < raw.pixels.length; p += 4) if (raw.pixels[p]! < 0) bounded++;
-    rows.push({ ...view, appMs: median(appMs), minimalMs: median(minimalMs), boundedFraction: bounded / (raw.pixels.length / 4) });
+    rows.push({
+      ...view,
+      appMs: median(appMs),
+      minimalMs: median(minimalMs),
+      boundedFraction: bounded / (raw.pixels.length / 4),
+    });
   }
   app.dispose();
   return rows;
@@ -59,14 +85,21 @@ async function compileTimes() {
     if (fractal.kind !== 'escape') continue;
     for (const coloring of colorings.all()) {
       if (!coloring.appliesTo.includes('escape')) continue;
-      const parsed = parseDocument({ keyframes: [{ fractal: { type: fractal.id, iterations: 50 }, shader: { type: coloring.id } }] });
+      const parsed = parseDocument({
+        keyframes: [{ fractal: { type: fractal.id, iterations: 50 }, shader: { type: coloring.id } }],
+      });
       if (!parsed.ok) continue;
       const canvas = document.createElement('canvas');
       const renderer = new GLRenderer(canvas);
       const spec = keyframeScene(parsed.doc.keyframes[0]!, { width: 64, height: 64 });
       const stats = await renderer.renderToCanvas(spec);
       const bytes = GLRenderer.program(spec, 'color').source.length;
-      rows.push({ fractal: fractal.id, coloring: coloring.id, compileMs: stats.compileMs, sourceBytes: bytes });
+      rows.push({
+        fractal: fractal.id,
+        coloring: coloring.id,
+        compileMs: stats.compileMs,
+        sourceBytes: bytes,
+      });
       renderer.dispose();
     }
   }
@@ -87,7 +120,12 @@ async function ablation(view: ViewCase, repeats: number) {
   const rows = [];
   for (const variant of variants) {
     const parsed = parseDocument({
-      keyframes: [{ fractal: { type: 'mandelbrot', iterations: view.iterations, ...variant.fractal }, render: { center: view.center, scale: view.scale } }],
+      keyframes: [
+        {
+          fractal: { type: 'mandelbrot', iterations: view.iterations, ...variant.fractal },
+          render: { center: view.center, scale: view.scale },
+        },
+      ],
     });
     if (!parsed.ok) throw new Error(parsed.errors.join('; '));
     const spec = keyframeScene(parsed.doc.keyframes[0]!, { width: view.width, height: view.height });

@@ -9,20 +9,42 @@ export async function waitRendered(page: Page): Promise<{ ms: number }> {
 }
 
 /** RGBA of the main canvas as drawn (WebGL canvases keep their buffer: preserveDrawingBuffer). */
-export async function canvasPixels(page: Page): Promise<{ width: number; height: number; data: number[] }> {
-  return page.evaluate((selector) => {
+export interface Pixels {
+  width: number;
+  height: number;
+  data: Uint8Array;
+}
+
+export async function canvasPixels(page: Page): Promise<Pixels> {
+  const out = await page.evaluate((selector) => {
     const source = document.querySelector<HTMLCanvasElement>(selector)!;
     const copy = document.createElement('canvas');
     copy.width = source.width;
     copy.height = source.height;
     const ctx = copy.getContext('2d')!;
     ctx.drawImage(source, 0, 0);
-    return { width: copy.width, height: copy.height, data: Array.from(ctx.getImageData(0, 0, copy.width, copy.height).data) };
+    const bytes = ctx.getImageData(0, 0, copy.width, copy.height).data;
+    let binary = '';
+    for (let i = 0; i < bytes.length; i += 0x8000)
+      binary += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+    return { width: copy.width, height: copy.height, base64: btoa(binary) };
   }, MAIN);
+  return { width: out.width, height: out.height, data: new Uint8Array(Buffer.from(out.base64, 'base64')) };
+}
+
+/** A w×h window of an image starting at (x0, y0). */
+export function crop(img: Pixels, x0: number, y0: number, w: number, h: number): Pixels {
+  const data = new Uint8Array(w * h * 4);
+  for (let y = 0; y < h; y++)
+    data.set(
+      img.data.subarray(((y0 + y) * img.width + x0) * 4, ((y0 + y) * img.width + x0 + w) * 4),
+      y * w * 4,
+    );
+  return { width: w, height: h, data };
 }
 
 /** Fraction of pixels whose channels differ by more than `tolerance`. */
-export function differingFraction(a: { data: number[] }, b: { data: number[] }, tolerance = 8): number {
+export function differingFraction(a: Pixels, b: Pixels, tolerance = 8): number {
   let differ = 0;
   for (let i = 0; i < a.data.length; i += 4) {
     if (
@@ -37,8 +59,9 @@ export function differingFraction(a: { data: number[] }, b: { data: number[] }, 
 }
 
 /** Distinct colors in an image: a rendered fractal has many, a blank canvas one. */
-export function distinctColors(img: { data: number[] }): number {
+export function distinctColors(img: Pixels): number {
   const seen = new Set<number>();
-  for (let i = 0; i < img.data.length; i += 4) seen.add((img.data[i]! << 16) | (img.data[i + 1]! << 8) | img.data[i + 2]!);
+  for (let i = 0; i < img.data.length; i += 4)
+    seen.add((img.data[i]! << 16) | (img.data[i + 1]! << 8) | img.data[i + 2]!);
   return seen.size;
 }

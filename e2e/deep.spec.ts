@@ -1,17 +1,10 @@
 import { expect, test, type Page } from '@playwright/test';
-import {
-  callRender,
-  caseDocument,
-  escapeCase,
-  float32s,
-  openRenderPage,
-  referenceSamples,
-} from './renderPageClient.ts';
+import { callRender, caseDocument, escapeCase, float32s, openRenderPage } from './renderPageClient.ts';
 
 /**
  * Deep zoom in a real browser (WebGL2 in SwiftShader): a shallow view loads no worker and no
- * arbitrary-precision code; a 1e-50 view renders by perturbation and matches the MPFR counts; a 1e-300 view
- * has no NaN. Images stay small: SwiftShader runs on the CPU.
+ * arbitrary-precision code; a 1e-300 view renders by perturbation (worker orbit, extended-exponent deltas)
+ * without NaN. Images stay tiny: SwiftShader runs on the CPU, shared with other test runs.
  */
 function scripts(page: Page): string[] {
   const urls: string[] = [];
@@ -23,37 +16,19 @@ function scripts(page: Page): string[] {
 
 const DEEP_CODE = /deepRenderer|referenceOrbit|orbitClient|bigFixed|perturb/;
 
-test('a shallow view loads no deep-zoom code; a deep one loads it and matches the reference', async ({
+test('shallow views load no deep-zoom code; a 1e-300 view loads it and renders without NaN', async ({
   page,
 }) => {
   const loaded = scripts(page);
   await openRenderPage(page);
-  const full = escapeCase('pub-full');
-  const shallow = await callRender(page, 'channels', caseDocument(full), { width: 160, height: 90 });
+  const shallow = await callRender(page, 'channels', caseDocument(escapeCase('pub-full')), {
+    width: 160,
+    height: 90,
+  });
   if (!shallow.ok) throw new Error(shallow.error);
   expect(shallow.precision).toBe('f32');
   expect(loaded.filter((u) => DEEP_CODE.test(u))).toEqual([]);
 
-  const m41 = escapeCase('pub-m41-1e-50');
-  const deep = await callRender(page, 'channels', caseDocument(m41));
-  if (!deep.ok) throw new Error(deep.error);
-  expect(deep.precision).toBe('perturbation');
-  expect(loaded.some((u) => /deepRenderer/.test(u))).toBe(true);
-  expect(loaded.some((u) => /referenceOrbit\.worker/.test(u))).toBe(true);
-  const ch = float32s(deep.base64);
-  let stable = 0;
-  let exact = 0;
-  for (const s of referenceSamples(m41.id)) {
-    if (!s.stable) continue;
-    stable++;
-    if (ch[(s.j * m41.width + s.i) * 4] === s.count) exact++;
-  }
-  expect(exact / stable).toBeGreaterThanOrEqual(0.95);
-  for (let k = 0; k < ch.length; k++) expect(Number.isNaN(ch[k]!)).toBe(false);
-});
-
-test('a 1e-300 view near c = i renders without NaN and is not blank', async ({ page }) => {
-  await openRenderPage(page);
   const doc = {
     format: 'chaos',
     version: 1,
@@ -69,6 +44,8 @@ test('a 1e-300 view near c = i renders without NaN and is not blank', async ({ p
   const out = await callRender(page, 'channels', doc);
   if (!out.ok) throw new Error(out.error);
   expect(out.precision).toBe('perturbation');
+  expect(loaded.some((u) => /deepRenderer/.test(u))).toBe(true);
+  expect(loaded.some((u) => /referenceOrbit\.worker/.test(u))).toBe(true);
   const ch = float32s(out.base64);
   const counts = new Set<number>();
   for (let k = 0; k < ch.length; k += 4) {

@@ -1,13 +1,17 @@
 import { expect, test, type Page } from '@playwright/test';
 import { screenToPlane, type PlaneView } from '../src/ui/navigation/viewMath.ts';
-import { canvasPixels, differingFraction, waitRendered } from './appHelpers.ts';
+import { canvasPixels, crop, differingFraction, waitRendered } from './appHelpers.ts';
 
 const size = { width: 640, height: 400 };
 test.use({ viewport: size });
 
 async function view(page: Page): Promise<PlaneView> {
   const render = await page.evaluate(() => window.chaos!.getDocument().keyframes[0]!.render);
-  return { center: render.center as [string, string], scale: render.scale as string, rotation: render.rotation as number };
+  return {
+    center: render.center as [string, string],
+    scale: render.scale as string,
+    rotation: render.rotation as number,
+  };
 }
 
 async function open(page: Page, rotation: number): Promise<void> {
@@ -31,7 +35,9 @@ function expectSamePoint(a: [number, number], b: [number, number], scale: number
 }
 
 for (const rotation of [0, 0.7]) {
-  test(`a drag moves the view by exactly the dragged distance (rotation ${rotation}, 640×400)`, async ({ page }) => {
+  test(`a drag moves the view by exactly the dragged distance (rotation ${rotation}, 640×400)`, async ({
+    page,
+  }) => {
     await open(page, rotation);
     const before = await view(page);
     const pixelsBefore = await canvasPixels(page);
@@ -49,12 +55,16 @@ for (const rotation of [0, 0.7]) {
     expectSamePoint(screenToPlane(after, size, to), screenToPlane(before, size, from), 2);
     // the picture moved by (60, 40) pixels: compare the overlapping part
     const pixelsAfter = await canvasPixels(page);
-    const crop = (img: typeof pixelsBefore, x0: number, y0: number) => {
-      const data: number[] = [];
-      for (let y = y0; y < y0 + 300; y++) for (let x = x0; x < x0 + 500; x++) data.push(...img.data.slice((y * img.width + x) * 4, (y * img.width + x) * 4 + 4));
-      return { data };
-    };
-    expect(differingFraction(crop(pixelsBefore, 20, 20), crop(pixelsAfter, 80, 60), 24)).toBeLessThan(0.02);
+    const moved = differingFraction(
+      crop(pixelsBefore, 20, 20, 500, 300),
+      crop(pixelsAfter, 80, 60, 500, 300),
+      24,
+    );
+    expect(moved).toBeLessThan(0.02);
+    // and it really moved: unshifted, the same windows differ
+    expect(
+      differingFraction(crop(pixelsBefore, 20, 20, 500, 300), crop(pixelsAfter, 20, 20, 500, 300), 24),
+    ).toBeGreaterThan(0.1);
     // one drag is one undo step
     await page.locator('[data-action="undo"]').click();
     expect(await view(page)).toEqual(before);
@@ -70,7 +80,11 @@ test('a wheel step keeps the point under the cursor fixed', async ({ page }) => 
   await waitRendered(page);
   const after = await view(page);
   expect(Number(after.scale)).toBeLessThan(Number(before.scale));
-  expectSamePoint(screenToPlane(after, size, cursor), screenToPlane(before, size, cursor), Number(after.scale));
+  expectSamePoint(
+    screenToPlane(after, size, cursor),
+    screenToPlane(before, size, cursor),
+    Number(after.scale),
+  );
 });
 
 test('keys pan, zoom, rotate and reset the view', async ({ page }) => {
@@ -95,11 +109,18 @@ test.describe('touch', () => {
     const before = await view(page);
     const cdp = await page.context().newCDPSession(page);
     const touch = async (type: 'touchStart' | 'touchMove' | 'touchEnd', points: { x: number; y: number }[]) =>
-      cdp.send('Input.dispatchTouchEvent', { type, touchPoints: points.map((p, id) => ({ x: p.x, y: p.y, id })) });
+      cdp.send('Input.dispatchTouchEvent', {
+        type,
+        touchPoints: points.map((p, id) => ({ x: p.x, y: p.y, id })),
+      });
     const a0 = { x: 260, y: 200 };
     const b0 = { x: 360, y: 200 };
     await touch('touchStart', [a0, b0]);
-    for (let k = 1; k <= 4; k++) await touch('touchMove', [{ x: 260 - 25 * k, y: 200 }, { x: 360 + 25 * k, y: 200 }]);
+    for (let k = 1; k <= 4; k++)
+      await touch('touchMove', [
+        { x: 260 - 25 * k, y: 200 },
+        { x: 360 + 25 * k, y: 200 },
+      ]);
     await touch('touchEnd', []);
     await waitRendered(page);
     const after = await view(page);
@@ -109,4 +130,36 @@ test.describe('touch', () => {
     expectSamePoint(screenToPlane(after, size, mid), screenToPlane(before, size, mid), Number(after.scale));
     expect(after.rotation).toBeCloseTo(0.7, 9);
   });
+});
+
+test('a moving view draws reduced-resolution previews, then refines to full resolution', async ({ page }) => {
+  await open(page, 0);
+  await page.evaluate(() => performance.clearMeasures());
+  await page.mouse.move(200, 200);
+  await page.mouse.down();
+  const start = Date.now();
+  let widths = new Set<number>();
+  for (let k = 1; k <= 40; k++) {
+    await page.mouse.move(200 + 4 * k, 200 + 2 * k);
+    if (k % 10 === 0)
+      widths.add(
+        await page.evaluate(
+          () => document.querySelector<HTMLCanvasElement>('canvas[data-role="main"]')!.width,
+        ),
+      );
+  }
+  const seconds = (Date.now() - start) / 1000;
+  const previews = await page.evaluate(() => performance.getEntriesByName('chaos:preview').length);
+  await page.mouse.up();
+  await waitRendered(page);
+  console.log(
+    `moving: ${previews} preview frames in ${seconds.toFixed(2)} s = ${(previews / seconds).toFixed(1)} fps at widths ${[...widths].join(', ')}`,
+  );
+  expect(previews).toBeGreaterThan(0);
+  expect(Math.max(...widths)).toBeLessThan(640);
+  widths = new Set([
+    await page.evaluate(() => document.querySelector<HTMLCanvasElement>('canvas[data-role="main"]')!.width),
+  ]);
+  expect([...widths]).toEqual([640]);
+  expect(await page.evaluate(() => performance.getEntriesByName('chaos:full').length)).toBeGreaterThan(0);
 });

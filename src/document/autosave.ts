@@ -40,7 +40,8 @@ export function autosaveSlot(dbName = DB_NAME): AutosaveSlot {
     async load() {
       const text = await request((await database()).transaction(STORE).objectStore(STORE).get(KEY));
       if (text === undefined) return undefined;
-      if (typeof text !== 'string') return { ok: false, errors: ['autosave: the saved entry is not a document'] };
+      if (typeof text !== 'string')
+        return { ok: false, errors: ['autosave: the saved entry is not a document'] };
       const parsed = parseDocumentJson(text);
       return parsed.ok ? parsed : { ok: false, errors: parsed.errors.map((m) => `autosave: ${m}`) };
     },

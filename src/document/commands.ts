@@ -17,7 +17,8 @@ function checkIndex(doc: ChaosDocument, index: number): void {
 /** Validates a keyframe edit with the schema; the message names the field relative to the document. */
 function validKeyframe(candidate: unknown, index: number): Keyframe {
   const parsed = keyframeSchema.safeParse(candidate);
-  if (!parsed.success) throw new DocumentError(formatIssues(parsed.error).map((m) => `keyframes[${index}].${m}`));
+  if (!parsed.success)
+    throw new DocumentError(formatIssues(parsed.error).map((m) => `keyframes[${index}].${m}`));
   return parsed.data;
 }
 
@@ -28,7 +29,12 @@ function replaceKeyframe(doc: ChaosDocument, index: number, keyframe: Keyframe):
 }
 
 /** Sets `keyframes[index].part.field = value` (part: fractal, render or shader). */
-export function setParam(index: number, part: 'fractal' | 'render' | 'shader', field: string, value: unknown): Command {
+export function setParam(
+  index: number,
+  part: 'fractal' | 'render' | 'shader',
+  field: string,
+  value: unknown,
+): Command {
   return {
     label: `set ${part}.${field}`,
     apply(doc) {
@@ -42,7 +48,11 @@ export function setParam(index: number, part: 'fractal' | 'render' | 'shader', f
 }
 
 /** Replaces a whole part: switching the fractal type, say. Missing fields take their defaults. */
-export function setPart(index: number, part: 'fractal' | 'render' | 'shader', params: Record<string, unknown>): Command {
+export function setPart(
+  index: number,
+  part: 'fractal' | 'render' | 'shader',
+  params: Record<string, unknown>,
+): Command {
   return {
     label: `set ${part}`,
     apply(doc) {
@@ -51,14 +61,18 @@ export function setPart(index: number, part: 'fractal' | 'render' | 'shader', pa
       const next: Record<string, unknown> = { ...keyframe, [part]: params };
       // A new fractal may not fit the old method or coloring: fall back to the fractal's own defaults then.
       const parsed = keyframeSchema.safeParse(next);
-      if (!parsed.success && part === 'fractal') return replaceKeyframe(doc, index, validKeyframe({ fractal: params }, index));
+      if (!parsed.success && part === 'fractal')
+        return replaceKeyframe(doc, index, validKeyframe({ fractal: params }, index));
       return replaceKeyframe(doc, index, validKeyframe(next, index));
     },
   };
 }
 
 /** Moves the 2D view (center as decimal strings, scale, rotation) of a keyframe. */
-export function setView(index: number, view: { center?: readonly [string, string]; scale?: string; rotation?: number }): Command {
+export function setView(
+  index: number,
+  view: { center?: readonly [string, string]; scale?: string; rotation?: number },
+): Command {
   return {
     label: 'move view',
     apply(doc) {
@@ -110,7 +124,8 @@ export function deleteKeyframe(index: number): Command {
     label: 'delete keyframe',
     apply(doc) {
       checkIndex(doc, index);
-      if (doc.keyframes.length === 1) throw new DocumentError(['keyframes: a document keeps at least one keyframe']);
+      if (doc.keyframes.length === 1)
+        throw new DocumentError(['keyframes: a document keeps at least one keyframe']);
       return { ...doc, keyframes: doc.keyframes.filter((_, i) => i !== index) };
     },
   };

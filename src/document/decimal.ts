@@ -10,26 +10,31 @@ export function isDecimal(text: string): boolean {
   return DECIMAL.test(text);
 }
 
-export const decimalSchema = z.union([z.string(), z.number()], { error: 'expected a decimal number or string' }).transform((value, ctx) => {
-  if (typeof value === 'number') {
-    if (!Number.isFinite(value)) {
-      ctx.addIssue({ code: 'custom', message: 'expected a finite decimal number' });
+export const decimalSchema = z
+  .union([z.string(), z.number()], { error: 'expected a decimal number or string' })
+  .transform((value, ctx) => {
+    if (typeof value === 'number') {
+      if (!Number.isFinite(value)) {
+        ctx.addIssue({ code: 'custom', message: 'expected a finite decimal number' });
+        return z.NEVER;
+      }
+      return String(value);
+    }
+    const text = value.trim();
+    if (!isDecimal(text)) {
+      ctx.addIssue({ code: 'custom', message: `expected a decimal number, got "${value.slice(0, 40)}"` });
       return z.NEVER;
     }
-    return String(value);
-  }
-  const text = value.trim();
-  if (!isDecimal(text)) {
-    ctx.addIssue({ code: 'custom', message: `expected a decimal number, got "${value.slice(0, 40)}"` });
-    return z.NEVER;
-  }
-  return text;
-});
+    return text;
+  });
 
 /** A decimal that must be strictly positive (a view height, say). */
-export const positiveDecimalSchema = decimalSchema.refine((text) => !/^-/.test(text) && /[1-9]/.test(text.split(/[eE]/)[0]!), {
-  message: 'expected a positive decimal number',
-});
+export const positiveDecimalSchema = decimalSchema.refine(
+  (text) => !/^-/.test(text) && /[1-9]/.test(text.split(/[eE]/)[0]!),
+  {
+    message: 'expected a positive decimal number',
+  },
+);
 
 export const complexDecimalSchema = z.tuple([decimalSchema, decimalSchema], {
   error: 'expected a pair [re, im] of decimal numbers',

@@ -12,7 +12,8 @@ const DECIMAL = /^([+-]?)(\d*)(?:\.(\d*))?(?:[eE]([+-]?\d+))?$/;
 
 export function parseDec(text: string): Dec {
   const match = DECIMAL.exec(text.trim());
-  if (!match || (match[2] === '' && (match[3] ?? '') === '')) throw new Error(`not a decimal number: "${text}"`);
+  if (!match || (match[2] === '' && (match[3] ?? '') === ''))
+    throw new Error(`not a decimal number: "${text}"`);
   const [, sign, int, frac = '', exp = '0'] = match;
   const digits = (int! + frac).replace(/^0+(?=\d)/, '');
   const m = BigInt(digits || '0');

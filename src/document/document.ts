@@ -2,7 +2,8 @@ import { formatIssues } from './errors.ts';
 import { migrate } from './migrations.ts';
 import { documentSchema, FORMAT, VERSION, type ChaosDocument } from './schema.ts';
 
-export type ParseResult = { ok: true; doc: ChaosDocument; migratedFrom?: number } | { ok: false; errors: string[] };
+export type ParseResult =
+  { ok: true; doc: ChaosDocument; migratedFrom?: number } | { ok: false; errors: string[] };
 
 /**
  * Validates anything that claims to be a document (file, URL, script) and migrates old versions. Never
@@ -23,7 +24,9 @@ export function parseDocument(input: unknown): ParseResult {
   if (version > VERSION) {
     return {
       ok: false,
-      errors: [`version: this document was made by a newer Chaos (version ${version}); this app reads up to version ${VERSION}`],
+      errors: [
+        `version: this document was made by a newer Chaos (version ${version}); this app reads up to version ${VERSION}`,
+      ],
     };
   }
   let migrated: Record<string, unknown>;
@@ -34,7 +37,9 @@ export function parseDocument(input: unknown): ParseResult {
   }
   const parsed = documentSchema.safeParse(migrated);
   if (!parsed.success) return { ok: false, errors: formatIssues(parsed.error) };
-  return version < VERSION ? { ok: true, doc: parsed.data, migratedFrom: version } : { ok: true, doc: parsed.data };
+  return version < VERSION
+    ? { ok: true, doc: parsed.data, migratedFrom: version }
+    : { ok: true, doc: parsed.data };
 }
 
 export function parseDocumentJson(text: string): ParseResult {

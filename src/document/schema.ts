@@ -26,7 +26,9 @@ export const settingsSchema = z.strictObject({
   /** video frame size; default width × height rounded down to even */
   resolution: z
     .tuple([int(2, 8192), int(2, 8192)], { error: 'expected [width, height] in pixels' })
-    .refine(([w, h]) => w % 2 === 0 && h % 2 === 0, { message: 'expected even numbers (video frames are 4:2:0)' })
+    .refine(([w, h]) => w % 2 === 0 && h % 2 === 0, {
+      message: 'expected even numbers (video frames are 4:2:0)',
+    })
     .optional(),
 });
 export type Settings = z.output<typeof settingsSchema>;
@@ -43,62 +45,73 @@ const shaderParams = pluginUnion('type', 'coloring', colorings, () => 'smooth');
 const easingSchema = oneOf(EASINGS).optional();
 
 /** A keyframe: fractal + render method + coloring. Missing parts take the fractal's defaults. */
-export const keyframeSchema = z
-  .unknown()
-  .transform((value, ctx) => {
-    if (value !== undefined && (typeof value !== 'object' || value === null || Array.isArray(value))) {
-      ctx.addIssue({ code: 'custom', message: 'expected an object' });
-      return z.NEVER;
-    }
-    const record = (value ?? {}) as Record<string, unknown>;
-    const unknownKeys = Object.keys(record).filter((k) => !['fractal', 'render', 'shader', 'easing'].includes(k));
-    if (unknownKeys.length) {
-      ctx.addIssue({ code: 'custom', message: `unknown field${unknownKeys.length > 1 ? 's' : ''} ${unknownKeys.map((k) => `"${k}"`).join(', ')}` });
-      return z.NEVER;
-    }
-    const fractal = fractalParams.safeParse(record.fractal);
-    const plugin = fractal.success ? fractals.require(fractal.data.type as string) : undefined;
-    const render = renderParams.safeParse(record.render ?? (plugin ? { method: plugin.methods[0], ...(plugin.kind === 'distance' ? plugin.defaultRender : {}) } : undefined));
-    const shader = shaderParams.safeParse(record.shader ?? (plugin ? { type: plugin.defaultColoring } : undefined));
-    if (!fractal.success) forward(ctx, 'fractal', fractal.error);
-    if (!render.success) forward(ctx, 'render', render.error);
-    if (!shader.success) forward(ctx, 'shader', shader.error);
-    if (!fractal.success || !render.success || !shader.success || !plugin) return z.NEVER;
-    const method = render.data.method as string;
-    if (!plugin.methods.includes(method as never)) {
-      ctx.addIssue({
-        code: 'custom',
-        path: ['render', 'method'],
-        message: `${plugin.id} cannot be rendered with ${method}; use ${plugin.methods.join(' or ')}`,
-      });
-      return z.NEVER;
-    }
-    const coloring = colorings.require(shader.data.type as string);
-    if (!coloring.appliesTo.includes(plugin.kind)) {
-      ctx.addIssue({
-        code: 'custom',
-        path: ['shader', 'type'],
-        message: `coloring ${coloring.id} does not apply to ${plugin.kind} fractals like ${plugin.id}`,
-      });
-      return z.NEVER;
-    }
-    const easing = easingSchema.safeParse(record.easing);
-    if (!easing.success) {
-      ctx.addIssue({ code: 'custom', path: ['easing'], message: easing.error.issues[0]!.message });
-      return z.NEVER;
-    }
-    return {
-      fractal: fractal.data as FractalParams,
-      render: render.data as RenderParams,
-      shader: shader.data as ShaderParams,
-      // How the segment to the next keyframe moves; absent means linear (older documents).
-      ...(easing.data ? { easing: easing.data as Easing } : {}),
-    };
-  });
+export const keyframeSchema = z.unknown().transform((value, ctx) => {
+  if (value !== undefined && (typeof value !== 'object' || value === null || Array.isArray(value))) {
+    ctx.addIssue({ code: 'custom', message: 'expected an object' });
+    return z.NEVER;
+  }
+  const record = (value ?? {}) as Record<string, unknown>;
+  const unknownKeys = Object.keys(record).filter(
+    (k) => !['fractal', 'render', 'shader', 'easing'].includes(k),
+  );
+  if (unknownKeys.length) {
+    ctx.addIssue({
+      code: 'custom',
+      message: `unknown field${unknownKeys.length > 1 ? 's' : ''} ${unknownKeys.map((k) => `"${k}"`).join(', ')}`,
+    });
+    return z.NEVER;
+  }
+  const fractal = fractalParams.safeParse(record.fractal);
+  const plugin = fractal.success ? fractals.require(fractal.data.type as string) : undefined;
+  const render = renderParams.safeParse(
+    record.render ??
+      (plugin
+        ? { method: plugin.methods[0], ...(plugin.kind === 'distance' ? plugin.defaultRender : {}) }
+        : undefined),
+  );
+  const shader = shaderParams.safeParse(
+    record.shader ?? (plugin ? { type: plugin.defaultColoring } : undefined),
+  );
+  if (!fractal.success) forward(ctx, 'fractal', fractal.error);
+  if (!render.success) forward(ctx, 'render', render.error);
+  if (!shader.success) forward(ctx, 'shader', shader.error);
+  if (!fractal.success || !render.success || !shader.success || !plugin) return z.NEVER;
+  const method = render.data.method as string;
+  if (!plugin.methods.includes(method as never)) {
+    ctx.addIssue({
+      code: 'custom',
+      path: ['render', 'method'],
+      message: `${plugin.id} cannot be rendered with ${method}; use ${plugin.methods.join(' or ')}`,
+    });
+    return z.NEVER;
+  }
+  const coloring = colorings.require(shader.data.type as string);
+  if (!coloring.appliesTo.includes(plugin.kind)) {
+    ctx.addIssue({
+      code: 'custom',
+      path: ['shader', 'type'],
+      message: `coloring ${coloring.id} does not apply to ${plugin.kind} fractals like ${plugin.id}`,
+    });
+    return z.NEVER;
+  }
+  const easing = easingSchema.safeParse(record.easing);
+  if (!easing.success) {
+    ctx.addIssue({ code: 'custom', path: ['easing'], message: easing.error.issues[0]!.message });
+    return z.NEVER;
+  }
+  return {
+    fractal: fractal.data as FractalParams,
+    render: render.data as RenderParams,
+    shader: shader.data as ShaderParams,
+    // How the segment to the next keyframe moves; absent means linear (older documents).
+    ...(easing.data ? { easing: easing.data as Easing } : {}),
+  };
+});
 export type Keyframe = z.output<typeof keyframeSchema>;
 
 function forward(ctx: z.RefinementCtx, key: string, error: z.ZodError): void {
-  for (const issue of error.issues) ctx.addIssue({ code: 'custom', path: [key, ...issue.path], message: issue.message });
+  for (const issue of error.issues)
+    ctx.addIssue({ code: 'custom', path: [key, ...issue.path], message: issue.message });
 }
 
 export const documentSchema = z.strictObject({

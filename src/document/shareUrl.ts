@@ -39,7 +39,8 @@ export function decodeShareHash(hashOrUrl: string): ParseResult {
   const bytes = fromBase64Url(payload);
   if (!bytes || bytes.length === 0) return fail('the document in the link is damaged (not base64url text)');
   const json = inflateCapped(bytes);
-  if (json === undefined) return fail('the document in the link is damaged (its compressed data does not unpack)');
+  if (json === undefined)
+    return fail('the document in the link is damaged (its compressed data does not unpack)');
   let text: string;
   try {
     text = strFromU8(json);
@@ -87,7 +88,8 @@ function inflateCapped(bytes: Uint8Array): Uint8Array | undefined {
 
 export function toBase64Url(bytes: Uint8Array): string {
   let binary = '';
-  for (let i = 0; i < bytes.length; i += 0x8000) binary += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+  for (let i = 0; i < bytes.length; i += 0x8000)
+    binary += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
   return btoa(binary).replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
 }
 

@@ -75,10 +75,21 @@ export class DocumentStore {
       const mode = opts.history ?? 'record';
       if (mode !== 'ignore') {
         const last = this.#undo[this.#undo.length - 1];
-        if (mode === 'coalesce' && last && opts.coalesceKey !== undefined && last.coalesceKey === opts.coalesceKey && this.#redo.length === 0) {
+        if (
+          mode === 'coalesce' &&
+          last &&
+          opts.coalesceKey !== undefined &&
+          last.coalesceKey === opts.coalesceKey &&
+          this.#redo.length === 0
+        ) {
           last.after = next;
         } else {
-          this.#undo.push({ before: previous, after: next, label: command.label, coalesceKey: mode === 'coalesce' ? opts.coalesceKey : undefined });
+          this.#undo.push({
+            before: previous,
+            after: next,
+            label: command.label,
+            coalesceKey: mode === 'coalesce' ? opts.coalesceKey : undefined,
+          });
           if (this.#undo.length > this.limit) this.#undo.shift();
         }
         this.#redo.length = 0;
@@ -100,7 +111,8 @@ export class DocumentStore {
   /** Ends coalescing: the next coalesced change starts a new step even with the same key. */
   seal(): void {
     const last = this.#undo[this.#undo.length - 1];
-    if (last && last.coalesceKey !== undefined) this.#undo[this.#undo.length - 1] = { ...last, coalesceKey: undefined };
+    if (last && last.coalesceKey !== undefined)
+      this.#undo[this.#undo.length - 1] = { ...last, coalesceKey: undefined };
   }
 
   undo(): void {
@@ -121,7 +133,13 @@ export class DocumentStore {
     });
   }
 
-  #set(doc: ChaosDocument, previous: ChaosDocument, origin: unknown, cause: StoreChange['cause'], label: string): void {
+  #set(
+    doc: ChaosDocument,
+    previous: ChaosDocument,
+    origin: unknown,
+    cause: StoreChange['cause'],
+    label: string,
+  ): void {
     this.#doc = doc;
     const change: StoreChange = { doc, previous, origin, cause, label };
     this.#notifying = true;

@@ -110,7 +110,10 @@ export interface ColoringPlugin<S extends z.ZodType = z.ZodType> extends PluginB
   /** Defines `vec3 coloring(Channels ch, vec2 pixel)` for GPU render methods. */
   shader?(params: z.output<S>, ctx: ColoringContext): ShaderPart;
   /** CPU reference of the same mapping: channels and pixel (i, j) to linear RGB in [0, 1]. */
-  reference?(params: z.output<S>, ctx: ColoringContext): (ch: EscapeChannels, i: number, j: number) => [number, number, number];
+  reference?(
+    params: z.output<S>,
+    ctx: ColoringContext,
+  ): (ch: EscapeChannels, i: number, j: number) => [number, number, number];
   /** For line fractals: the background and a color (0xRRGGBB) per primitive from its depth, branch and t. */
   lineStyle?(params: z.output<S>): LineStyle;
 }

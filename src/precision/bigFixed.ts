@@ -1,7 +1,7 @@
 /**
  * Arbitrary precision on native BigInt: fixed point with `bits` fractional bits (value = raw / 2^bits), and
- * exact conversions from the document's decimal strings. BigInt was measured against the alternatives in
- * `bench/accuracy.md` (no wasm to load, and the reference orbit is a small share of a deep render).
+ * exact conversions from the document's decimal strings. Native BigInt needs no wasm download; its orbit
+ * times are in `bench/accuracy.md` (gmp-wasm was not measured against it).
  */
 const DECIMAL = /^([+-]?)(\d*)(?:\.(\d*))?(?:[eE]([+-]?\d+))?$/;
 

@@ -17,9 +17,15 @@ export interface TilePlanOptions {
   readonly budget?: number;
 }
 
-export const DEFAULT_TILE_BUDGET = 1.5e8;
+/** ~40 ms on a mid-range GPU, under half a second on a phone; the worst case assumes every pixel runs to the cap. */
+export const DEFAULT_TILE_BUDGET = 4e8;
 
-export function planTiles(width: number, height: number, costPerPixel: number, opts: TilePlanOptions = {}): TileRect[] {
+export function planTiles(
+  width: number,
+  height: number,
+  costPerPixel: number,
+  opts: TilePlanOptions = {},
+): TileRect[] {
   const maxSide = Math.max(1, Math.floor(opts.maxSide ?? 4096));
   const budget = opts.budget ?? DEFAULT_TILE_BUDGET;
   const maxPixels = Math.max(64 * 64, Math.floor(budget / Math.max(1, costPerPixel)));

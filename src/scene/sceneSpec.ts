@@ -91,10 +91,21 @@ export function keyframeScene(keyframe: Keyframe, size: ViewSize): SceneSpec {
     const fractalPart = fractal.shader(fractalParams, { needs });
     const methodPart = method.shader(methodParams, size);
     const coloringPart = coloring.shader(coloringParams, { iterations });
-    program = deep ? { color: deepColorParts(coloringPart), raw: deepRawPart(deep, orbitShaderSlots(needs)) } : {
-      color: [fractalPart, coloringPart, methodPart, { chunks: [], slots: { output: [method.outputChunks?.color ?? 'output/color'] }, uniforms: {} }],
-      raw: [fractalPart, methodPart, { chunks: [], slots: { output: [method.outputChunks?.raw ?? 'output/raw'] }, uniforms: {} }],
-    };
+    program = deep
+      ? { color: deepColorParts(coloringPart), raw: deepRawPart(deep, orbitShaderSlots(needs)) }
+      : {
+          color: [
+            fractalPart,
+            coloringPart,
+            methodPart,
+            { chunks: [], slots: { output: [method.outputChunks?.color ?? 'output/color'] }, uniforms: {} },
+          ],
+          raw: [
+            fractalPart,
+            methodPart,
+            { chunks: [], slots: { output: [method.outputChunks?.raw ?? 'output/raw'] }, uniforms: {} },
+          ],
+        };
   }
 
   return {

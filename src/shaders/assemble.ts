@@ -42,7 +42,8 @@ export function assemble(library: ChunkLibrary, input: AssembleInput): Assembled
     }
     for (const [name, value] of Object.entries(part.defines ?? {})) {
       const prior = defines.get(name);
-      if (prior !== undefined && prior !== value) throw new ShaderAssemblyError(`define ${name} set twice (${prior}, ${value})`);
+      if (prior !== undefined && prior !== value)
+        throw new ShaderAssemblyError(`define ${name} set twice (${prior}, ${value})`);
       defines.set(name, value);
     }
     for (const [name, value] of Object.entries(part.uniforms)) {
@@ -53,7 +54,8 @@ export function assemble(library: ChunkLibrary, input: AssembleInput): Assembled
 
   const chunkText = (name: string, by: string): string => {
     const text = library[name];
-    if (text === undefined) throw new ShaderAssemblyError(`missing ${input.language} chunk "${name}" (needed by ${by})`);
+    if (text === undefined)
+      throw new ShaderAssemblyError(`missing ${input.language} chunk "${name}" (needed by ${by})`);
     return text;
   };
 
@@ -82,7 +84,8 @@ export function assemble(library: ChunkLibrary, input: AssembleInput): Assembled
       }
       const slot = /^\s*#slot\s+([\w-]+)\s*$/.exec(line);
       if (slot) {
-        for (const chunk of slots.get(slot[1]!) ?? []) out.push(expand(chunk, `slot ${slot[1]} of ${name}`, depth + 1).replace(/\n$/, ''));
+        for (const chunk of slots.get(slot[1]!) ?? [])
+          out.push(expand(chunk, `slot ${slot[1]} of ${name}`, depth + 1).replace(/\n$/, ''));
         continue;
       }
       out.push(line);

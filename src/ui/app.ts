@@ -39,13 +39,20 @@ interface Opening {
   readonly badLink: boolean;
 }
 
-async function openingDocument(messages: Messages, autosave: ReturnType<typeof autosaveSlot>): Promise<Opening> {
+async function openingDocument(
+  messages: Messages,
+  autosave: ReturnType<typeof autosaveSlot>,
+): Promise<Opening> {
   let badLink = false;
   if (hasSharedDocument(location.hash)) {
     const parsed = decodeShareHash(location.hash);
     if (parsed.ok) return { doc: parsed.doc, badLink };
     badLink = true;
-    messages.show('error', 'This link could not be opened; your autosaved work is shown instead.', parsed.errors);
+    messages.show(
+      'error',
+      'This link could not be opened; your autosaved work is shown instead.',
+      parsed.errors,
+    );
   }
   try {
     const saved = await Promise.race([
@@ -62,6 +69,8 @@ async function openingDocument(messages: Messages, autosave: ReturnType<typeof a
 
 export async function startApp(root: HTMLElement): Promise<AppContext> {
   root.classList.add('app');
+  // start fetching three.js while the autosave is read; the view asks for the same module
+  void import('../renderers/webgl2/glRenderer.ts').catch(() => undefined);
   const messages = new Messages();
   const slot = autosaveSlot();
   const opening = await openingDocument(messages, slot);
@@ -69,7 +78,12 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
   const selection = new KeyframeSelection(store);
   const autosaver = new Autosaver(slot);
 
-  const viewHost = el('div', { class: 'view', 'data-role': 'view', tabindex: 0, 'aria-label': 'Fractal view' });
+  const viewHost = el('div', {
+    class: 'view',
+    'data-role': 'view',
+    tabindex: 0,
+    'aria-label': 'Fractal view',
+  });
   root.append(viewHost);
   const view = new RenderView(viewHost, store, selection);
   view.request('preview'); // the first frame comes fast, then refines
@@ -107,7 +121,11 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
       field.select();
     }
   };
-  const timelineHost = el('section', { class: 'timeline', 'data-role': 'timeline', 'aria-label': 'Keyframes' });
+  const timelineHost = el('section', {
+    class: 'timeline',
+    'data-role': 'timeline',
+    'aria-label': 'Keyframes',
+  });
   const dock = el('div', { class: 'dock' }, [timelineHost, statusBar(view)]);
   root.append(
     toolbar(store, {

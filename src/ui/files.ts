@@ -19,12 +19,17 @@ export function saveDocumentFile(store: DocumentStore, name = 'fractal'): void {
 }
 
 /** Reads, validates and opens a file; a bad file leaves the open document as it was. Resolves true if opened. */
-export async function openDocumentFile(file: File, store: DocumentStore, messages: Messages): Promise<boolean> {
+export async function openDocumentFile(
+  file: File,
+  store: DocumentStore,
+  messages: Messages,
+): Promise<boolean> {
   const problem = (lines: string[]) => {
     messages.show('error', `"${file.name}" could not be opened; your document is unchanged.`, lines);
     return false;
   };
-  if (file.size > MAX_FILE_BYTES) return problem([`the file is ${(file.size / 2 ** 20).toFixed(1)} MiB; documents are far smaller`]);
+  if (file.size > MAX_FILE_BYTES)
+    return problem([`the file is ${(file.size / 2 ** 20).toFixed(1)} MiB; documents are far smaller`]);
   let text: string;
   try {
     text = await file.text();
@@ -41,7 +46,10 @@ export async function openDocumentFile(file: File, store: DocumentStore, message
 }
 
 /** A hidden file input behind the Open button and Ctrl/Cmd+O. */
-export function filePicker(store: DocumentStore, messages: Messages): { element: HTMLInputElement; open(): void } {
+export function filePicker(
+  store: DocumentStore,
+  messages: Messages,
+): { element: HTMLInputElement; open(): void } {
   const input = document.createElement('input');
   input.type = 'file';
   input.accept = '.json,application/json';
@@ -65,7 +73,8 @@ export function acceptDroppedFiles(target: HTMLElement, store: DocumentStore, me
     target.classList.add('dropping');
   });
   target.addEventListener('dragleave', (event) => {
-    if (event.target === target || !target.contains(event.relatedTarget as Node | null)) target.classList.remove('dropping');
+    if (event.target === target || !target.contains(event.relatedTarget as Node | null))
+      target.classList.remove('dropping');
   });
   target.addEventListener('drop', (event) => {
     target.classList.remove('dropping');

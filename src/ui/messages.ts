@@ -10,12 +10,29 @@ export class Messages {
   readonly element = el('div', { class: 'messages', 'aria-live': 'polite' });
 
   show(kind: MessageKind, title: string, lines: readonly string[] = []): HTMLElement {
-    const close = el('button', { class: 'message-close', type: 'button', 'aria-label': 'Dismiss', text: '×' });
-    const box = el('div', { class: 'message', 'data-kind': kind, role: kind === 'error' ? 'alert' : 'status' }, [
-      el('strong', { text: title }),
-      ...(lines.length ? [el('ul', {}, lines.slice(0, 8).map((line) => el('li', { text: line })))] : []),
-      close,
-    ]);
+    const close = el('button', {
+      class: 'message-close',
+      type: 'button',
+      'aria-label': 'Dismiss',
+      text: '×',
+    });
+    const box = el(
+      'div',
+      { class: 'message', 'data-kind': kind, role: kind === 'error' ? 'alert' : 'status' },
+      [
+        el('strong', { text: title }),
+        ...(lines.length
+          ? [
+              el(
+                'ul',
+                {},
+                lines.slice(0, 8).map((line) => el('li', { text: line })),
+              ),
+            ]
+          : []),
+        close,
+      ],
+    );
     close.addEventListener('click', () => box.remove());
     this.element.append(box);
     if (kind === 'info') setTimeout(() => box.remove(), 4000);

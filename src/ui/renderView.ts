@@ -21,7 +21,8 @@ export interface RenderStatus {
 
 /** Preview frames aim at this draw time, so a moving view stays above 20 frames per second. */
 const PREVIEW_TARGET_MS = 30;
-const MAX_PREVIEW_FACTOR = 16;
+/** Preview resolution divisors, finest first. */
+const PREVIEW_LEVELS = [1, 1.5, 2, 3, 4, 6, 8, 12, 16];
 
 type Waiter = { resolve: (v: { ms: number }) => void; reject: (e: Error) => void };
 
@@ -45,7 +46,14 @@ export class RenderView {
   #previewFactor = 4;
   #override: Keyframe | undefined;
   #overrideSize: { width: number; height: number } | undefined;
-  #status: RenderStatus = { state: 'rendering', quality: 'full', progress: [0, 0], lastMs: undefined, spec: undefined, error: undefined };
+  #status: RenderStatus = {
+    state: 'rendering',
+    quality: 'full',
+    progress: [0, 0],
+    lastMs: undefined,
+    spec: undefined,
+    error: undefined,
+  };
   readonly #statusListeners = new Set<(status: RenderStatus) => void>();
   #waiters: Waiter[] = [];
   readonly #idleTasks: (() => Promise<void>)[] = [];
@@ -109,7 +117,8 @@ export class RenderView {
 
   /** Asks for a frame of the current state; the newest request replaces any that has not started. */
   request(quality: Quality = this.#moving ? 'preview' : 'full'): void {
-    this.#pending = quality === 'full' || this.#pending === 'full' ? (this.#moving ? 'preview' : 'full') : 'preview';
+    this.#pending =
+      quality === 'full' || this.#pending === 'full' ? (this.#moving ? 'preview' : 'full') : 'preview';
     // A full render in flight is now stale: cancel it at its next tile. A preview is one short draw.
     if (this.#running && this.#runningQuality === 'full') this.#controller?.abort();
     this.#setState('rendering');
@@ -161,6 +170,8 @@ export class RenderView {
     if (this.#running) return;
     const quality = this.#pending;
     if (quality === undefined) {
+      // thumbnails wait until the view settles: between two previews they would halve the frame rate
+      if (this.#moving) return;
       const task = this.#idleTasks.shift();
       if (!task) return;
       this.#running = true;
@@ -178,19 +189,29 @@ export class RenderView {
     const controller = new AbortController();
     this.#controller = controller;
     let spec: SceneSpec | undefined;
+    const started = performance.now();
     try {
       spec = keyframeScene(this.shownKeyframe(), this.#size(quality));
       this.#emit({ quality, progress: [0, 0], spec, error: undefined });
       const ms = await this.#draw(spec, quality, controller.signal);
       if (ms === undefined) return; // cancelled, or the GPU context is gone until it returns
+      // User Timing entries: frame rate while moving and time to first picture can be read in devtools or tests
+      performance.measure(`chaos:${quality}`, { start: started });
       if (!this.#drawn) {
         this.#drawn = true;
         performance.mark('chaos:first-frame'); // for measuring the time to first picture
       }
       if (quality === 'preview') {
         // pixel cost goes with the square of the factor
-        const f = this.#previewFactor * Math.sqrt(Math.max(ms, 1) / PREVIEW_TARGET_MS);
-        this.#previewFactor = Math.min(MAX_PREVIEW_FACTOR, Math.max(1, f));
+        // Sized by the whole frame's wall time (draw, GPU sync, yields), which is what limits the rate. The
+        // factor moves one level at a time with a dead band: resizing the canvas every frame costs more
+        // than the frame itself on a software GPU.
+        const wall = performance.now() - started;
+        const level = PREVIEW_LEVELS.indexOf(this.#previewFactor);
+        if (wall > PREVIEW_TARGET_MS * 1.4 && level < PREVIEW_LEVELS.length - 1)
+          this.#previewFactor = PREVIEW_LEVELS[level + 1]!;
+        else if (wall < PREVIEW_TARGET_MS * 0.45 && level > 0)
+          this.#previewFactor = PREVIEW_LEVELS[level - 1]!;
         if (!this.#moving && this.#pending === undefined) this.#pending = 'full';
         return;
       }

@@ -6,7 +6,13 @@ import type { Messages } from './messages.ts';
  * Keeps the URL hash equal to the open document (replaceState: editing does not fill the back button), and
  * opens a document pasted into the address bar. A bad link leaves the open document alone.
  */
-export function syncShareHash(store: DocumentStore, messages: Messages, opts: { keepHash: boolean }): () => void {
+const WRITE_INTERVAL_MS = 150;
+
+export function syncShareHash(
+  store: DocumentStore,
+  messages: Messages,
+  opts: { keepHash: boolean },
+): () => void {
   let written = location.hash;
   let scheduled = false;
   const write = () => {
@@ -19,8 +25,8 @@ export function syncShareHash(store: DocumentStore, messages: Messages, opts: { 
   const unsubscribe = store.subscribe(() => {
     if (scheduled) return;
     scheduled = true;
-    // one write per task, however many changes a gesture sends in it
-    setTimeout(write, 0);
+    // at most one write per 150 ms, however many changes a gesture sends (replaceState costs ~5 ms)
+    setTimeout(write, WRITE_INTERVAL_MS);
   });
   const onHashChange = () => {
     if (location.hash === written || !hasSharedDocument(location.hash)) return;

@@ -14,16 +14,32 @@ export function statusBar(view: RenderView): HTMLElement {
   const precision = el('span', { 'data-field': 'precision' });
   const size = el('span', { 'data-field': 'size' });
   const notices = el('ul', { class: 'status-notices', 'data-field': 'notices' });
-  const bar = el('footer', { class: 'status-bar', role: 'status' }, [state, progress, time, precision, size, notices]);
+  const bar = el('footer', { class: 'status-bar', role: 'status' }, [
+    state,
+    progress,
+    time,
+    precision,
+    size,
+    notices,
+  ]);
   let shownNotices = '';
   view.onStatus((s: RenderStatus) => {
     const [done, total] = s.progress;
-    state.textContent = s.state === 'error' ? 'error' : s.state === 'done' ? 'done' : s.quality === 'preview' ? 'preview' : 'rendering';
+    state.textContent =
+      s.state === 'error'
+        ? 'error'
+        : s.state === 'done'
+          ? 'done'
+          : s.quality === 'preview'
+            ? 'preview'
+            : 'rendering';
     bar.dataset.state = s.state;
     progress.value = s.state === 'done' ? 1 : total ? done / total : 0;
     progress.hidden = s.state !== 'rendering';
     time.textContent = s.lastMs === undefined ? '' : `${s.lastMs.toFixed(0)} ms`;
-    precision.textContent = s.spec ? `precision: ${PRECISION_LABELS[s.spec.precision] ?? s.spec.precision}` : '';
+    precision.textContent = s.spec
+      ? `precision: ${PRECISION_LABELS[s.spec.precision] ?? s.spec.precision}`
+      : '';
     size.textContent = s.spec ? `${s.spec.width}×${s.spec.height}` : '';
     const lines = [...(s.error ? [`render failed: ${s.error}`] : []), ...(s.spec?.notices ?? [])];
     const key = lines.join('\n');

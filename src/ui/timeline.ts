@@ -35,9 +35,15 @@ export function mountTimeline(app: AppContext, host: HTMLElement): void {
     store.dispatch(duplicateKeyframe(selection.index));
     selection.set(selection.index + 1);
   });
-  const remove = button('delete-keyframe', 'Delete', 'Delete keyframe', () => store.dispatch(deleteKeyframe(selection.index)));
-  const earlier = button('move-earlier', '◀', 'Move keyframe earlier', () => move(selection.index, selection.index - 1));
-  const later = button('move-later', '▶', 'Move keyframe later', () => move(selection.index, selection.index + 1));
+  const remove = button('delete-keyframe', 'Delete', 'Delete keyframe', () =>
+    store.dispatch(deleteKeyframe(selection.index)),
+  );
+  const earlier = button('move-earlier', '◀', 'Move keyframe earlier', () =>
+    move(selection.index, selection.index - 1),
+  );
+  const later = button('move-later', '▶', 'Move keyframe later', () =>
+    move(selection.index, selection.index + 1),
+  );
   const move = (from: number, to: number) => {
     if (to < 0 || to >= store.document.keyframes.length) return;
     store.dispatch(moveKeyframe(from, to));
@@ -49,38 +55,50 @@ export function mountTimeline(app: AppContext, host: HTMLElement): void {
     el('div', { class: 'keyframe-actions' }, [add, duplicate, remove, earlier, later]),
   );
 
-  // thumbnails by keyframe content: an unchanged keyframe keeps its picture when others change
-  const thumbnails = new Map<string, HTMLCanvasElement>();
-  let generation = 0;
-  const thumbnail = (keyframe: Keyframe): HTMLCanvasElement => {
-    const key = JSON.stringify(keyframe);
-    let canvas = thumbnails.get(key);
-    if (!canvas) {
-      canvas = el('canvas', { width: THUMB_WIDTH, height: THUMB_HEIGHT, class: 'thumbnail' });
-      thumbnails.set(key, canvas);
-      void drawThumbnail(app, keyframe, canvas).catch((error) => {
-        canvas!.title = `thumbnail failed: ${(error as Error).message}`;
-      });
+  // Thumbnails by keyframe content: an unchanged keyframe keeps its picture when others change, and equal
+  // keyframes share one rendering (each list item copies it into its own canvas).
+  const thumbnails = new Map<string, { source: HTMLCanvasElement; ready: Promise<void> }>();
+  const thumbnail = (keyframe: Keyframe, key: string): HTMLCanvasElement => {
+    let entry = thumbnails.get(key);
+    if (!entry) {
+      const source = el('canvas', { width: THUMB_WIDTH, height: THUMB_HEIGHT });
+      entry = {
+        source,
+        ready: drawThumbnail(app, keyframe, source, () => thumbnails.get(key)?.source === source),
+      };
+      thumbnails.set(key, entry);
     }
-    return canvas;
+    const shown = el('canvas', { width: THUMB_WIDTH, height: THUMB_HEIGHT, class: 'thumbnail' });
+    const { source, ready } = entry;
+    ready.then(
+      () => shown.getContext('2d')?.drawImage(source, 0, 0),
+      (error) => (shown.title = `thumbnail failed: ${(error as Error).message}`),
+    );
+    return shown;
   };
 
   const render = () => {
     const keyframes = store.document.keyframes;
-    const mine = ++generation;
     const used = new Set<string>();
     strip.replaceChildren(
       ...keyframes.map((keyframe, i) => {
-        used.add(JSON.stringify(keyframe));
+        const key = JSON.stringify(keyframe);
+        used.add(key);
         const item = el('li', { class: 'keyframe', draggable: 'true', 'data-index': i });
-        const pick = el('button', {
-          type: 'button',
-          'aria-label': `Keyframe ${i + 1}`,
-          'aria-pressed': String(i === selection.index),
-        }, [thumbnail(keyframe), el('span', { text: String(i + 1) })]);
+        const pick = el(
+          'button',
+          {
+            type: 'button',
+            'aria-label': `Keyframe ${i + 1}`,
+            'aria-pressed': String(i === selection.index),
+          },
+          [thumbnail(keyframe, key), el('span', { text: String(i + 1) })],
+        );
         pick.addEventListener('click', () => selection.set(i));
         item.append(pick);
-        item.addEventListener('dragstart', (e) => e.dataTransfer?.setData('text/x-chaos-keyframe', String(i)));
+        item.addEventListener('dragstart', (e) =>
+          e.dataTransfer?.setData('text/x-chaos-keyframe', String(i)),
+        );
         item.addEventListener('dragover', (e) => {
           if ([...(e.dataTransfer?.types ?? [])].includes('text/x-chaos-keyframe')) e.preventDefault();
         });
@@ -94,7 +112,7 @@ export function mountTimeline(app: AppContext, host: HTMLElement): void {
         return item;
       }),
     );
-    if (mine === generation) for (const key of thumbnails.keys()) if (!used.has(key)) thumbnails.delete(key);
+    for (const key of thumbnails.keys()) if (!used.has(key)) thumbnails.delete(key);
     remove.disabled = keyframes.length <= 1;
     earlier.disabled = selection.index === 0;
     later.disabled = selection.index >= keyframes.length - 1;
@@ -115,10 +133,15 @@ export function mountTimeline(app: AppContext, host: HTMLElement): void {
 }
 
 /** Renders a keyframe into a thumbnail canvas with the renderer its method uses, once the view is idle. */
-async function drawThumbnail(app: AppContext, keyframe: Keyframe, canvas: HTMLCanvasElement): Promise<void> {
+async function drawThumbnail(
+  app: AppContext,
+  keyframe: Keyframe,
+  canvas: HTMLCanvasElement,
+  wanted: () => boolean,
+): Promise<void> {
   const spec = keyframeScene(keyframe, { width: THUMB_WIDTH, height: THUMB_HEIGHT });
   await app.view.whenIdle(async (gl) => {
-    if (!canvas.isConnected) return;
+    if (!wanted()) return; // the keyframe changed again before its turn came
     if (spec.renderer === 'canvas2d') {
       const { renderDrawing } = await import('../renderers/canvas2d/index.ts');
       await renderDrawing(spec, canvas);

@@ -10,7 +10,9 @@ describe('migrations', () => {
   });
 
   it('load a version 0 document', () => {
-    const result = parseDocumentJson(readFileSync(new URL('../fixtures/v0.chaos.json', import.meta.url), 'utf8'));
+    const result = parseDocumentJson(
+      readFileSync(new URL('../fixtures/v0.chaos.json', import.meta.url), 'utf8'),
+    );
     expect(result.ok).toBe(true);
     if (!result.ok) return;
     expect(result.migratedFrom).toBe(0);

@@ -1,5 +1,10 @@
 import { describe, expect, it } from 'vitest';
-import { defaultDocument, parseDocument, parseDocumentJson, serializeDocument } from '../../src/document/document.ts';
+import {
+  defaultDocument,
+  parseDocument,
+  parseDocumentJson,
+  serializeDocument,
+} from '../../src/document/document.ts';
 
 function errorsOf(input: unknown): string[] {
   const result = parseDocument(input);
@@ -12,11 +17,23 @@ describe('document schema', () => {
     const doc = defaultDocument();
     expect(doc.format).toBe('chaos');
     expect(doc.version).toBe(1);
-    expect(doc.settings).toEqual({ width: 1280, height: 720, fps: 30, framesPerKeyframe: 60, backend: 'auto' });
+    expect(doc.settings).toEqual({
+      width: 1280,
+      height: 720,
+      fps: 30,
+      framesPerKeyframe: 60,
+      backend: 'auto',
+    });
     expect(doc.keyframes).toHaveLength(1);
     const [keyframe] = doc.keyframes;
     expect(keyframe!.fractal).toMatchObject({ type: 'mandelbrot', power: 2, iterations: 1000, bailout: 2 });
-    expect(keyframe!.render).toMatchObject({ method: 'complexPlot', center: ['-0.5', '0'], scale: '2.5', rotation: 0, precision: 'auto' });
+    expect(keyframe!.render).toMatchObject({
+      method: 'complexPlot',
+      center: ['-0.5', '0'],
+      scale: '2.5',
+      rotation: 0,
+      precision: 'auto',
+    });
     expect(keyframe!.shader).toMatchObject({ type: 'smooth' });
   });
 
@@ -28,7 +45,13 @@ describe('document schema', () => {
       keyframes: [
         {
           fractal: { type: 'mandelbrot', power: 2, iterations: 1000, bailout: 2 },
-          render: { method: 'complexPlot', center: ['-0.5', '0'], scale: '2.5', rotation: 0, precision: 'auto' },
+          render: {
+            method: 'complexPlot',
+            center: ['-0.5', '0'],
+            scale: '2.5',
+            rotation: 0,
+            precision: 'auto',
+          },
           shader: { type: 'smooth' },
         },
       ],
@@ -68,12 +91,18 @@ describe('document schema', () => {
 
   it('reports unknown plugins with the list of known ones', () => {
     const [message] = errorsOf({ keyframes: [{ fractal: { type: 'nope' } }] });
-    expect(message).toMatch(/^keyframes\[0\]\.fractal\.type: unknown fractal "nope"; expected one of .*mandelbrot/);
-    expect(errorsOf({ keyframes: [{ shader: { type: 'plaid' } }] })[0]).toMatch(/^keyframes\[0\]\.shader\.type: unknown coloring "plaid"/);
+    expect(message).toMatch(
+      /^keyframes\[0\]\.fractal\.type: unknown fractal "nope"; expected one of .*mandelbrot/,
+    );
+    expect(errorsOf({ keyframes: [{ shader: { type: 'plaid' } }] })[0]).toMatch(
+      /^keyframes\[0\]\.shader\.type: unknown coloring "plaid"/,
+    );
   });
 
   it('reports every bad part of a keyframe at once', () => {
-    const errors = errorsOf({ keyframes: [{ fractal: { type: 'julia', foo: 1 }, render: { center: [1, 'abc'] } }] });
+    const errors = errorsOf({
+      keyframes: [{ fractal: { type: 'julia', foo: 1 }, render: { center: [1, 'abc'] } }],
+    });
     expect(errors).toHaveLength(2);
     expect(errors[0]).toBe('keyframes[0].fractal: unknown field "foo"');
     expect(errors[1]).toMatch(/^keyframes\[0\]\.render\.center\[1\]: expected a decimal number/);
@@ -87,24 +116,43 @@ describe('document schema', () => {
     const reparsed = parseDocumentJson(serializeDocument(result.doc));
     expect(reparsed.ok && reparsed.doc.keyframes[0]!.render).toMatchObject({ center, scale: '1e-300' });
     const numeric = parseDocument({ keyframes: [{ render: { center: [-0.5, 0.25], scale: 3 } }] });
-    expect(numeric.ok && numeric.doc.keyframes[0]!.render).toMatchObject({ center: ['-0.5', '0.25'], scale: '3' });
+    expect(numeric.ok && numeric.doc.keyframes[0]!.render).toMatchObject({
+      center: ['-0.5', '0.25'],
+      scale: '3',
+    });
   });
 
   it('rejects a non-positive or malformed scale', () => {
-    expect(errorsOf({ keyframes: [{ render: { scale: '0' } }] })[0]).toBe('keyframes[0].render.scale: expected a positive decimal number');
-    expect(errorsOf({ keyframes: [{ render: { scale: '-1' } }] })[0]).toBe('keyframes[0].render.scale: expected a positive decimal number');
-    expect(errorsOf({ keyframes: [{ render: { scale: 'Infinity' } }] })[0]).toMatch(/^keyframes\[0\]\.render\.scale: expected a decimal number/);
+    expect(errorsOf({ keyframes: [{ render: { scale: '0' } }] })[0]).toBe(
+      'keyframes[0].render.scale: expected a positive decimal number',
+    );
+    expect(errorsOf({ keyframes: [{ render: { scale: '-1' } }] })[0]).toBe(
+      'keyframes[0].render.scale: expected a positive decimal number',
+    );
+    expect(errorsOf({ keyframes: [{ render: { scale: 'Infinity' } }] })[0]).toMatch(
+      /^keyframes\[0\]\.render\.scale: expected a decimal number/,
+    );
   });
 
   it('refuses documents from a newer version and other formats', () => {
-    expect(errorsOf({ version: 9 })[0]).toBe('version: this document was made by a newer Chaos (version 9); this app reads up to version 1');
+    expect(errorsOf({ version: 9 })[0]).toBe(
+      'version: this document was made by a newer Chaos (version 9); this app reads up to version 1',
+    );
     expect(errorsOf({ format: 'frc2' })[0]).toBe('format: expected "chaos", got "frc2"');
     expect(errorsOf([1, 2])[0]).toBe('expected a Chaos document (a JSON object)');
     expect(errorsOf({ keyframes: [] })[0]).toBe('keyframes: expected at least one keyframe');
   });
 
   it('never throws on hostile input', () => {
-    const inputs: unknown[] = [null, 42, 'x', { keyframes: 'a' }, { keyframes: [null] }, { settings: [] }, { keyframes: [{ fractal: [] }] }];
+    const inputs: unknown[] = [
+      null,
+      42,
+      'x',
+      { keyframes: 'a' },
+      { keyframes: [null] },
+      { settings: [] },
+      { keyframes: [{ fractal: [] }] },
+    ];
     for (const input of inputs) expect(parseDocument(input).ok).toBe(false);
     expect(parseDocumentJson('{"keyframes": [').ok).toBe(false);
   });

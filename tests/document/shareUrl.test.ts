@@ -33,15 +33,32 @@ describe('share URL', () => {
 
   it('names the problem of a damaged, tampered or newer link', () => {
     const hash = encodeShareHash(defaultDocument());
-    expect(decodeShareHash('#nothing')).toEqual({ ok: false, errors: [expect.stringMatching(/carries no document/)] });
-    expect(decodeShareHash('#doc=%%%')).toEqual({ ok: false, errors: [expect.stringMatching(/not base64url/)] });
+    expect(decodeShareHash('#nothing')).toEqual({
+      ok: false,
+      errors: [expect.stringMatching(/carries no document/)],
+    });
+    expect(decodeShareHash('#doc=%%%')).toEqual({
+      ok: false,
+      errors: [expect.stringMatching(/not base64url/)],
+    });
     const cut = hash.slice(0, Math.floor(hash.length / 2));
     expect(decodeShareHash(cut)).toEqual({ ok: false, errors: [expect.stringMatching(/damaged/)] });
-    expect(decodeShareHash(hashOf({ version: 99 }))).toEqual({ ok: false, errors: [expect.stringMatching(/^link: version: .*newer Chaos/)] });
-    const tampered = decodeShareHash(hashOf({ keyframes: [{ fractal: { type: 'mandelbrot', iterations: -5 } }] }));
+    expect(decodeShareHash(hashOf({ version: 99 }))).toEqual({
+      ok: false,
+      errors: [expect.stringMatching(/^link: version: .*newer Chaos/)],
+    });
+    const tampered = decodeShareHash(
+      hashOf({ keyframes: [{ fractal: { type: 'mandelbrot', iterations: -5 } }] }),
+    );
     expect(tampered.ok).toBe(false);
-    if (!tampered.ok) expect(tampered.errors[0]).toMatch(/^link: keyframes\[0\]\.fractal\.iterations: expected an integer ≥ 1/);
+    if (!tampered.ok)
+      expect(tampered.errors[0]).toMatch(
+        /^link: keyframes\[0\]\.fractal\.iterations: expected an integer ≥ 1/,
+      );
     const notJson = `#doc=${toBase64Url(deflateSync(strToU8('{oops')))}`;
-    expect(decodeShareHash(notJson)).toEqual({ ok: false, errors: [expect.stringMatching(/not valid JSON/)] });
+    expect(decodeShareHash(notJson)).toEqual({
+      ok: false,
+      errors: [expect.stringMatching(/not valid JSON/)],
+    });
   });
 });

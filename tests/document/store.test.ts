@@ -1,6 +1,14 @@
 import { describe, expect, it } from 'vitest';
 import { defaultDocument } from '../../src/document/document.ts';
-import { addKeyframe, deleteKeyframe, duplicateKeyframe, moveKeyframe, setParam, setPart, setView } from '../../src/document/commands.ts';
+import {
+  addKeyframe,
+  deleteKeyframe,
+  duplicateKeyframe,
+  moveKeyframe,
+  setParam,
+  setPart,
+  setView,
+} from '../../src/document/commands.ts';
 import { DocumentStore, type StoreChange } from '../../src/document/store.ts';
 
 describe('DocumentStore', () => {
@@ -22,7 +30,8 @@ describe('DocumentStore', () => {
   it('coalesces a drag into one undo step', () => {
     const store = new DocumentStore(defaultDocument());
     const before = store.document;
-    for (const x of ['-0.4', '-0.3', '-0.2']) store.dispatch(setView(0, { center: [x, '0'] }), { history: 'coalesce', coalesceKey: 'pan' });
+    for (const x of ['-0.4', '-0.3', '-0.2'])
+      store.dispatch(setView(0, { center: [x, '0'] }), { history: 'coalesce', coalesceKey: 'pan' });
     store.seal();
     store.dispatch(setView(0, { center: ['0', '0'] }), { history: 'coalesce', coalesceKey: 'pan' });
     store.undo();
@@ -53,7 +62,8 @@ describe('DocumentStore', () => {
         return;
       }
       // A panel that answers every change with a command of its own: it must not recurse.
-      if (change.doc.keyframes[0]!.fractal.iterations !== 500) store.dispatch(setParam(0, 'fractal', 'iterations', 500), { origin: slider });
+      if (change.doc.keyframes[0]!.fractal.iterations !== 500)
+        store.dispatch(setParam(0, 'fractal', 'iterations', 500), { origin: slider });
     });
     store.dispatch(setParam(0, 'fractal', 'iterations', 7));
     expect(store.document.keyframes[0]!.fractal.iterations).toBe(500);
@@ -64,8 +74,12 @@ describe('DocumentStore', () => {
   it('rejects invalid edits with a message naming the field and keeps the document', () => {
     const store = new DocumentStore(defaultDocument());
     const before = store.document;
-    expect(() => store.dispatch(setParam(0, 'fractal', 'iterations', -3))).toThrow('keyframes[0].fractal.iterations: expected an integer ≥ 1');
-    expect(() => store.dispatch(setParam(3, 'fractal', 'iterations', 3))).toThrow('keyframes[3]: no such keyframe');
+    expect(() => store.dispatch(setParam(0, 'fractal', 'iterations', -3))).toThrow(
+      'keyframes[0].fractal.iterations: expected an integer ≥ 1',
+    );
+    expect(() => store.dispatch(setParam(3, 'fractal', 'iterations', 3))).toThrow(
+      'keyframes[3]: no such keyframe',
+    );
     expect(store.document).toBe(before);
   });
 
@@ -74,9 +88,17 @@ describe('DocumentStore', () => {
     store.dispatch(duplicateKeyframe(0));
     store.dispatch(setParam(1, 'fractal', 'iterations', 77));
     store.dispatch(addKeyframe(0, { fractal: { type: 'julia' } }));
-    expect(store.document.keyframes.map((k) => k.fractal.type)).toEqual(['julia', 'mandelbrot', 'mandelbrot']);
+    expect(store.document.keyframes.map((k) => k.fractal.type)).toEqual([
+      'julia',
+      'mandelbrot',
+      'mandelbrot',
+    ]);
     store.dispatch(moveKeyframe(0, 2));
-    expect(store.document.keyframes.map((k) => k.fractal.type)).toEqual(['mandelbrot', 'mandelbrot', 'julia']);
+    expect(store.document.keyframes.map((k) => k.fractal.type)).toEqual([
+      'mandelbrot',
+      'mandelbrot',
+      'julia',
+    ]);
     store.dispatch(deleteKeyframe(0));
     expect(store.document.keyframes[0]!.fractal.iterations).toBe(77);
     store.dispatch(deleteKeyframe(0));

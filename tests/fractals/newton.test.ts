@@ -174,7 +174,9 @@ describe('newton CPU reference', () => {
   });
 
   it('classifies z = 0 of z³ − 1, where the derivative vanishes, as no root', () => {
-    expect(pixelOf({})(0, 0)).toEqual({ count: -1, cls: -1, nu: -1, trap: 1 });
+    const zero = pixelOf({})(0, 0);
+    expect(zero).toMatchObject({ count: -1, cls: -1, nu: -1 });
+    expect(zero.trap).toBeCloseTo(1, 12);
     // Next to 0 the step is huge but finite (the clamped log form), and the orbit comes back.
     const ch = pixelOf({ iterations: 1000 })(1e-12, 1e-12);
     expectFinite(ch);

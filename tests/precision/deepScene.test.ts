@@ -84,7 +84,7 @@ describe('decimal round trip at depth', () => {
     if (!parsed.ok) throw new Error(parsed.errors.join('; '));
     const again = parseDocumentJson(serializeDocument(parsed.doc));
     if (!again.ok) throw new Error(again.errors.join('; '));
-    const render = again.doc.keyframes[0]!.render as { center: string[]; scale: string };
+    const render = again.doc.keyframes[0]!.render as unknown as { center: string[]; scale: string };
     expect(render.center).toEqual(center);
     expect(render.scale).toBe('3.14e-300');
     const spec = keyframeScene(again.doc.keyframes[0]!, { width: 64, height: 36 });

@@ -3,13 +3,21 @@ import { planTiles } from '../../src/renderers/tiles.ts';
 
 function coverage(width: number, height: number, tiles: ReturnType<typeof planTiles>): Uint8Array {
   const hits = new Uint8Array(width * height);
-  for (const t of tiles) for (let y = t.y; y < t.y + t.height; y++) for (let x = t.x; x < t.x + t.width; x++) hits[y * width + x]!++;
+  for (const t of tiles)
+    for (let y = t.y; y < t.y + t.height; y++)
+      for (let x = t.x; x < t.x + t.width; x++) hits[y * width + x]!++;
   return hits;
 }
 
 describe('planTiles', () => {
   it('covers every pixel exactly once', () => {
-    for (const [w, h, cost] of [[1, 1, 1], [640, 360, 1000], [1920, 1080, 100000], [8000, 8000, 20], [7, 3000, 1e6]] as const) {
+    for (const [w, h, cost] of [
+      [1, 1, 1],
+      [640, 360, 1000],
+      [1920, 1080, 100000],
+      [8000, 8000, 20],
+      [7, 3000, 1e6],
+    ] as const) {
       const tiles = planTiles(w, h, cost, { maxSide: 4096 });
       expect(coverage(w, h, tiles).every((n) => n === 1)).toBe(true);
     }

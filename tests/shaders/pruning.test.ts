@@ -30,6 +30,7 @@ describe('shader pruning', () => {
     expect(julia.chunks).toEqual([
       'common/header',
       'complex/math',
+      'fractal/escape_loop',
       'fractal/julia',
       'coloring/palette',
       'coloring/smooth',

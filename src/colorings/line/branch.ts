@@ -23,6 +23,9 @@ export const branch: ColoringPlugin<typeof branchSchema> = {
   needs: [],
   lineStyle: (p) => {
     const table = paletteTable(p.palette);
-    return { background: packHex(p.background), color: (_level, index) => table(p.offset + index * p.spread) };
+    return {
+      background: packHex(p.background),
+      color: (_level, index) => table(p.offset + index * p.spread),
+    };
   },
 };

@@ -7,9 +7,9 @@ import { background, packHex, paletteTable } from './lineColor.ts';
 export const gradientSchema = z.strictObject({
   type: z.literal('gradient'),
   palette: paletteName.default('ocean'),
-  /** palette cycles from one end of the curve to the other */
-  cycles: num(0, 1000).default(1),
-  offset: num(0, 1).default(0),
+  /** palette cycles from one end of the curve to the other (the default skips the palette's darkest stop) */
+  cycles: num(0, 1000).default(0.6),
+  offset: num(0, 1).default(0.2),
   background,
 });
 
@@ -23,6 +23,9 @@ export const gradient: ColoringPlugin<typeof gradientSchema> = {
   needs: [],
   lineStyle: (p) => {
     const table = paletteTable(p.palette, 1024);
-    return { background: packHex(p.background), color: (_level, _index, t) => table(p.offset + t * p.cycles) };
+    return {
+      background: packHex(p.background),
+      color: (_level, _index, t) => table(p.offset + t * p.cycles),
+    };
   },
 };

@@ -29,7 +29,12 @@ export const julia: EscapeFractalPlugin<typeof juliaSchema> = {
     const integer = Number.isInteger(p.power);
     return {
       chunks: ['complex/math', 'fractal/julia'],
-      defines: { F_POWER: integer ? p.power : 0, F_PERIODICITY: p.periodicity },
+      defines: {
+        F_POWER: integer ? p.power : 0,
+        F_PERIODICITY: p.periodicity,
+        // Four steps per loop pass, unless an orbit trap needs every step's value.
+        F_UNROLL: !ctx.needs.includes('trap'),
+      },
       slots: orbitShaderSlots(ctx.needs),
       uniforms: {
         f_c: p.c,

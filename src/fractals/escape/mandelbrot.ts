@@ -48,6 +48,8 @@ export const mandelbrot: EscapeFractalPlugin<typeof mandelbrotSchema> = {
       // An orbit trap needs the interior orbits too, so the shortcut is off then.
       F_INTERIOR_CHECK: p.interiorCheck && p.power === 2 && !ctx.needs.includes('trap'),
       F_PERIODICITY: p.periodicity,
+      // Four steps per loop pass, unless an orbit trap needs every step's value.
+      F_UNROLL: !ctx.needs.includes('trap'),
     },
     slots: orbitShaderSlots(ctx.needs),
     uniforms: {

@@ -4,23 +4,35 @@ import type { LineFractalPlugin } from '../../plugins/types.ts';
 import { depthField } from './fields.ts';
 import type { LineSink, LineView } from './primitives.ts';
 
-export const apollonianSchema = z.strictObject({
-  type: z.literal('apollonian'),
-  /** radii of the three mutually tangent starting circles (only their ratios matter: the gasket is fitted) */
-  radii: z.tuple([num(0, 1e6, { exclusiveMin: true }), num(0, 1e6, { exclusiveMin: true }), num(0, 1e6, { exclusiveMin: true })], {
-    error: 'expected three radii',
-  }).default([1, 1, 1]),
-  depth: depthField(64),
-}).superRefine((p, ctx) => {
-  const [k1, k2, k3] = p.radii.map((r) => 1 / r) as [number, number, number];
-  if (enclosingCurvature(k1, k2, k3) > -1e-6 * Math.max(k1, k2, k3)) {
-    ctx.addIssue({
-      code: 'custom',
-      path: ['radii'],
-      message: 'expected radii whose circles fit inside a fourth one (one radius is too small for the other two)',
-    });
-  }
-});
+export const apollonianSchema = z
+  .strictObject({
+    type: z.literal('apollonian'),
+    /** radii of the three mutually tangent starting circles (only their ratios matter: the gasket is fitted) */
+    radii: z
+      .tuple(
+        [
+          num(0, 1e6, { exclusiveMin: true }),
+          num(0, 1e6, { exclusiveMin: true }),
+          num(0, 1e6, { exclusiveMin: true }),
+        ],
+        {
+          error: 'expected three radii',
+        },
+      )
+      .default([1, 1, 1]),
+    depth: depthField(64),
+  })
+  .superRefine((p, ctx) => {
+    const [k1, k2, k3] = p.radii.map((r) => 1 / r) as [number, number, number];
+    if (enclosingCurvature(k1, k2, k3) > -1e-6 * Math.max(k1, k2, k3)) {
+      ctx.addIssue({
+        code: 'custom',
+        path: ['radii'],
+        message:
+          'expected radii whose circles fit inside a fourth one (one radius is too small for the other two)',
+      });
+    }
+  });
 export type ApollonianParams = z.output<typeof apollonianSchema>;
 
 /** A circle as signed curvature k (negative: the enclosing circle) and k times its center. */
@@ -47,12 +59,19 @@ export function apollonianRoots(radii: readonly [number, number, number]): [Circ
   const [r1, r2, r3] = radii;
   const x3 = ((r1 + r3) ** 2 + (r1 + r2) ** 2 - (r2 + r3) ** 2) / (2 * (r1 + r2));
   const y3 = Math.sqrt(Math.max(0, (r1 + r3) ** 2 - x3 * x3));
-  const zs: [number, number][] = [[0, 0], [r1 + r2, 0], [x3, y3]];
+  const zs: [number, number][] = [
+    [0, 0],
+    [r1 + r2, 0],
+    [x3, y3],
+  ];
   const ks = [1 / r1, 1 / r2, 1 / r3];
   const [k1, k2, k3] = ks as [number, number, number];
   const k4 = enclosingCurvature(k1, k2, k3);
   // Complex Descartes: k4 z4 = Σ kᵢzᵢ ± 2√(k1k2 z1z2 + k2k3 z2z3 + k3k1 z3z1); pick the sign that is tangent.
-  const mul = (a: [number, number], b: [number, number]): [number, number] => [a[0] * b[0] - a[1] * b[1], a[0] * b[1] + a[1] * b[0]];
+  const mul = (a: [number, number], b: [number, number]): [number, number] => [
+    a[0] * b[0] - a[1] * b[1],
+    a[0] * b[1] + a[1] * b[0],
+  ];
   const [z1, z2, z3] = zs as [[number, number], [number, number], [number, number]];
   const p12 = mul(z1, z2);
   const p23 = mul(z2, z3);
@@ -68,19 +87,32 @@ export function apollonianRoots(radii: readonly [number, number, number]): [Circ
   let bestError = Infinity;
   for (const sign of [1, -1]) {
     const c: Circle = { k: k4, kx: sumX + sign * 2 * sr, ky: sumY + sign * 2 * si };
-    const error = ks.reduce((e, k, i) => e + tangencyError(c, { k, kx: k * zs[i]![0], ky: k * zs[i]![1] }), 0);
+    const error = ks.reduce(
+      (e, k, i) => e + tangencyError(c, { k, kx: k * zs[i]![0], ky: k * zs[i]![1] }),
+      0,
+    );
     if (error < bestError) {
       bestError = error;
       best = c;
     }
   }
-  const circles = [...ks.map((k, i) => ({ k, kx: k * zs[i]![0], ky: k * zs[i]![1] })), best] as [Circle, Circle, Circle, Circle];
+  const circles = [...ks.map((k, i) => ({ k, kx: k * zs[i]![0], ky: k * zs[i]![1] })), best] as [
+    Circle,
+    Circle,
+    Circle,
+    Circle,
+  ];
   // Fit: the enclosing circle becomes a circle of FIT_RADIUS about the origin (the schema ensures k4 < 0).
   const cx = best.kx / best.k;
   const cy = best.ky / best.k;
   const radius = -1 / best.k;
   const s = FIT_RADIUS / radius;
-  return circles.map((c) => ({ k: c.k / s, kx: c.kx - c.k * cx, ky: c.ky - c.k * cy })) as [Circle, Circle, Circle, Circle];
+  return circles.map((c) => ({ k: c.k / s, kx: c.kx - c.k * cx, ky: c.ky - c.k * cy })) as [
+    Circle,
+    Circle,
+    Circle,
+    Circle,
+  ];
 }
 
 function tangencyError(a: Circle, b: Circle): number {
@@ -93,7 +125,11 @@ function tangencyError(a: Circle, b: Circle): number {
 
 /** Reflection of `d` in the other three: the other circle tangent to a, b and c (k' = 2(ka + kb + kc) − kd). */
 export function reflect(a: Circle, b: Circle, c: Circle, d: Circle): Circle {
-  return { k: 2 * (a.k + b.k + c.k) - d.k, kx: 2 * (a.kx + b.kx + c.kx) - d.kx, ky: 2 * (a.ky + b.ky + c.ky) - d.ky };
+  return {
+    k: 2 * (a.k + b.k + c.k) - d.k,
+    kx: 2 * (a.kx + b.kx + c.kx) - d.kx,
+    ky: 2 * (a.ky + b.ky + c.ky) - d.ky,
+  };
 }
 
 /** Circle in view units. */
@@ -122,7 +158,11 @@ function gapVisible(view: LineView, a: Circle, b: Circle, c: Circle): boolean {
   let minY = Math.min(...pts.map((p) => p[1]));
   let maxY = Math.max(...pts.map((p) => p[1]));
   let bulge = 0;
-  for (const [circle, p, q] of [[a, pts[0]!, pts[2]!], [b, pts[0]!, pts[1]!], [c, pts[1]!, pts[2]!]] as const) {
+  for (const [circle, p, q] of [
+    [a, pts[0]!, pts[2]!],
+    [b, pts[0]!, pts[1]!],
+    [c, pts[1]!, pts[2]!],
+  ] as const) {
     if (circle.k >= 0) continue;
     // An enclosing circle's arc bows away from the gap by its sagitta over the chord between its two corners.
     const r = -1 / circle.k;
@@ -144,7 +184,17 @@ function emit(f: GasketFrame, c: Circle, depth: number, branch: number, t: numbe
 }
 
 /** The circle `n` in the gap of a, b, c, then the three gaps it leaves (each with its own next circle). */
-function gap(f: GasketFrame, a: Circle, b: Circle, c: Circle, n: Circle, depth: number, branch: number, t0: number, t1: number): void {
+function gap(
+  f: GasketFrame,
+  a: Circle,
+  b: Circle,
+  c: Circle,
+  n: Circle,
+  depth: number,
+  branch: number,
+  t0: number,
+  t1: number,
+): void {
   if (!gapVisible(f.view, a, b, c)) return;
   emit(f, n, depth, branch, 0.5 * (t0 + t1));
   if (depth >= f.maxDepth || 1 / n.k < f.view.minSize) return;
@@ -157,7 +207,8 @@ function gap(f: GasketFrame, a: Circle, b: Circle, c: Circle, n: Circle, depth: 
 export const apollonian: LineFractalPlugin<typeof apollonianSchema> = {
   id: 'apollonian',
   label: 'Apollonian gasket',
-  description: 'Three tangent circles, the circles tangent to them (Descartes’ theorem), and so on in every gap.',
+  description:
+    'Three tangent circles, the circles tangent to them (Descartes’ theorem), and so on in every gap.',
   schema: apollonianSchema,
   interpolation: { radii: 'linear', depth: 'step' },
   kind: 'line',

@@ -41,9 +41,24 @@ interface CantorFrame {
 }
 
 /** Bar from (x, y) (its top left) along e, in view units. */
-function bar(f: CantorFrame, x: number, y: number, ex: number, ey: number, depth: number, branch: number, t: number): void {
+function bar(
+  f: CantorFrame,
+  x: number,
+  y: number,
+  ex: number,
+  ey: number,
+  depth: number,
+  branch: number,
+  t: number,
+): void {
   if (f.tx === 0 && f.ty === 0) f.sink.segment(x, y, x + ex, y + ey, depth, branch, t);
-  else f.sink.polygon([x, y, x + ex, y + ey, x + ex + f.tx, y + ey + f.ty, x + f.tx, y + f.ty], depth, branch, t);
+  else
+    f.sink.polygon(
+      [x, y, x + ex, y + ey, x + ex + f.tx, y + ey + f.ty, x + f.tx, y + f.ty],
+      depth,
+      branch,
+      t,
+    );
 }
 
 function cantorBar(
@@ -72,12 +87,23 @@ function cantorBar(
   if (length <= f.threshold) return;
   if (length < f.view.minSize) {
     // Under half a pixel, all the dust below lies within this bar's width: one bar per row stands for it.
-    for (let row = 1; row <= rowsBelow; row++) bar(f, x + row * f.gx, y + row * f.gy, ex, ey, depth + row, branch, t);
+    for (let row = 1; row <= rowsBelow; row++)
+      bar(f, x + row * f.gx, y + row * f.gy, ex, ey, depth + row, branch, t);
     return;
   }
   const q = (t1 - t0) / f.parts.length;
   f.parts.forEach((part, k) => {
-    cantorBar(f, x + (part * ex) / d + f.gx, y + (part * ey) / d + f.gy, ex / d, ey / d, depth + 1, k, t0 + k * q, t0 + (k + 1) * q);
+    cantorBar(
+      f,
+      x + (part * ex) / d + f.gx,
+      y + (part * ey) / d + f.gy,
+      ex / d,
+      ey / d,
+      depth + 1,
+      k,
+      t0 + k * q,
+      t0 + (k + 1) * q,
+    );
   });
   if (f.p.fillGaps) {
     for (let part = 0; part < d; part++) {
@@ -96,7 +122,8 @@ function cantorBar(
 export const cantor: LineFractalPlugin<typeof cantorSchema> = {
   id: 'cantor',
   label: 'Cantor set',
-  description: 'A bar, and below it the parts of it kept after removing the middle (of denominator parts), again.',
+  description:
+    'A bar, and below it the parts of it kept after removing the middle (of denominator parts), again.',
   schema: cantorSchema,
   interpolation: {
     denominator: 'step',

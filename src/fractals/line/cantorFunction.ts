@@ -52,7 +52,14 @@ function staircase(
     if (parts.includes(part)) {
       staircase(view, sink, rule, sx, sy, ex / d, ey / d, fx / m, fy / m, depth + 1, kept, ta, tb);
       kept++;
-    } else if (view.visible(Math.min(sx, sx + ex / d), Math.min(sy, sy + ey / d), Math.max(sx, sx + ex / d), Math.max(sy, sy + ey / d))) {
+    } else if (
+      view.visible(
+        Math.min(sx, sx + ex / d),
+        Math.min(sy, sy + ey / d),
+        Math.max(sx, sx + ex / d),
+        Math.max(sy, sy + ey / d),
+      )
+    ) {
       sink.segment(sx, sy, sx + ex / d, sy + ey / d, depth, part, 0.5 * (ta + tb));
     }
   }
@@ -61,7 +68,8 @@ function staircase(
 export const cantorFunction: LineFractalPlugin<typeof cantorFunctionSchema> = {
   id: 'cantorFunction',
   label: 'Cantor function',
-  description: 'The devil’s staircase: rises only on the Cantor set, yet climbs from 0 to 1; its length tends to 2.',
+  description:
+    'The devil’s staircase: rises only on the Cantor set, yet climbs from 0 to 1; its length tends to 2.',
   schema: cantorFunctionSchema,
   interpolation: { denominator: 'step', keep: 'step', depth: 'step' },
   kind: 'line',

@@ -40,7 +40,8 @@ export function chaosGameVertices(n: number): [number, number][] {
 export const chaosGame: LineFractalPlugin<typeof chaosGameSchema> = {
   id: 'chaosGame',
   label: 'Chaos game',
-  description: 'Jump a fraction of the way toward a random vertex of a polygon, again and again, and plot where you land.',
+  description:
+    'Jump a fraction of the way toward a random vertex of a polygon, again and again, and plot where you land.',
   schema: chaosGameSchema,
   interpolation: { n: 'step', ratio: 'linear', points: 'step', seed: 'step' },
   kind: 'line',
@@ -57,7 +58,8 @@ export const chaosGame: LineFractalPlugin<typeof chaosGameSchema> = {
       const [vx, vy] = vertices[k]!;
       x += (vx - x) * p.ratio;
       y += (vy - y) * p.ratio;
-      if (i >= 0 && x >= left - 1 && x <= right + 1 && y >= bottom - 1 && y <= top + 1) sink.dot(x, y, 0, k, i / p.points);
+      if (i >= 0 && x >= left - 1 && x <= right + 1 && y >= bottom - 1 && y <= top + 1)
+        sink.dot(x, y, 0, k, i / p.points);
     }
   },
 };

@@ -15,15 +15,23 @@ export const cantorRule = {
 };
 
 /** Message-bearing check that `keep` fits `denominator`, for `.superRefine` on a Cantor-like schema. */
-export function checkKeep(value: { denominator: number; keep: readonly number[] }, ctx: z.RefinementCtx): void {
+export function checkKeep(
+  value: { denominator: number; keep: readonly number[] },
+  ctx: z.RefinementCtx,
+): void {
   const { denominator, keep } = value;
-  if (keep.length === 0) ctx.addIssue({ code: 'custom', path: ['keep'], message: 'expected at least one part to keep' });
+  if (keep.length === 0)
+    ctx.addIssue({ code: 'custom', path: ['keep'], message: 'expected at least one part to keep' });
   if (keep.length >= denominator && new Set(keep).size >= denominator) {
     ctx.addIssue({ code: 'custom', path: ['keep'], message: 'expected to remove at least one part' });
   }
   keep.forEach((k, i) => {
     if (k >= denominator) {
-      ctx.addIssue({ code: 'custom', path: ['keep', i], message: `expected an index below the denominator ${denominator}` });
+      ctx.addIssue({
+        code: 'custom',
+        path: ['keep', i],
+        message: `expected an index below the denominator ${denominator}`,
+      });
     } else if (keep.indexOf(k) !== i) {
       ctx.addIssue({ code: 'custom', path: ['keep', i], message: `part ${k} is listed twice` });
     }

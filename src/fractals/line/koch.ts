@@ -69,7 +69,8 @@ export function kochEdges(variant: KochParams['variant']): [number, number, numb
 export const koch: LineFractalPlugin<typeof kochSchema> = {
   id: 'koch',
   label: 'Koch curve',
-  description: 'Von Koch’s curve (1904): every segment grows a triangle on its middle third; three make the snowflake.',
+  description:
+    'Von Koch’s curve (1904): every segment grows a triangle on its middle third; three make the snowflake.',
   schema: kochSchema,
   interpolation: { variant: 'step', depth: 'step' },
   kind: 'line',

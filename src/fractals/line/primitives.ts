@@ -10,7 +10,16 @@
  */
 export interface LineSink {
   /** A stroked segment; `width` in pixels overrides the method's line width (tree branches). */
-  segment(x0: number, y0: number, x1: number, y1: number, depth: number, branch: number, t: number, width?: number): void;
+  segment(
+    x0: number,
+    y0: number,
+    x1: number,
+    y1: number,
+    depth: number,
+    branch: number,
+    t: number,
+    width?: number,
+  ): void;
   /** A filled polygon, flat [x0, y0, x1, y1, ...]; `rgb` (0xRRGGBB) overrides the coloring (Cantor gaps). */
   polygon(points: readonly number[], depth: number, branch: number, t: number, rgb?: number): void;
   /** A stroked circle. */

@@ -48,7 +48,21 @@ function carpet(
       if (i === 1 && j === 1) continue;
       const sx = ox + (i * ex + j * fx) / 3;
       const sy = oy + (i * ey + j * fy) / 3;
-      carpet(view, sink, maxDepth, sx, sy, ex / 3, ey / 3, fx / 3, fy / 3, depth + 1, k, t0 + k * q, t0 + (k + 1) * q);
+      carpet(
+        view,
+        sink,
+        maxDepth,
+        sx,
+        sy,
+        ex / 3,
+        ey / 3,
+        fx / 3,
+        fy / 3,
+        depth + 1,
+        k,
+        t0 + k * q,
+        t0 + (k + 1) * q,
+      );
       k++;
     }
   }
@@ -57,7 +71,8 @@ function carpet(
 export const sierpinskiCarpet: LineFractalPlugin<typeof sierpinskiCarpetSchema> = {
   id: 'sierpinskiCarpet',
   label: 'Sierpiński carpet',
-  description: 'The Cantor set in two dimensions: a square in nine, the middle removed, again in the eight left.',
+  description:
+    'The Cantor set in two dimensions: a square in nine, the middle removed, again in the eight left.',
   schema: sierpinskiCarpetSchema,
   interpolation: { depth: 'step' },
   kind: 'line',

@@ -26,7 +26,8 @@ function triangle(
   t1: number,
 ): void {
   const [ax, ay, bx, by, cx, cy] = pts;
-  if (!view.visible(Math.min(ax, bx, cx), Math.min(ay, by, cy), Math.max(ax, bx, cx), Math.max(ay, by, cy))) return;
+  if (!view.visible(Math.min(ax, bx, cx), Math.min(ay, by, cy), Math.max(ax, bx, cx), Math.max(ay, by, cy)))
+    return;
   if (depth >= maxDepth || 0.5 * Math.hypot(bx - ax, by - ay) < view.minSize) {
     sink.polygon(pts, depth, branch, 0.5 * (t0 + t1));
     return;
@@ -51,7 +52,7 @@ export const sierpinskiTriangle: LineFractalPlugin<typeof sierpinskiTriangleSche
   interpolation: { depth: 'step' },
   kind: 'line',
   methods: ['draw'],
-  defaultColoring: 'branch',
+  defaultColoring: 'gradient',
   draw(p, view, sink) {
     const h = (TRIANGLE_SIDE * Math.sqrt(3)) / 2;
     const a = view.toView(-TRIANGLE_SIDE / 2, -h / 2);

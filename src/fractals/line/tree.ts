@@ -125,7 +125,8 @@ function children(
 export const tree: LineFractalPlugin<typeof treeSchema> = {
   id: 'tree',
   label: 'Tree',
-  description: 'A branch splitting into smaller branches at an angle; three at 120° halving make a Sierpiński triangle.',
+  description:
+    'A branch splitting into smaller branches at an angle; three at 120° halving make a Sierpiński triangle.',
   schema: treeSchema,
   interpolation: {
     branches: 'step',

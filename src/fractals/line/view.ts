@@ -98,7 +98,12 @@ export function createLineView(
     visible: (minX, minY, maxX, maxY) =>
       maxX >= left - margin && minX <= right + margin && maxY >= bottom - margin && minY <= top + margin,
     worldBounds() {
-      const corners = [toWorld(left, bottom), toWorld(right, bottom), toWorld(left, top), toWorld(right, top)];
+      const corners = [
+        toWorld(left, bottom),
+        toWorld(right, bottom),
+        toWorld(left, top),
+        toWorld(right, top),
+      ];
       const xs = corners.map((c) => c[0]);
       const ys = corners.map((c) => c[1]);
       return { minX: Math.min(...xs), minY: Math.min(...ys), maxX: Math.max(...xs), maxY: Math.max(...ys) };

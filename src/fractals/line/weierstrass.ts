@@ -43,7 +43,9 @@ export const weierstrass: LineFractalPlugin<typeof weierstrassSchema> = {
   notices(p) {
     const notes: string[] = [];
     if (!(p.a > 0 && p.a < 1)) {
-      notes.push(`Weierstrass: a = ${p.a} is outside 0 < a < 1, so the series does not converge as the terms grow.`);
+      notes.push(
+        `Weierstrass: a = ${p.a} is outside 0 < a < 1, so the series does not converge as the terms grow.`,
+      );
     }
     if (p.a * p.b < WEIERSTRASS_BOUND) {
       notes.push(

@@ -126,10 +126,26 @@ export class DrawingBuilder implements LineSink {
     this.#maxY = view.top - view.bottom + pad;
   }
 
-  segment(x0: number, y0: number, x1: number, y1: number, depth: number, branch: number, t: number, width?: number): void {
+  segment(
+    x0: number,
+    y0: number,
+    x1: number,
+    y1: number,
+    depth: number,
+    branch: number,
+    t: number,
+    width?: number,
+  ): void {
     const v = this.#view;
     const w = quantizeWidth(Math.max(this.#lineWidth, width ?? 0));
-    this.#addSegment(x0 - v.left, v.top - y0, x1 - v.left, v.top - y1, this.#style.color(depth, branch, t), w);
+    this.#addSegment(
+      x0 - v.left,
+      v.top - y0,
+      x1 - v.left,
+      v.top - y1,
+      this.#style.color(depth, branch, t),
+      w,
+    );
   }
 
   polygon(points: readonly number[], depth: number, branch: number, t: number, rgb?: number): void {
@@ -168,8 +184,15 @@ export class DrawingBuilder implements LineSink {
     const cy = v.top - y;
     const color = this.#style.color(depth, branch, t);
     // A view wholly inside the circle shows none of it.
-    const far = Math.max(Math.hypot(cx - this.#minX, cy - this.#minY), Math.hypot(cx - this.#maxX, cy - this.#minY));
-    const farther = Math.max(far, Math.hypot(cx - this.#minX, cy - this.#maxY), Math.hypot(cx - this.#maxX, cy - this.#maxY));
+    const far = Math.max(
+      Math.hypot(cx - this.#minX, cy - this.#minY),
+      Math.hypot(cx - this.#maxX, cy - this.#minY),
+    );
+    const farther = Math.max(
+      far,
+      Math.hypot(cx - this.#minX, cy - this.#maxY),
+      Math.hypot(cx - this.#maxX, cy - this.#maxY),
+    );
     if (farther < r) return;
     if (r > ARC_AS_POLYLINE) {
       this.#arcPolyline(cx, cy, r, color);
@@ -192,8 +215,16 @@ export class DrawingBuilder implements LineSink {
       height: this.#view.top - this.#view.bottom,
       background: this.#style.background,
       lineWidth: this.#lineWidth,
-      fills: [...this.#fills.values()].map((b) => ({ rgb: b.rgb, points: b.values.view(), counts: b.counts })),
-      strokes: [...this.#strokes.values()].map((b) => ({ rgb: b.rgb, width: b.width, segments: b.values.view() })),
+      fills: [...this.#fills.values()].map((b) => ({
+        rgb: b.rgb,
+        points: b.values.view(),
+        counts: b.counts,
+      })),
+      strokes: [...this.#strokes.values()].map((b) => ({
+        rgb: b.rgb,
+        width: b.width,
+        segments: b.values.view(),
+      })),
       circles: [...this.#circles.values()].map((b) => ({ rgb: b.rgb, values: b.values.view() })),
       dots: [...this.#dots.values()].map((b) => ({ rgb: b.rgb, values: b.values.view() })),
       counts: { ...this.#counts },
@@ -206,7 +237,14 @@ export class DrawingBuilder implements LineSink {
     const maxX = this.#maxX;
     const maxY = this.#maxY;
     const inside =
-      x0 >= minX && x0 <= maxX && y0 >= minY && y0 <= maxY && x1 >= minX && x1 <= maxX && y1 >= minY && y1 <= maxY;
+      x0 >= minX &&
+      x0 <= maxX &&
+      y0 >= minY &&
+      y0 <= maxY &&
+      x1 >= minX &&
+      x1 <= maxX &&
+      y1 >= minY &&
+      y1 <= maxY;
     const key = rgb + 0x1000000 * Math.round(width * 4);
     let batch = this.#lastStroke;
     if (key !== this.#lastKey || !batch) {
@@ -273,7 +311,16 @@ export function clipSegment(
   maxX: number,
   maxY: number,
 ): [number, number, number, number] | null {
-  if (x0 >= minX && x0 <= maxX && y0 >= minY && y0 <= maxY && x1 >= minX && x1 <= maxX && y1 >= minY && y1 <= maxY) {
+  if (
+    x0 >= minX &&
+    x0 <= maxX &&
+    y0 >= minY &&
+    y0 <= maxY &&
+    x1 >= minX &&
+    x1 <= maxX &&
+    y1 >= minY &&
+    y1 <= maxY
+  ) {
     return [x0, y0, x1, y1];
   }
   const dx = x1 - x0;
@@ -304,7 +351,13 @@ export function clipSegment(
 }
 
 /** Sutherland–Hodgman: a polygon (flat points) clipped to the rectangle; unchanged when wholly inside. */
-export function clipPolygon(points: number[], minX: number, minY: number, maxX: number, maxY: number): number[] {
+export function clipPolygon(
+  points: number[],
+  minX: number,
+  minY: number,
+  maxX: number,
+  maxY: number,
+): number[] {
   let inside = true;
   for (let i = 0; i < points.length; i += 2) {
     const x = points[i]!;

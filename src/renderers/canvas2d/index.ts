@@ -19,7 +19,10 @@ function context(canvas: HTMLCanvasElement | OffscreenCanvas): Context2D {
 }
 
 /** Draws the scene into the canvas (resized to the scene's size when it differs). */
-export async function renderDrawing(spec: SceneSpec, canvas: HTMLCanvasElement | OffscreenCanvas): Promise<{ ms: number }> {
+export async function renderDrawing(
+  spec: SceneSpec,
+  canvas: HTMLCanvasElement | OffscreenCanvas,
+): Promise<{ ms: number }> {
   const start = performance.now();
   if (canvas.width !== spec.width) canvas.width = spec.width;
   if (canvas.height !== spec.height) canvas.height = spec.height;

@@ -9,7 +9,8 @@ import { DrawingBuilder, type Drawing } from './drawing.ts';
  */
 export function sceneDrawing(spec: SceneSpec, opts: LineViewOptions = {}): Drawing {
   const { fractal, coloring } = spec;
-  if (fractal.kind !== 'line') throw new Error(`render method draw needs a line fractal; ${fractal.id} is ${fractal.kind}`);
+  if (fractal.kind !== 'line')
+    throw new Error(`render method draw needs a line fractal; ${fractal.id} is ${fractal.kind}`);
   if (!coloring.lineStyle) throw new Error(`coloring ${coloring.id} does not color line fractals`);
   const render = drawSchema.parse(spec.keyframe.render);
   const style = coloring.lineStyle(coloring.schema.parse(spec.keyframe.shader));

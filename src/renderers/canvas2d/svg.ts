@@ -19,7 +19,8 @@ export function drawingToSvg(drawing: Drawing): string {
     let k = 0;
     for (const count of batch.counts) {
       d.push(`M${n(batch.points[k]!)} ${n(batch.points[k + 1]!)}`);
-      for (let i = 1; i < count; i++) d.push(`L${n(batch.points[k + 2 * i]!)} ${n(batch.points[k + 2 * i + 1]!)}`);
+      for (let i = 1; i < count; i++)
+        d.push(`L${n(batch.points[k + 2 * i]!)} ${n(batch.points[k + 2 * i + 1]!)}`);
       d.push('Z');
       k += 2 * count;
     }
@@ -44,7 +45,8 @@ export function drawingToSvg(drawing: Drawing): string {
   for (const batch of drawing.circles) {
     out.push(`<g fill="none" stroke="${cssColor(batch.rgb)}" stroke-width="${drawing.lineWidth}">`);
     const v = batch.values;
-    for (let i = 0; i < v.length; i += 3) out.push(`<circle cx="${n(v[i]!)}" cy="${n(v[i + 1]!)}" r="${n(v[i + 2]!)}"/>`);
+    for (let i = 0; i < v.length; i += 3)
+      out.push(`<circle cx="${n(v[i]!)}" cy="${n(v[i + 1]!)}" r="${n(v[i + 2]!)}"/>`);
     out.push('</g>');
   }
   for (const batch of drawing.dots) {

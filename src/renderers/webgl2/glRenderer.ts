@@ -66,7 +66,9 @@ export class GLRenderer {
     this.three.debug.checkShaderErrors = true;
     this.three.debug.onShaderError = (gl, program, vs, fs) => {
       this.#shaderError =
-        (gl.getShaderInfoLog(fs) || '') + (gl.getShaderInfoLog(vs) || '') + (gl.getProgramInfoLog(program) || '');
+        (gl.getShaderInfoLog(fs) || '') +
+        (gl.getShaderInfoLog(vs) || '') +
+        (gl.getProgramInfoLog(program) || '');
     };
     const geometry = new THREE.BufferGeometry();
     geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array([-1, -1, 3, -1, -1, 3]), 2));
@@ -115,22 +117,38 @@ export class GLRenderer {
     if (size.x !== spec.width || size.y !== spec.height) this.three.setSize(spec.width, spec.height, false);
     this.three.setRenderTarget(null);
     this.three.setViewport(0, 0, spec.width, spec.height);
-    const tiles = planTiles(spec.width, spec.height, Math.max(1, spec.iterations), { budget: opts.tileBudget, maxSide: 4096 });
+    const tiles = planTiles(spec.width, spec.height, Math.max(1, spec.iterations), {
+      budget: opts.tileBudget,
+      maxSide: 4096,
+    });
     const start = performance.now();
     const compileMs = this.#prepare(program, spec);
     this.three.setScissorTest(true);
+    // Each tile is its own draw (what a watchdog times); up to two are in flight so the GPU never waits
+    // for the page, and fences tell when they finish without a stalling readPixels.
+    const fences: (WebGLSync | null)[] = [];
     try {
       for (let k = 0; k < tiles.length; k++) {
         if (opts.signal?.aborted) throw new RenderAborted();
         const tile = tiles[k]!;
+        // Set again each tile: another render may have run while this one waited on its fence.
+        this.three.setRenderTarget(null);
+        this.three.setViewport(0, 0, spec.width, spec.height);
+        this.three.setScissorTest(true);
         this.three.setScissor(tile.x, tile.y, tile.width, tile.height);
         this.#draw(program, spec, { x: 0, y: 0 });
-        this.#sync();
-        opts.onProgress?.(k + 1, tiles.length);
-        if (k + 1 < tiles.length) await yieldToBrowser();
+        fences.push(this.#fence());
+        if (k >= 1) {
+          await this.#waitFence(fences[k - 1]!);
+          opts.onProgress?.(k, tiles.length);
+        }
       }
+      await this.#waitFence(fences[fences.length - 1]!);
+      opts.onProgress?.(tiles.length, tiles.length);
     } finally {
       this.three.setScissorTest(false);
+      const gl = this.three.getContext() as WebGL2RenderingContext;
+      for (const fence of fences) if (fence) gl.deleteSync(fence);
     }
     return { ms: performance.now() - start, compileMs, tiles: tiles.length };
   }
@@ -147,7 +165,10 @@ export class GLRenderer {
   }
 
   /** Raw channels `[count, class, nu, trap]` as float32 RGBA rows from the top. */
-  async renderRaw(spec: SceneSpec, opts: RenderOptions = {}): Promise<{ pixels: Float32Array; stats: RenderStats }> {
+  async renderRaw(
+    spec: SceneSpec,
+    opts: RenderOptions = {},
+  ): Promise<{ pixels: Float32Array; stats: RenderStats }> {
     const out = await this.#renderOffscreen(spec, 'raw', THREE.FloatType, opts);
     return out as { pixels: Float32Array; stats: RenderStats };
   }
@@ -170,7 +191,10 @@ export class GLRenderer {
     const program = GLRenderer.program(spec, output);
     const float = type === THREE.FloatType;
     const maxSide = Math.min(this.maxTextureSize, 4096);
-    const tiles = planTiles(spec.width, spec.height, Math.max(1, spec.iterations), { budget: opts.tileBudget, maxSide });
+    const tiles = planTiles(spec.width, spec.height, Math.max(1, spec.iterations), {
+      budget: opts.tileBudget,
+      maxSide,
+    });
     const tileW = Math.max(...tiles.map((t) => t.width));
     const tileH = Math.max(...tiles.map((t) => t.height));
     const target = new THREE.WebGLRenderTarget(tileW, tileH, {
@@ -183,7 +207,11 @@ export class GLRenderer {
       generateMipmaps: false,
     });
     const keep = !opts.onTile;
-    const all = keep ? (float ? new Float32Array(spec.width * spec.height * 4) : new Uint8Array(spec.width * spec.height * 4)) : undefined;
+    const all = keep
+      ? float
+        ? new Float32Array(spec.width * spec.height * 4)
+        : new Uint8Array(spec.width * spec.height * 4)
+      : undefined;
     const start = performance.now();
     this.three.setRenderTarget(target);
     try {
@@ -194,13 +222,18 @@ export class GLRenderer {
         this.three.setRenderTarget(target);
         this.three.setViewport(0, 0, tile.width, tile.height);
         this.#draw(program, spec, tile);
-        const data = float ? new Float32Array(tile.width * tile.height * 4) : new Uint8Array(tile.width * tile.height * 4);
+        const data = float
+          ? new Float32Array(tile.width * tile.height * 4)
+          : new Uint8Array(tile.width * tile.height * 4);
         this.three.readRenderTargetPixels(target, 0, 0, tile.width, tile.height, data);
         const flipped = flipRows(data, tile.width, tile.height);
         if (all) {
           const top = spec.height - tile.y - tile.height;
           for (let row = 0; row < tile.height; row++) {
-            all.set(flipped.subarray(row * tile.width * 4, (row + 1) * tile.width * 4), ((top + row) * spec.width + tile.x) * 4);
+            all.set(
+              flipped.subarray(row * tile.width * 4, (row + 1) * tile.width * 4),
+              ((top + row) * spec.width + tile.x) * 4,
+            );
           }
         } else {
           opts.onTile!(tile, flipped as Uint8Array);
@@ -253,7 +286,8 @@ export class GLRenderer {
     let cached = this.#programs.get(program.source);
     if (!cached) {
       const uniforms: Record<string, THREE.IUniform> = {};
-      for (const name of [...Object.keys(program.uniforms), 'u_imageSize', 'u_tileOrigin']) uniforms[name] = { value: 0 };
+      for (const name of [...Object.keys(program.uniforms), 'u_imageSize', 'u_tileOrigin'])
+        uniforms[name] = { value: 0 };
       const material = new THREE.RawShaderMaterial({
         glslVersion: THREE.GLSL3,
         vertexShader: VERTEX,
@@ -278,8 +312,14 @@ export class GLRenderer {
     this.#programs.delete(oldest[0]);
   }
 
-  #setUniforms(material: THREE.RawShaderMaterial, program: AssembledProgram, spec: SceneSpec, origin: { x: number; y: number }): void {
-    for (const [name, value] of Object.entries(program.uniforms)) material.uniforms[name]!.value = uniformValue(value);
+  #setUniforms(
+    material: THREE.RawShaderMaterial,
+    program: AssembledProgram,
+    spec: SceneSpec,
+    origin: { x: number; y: number },
+  ): void {
+    for (const [name, value] of Object.entries(program.uniforms))
+      material.uniforms[name]!.value = uniformValue(value);
     material.uniforms.u_imageSize!.value = new THREE.Vector2(spec.width, spec.height);
     material.uniforms.u_tileOrigin!.value = new THREE.Vector2(origin.x, origin.y);
   }
@@ -289,6 +329,25 @@ export class GLRenderer {
     this.#mesh.material = cached.material;
     this.#setUniforms(cached.material, program, spec, origin);
     this.three.render(this.#scene, this.#camera);
+  }
+
+  #fence(): WebGLSync | null {
+    const gl = this.three.getContext() as WebGL2RenderingContext;
+    const fence = gl.fenceSync(gl.SYNC_GPU_COMMANDS_COMPLETE, 0);
+    gl.flush();
+    return fence;
+  }
+
+  /** Resolves once the GPU passed the fence; WebGL updates fence status between tasks, so it polls. */
+  async #waitFence(fence: WebGLSync | null): Promise<void> {
+    const gl = this.three.getContext() as WebGL2RenderingContext;
+    if (!fence || gl.isContextLost()) return;
+    for (;;) {
+      const status = gl.clientWaitSync(fence, 0, 0);
+      if (status !== gl.TIMEOUT_EXPIRED) return;
+      await yieldToBrowser();
+      if (gl.isContextLost()) return;
+    }
   }
 
   /** Waits for the GPU: a 1-pixel read cannot return before the draws before it finish. */
@@ -314,14 +373,16 @@ export class GLRenderer {
 
 function uniformValue(value: UniformValue): unknown {
   if (typeof value === 'number' || typeof value === 'boolean') return value;
-  if (value.length > 0 && Array.isArray(value[0])) return new Float32Array((value as readonly (readonly number[])[]).flat());
+  if (value.length > 0 && Array.isArray(value[0]))
+    return new Float32Array((value as readonly (readonly number[])[]).flat());
   return Float32Array.from(value as readonly number[]);
 }
 
 function flipRows<T extends Uint8Array | Float32Array>(data: T, width: number, height: number): T {
   const out = new (data.constructor as { new (n: number): T })(data.length);
   const row = width * 4;
-  for (let y = 0; y < height; y++) out.set(data.subarray((height - 1 - y) * row, (height - y) * row), y * row);
+  for (let y = 0; y < height; y++)
+    out.set(data.subarray((height - 1 - y) * row, (height - y) * row), y * row);
   return out;
 }
 

@@ -3,6 +3,13 @@ uniform int f_iterations;
 uniform float f_bailout2;
 uniform float f_logBailout;
 
+#if F_POWER == 2
+#define ESCAPE_STEP(w) (vec2(w.x * w.x - w.y * w.y, 2.0 * w.x * w.y) + c)
+#else
+#define ESCAPE_STEP(w) (cpowi(w, F_POWER) + c)
+#endif
+#define ESCAPE_LOG_POWER log(float(F_POWER))
+
 Channels fractal(vec2 c) {
   Channels ch = Channels(-1.0, 1.0, -1.0, 0.0);
 #if F_INTERIOR_CHECK
@@ -14,31 +21,6 @@ Channels fractal(vec2 c) {
 #endif
   vec2 z = vec2(0.0);
 #slot orbit_init
-#if F_PERIODICITY
-  vec2 saved = z;
-  int since = 0;
-  int window = 8;
-#endif
-  for (int n = 1; n <= f_iterations; n++) {
-#if F_POWER == 2
-    z = vec2(z.x * z.x - z.y * z.y, 2.0 * z.x * z.y) + c;
-#else
-    z = cpowi(z, F_POWER) + c;
-#endif
-    float r2 = dot(z, z);
-#slot orbit_step
-    if (r2 > f_bailout2) {
-      ch.count = float(n);
-      ch.cls = 0.0;
-      ch.nu = float(n) - log(0.5 * log(r2) / f_logBailout) / log(float(F_POWER));
-      return ch;
-    }
-#if F_PERIODICITY
-    // Exact repetition: the float iteration is deterministic, so it cycles forever; the count cannot change.
-    if (z == saved) break;
-    since++;
-    if (since == window) { saved = z; since = 0; window *= 2; }
-#endif
-  }
+#include <fractal/escape_loop>
   return ch;
 }

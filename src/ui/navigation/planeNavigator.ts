@@ -91,7 +91,11 @@ class PlaneNavigator implements Navigator {
   #down(e: PointerEvent): void {
     if (e.pointerType === 'mouse' && e.button !== 0) return;
     this.#ctx.element.focus({ preventScroll: true });
-    this.#ctx.element.setPointerCapture?.(e.pointerId);
+    try {
+      this.#ctx.element.setPointerCapture(e.pointerId);
+    } catch {
+      // a pointer the browser no longer tracks (or a synthetic one): follow it without capture
+    }
     this.#pointers.set(e.pointerId, this.#point(e));
     if (this.#pointers.size > 1) this.#moved = true; // a pinch is never a tap
     if (this.#pointers.size === 1) {
@@ -110,7 +114,8 @@ class PlaneNavigator implements Navigator {
     const anchor = this.#anchor;
     if (!anchor) return;
     const now = [...this.#pointers.values()];
-    if (this.#downAt && Math.hypot(now[0]!.x - this.#downAt.x, now[0]!.y - this.#downAt.y) > TAP_SLOP) this.#moved = true;
+    if (this.#downAt && Math.hypot(now[0]!.x - this.#downAt.x, now[0]!.y - this.#downAt.y) > TAP_SLOP)
+      this.#moved = true;
     if (now.length !== anchor.points.length) return;
     this.#send(anchor.view, gestureBetween(anchor.points, now), `gesture-${this.#gesture}`);
   }
@@ -126,7 +131,11 @@ class PlaneNavigator implements Navigator {
     this.#end();
     if (!tapped) return;
     const last = this.#lastTap;
-    if (last && e.timeStamp - last.time < DOUBLE_TAP_MS && Math.hypot(point.x - last.point.x, point.y - last.point.y) < DOUBLE_TAP_SLOP) {
+    if (
+      last &&
+      e.timeStamp - last.time < DOUBLE_TAP_MS &&
+      Math.hypot(point.x - last.point.x, point.y - last.point.y) < DOUBLE_TAP_SLOP
+    ) {
       this.#lastTap = undefined;
       this.#once({ from: point, to: point, zoom: 2 }, 'double tap');
     } else {
@@ -160,7 +169,10 @@ class PlaneNavigator implements Navigator {
     if (e.ctrlKey || e.metaKey || e.altKey) return;
     const { width, height } = this.#ctx.viewSize();
     const c = { x: width / 2, y: height / 2 };
-    const pan = (dx: number, dy: number): Gesture => ({ from: c, to: { x: c.x - dx * height, y: c.y - dy * height } });
+    const pan = (dx: number, dy: number): Gesture => ({
+      from: c,
+      to: { x: c.x - dx * height, y: c.y - dy * height },
+    });
     let gesture: Gesture | undefined;
     switch (e.key) {
       case 'ArrowLeft':
@@ -243,7 +255,11 @@ class PlaneNavigator implements Navigator {
     const next = applyGesture(view, this.#ctx.viewSize(), gesture);
     if (next === view) return;
     try {
-      this.#ctx.store.dispatch(setView(this.#ctx.keyframeIndex(), next), { history: 'coalesce', coalesceKey: key, origin: this });
+      this.#ctx.store.dispatch(setView(this.#ctx.keyframeIndex(), next), {
+        history: 'coalesce',
+        coalesceKey: key,
+        origin: this,
+      });
     } catch (error) {
       // a view the schema refuses (a scale that underflowed to 0, say) is simply not taken
       console.warn('view change refused', error);

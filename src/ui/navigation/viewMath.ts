@@ -1,4 +1,13 @@
-import { addDec, decFromNumber, formatDec, magnitude, mulDec, parseDec, roundDec, roundSignificant } from '../../document/decimalMath.ts';
+import {
+  addDec,
+  decFromNumber,
+  formatDec,
+  magnitude,
+  mulDec,
+  parseDec,
+  roundDec,
+  roundSignificant,
+} from '../../document/decimalMath.ts';
 
 /** The 2D view of a complex plot or a drawing: decimal-string center and height, rotation in radians. */
 export interface PlaneView {
@@ -78,7 +87,8 @@ export function applyGesture(view: PlaneView, size: ViewportSize, gesture: Gestu
   const nextScale = zoom === 1 ? scale : roundSignificant(mulDec(scale, decFromNumber(1 / zoom)), 17);
   // Center digits finer than 1e-6 of a pixel carry no information; dropping them keeps strings short.
   const quantum = magnitude(nextScale) - Math.ceil(Math.log10(Math.max(1, size.height))) - 6;
-  const move = (c: string, o: number) => formatDec(roundDec(addDec(parseDec(c), mulDec(scale, decFromNumber(o))), quantum));
+  const move = (c: string, o: number) =>
+    formatDec(roundDec(addDec(parseDec(c), mulDec(scale, decFromNumber(o))), quantum));
   return {
     center: [move(view.center[0], offset[0]), move(view.center[1], offset[1])],
     scale: formatDec(nextScale),

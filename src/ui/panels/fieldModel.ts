@@ -6,14 +6,40 @@ import { z } from 'zod';
  * its panel from its schema alone.
  */
 export type FieldModel =
-  | { readonly kind: 'number'; readonly key: string; readonly label: string; readonly integer: boolean; readonly min?: number; readonly max?: number; readonly exclusiveMin?: boolean; readonly optional: boolean }
+  | {
+      readonly kind: 'number';
+      readonly key: string;
+      readonly label: string;
+      readonly integer: boolean;
+      readonly min?: number;
+      readonly max?: number;
+      readonly exclusiveMin?: boolean;
+      readonly optional: boolean;
+    }
   | { readonly kind: 'boolean'; readonly key: string; readonly label: string }
-  | { readonly kind: 'enum'; readonly key: string; readonly label: string; readonly options: readonly string[]; readonly optional: boolean }
+  | {
+      readonly kind: 'enum';
+      readonly key: string;
+      readonly label: string;
+      readonly options: readonly string[];
+      readonly optional: boolean;
+    }
   | { readonly kind: 'color'; readonly key: string; readonly label: string }
   | { readonly kind: 'decimal'; readonly key: string; readonly label: string }
   | { readonly kind: 'text'; readonly key: string; readonly label: string }
-  | { readonly kind: 'tuple'; readonly key: string; readonly label: string; readonly items: readonly FieldModel[]; readonly optional: boolean }
-  | { readonly kind: 'object'; readonly key: string; readonly label: string; readonly fields: readonly FieldModel[] }
+  | {
+      readonly kind: 'tuple';
+      readonly key: string;
+      readonly label: string;
+      readonly items: readonly FieldModel[];
+      readonly optional: boolean;
+    }
+  | {
+      readonly kind: 'object';
+      readonly key: string;
+      readonly label: string;
+      readonly fields: readonly FieldModel[];
+    }
   /** lists of varying length and anything else: JSON text, validated by the schema on the way in */
   | { readonly kind: 'json'; readonly key: string; readonly label: string };
 
@@ -93,8 +119,11 @@ function fieldOf(key: string, label: string, node: JsonNode, optional: boolean):
       case 'array': {
         const items = node.prefixItems;
         if (items && node.items === false && items.length <= 4) {
-          const models = items.map((item, i) => fieldOf(String(i), TUPLE_LABELS[i] ?? String(i), item, false));
-          if (models.every((m) => m.kind === 'number' || m.kind === 'decimal')) return { kind: 'tuple', key, label, items: models, optional };
+          const models = items.map((item, i) =>
+            fieldOf(String(i), TUPLE_LABELS[i] ?? String(i), item, false),
+          );
+          if (models.every((m) => m.kind === 'number' || m.kind === 'decimal'))
+            return { kind: 'tuple', key, label, items: models, optional };
         }
         return { kind: 'json', key, label };
       }
@@ -116,8 +145,10 @@ export function sliderScale(field: Extract<FieldModel, { kind: 'number' }>): Sli
   if (min === undefined || max === undefined || !(max > min)) return undefined;
   const round = (v: number) => (field.integer ? Math.round(v) : v);
   const clamp = (v: number) => Math.min(max, Math.max(min, v));
-  if (min >= 0 && max / Math.max(min, max * 1e-4) > 1000) {
-    const lo = Math.max(min, max * 1e-4, field.integer ? 1 : 0);
+  // an inclusive 0 must stay reachable, so only strictly positive ranges get a log slider
+  const positive = min > 0 || (min === 0 && field.exclusiveMin === true);
+  const lo = Math.max(min > 0 ? min : Math.min(1e-3, max * 1e-4), field.integer ? 1 : 0);
+  if (positive && max / lo > 1000) {
     const span = Math.log(max / lo);
     return {
       toValue: (t) => clamp(round(lo * Math.exp(t * span))),

@@ -14,10 +14,18 @@ const TABS: readonly { id: Part; label: string }[] = [
   { id: 'shader', label: 'Shader' },
   { id: 'render', label: 'Render' },
 ];
-const KIND_LABELS: Record<FractalKind, string> = { escape: 'Escape time', distance: 'Distance estimated (3D)', line: 'Lines' };
+const KIND_LABELS: Record<FractalKind, string> = {
+  escape: 'Escape time',
+  distance: 'Distance estimated (3D)',
+  line: 'Lines',
+};
 
 function errorText(error: unknown): string {
-  return error instanceof DocumentError ? error.problems.join('; ') : error instanceof Error ? error.message : String(error);
+  return error instanceof DocumentError
+    ? error.problems.join('; ')
+    : error instanceof Error
+      ? error.message
+      : String(error);
 }
 
 /**
@@ -29,22 +37,38 @@ export function mountPanel(app: AppContext, panel: HTMLElement): void {
   const { store, selection } = app;
   const tabList = el('div', { class: 'tabs', role: 'tablist' });
   const bodies = new Map<Part, HTMLElement>();
-  const handle = el('button', { class: 'sheet-handle', type: 'button', 'aria-label': 'Show or hide the panel' });
+  const handle = el('button', {
+    class: 'sheet-handle',
+    type: 'button',
+    'aria-label': 'Show or hide the panel',
+  });
   handle.addEventListener('click', () => document.getElementById('app')?.classList.toggle('panel-collapsed'));
   let active: Part = 'fractal';
   const select = (part: Part) => {
     active = part;
-    for (const button of tabList.children) button.setAttribute('aria-selected', String((button as HTMLElement).dataset.tab === part));
+    for (const button of tabList.children)
+      button.setAttribute('aria-selected', String((button as HTMLElement).dataset.tab === part));
     for (const [id, body] of bodies) body.hidden = id !== part;
   };
   for (const tab of TABS) {
-    const button = el('button', { type: 'button', role: 'tab', 'data-tab': tab.id, id: `tab-${tab.id}`, text: tab.label });
+    const button = el('button', {
+      type: 'button',
+      role: 'tab',
+      'data-tab': tab.id,
+      id: `tab-${tab.id}`,
+      text: tab.label,
+    });
     button.addEventListener('click', () => {
       select(tab.id);
       document.getElementById('app')?.classList.remove('panel-collapsed');
     });
     tabList.append(button);
-    const body = el('div', { class: 'tab-body', role: 'tabpanel', 'aria-labelledby': `tab-${tab.id}`, 'data-tab-body': tab.id });
+    const body = el('div', {
+      class: 'tab-body',
+      role: 'tabpanel',
+      'aria-labelledby': `tab-${tab.id}`,
+      'data-tab-body': tab.id,
+    });
     bodies.set(tab.id, body);
   }
   panel.replaceChildren(handle, tabList, ...bodies.values());
@@ -58,7 +82,11 @@ export function mountPanel(app: AppContext, panel: HTMLElement): void {
       const key = String(path[0]);
       const next = path.length === 1 ? value : setIn(params[key], path.slice(1), value);
       try {
-        store.dispatch(setParam(index, part, key, next), { history: 'coalesce', coalesceKey: `${index}:${part}.${path.join('.')}`, origin });
+        store.dispatch(setParam(index, part, key, next), {
+          history: 'coalesce',
+          coalesceKey: `${index}:${part}.${path.join('.')}`,
+          origin,
+        });
       } catch (error) {
         return errorText(error);
       } finally {
@@ -68,9 +96,16 @@ export function mountPanel(app: AppContext, panel: HTMLElement): void {
     };
   const settingsWriter: FormWriter = (path, value, phase, origin) => {
     const key = String(path[0]);
-    const next = path.length === 1 ? value : setIn(store.document.settings[key as keyof typeof store.document.settings], path.slice(1), value);
+    const next =
+      path.length === 1
+        ? value
+        : setIn(store.document.settings[key as keyof typeof store.document.settings], path.slice(1), value);
     try {
-      store.dispatch(setSettings({ [key]: next }), { history: 'coalesce', coalesceKey: `settings.${path.join('.')}`, origin });
+      store.dispatch(setSettings({ [key]: next }), {
+        history: 'coalesce',
+        coalesceKey: `settings.${path.join('.')}`,
+        origin,
+      });
     } catch (error) {
       return errorText(error);
     } finally {
@@ -83,7 +118,13 @@ export function mountPanel(app: AppContext, panel: HTMLElement): void {
   let settingsForm: SchemaForm | undefined;
   let structure = '';
 
-  const picker = (label: string, name: string, groups: { label?: string; options: { value: string; text: string }[] }[], value: string, onChange: (v: string) => void) => {
+  const picker = (
+    label: string,
+    name: string,
+    groups: { label?: string; options: { value: string; text: string }[] }[],
+    value: string,
+    onChange: (v: string) => void,
+  ) => {
     const id = `pick-${name}`;
     const sel = el('select', { id, 'data-picker': name });
     for (const group of groups) {
@@ -119,7 +160,10 @@ export function mountPanel(app: AppContext, panel: HTMLElement): void {
         'fractal',
         kinds.map((kind) => ({
           label: KIND_LABELS[kind],
-          options: fractals.all().filter((f) => f.kind === kind).map((f) => ({ value: f.id, text: f.label })),
+          options: fractals
+            .all()
+            .filter((f) => f.kind === kind)
+            .map((f) => ({ value: f.id, text: f.label })),
         })),
         fractal.id,
         (type) => command(() => store.dispatch(setPart(index, 'fractal', { type }))),
@@ -129,10 +173,28 @@ export function mountPanel(app: AppContext, panel: HTMLElement): void {
     if (fractal.kind === 'line' && fractal.presets && Object.keys(fractal.presets).length) {
       const presets = fractal.presets;
       fractalBody.append(
-        picker('Preset', 'preset', [{ options: [{ value: '', text: 'choose…' }, ...Object.keys(presets).map((p) => ({ value: p, text: p }))] }], '', (name) => {
-          const preset = presets[name];
-          if (preset) command(() => store.dispatch(setPart(index, 'fractal', { ...store.document.keyframes[index]!.fractal, ...preset })));
-        }),
+        picker(
+          'Preset',
+          'preset',
+          [
+            {
+              options: [
+                { value: '', text: 'choose…' },
+                ...Object.keys(presets).map((p) => ({ value: p, text: p })),
+              ],
+            },
+          ],
+          '',
+          (name) => {
+            const preset = presets[name];
+            if (preset)
+              command(() =>
+                store.dispatch(
+                  setPart(index, 'fractal', { ...store.document.keyframes[index]!.fractal, ...preset }),
+                ),
+              );
+          },
+        ),
       );
     }
     fractalBody.append(fractalForm.element);
@@ -143,7 +205,14 @@ export function mountPanel(app: AppContext, panel: HTMLElement): void {
       picker(
         'Coloring',
         'coloring',
-        [{ options: colorings.all().filter((c) => c.appliesTo.includes(fractal.kind)).map((c) => ({ value: c.id, text: c.label })) }],
+        [
+          {
+            options: colorings
+              .all()
+              .filter((c) => c.appliesTo.includes(fractal.kind))
+              .map((c) => ({ value: c.id, text: c.label })),
+          },
+        ],
         coloring.id,
         (type) => command(() => store.dispatch(setPart(index, 'shader', { type }))),
       ),
@@ -162,7 +231,8 @@ export function mountPanel(app: AppContext, panel: HTMLElement): void {
         method.id,
         (m) =>
           command(() => {
-            const defaults = fractal.kind === 'distance' && fractal.defaultRender?.method === m ? fractal.defaultRender : {};
+            const defaults =
+              fractal.kind === 'distance' && fractal.defaultRender?.method === m ? fractal.defaultRender : {};
             store.dispatch(setPart(index, 'render', { ...defaults, method: m }));
           }),
       ),

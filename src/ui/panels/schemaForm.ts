@@ -7,7 +7,12 @@ export type Path = readonly (string | number)[];
  * How a control sends a value: `live` while a slider moves (coalesced into one undo step), `commit` when it
  * is released or a field is confirmed. Returns an error message when the document refuses the value.
  */
-export type FormWriter = (path: Path, value: unknown, phase: 'live' | 'commit', origin: HTMLElement) => string | undefined;
+export type FormWriter = (
+  path: Path,
+  value: unknown,
+  phase: 'live' | 'commit',
+  origin: HTMLElement,
+) => string | undefined;
 
 export interface SchemaForm {
   readonly element: HTMLElement;
@@ -40,7 +45,13 @@ export function schemaForm(prefix: string, fields: readonly FieldModel[], write:
   };
 }
 
-function control(prefix: string, field: FieldModel, path: Path, write: FormWriter, leaves: Leaf[]): HTMLElement {
+function control(
+  prefix: string,
+  field: FieldModel,
+  path: Path,
+  write: FormWriter,
+  leaves: Leaf[],
+): HTMLElement {
   const id = pathId(prefix, path);
   const error = el('span', { class: 'field-error', role: 'alert' });
   const wrap = (children: HTMLElement[], tag: 'div' | 'fieldset' = 'div') =>
@@ -58,20 +69,32 @@ function control(prefix: string, field: FieldModel, path: Path, write: FormWrite
 
   switch (field.kind) {
     case 'number': {
-      const number = el('input', { id, type: 'number', inputmode: 'decimal', step: field.integer ? 1 : 'any' });
+      const number = el('input', {
+        id,
+        type: 'number',
+        inputmode: 'decimal',
+        step: field.integer ? 1 : 'any',
+      });
       if (field.min !== undefined && !field.exclusiveMin) number.min = String(field.min);
       if (field.max !== undefined) number.max = String(field.max);
       const scale = sliderScale(field);
-      const range = scale ? el('input', { type: 'range', min: 0, max: SLIDER_STEPS, step: 1, 'aria-label': field.label }) : undefined;
+      const range = scale
+        ? el('input', { type: 'range', min: 0, max: SLIDER_STEPS, step: 1, 'aria-label': field.label })
+        : undefined;
       number.addEventListener('change', () => {
         const text = number.value.trim();
         if (text === '' && field.optional) send(undefined, 'commit', number);
-        else if (text === '' || !Number.isFinite(Number(text))) error.textContent = `${field.label}: expected a number`;
+        else if (text === '' || !Number.isFinite(Number(text)))
+          error.textContent = `${field.label}: expected a number`;
         else send(Number(text), 'commit', number);
       });
       if (range && scale) {
-        range.addEventListener('input', () => send(scale.toValue(Number(range.value) / SLIDER_STEPS), 'live', range));
-        range.addEventListener('change', () => send(scale.toValue(Number(range.value) / SLIDER_STEPS), 'commit', range));
+        range.addEventListener('input', () =>
+          send(scale.toValue(Number(range.value) / SLIDER_STEPS), 'live', range),
+        );
+        range.addEventListener('change', () =>
+          send(scale.toValue(Number(range.value) / SLIDER_STEPS), 'commit', range),
+        );
       }
       leaves.push({
         path,
@@ -79,7 +102,8 @@ function control(prefix: string, field: FieldModel, path: Path, write: FormWrite
         show(value, origin) {
           const v = typeof value === 'number' ? value : undefined;
           if (origin !== number) number.value = v === undefined ? '' : String(v);
-          if (range && scale && origin !== range && v !== undefined) range.value = String(Math.round(scale.toPosition(v) * SLIDER_STEPS));
+          if (range && scale && origin !== range && v !== undefined)
+            range.value = String(Math.round(scale.toPosition(v) * SLIDER_STEPS));
         },
       });
       return wrap(range ? [el('div', { class: 'slider' }, [range, number])] : [number]);
@@ -91,27 +115,46 @@ function control(prefix: string, field: FieldModel, path: Path, write: FormWrite
       return wrap([box]);
     }
     case 'enum': {
-      const select = el(
-        'select',
-        { id },
-        [...(field.optional ? [el('option', { value: '', text: 'default' })] : []), ...field.options.map((o) => el('option', { value: o, text: o }))],
+      const select = el('select', { id }, [
+        ...(field.optional ? [el('option', { value: '', text: 'default' })] : []),
+        ...field.options.map((o) => el('option', { value: o, text: o })),
+      ]);
+      select.addEventListener('change', () =>
+        send(select.value === '' ? undefined : select.value, 'commit', select),
       );
-      select.addEventListener('change', () => send(select.value === '' ? undefined : select.value, 'commit', select));
-      leaves.push({ path, inputs: [select], show: (v, o) => o !== select && (select.value = typeof v === 'string' ? v : '') });
+      leaves.push({
+        path,
+        inputs: [select],
+        show: (v, o) => o !== select && (select.value = typeof v === 'string' ? v : ''),
+      });
       return wrap([select]);
     }
     case 'color': {
       const picker = el('input', { id, type: 'color' });
       picker.addEventListener('input', () => send(picker.value, 'live', picker));
       picker.addEventListener('change', () => send(picker.value, 'commit', picker));
-      leaves.push({ path, inputs: [picker], show: (v, o) => o !== picker && typeof v === 'string' && (picker.value = v) });
+      leaves.push({
+        path,
+        inputs: [picker],
+        show: (v, o) => o !== picker && typeof v === 'string' && (picker.value = v),
+      });
       return wrap([picker]);
     }
     case 'decimal':
     case 'text': {
-      const input = el('input', { id, type: 'text', spellcheck: 'false', autocomplete: 'off', ...(field.kind === 'decimal' ? { inputmode: 'decimal' } : {}) });
+      const input = el('input', {
+        id,
+        type: 'text',
+        spellcheck: 'false',
+        autocomplete: 'off',
+        ...(field.kind === 'decimal' ? { inputmode: 'decimal' } : {}),
+      });
       input.addEventListener('change', () => send(input.value.trim(), 'commit', input));
-      leaves.push({ path, inputs: [input], show: (v, o) => o !== input && (input.value = v === undefined ? '' : String(v)) });
+      leaves.push({
+        path,
+        inputs: [input],
+        show: (v, o) => o !== input && (input.value = v === undefined ? '' : String(v)),
+      });
       return wrap([input]);
     }
     case 'tuple': {
@@ -144,10 +187,19 @@ function control(prefix: string, field: FieldModel, path: Path, write: FormWrite
         inputs: parts.map((p) => p.input),
         show(v, o) {
           current = Array.isArray(v) ? v : [];
-          parts.forEach(({ input }, i) => o !== input && (input.value = current[i] === undefined ? '' : String(current[i])));
+          parts.forEach(
+            ({ input }, i) =>
+              o !== input && (input.value = current[i] === undefined ? '' : String(current[i])),
+          );
         },
       });
-      return wrap([el('div', { class: 'tuple' }, parts.map((p) => p.input))]);
+      return wrap([
+        el(
+          'div',
+          { class: 'tuple' },
+          parts.map((p) => p.input),
+        ),
+      ]);
     }
     case 'object':
       return wrap(

@@ -38,12 +38,17 @@ describe('Cantor set', () => {
     const filled = drawExact(cantor, { depth: 3, fillGaps: true, gapColor: '#102030' });
     const gaps = filled.polygons.filter((p) => p.rgb === 0x102030);
     expect(gaps).toHaveLength(1 + 2 + 4);
-    expect(sum(gaps.filter((g) => g.depth === 0).map((g) => polygonArea(g.points)))).toBeCloseTo(1 * (0.25 - 0.08), 12);
+    expect(sum(gaps.filter((g) => g.depth === 0).map((g) => polygonArea(g.points)))).toBeCloseTo(
+      1 * (0.25 - 0.08),
+      12,
+    );
   });
 
   it('has box-counting dimension log 2 / log 3 within 2 %', () => {
     const { segments } = drawExact(cantor, { depth: 14, thickness: 0 });
-    const points = segments.filter((s) => s.depth === 14).flatMap((s) => sampleSegment(s, 1e-4).map(([x]) => [x, 0] as const));
+    const points = segments
+      .filter((s) => s.depth === 14)
+      .flatMap((s) => sampleSegment(s, 1e-4).map(([x]) => [x, 0] as const));
     const d = boxDimension(points, [3 / 2 ** 4, 3 / 2 ** 6, 3 / 2 ** 8, 3 / 2 ** 10, 3 / 2 ** 12]);
     expect(Math.abs(d / (Math.log(2) / Math.log(3)) - 1)).toBeLessThan(0.02);
   });
@@ -70,7 +75,9 @@ describe('Koch curve', () => {
     expect(sum(segments.map(segmentLength))).toBeCloseTo(3 * edge * (4 / 3) ** n, 10);
     expect(segments.at(-1)!.x1).toBeCloseTo(segments[0]!.x0, 12);
     // Outward bumps: the first generation's tips lie on the circumcircle (the hexagram), not inside it.
-    const tips = drawExact(koch, { depth: 1 }).segments.filter((s) => s.branch === 1).map((s) => Math.hypot(s.x1, s.y1));
+    const tips = drawExact(koch, { depth: 1 })
+      .segments.filter((s) => s.branch === 1)
+      .map((s) => Math.hypot(s.x1, s.y1));
     for (const r of tips) expect(r).toBeCloseTo(1.15, 12);
   });
 
@@ -96,20 +103,31 @@ describe('Sierpiński triangle and carpet', () => {
     for (const n of [0, 1, 3, 4]) {
       const { polygons } = drawExact(sierpinskiCarpet, { depth: n });
       expect(polygons).toHaveLength(8 ** n);
-      expect(sum(polygons.map((p) => polygonArea(p.points)))).toBeCloseTo(CARPET_SIDE ** 2 * (8 / 9) ** n, 12);
+      expect(sum(polygons.map((p) => polygonArea(p.points)))).toBeCloseTo(
+        CARPET_SIDE ** 2 * (8 / 9) ** n,
+        12,
+      );
     }
   });
 
   it('triangle has box-counting dimension log 3 / log 2 within 2 %', () => {
     const { polygons } = drawExact(sierpinskiTriangle, { depth: 10 });
-    const points = polygons.map((p) => [(p.points[0]! + p.points[2]! + p.points[4]!) / 3, (p.points[1]! + p.points[3]! + p.points[5]!) / 3] as const);
+    const points = polygons.map(
+      (p) =>
+        [
+          (p.points[0]! + p.points[2]! + p.points[4]!) / 3,
+          (p.points[1]! + p.points[3]! + p.points[5]!) / 3,
+        ] as const,
+    );
     const d = boxDimension(points, [2 ** -3, 2 ** -4, 2 ** -5, 2 ** -6, 2 ** -7]);
     expect(Math.abs(d / (Math.log(3) / Math.log(2)) - 1)).toBeLessThan(0.02);
   });
 
   it('carpet has box-counting dimension log 8 / log 3 within 2 %', () => {
     const { polygons } = drawExact(sierpinskiCarpet, { depth: 6 });
-    const points = polygons.map((p) => [(p.points[0]! + p.points[4]!) / 2, (p.points[1]! + p.points[5]!) / 2] as const);
+    const points = polygons.map(
+      (p) => [(p.points[0]! + p.points[4]!) / 2, (p.points[1]! + p.points[5]!) / 2] as const,
+    );
     const d = boxDimension(points, [2 ** -3, 2 ** -4, 2 ** -5, 2 ** -6, 2 ** -7]);
     expect(Math.abs(d / (Math.log(8) / Math.log(3)) - 1)).toBeLessThan(0.02);
   });
@@ -125,7 +143,8 @@ describe('Cantor function', () => {
       expect(sorted[0]!.y0).toBeCloseTo(-1, 12);
       expect(sorted.at(-1)!.x1).toBeCloseTo(1.5, 12);
       expect(sorted.at(-1)!.y1).toBeCloseTo(1, 12);
-      for (let i = 1; i < sorted.length; i++) expect(sorted[i]!.y0).toBeGreaterThanOrEqual(sorted[i - 1]!.y0 - 1e-12);
+      for (let i = 1; i < sorted.length; i++)
+        expect(sorted[i]!.y0).toBeGreaterThanOrEqual(sorted[i - 1]!.y0 - 1e-12);
       // In a box of width 3 and height 2: slopes 2^n·√((3/3^n)² + (2/2^n)²), flats 3·(1 − (2/3)^n)/... summed per level.
       const slopes = 2 ** n * Math.hypot(3 / 3 ** n, 2 / 2 ** n);
       let flats = 0;
@@ -150,7 +169,9 @@ describe('Apollonian gasket', () => {
     const [a, b, c, d] = roots;
     const first = [reflect(b, c, d, a), reflect(a, c, d, b), reflect(a, b, d, c), reflect(a, b, c, d)];
     const scale = -Math.min(...roots.map((r) => r.k));
-    expect(first.map((r) => Math.round((r.k / scale) * 1e9) / 1e9).sort((x, y) => x - y)).toEqual([3, 6, 6, 15]);
+    expect(first.map((r) => Math.round((r.k / scale) * 1e9) / 1e9).sort((x, y) => x - y)).toEqual([
+      3, 6, 6, 15,
+    ]);
   });
 
   it('places every circle tangent to its parents and draws the first generations by curvature', () => {

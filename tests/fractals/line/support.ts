@@ -13,8 +13,10 @@ export function recorder(): LineSink & { data: Recorded } {
   const data: Recorded = { segments: [], polygons: [], circles: [], dots: [] };
   return {
     data,
-    segment: (x0, y0, x1, y1, depth, branch, t) => void data.segments.push({ x0, y0, x1, y1, depth, branch, t }),
-    polygon: (points, depth, branch, _t, rgb) => void data.polygons.push({ points: [...points], depth, branch, rgb }),
+    segment: (x0, y0, x1, y1, depth, branch, t) =>
+      void data.segments.push({ x0, y0, x1, y1, depth, branch, t }),
+    polygon: (points, depth, branch, _t, rgb) =>
+      void data.polygons.push({ points: [...points], depth, branch, rgb }),
     circle: (x, y, r, depth) => void data.circles.push({ x, y, r, depth }),
     dot: (x, y, _depth, branch) => void data.dots.push({ x, y, branch }),
   };
@@ -38,13 +40,18 @@ export const exactView: LineView = {
 };
 
 /** Draws a plugin with parameters given as document fields (defaults filled in by its schema). */
-export function drawExact(plugin: LineFractalPlugin, fields: Record<string, unknown>, view: LineView = exactView): Recorded {
+export function drawExact(
+  plugin: LineFractalPlugin,
+  fields: Record<string, unknown>,
+  view: LineView = exactView,
+): Recorded {
   const sink = recorder();
   plugin.draw(plugin.schema.parse({ type: plugin.id, ...fields }), view, sink);
   return sink.data;
 }
 
-export const segmentLength = (s: { x0: number; y0: number; x1: number; y1: number }) => Math.hypot(s.x1 - s.x0, s.y1 - s.y0);
+export const segmentLength = (s: { x0: number; y0: number; x1: number; y1: number }) =>
+  Math.hypot(s.x1 - s.x0, s.y1 - s.y0);
 
 /** Shoelace area of a flat polygon. */
 export function polygonArea(points: readonly number[]): number {
@@ -62,12 +69,16 @@ export function polygonArea(points: readonly number[]): number {
  * hold a sample point, fitted by least squares over the given box sides. The grid is offset so it does not line
  * up with the construction's own thirds or halves.
  */
-export function boxDimension(points: readonly (readonly [number, number])[], sides: readonly number[]): number {
+export function boxDimension(
+  points: readonly (readonly [number, number])[],
+  sides: readonly number[],
+): number {
   const xs: number[] = [];
   const ys: number[] = [];
   for (const side of sides) {
     const boxes = new Set<string>();
-    for (const [x, y] of points) boxes.add(`${Math.floor((x + 0.1234567) / side)},${Math.floor((y + 0.7654321) / side)}`);
+    for (const [x, y] of points)
+      boxes.add(`${Math.floor((x + 0.1234567) / side)},${Math.floor((y + 0.7654321) / side)}`);
     xs.push(Math.log(1 / side));
     ys.push(Math.log(boxes.size));
   }
@@ -83,7 +94,13 @@ export function boxDimension(points: readonly (readonly [number, number])[], sid
 }
 
 /** Points every `step` along a segment (end points included). */
-export function sampleSegment(s: { x0: number; y0: number; x1: number; y1: number }, step: number): [number, number][] {
+export function sampleSegment(
+  s: { x0: number; y0: number; x1: number; y1: number },
+  step: number,
+): [number, number][] {
   const n = Math.max(1, Math.ceil(segmentLength(s) / step));
-  return Array.from({ length: n + 1 }, (_, i) => [s.x0 + ((s.x1 - s.x0) * i) / n, s.y0 + ((s.y1 - s.y0) * i) / n]);
+  return Array.from({ length: n + 1 }, (_, i) => [
+    s.x0 + ((s.x1 - s.x0) * i) / n,
+    s.y0 + ((s.y1 - s.y0) * i) / n,
+  ]);
 }

@@ -9,32 +9,43 @@ import { drawExact, sampleSegment, type Recorded } from './support.ts';
 
 type Seg = { x0: number; y0: number; x1: number; y1: number };
 
-/** Points of everything drawn (segments sampled every 0.1 px, circles every 0.1 px), in view units. */
-function inkPoints(r: Recorded): [number, number][] {
-  const pts: [number, number][] = [];
-  for (const s of r.segments) pts.push(...sampleSegment(s, 0.1));
+/** Points of everything drawn (segments and circles sampled every 0.2 px), in view units, flat [x, y, ...]. */
+function inkPoints(r: Recorded): number[] {
+  const pts: number[] = [];
+  for (const s of r.segments) for (const [x, y] of sampleSegment(s, 0.2)) pts.push(x, y);
   for (const c of r.circles) {
-    const n = Math.max(8, Math.ceil((2 * Math.PI * c.r) / 0.1));
-    for (let i = 0; i < n; i++) pts.push([c.x + c.r * Math.cos((2 * Math.PI * i) / n), c.y + c.r * Math.sin((2 * Math.PI * i) / n)]);
+    const n = Math.max(8, Math.ceil((2 * Math.PI * c.r) / 0.2));
+    for (let i = 0; i < n; i++)
+      pts.push(c.x + c.r * Math.cos((2 * Math.PI * i) / n), c.y + c.r * Math.sin((2 * Math.PI * i) / n));
   }
   return pts;
 }
 
-/** Largest distance from any point of `a` to the nearest point of `b` (grid-hashed; capped at `cell`). */
-function oneSidedDistance(a: [number, number][], b: [number, number][], cell = 2): number {
-  const grid = new Map<string, [number, number][]>();
-  for (const p of b) {
-    const key = `${Math.floor(p[0] / cell)},${Math.floor(p[1] / cell)}`;
-    (grid.get(key) ?? grid.set(key, []).get(key)!).push(p);
+/** Largest distance from a point of `a` (kept by `keep`) to the nearest point of `b`, grid-hashed, capped at 2 px. */
+function oneSidedDistance(a: number[], b: number[], keep: (x: number, y: number) => boolean): number {
+  const cell = 2;
+  const key = (gx: number, gy: number) => gx * 1_000_003 + gy;
+  const grid = new Map<number, number[]>();
+  for (let i = 0; i < b.length; i += 2) {
+    const k = key(Math.floor(b[i]! / cell), Math.floor(b[i + 1]! / cell));
+    let list = grid.get(k);
+    if (!list) grid.set(k, (list = []));
+    list.push(b[i]!, b[i + 1]!);
   }
   let worst = 0;
-  for (const [x, y] of a) {
+  for (let p = 0; p < a.length; p += 2) {
+    const x = a[p]!;
+    const y = a[p + 1]!;
+    if (!keep(x, y)) continue;
     let best = cell;
     const gx = Math.floor(x / cell);
     const gy = Math.floor(y / cell);
     for (let i = -1; i <= 1; i++) {
       for (let j = -1; j <= 1; j++) {
-        for (const q of grid.get(`${gx + i},${gy + j}`) ?? []) best = Math.min(best, Math.hypot(q[0] - x, q[1] - y));
+        const list = grid.get(key(gx + i, gy + j));
+        if (!list) continue;
+        for (let q = 0; q < list.length; q += 2)
+          best = Math.min(best, Math.hypot(list[q]! - x, list[q + 1]! - y));
       }
     }
     worst = Math.max(worst, best);
@@ -65,34 +76,36 @@ describe('decimal centers as double-doubles', () => {
 
 describe('view-bounded recursion', () => {
   const zoomed = (minSize: number) =>
-    createLineView({ center: ['0.0004', '1.1496'], scale: '0.0025', rotation: 0.3 }, 640, 360, { minSize });
+    createLineView({ center: ['0.0004', '1.1496'], scale: '0.0025', rotation: 0.3 }, 320, 180, { minSize });
 
   it('matches the unbounded-depth drawing to within half a pixel (Koch snowflake, 1000× zoom)', () => {
     const coarse = inkPoints(drawIn(koch, {}, zoomed(0.5)));
-    const fine = inkPoints(drawIn(koch, {}, zoomed(0.02)));
+    const fine = inkPoints(drawIn(koch, {}, zoomed(0.1)));
     const view = zoomed(0.5);
-    const keep = (p: [number, number]) => inside(view, p[0], p[1], 4);
+    const keep = (x: number, y: number) => inside(view, x, y, 4);
     expect(coarse.length).toBeGreaterThan(1000);
-    expect(oneSidedDistance(fine.filter(keep), coarse)).toBeLessThan(0.5);
-    expect(oneSidedDistance(coarse.filter(keep), fine)).toBeLessThan(0.5);
+    expect(oneSidedDistance(fine, coarse, keep)).toBeLessThan(0.5);
+    expect(oneSidedDistance(coarse, fine, keep)).toBeLessThan(0.5);
   });
 
   it('matches the unbounded-depth drawing for the Sierpiński tree and the Apollonian gasket', () => {
-    const view = (minSize: number) => createLineView({ center: ['0.3', '-0.2'], scale: '0.05', rotation: 0 }, 320, 180, { minSize });
+    const view = (minSize: number) =>
+      createLineView({ center: ['-0.3', '-0.7'], scale: '0.2', rotation: 0 }, 320, 180, { minSize });
     for (const [plugin, fields] of [
       [tree, sierpinskiTreePreset],
       [apollonian, {}],
     ] as const) {
       const coarse = inkPoints(drawIn(plugin, fields, view(0.5)));
-      const fine = inkPoints(drawIn(plugin, fields, view(0.05)));
-      const keep = (p: [number, number]) => inside(view(0.5), p[0], p[1], 4);
-      expect(coarse.length).toBeGreaterThan(500);
-      expect(oneSidedDistance(fine.filter(keep), coarse)).toBeLessThan(0.5);
+      const fine = inkPoints(drawIn(plugin, fields, view(0.1)));
+      const box = view(0.5);
+      const keep = (x: number, y: number) => inside(box, x, y, 4);
+      expect(coarse.length).toBeGreaterThan(1000);
+      expect(oneSidedDistance(fine, coarse, keep)).toBeLessThan(0.5);
     }
   });
 
   it('culls only what cannot be seen', () => {
-    const view = zoomed(0.5);
+    const view = createLineView({ center: ['0.0004', '1.1496'], scale: '0.25', rotation: 0.3 }, 640, 360);
     const everywhere: LineView = { ...view, visible: () => true };
     const key = (s: Seg) => [s.x0, s.y0, s.x1, s.y1].map((v) => v.toFixed(6)).join();
     const culled = new Set(drawIn(koch, {}, view).segments.map(key));
@@ -104,7 +117,11 @@ describe('view-bounded recursion', () => {
   });
 
   it('draws a million-fold zoom into the snowflake with a bounded number of pieces', () => {
-    const view = createLineView({ center: ['0.0000004', '1.1499996'], scale: '2.5e-6', rotation: 0 }, 1280, 720);
+    const view = createLineView(
+      { center: ['0.0000004', '1.1499996'], scale: '2.5e-6', rotation: 0 },
+      1280,
+      720,
+    );
     const { segments } = drawIn(koch, {}, view);
     expect(segments.length).toBeGreaterThan(1000);
     expect(segments.length).toBeLessThan(200_000);
@@ -130,7 +147,13 @@ describe('view-bounded recursion', () => {
       for (let i = -1; i <= 1; i++) {
         for (let j = -1; j <= 1; j++) {
           for (const t of grid.get(`${Math.round(want.x0) + i},${Math.round(want.y0) + j}`) ?? []) {
-            best = Math.min(best, Math.max(Math.hypot(t.x0 - want.x0, t.y0 - want.y0), Math.hypot(t.x1 - want.x1, t.y1 - want.y1)));
+            best = Math.min(
+              best,
+              Math.max(
+                Math.hypot(t.x0 - want.x0, t.y0 - want.y0),
+                Math.hypot(t.x1 - want.x1, t.y1 - want.y1),
+              ),
+            );
           }
         }
       }

@@ -1,6 +1,12 @@
 import { describe, expect, it } from 'vitest';
 import { addDec, formatDec, parseDec } from '../../../src/document/decimalMath.ts';
-import { applyGesture, screenAngle, screenToPlane, wrapAngle, type PlaneView } from '../../../src/ui/navigation/viewMath.ts';
+import {
+  applyGesture,
+  screenAngle,
+  screenToPlane,
+  wrapAngle,
+  type PlaneView,
+} from '../../../src/ui/navigation/viewMath.ts';
 
 const size = { width: 640, height: 400 };
 const view: PlaneView = { center: ['-0.5', '0.25'], scale: '2.5', rotation: 0.7 };
@@ -20,7 +26,10 @@ describe('applyGesture', () => {
       const next = applyGesture(v, size, { from, to });
       close(screenToPlane(next, size, to), screenToPlane(v, size, from));
       // every other point moved by the same screen distance
-      close(screenToPlane(next, size, { x: 10 + 321, y: 20 - 263 }), screenToPlane(v, size, { x: 10, y: 20 }));
+      close(
+        screenToPlane(next, size, { x: 10 + 321, y: 20 - 263 }),
+        screenToPlane(v, size, { x: 10, y: 20 }),
+      );
       expect(next.scale).toBe('2.5');
       expect(next.rotation).toBeCloseTo(rotation, 15);
     }
@@ -38,7 +47,10 @@ describe('applyGesture', () => {
     const b0 = { x: 400, y: 260 };
     const a1 = { x: 150, y: 210 };
     const b1 = { x: 470, y: 100 };
-    const mid = (p: { x: number; y: number }, q: { x: number; y: number }) => ({ x: (p.x + q.x) / 2, y: (p.y + q.y) / 2 });
+    const mid = (p: { x: number; y: number }, q: { x: number; y: number }) => ({
+      x: (p.x + q.x) / 2,
+      y: (p.y + q.y) / 2,
+    });
     const zoom = Math.hypot(b1.x - a1.x, b1.y - a1.y) / Math.hypot(b0.x - a0.x, b0.y - a0.y);
     const turn = screenAngle(a1, b1) - screenAngle(a0, b0);
     const next = applyGesture(view, size, { from: mid(a0, b0), to: mid(a1, b1), zoom, turn });
@@ -47,7 +59,11 @@ describe('applyGesture', () => {
   });
 
   it('pans a view 1e-300 deep exactly in decimal digits', () => {
-    const deep: PlaneView = { center: ['-0.7436438870371587047521915061147', '0.1318259043091895'], scale: '1e-300', rotation: 0 };
+    const deep: PlaneView = {
+      center: ['-0.7436438870371587047521915061147', '0.1318259043091895'],
+      scale: '1e-300',
+      rotation: 0,
+    };
     const next = applyGesture(deep, size, { from: { x: 320, y: 200 }, to: { x: 220, y: 200 } });
     // 100 px of a 400 px tall view is a quarter of the height
     // (dragging left moves the view right by 0.25e-300)
