@@ -165,7 +165,7 @@ const native = process.argv.includes('--gpu-only') ? undefined : xaos();
 const lines: string[] = [];
 lines.push('## Foundation: escape-time renderer (issue 2)', '');
 lines.push(
-  `Run ${new Date().toISOString()}, renderer: ${gpu.renderer}. Median of ${REPEATS} renders after a warm-up, app and baseline interleaved.`,
+  `Run ${new Date().toISOString()}, renderer: ${gpu.renderer}. Median of ${REPEATS} renders after a warm-up, app and baseline interleaved; the app is held to float32 (precision f32) like the baseline.`,
   '',
 );
 lines.push(

@@ -24,7 +24,7 @@ function sceneOf(view: ViewCase) {
     keyframes: [
       {
         fractal: { type: 'mandelbrot', iterations: view.iterations },
-        render: { center: view.center, scale: view.scale },
+        render: { center: view.center, scale: view.scale, precision: 'f32' },
       },
     ],
   });
@@ -123,7 +123,7 @@ async function ablation(view: ViewCase, repeats: number) {
       keyframes: [
         {
           fractal: { type: 'mandelbrot', iterations: view.iterations, ...variant.fractal },
-          render: { center: view.center, scale: view.scale },
+          render: { center: view.center, scale: view.scale, precision: 'f32' },
         },
       ],
     });

@@ -1,5 +1,13 @@
 import { expect, test, type Page } from '@playwright/test';
-import { callRender, caseDocument, escapeCase, float32s, openRenderPage } from './renderPageClient.ts';
+import { waitRendered } from './appHelpers.ts';
+import {
+  callRender,
+  caseDocument,
+  escapeCase,
+  float32s,
+  openRenderPage,
+  referenceSamples,
+} from './renderPageClient.ts';
 
 /**
  * Deep zoom in a real browser (WebGL2 in SwiftShader): a shallow view loads no worker and no
@@ -54,4 +62,97 @@ test('shallow views load no deep-zoom code; a 1e-300 view loads it and renders w
   }
   expect(counts.size).toBeGreaterThan(3);
   expect(counts.has(-1)).toBe(false);
+});
+
+/** Stable reference samples of a case against rendered channels: exact, within one count, in/out flips. */
+function compareWithReference(id: string, ch: Float32Array, width: number) {
+  let stable = 0;
+  let exact = 0;
+  let withinOne = 0;
+  let flips = 0;
+  for (const s of referenceSamples(id)) {
+    if (!s.stable) continue;
+    stable++;
+    const got = ch[(s.j * width + s.i) * 4]!;
+    if (got === s.count) exact++;
+    if (got < 0 !== s.count < 0) flips++;
+    else if (Math.abs(got - s.count) <= 1) withinOne++;
+  }
+  return { stable, exact: exact / stable, withinOne: withinOne / stable, flips };
+}
+
+test('pub-m41-1e-50 and a perturbed Julia match the MPFR reference, iterations split across draws', async ({
+  page,
+}) => {
+  await openRenderPage(page);
+  const m41 = escapeCase('pub-m41-1e-50');
+  const out = await callRender(page, 'channels', caseDocument(m41));
+  if (!out.ok) throw new Error(out.error);
+  expect(out.precision).toBe('perturbation');
+  // 5000 iterations of 640×360 pixels do not fit one draw's budget: the passes carry the state
+  expect(out.tiles).toBeGreaterThan(1);
+  expect(out.corrected).toBeGreaterThanOrEqual(0);
+  const m = compareWithReference(m41.id, float32s(out.base64), m41.width);
+  expect(m.stable).toBeGreaterThan(190);
+  expect(m.flips).toBe(0);
+  expect(m.exact).toBeGreaterThanOrEqual(0.95);
+  expect(m.withinOne).toBeGreaterThanOrEqual(0.99);
+
+  // Julia perturbs around the view center and rebases to the critical orbit (a second orbit in the texture)
+  const julia = escapeCase('pub-julia');
+  const jout = await callRender(page, 'channels', caseDocument(julia), { precision: 'perturbation' });
+  if (!jout.ok) throw new Error(jout.error);
+  expect(jout.precision).toBe('perturbation');
+  const j = compareWithReference(julia.id, float32s(jout.base64), julia.width);
+  expect(j.flips).toBe(0);
+  expect(j.exact).toBeGreaterThanOrEqual(0.95);
+});
+
+test('an exact count of 314160 iterations (A097486) survives the passes it is split into', async ({
+  page,
+}) => {
+  await openRenderPage(page);
+  // a 1×1 image's only pixel is the view center: c = −0.75 + 10⁻⁵ i exactly, which needs 314160 iterations
+  const doc = {
+    format: 'chaos',
+    version: 1,
+    settings: { width: 1, height: 1 },
+    keyframes: [
+      {
+        fractal: { type: 'mandelbrot', iterations: 400000 },
+        render: { method: 'complexPlot', center: ['-0.75', '0.00001'], scale: '1e-20' },
+        shader: { type: 'smooth' },
+      },
+    ],
+  };
+  const out = await callRender(page, 'channels', doc);
+  if (!out.ok) throw new Error(out.error);
+  expect(out.precision).toBe('perturbation');
+  expect(out.tiles).toBeGreaterThanOrEqual(5);
+  const ch = float32s(out.base64);
+  expect([ch[0], ch[1]]).toEqual([314160, 0]);
+});
+
+test('the status bar shows the corrected pixels of a perturbation frame', async ({ page }) => {
+  await page.setViewportSize({ width: 480, height: 320 });
+  await page.goto('/');
+  await waitRendered(page);
+  const corrected = page.locator('.status-bar [data-field="corrected"]');
+  await expect(corrected).toHaveText('');
+  await page.evaluate(() =>
+    window.chaos!.setDocument({
+      format: 'chaos',
+      version: 1,
+      keyframes: [
+        {
+          fractal: { type: 'mandelbrot', iterations: 600 },
+          render: { method: 'complexPlot', center: ['0', '1'], scale: '1e-60' },
+          shader: { type: 'smooth' },
+        },
+      ],
+    }),
+  );
+  await waitRendered(page);
+  await expect(page.locator('.status-bar [data-field="precision"]')).toHaveText(/perturbation/);
+  await expect(corrected).toHaveText(/^corrected \d+ px \((<0\.01|\d+\.\d\d) %\)$/);
 });

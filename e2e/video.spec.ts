@@ -1,7 +1,7 @@
 import { expect, test, type Page } from '@playwright/test';
-import { ALL_FORMATS, BufferSource, EncodedPacketSink, Input } from 'mediabunny';
 import type { VideoRequestOptions, VideoResult } from '../src/export/video/videoRequest.ts';
 import { callRender, openRenderPage } from './renderPageClient.ts';
+import { decodeEnds, demux, meanDifference, spread, exportVideo as requestVideo } from './videoClient.ts';
 
 /**
  * Video export end to end: a two-keyframe 320×240, 10 fps animation through each encoder, read back with
@@ -26,111 +26,7 @@ const DOC = {
 const FRAMES = 11;
 
 function exportVideo(page: Page, opts: VideoRequestOptions): Promise<VideoResult> {
-  return page.evaluate(({ d, o }) => window.chaosRender!.video(d, o), { d: JSON.stringify(DOC), o: opts });
-}
-
-interface ReadBack {
-  width: number;
-  height: number;
-  duration: number;
-  packets: { type: 'key' | 'delta'; timestamp: number; duration: number; data: string }[];
-  config: { codec: string; codedWidth?: number; codedHeight?: number; description?: string };
-}
-
-async function demux(bytes: Uint8Array): Promise<ReadBack> {
-  const input = new Input({ source: new BufferSource(bytes), formats: ALL_FORMATS });
-  const track = await input.getPrimaryVideoTrack();
-  if (!track) throw new Error('no video track');
-  const packets: ReadBack['packets'] = [];
-  for await (const p of new EncodedPacketSink(track).packets()) {
-    packets.push({
-      type: p.type,
-      timestamp: p.timestamp,
-      duration: p.duration,
-      data: Buffer.from(p.data).toString('base64'),
-    });
-  }
-  const config = (await track.getDecoderConfig())!;
-  const description = config.description
-    ? Buffer.from(
-        ArrayBuffer.isView(config.description)
-          ? new Uint8Array(
-              config.description.buffer,
-              config.description.byteOffset,
-              config.description.byteLength,
-            )
-          : new Uint8Array(config.description),
-      ).toString('base64')
-    : undefined;
-  return {
-    width: track.displayWidth,
-    height: track.displayHeight,
-    duration: await track.computeDuration(),
-    packets,
-    config: {
-      codec: config.codec,
-      codedWidth: config.codedWidth,
-      codedHeight: config.codedHeight,
-      ...(description ? { description } : {}),
-    },
-  };
-}
-
-/** Decodes every packet with the browser's VideoDecoder; returns the first and last frames as RGBA base64. */
-function decodeEnds(page: Page, clip: ReadBack): Promise<string[]> {
-  return page.evaluate(async ({ config, packets }) => {
-    const bytes = (b64: string) => Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
-    const frames: VideoFrame[] = [];
-    let failure: unknown;
-    const decoder = new VideoDecoder({ output: (f) => frames.push(f), error: (e) => (failure = e) });
-    const { description, ...rest } = config;
-    decoder.configure({ ...rest, ...(description ? { description: bytes(description) } : {}) });
-    for (const p of packets) {
-      decoder.decode(
-        new EncodedVideoChunk({
-          type: p.type,
-          timestamp: Math.round(p.timestamp * 1e6),
-          duration: Math.round(p.duration * 1e6),
-          data: bytes(p.data),
-        }),
-      );
-    }
-    await decoder.flush();
-    decoder.close();
-    if (failure) throw failure;
-    frames.sort((a, b) => a.timestamp - b.timestamp);
-    const out: string[] = [];
-    for (const frame of [frames[0]!, frames[frames.length - 1]!]) {
-      const canvas = new OffscreenCanvas(frame.displayWidth, frame.displayHeight);
-      const context = canvas.getContext('2d')!;
-      context.drawImage(frame, 0, 0);
-      const data = context.getImageData(0, 0, canvas.width, canvas.height).data;
-      let text = '';
-      for (let k = 0; k < data.length; k += 0x8000)
-        text += String.fromCharCode(...data.subarray(k, k + 0x8000));
-      out.push(btoa(text));
-    }
-    for (const f of frames) f.close();
-    return out;
-  }, clip);
-}
-
-/** Mean absolute difference over RGB, in 0–255 levels. */
-function meanDifference(a: Buffer, b: Buffer): number {
-  let sum = 0;
-  for (let k = 0; k < a.length; k += 4)
-    sum += Math.abs(a[k]! - b[k]!) + Math.abs(a[k + 1]! - b[k + 1]!) + Math.abs(a[k + 2]! - b[k + 2]!);
-  return sum / ((a.length / 4) * 3);
-}
-
-function spread(rgba: Buffer): number {
-  let min = 255;
-  let max = 0;
-  for (let k = 0; k < rgba.length; k += 4) {
-    min = Math.min(min, rgba[k]!);
-    max = Math.max(max, rgba[k]!);
-  }
-  return max - min;
+  return requestVideo(page, DOC, opts);
 }
 
 async function keyframePixels(page: Page, keyframe: number): Promise<Buffer> {

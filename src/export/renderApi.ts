@@ -1,5 +1,5 @@
 import type { RendererId } from '../plugins/types.ts';
-import type { VideoRequestOptions, VideoResult } from './video/videoRequest.ts';
+import type { VideoRequestOptions, VideoResult, VideoStatus } from './video/videoRequest.ts';
 
 /**
  * The contract of `render.html`: `window.chaosRender`, driven by the command line, the browser tests and
@@ -41,6 +41,8 @@ export interface RenderInfo {
   readonly precision: string;
   readonly renderer: RendererId;
   readonly notices: readonly string[];
+  /** perturbation renders: pixels the GPU marked unreliable and the CPU recomputed with double deltas */
+  readonly corrected?: number;
 }
 
 export type RenderResult<T> = (RenderInfo & T) | RenderFailure;
@@ -63,6 +65,10 @@ export interface ChaosRenderApi {
   svg(doc: unknown, opts?: RenderRequestOptions): Promise<RenderResult<{ readonly svg: string }>>;
   /** The whole animation as a video file (see `video/videoRequest.ts`). */
   video(doc: unknown, opts?: VideoRequestOptions): Promise<VideoResult>;
+  /** Progress and outcome of the export started with `{ id }` (undefined for an unknown id). */
+  videoStatus(id: string): VideoStatus | undefined;
+  /** Stops the export started with `{ id }` at once and frees it; false when none of that id runs. */
+  cancelVideo(id: string): boolean;
 }
 
 declare global {

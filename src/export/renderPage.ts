@@ -3,7 +3,7 @@ import type { SceneSpec } from '../scene/sceneSpec.ts';
 import { blobToBase64, bytesToBase64 } from './base64.ts';
 import { prepareRender, type PreparedRender } from './prepare.ts';
 import { exportRaw, float32LE } from './raw.ts';
-import { videoRequest } from './video/videoRequest.ts';
+import { cancelVideo, videoRequest, videoStatus } from './video/videoRequest.ts';
 import type {
   Base64Payload,
   ChaosRenderApi,
@@ -44,8 +44,12 @@ async function drawing(): Promise<DrawingModule> {
   return load();
 }
 
-function info(prepared: PreparedRender, stats: Pick<RenderStats, 'ms' | 'compileMs' | 'tiles'>): RenderInfo {
+function info(
+  prepared: PreparedRender,
+  stats: Pick<RenderStats, 'ms' | 'compileMs' | 'tiles'> & { readonly corrected?: number },
+): RenderInfo {
   return {
+    ...(stats.corrected === undefined ? {} : { corrected: stats.corrected }),
     ok: true,
     width: prepared.spec.width,
     height: prepared.spec.height,
@@ -155,6 +159,8 @@ const api: ChaosRenderApi = {
   svg: request(svg),
   // Its own GPU context and encoder, freed when the export ends.
   video: videoRequest,
+  videoStatus,
+  cancelVideo,
 };
 
 window.chaosRender = api;

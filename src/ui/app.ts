@@ -3,6 +3,8 @@ import { defaultDocument, parseDocument } from '../document/document.ts';
 import type { ChaosDocument } from '../document/schema.ts';
 import { decodeShareHash, hasSharedDocument } from '../document/shareUrl.ts';
 import { DocumentStore } from '../document/store.ts';
+import { renderMethods } from '../plugins/registry.ts';
+import type { RendererId } from '../plugins/types.ts';
 import type { AppContext } from './appContext.ts';
 import { el } from './dom.ts';
 import { acceptDroppedFiles, filePicker, saveDocumentFile } from './files.ts';
@@ -32,6 +34,8 @@ declare global {
 
 /** Autosave normally answers in milliseconds; a stuck IndexedDB must not keep the first frame waiting. */
 const AUTOSAVE_WAIT_MS = 1500;
+/** The panels wait for the first full frame, but no longer than this for a slow (deep or 3D) scene. */
+const PANELS_WAIT_MS = 1500;
 
 interface Opening {
   readonly doc: ChaosDocument;
@@ -39,42 +43,94 @@ interface Opening {
   readonly badLink: boolean;
 }
 
-async function openingDocument(
+/** The document in the address bar, decoded synchronously: it decides what to load before anything waits. */
+function linkedDocument(messages: Messages): { readonly doc?: ChaosDocument; readonly badLink: boolean } {
+  if (!hasSharedDocument(location.hash)) return { badLink: false };
+  const parsed = decodeShareHash(location.hash);
+  if (parsed.ok) return { doc: parsed.doc, badLink: false };
+  messages.show(
+    'error',
+    'This link could not be opened; your autosaved work is shown instead.',
+    parsed.errors,
+  );
+  return { badLink: true };
+}
+
+/** The autosaved document; undefined when there is none or it cannot be read (a damaged one is reported). */
+async function autosavedDocument(
   messages: Messages,
   autosave: ReturnType<typeof autosaveSlot>,
-): Promise<Opening> {
-  let badLink = false;
-  if (hasSharedDocument(location.hash)) {
-    const parsed = decodeShareHash(location.hash);
-    if (parsed.ok) return { doc: parsed.doc, badLink };
-    badLink = true;
-    messages.show(
-      'error',
-      'This link could not be opened; your autosaved work is shown instead.',
-      parsed.errors,
-    );
-  }
+): Promise<ChaosDocument | undefined> {
   try {
     const saved = await Promise.race([
       autosave.load(),
       new Promise<undefined>((resolve) => setTimeout(() => resolve(undefined), AUTOSAVE_WAIT_MS)),
     ]);
-    if (saved?.ok) return { doc: saved.doc, badLink };
+    if (saved?.ok) return saved.doc;
     if (saved) messages.show('error', 'The autosaved document could not be restored.', saved.errors);
   } catch (error) {
     console.warn('autosave unavailable', error);
   }
-  return { doc: defaultDocument(), badLink };
+  return undefined;
+}
+
+/**
+ * Which renderer the autosaved document's first keyframe uses, written to localStorage whenever the autosave
+ * is: unlike IndexedDB it is read synchronously, so at start three.js is fetched only for a WebGL2 document
+ * (a saved drawing loads none), and with no hint — nothing was ever autosaved here — the default scene opens
+ * without waiting for IndexedDB. Only a hint: a wrong or missing value costs a prefetch, never work.
+ */
+const RENDERER_HINT_KEY = 'chaos:opening-renderer';
+
+function rendererOf(doc: ChaosDocument): RendererId | undefined {
+  return renderMethods.get(doc.keyframes[0]!.render.method)?.renderer;
+}
+
+function readRendererHint(): string | null {
+  try {
+    return localStorage.getItem(RENDERER_HINT_KEY);
+  } catch {
+    return null; // storage disabled: the autosave is still read, in the background
+  }
+}
+
+let writtenHint: string | null = null;
+function writeRendererHint(renderer: RendererId | undefined): void {
+  if (!renderer || renderer === writtenHint) return;
+  writtenHint = renderer;
+  try {
+    localStorage.setItem(RENDERER_HINT_KEY, renderer);
+  } catch {
+    // storage full or disabled: the hint only speeds up the next start
+  }
+}
+
+/** Starts fetching three.js and the WebGL2 renderer; the view asks for the same module when it draws. */
+function prefetchWebgl(): void {
+  void import('../renderers/webgl2/glRenderer.ts').catch(() => undefined);
 }
 
 export async function startApp(root: HTMLElement): Promise<AppContext> {
   root.classList.add('app');
-  // start fetching three.js while the autosave is read; the view asks for the same module
-  void import('../renderers/webgl2/glRenderer.ts').catch(() => undefined);
+  performance.mark('chaos:app-start');
   const messages = new Messages();
   const slot = autosaveSlot();
-  const opening = await openingDocument(messages, slot);
+  // A drawing loads no three.js (issue 5): fetch it early only for a document that renders with WebGL2 —
+  // the linked one when the URL carries one, else the autosaved one as the hint says (no hint: the default).
+  const linked = linkedDocument(messages);
+  const hint = (writtenHint = readRendererHint());
+  if (linked.doc ? rendererOf(linked.doc) === 'webgl2' : (hint ?? 'webgl2') === 'webgl2') prefetchWebgl();
+  // With no hint the autosave is still read, in the background, and opens if nothing else did meanwhile.
+  const late = !linked.doc && hint === null ? autosavedDocument(messages, slot) : undefined;
+  const opening: Opening = {
+    doc: linked.doc ?? (late ? undefined : await autosavedDocument(messages, slot)) ?? defaultDocument(),
+    badLink: linked.badLink,
+  };
+  performance.mark('chaos:document-open');
   const store = new DocumentStore(opening.doc);
+  void late?.then((saved) => {
+    if (saved && store.document === opening.doc && !store.canUndo) store.load(saved, 'autosave');
+  });
   const selection = new KeyframeSelection(store);
   const autosaver = new Autosaver(slot);
 
@@ -87,6 +143,11 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
   root.append(viewHost);
   const view = new RenderView(viewHost, store, selection);
   view.request('preview'); // the first frame comes fast, then refines
+  // the panels are built once it is on screen (or after a while, for a slow scene): they would compete with it
+  const firstFrame = Promise.race([
+    view.whenRendered().catch(() => undefined),
+    new Promise<void>((resolve) => setTimeout(resolve, PANELS_WAIT_MS)),
+  ]);
 
   window.chaos = {
     getDocument: () => structuredClone(store.document),
@@ -99,7 +160,10 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
     flushAutosave: () => autosaver.flush(),
   };
 
-  store.subscribe(({ doc }) => autosaver.schedule(doc));
+  store.subscribe(({ doc }) => {
+    autosaver.schedule(doc);
+    writeRendererHint(rendererOf(doc));
+  });
   const flush = () => void autosaver.flush();
   window.addEventListener('pagehide', flush);
   document.addEventListener('visibilitychange', () => document.visibilityState === 'hidden' && flush());
@@ -150,15 +214,15 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
     slot: (name) => root.querySelector<HTMLElement>(`[data-slot="${CSS.escape(name)}"]`) ?? undefined,
   };
 
-  // Everything below the first frame loads in parallel with it, in its own chunks.
-  const [{ mountPanel }, { mountTimeline }, { mountNavigation }] = await Promise.all([
-    import('./panels/panel.ts'),
-    import('./timeline.ts'),
-    import('./navigation/navigation.ts'),
-  ]);
+  // Everything below the first frame loads in parallel with it, in its own chunks. Navigation works at once;
+  // the panel and the timeline are built when the first frame is done.
+  const chunks = Promise.all([import('./panels/panel.ts'), import('./timeline.ts')]);
+  const { mountNavigation } = await import('./navigation/navigation.ts');
+  mountNavigation(ctx, viewHost);
+  const [[{ mountPanel }, { mountTimeline }]] = await Promise.all([chunks, firstFrame]);
   mountPanel(ctx, panel);
   mountTimeline(ctx, timelineHost);
-  mountNavigation(ctx, viewHost);
+  performance.mark('chaos:panels-mounted');
   const playbackSlot = ctx.slot('playback');
   if (playbackSlot) {
     void import('./playback.ts').then(({ mountPlayback }) =>
@@ -166,6 +230,12 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
         store,
         showFrame: (keyframe, size) => view.showFrame(keyframe, size),
         release: () => void view.showFrame(undefined),
+      }),
+    );
+    void import('./videoExport.ts').then(({ mountVideoExport }) =>
+      mountVideoExport(playbackSlot, {
+        store,
+        failed: (message) => messages.show('error', 'The video export failed.', [message]),
       }),
     );
   }

@@ -103,11 +103,13 @@ export function mountPlayback(el: HTMLElement, ctx: PlaybackContext): Playback {
 
   const loop = () => {
     const { time, ended } = clock.tick(performance.now());
-    if (!drawing) show(time);
+    const busy = drawing;
+    if (!busy) show(time);
     else update(time);
     if (ended) {
       frameRequest = undefined;
-      update(time);
+      // The last frame is always drawn: queued behind the frame in flight if need be.
+      if (busy) show(time);
       return;
     }
     frameRequest = requestAnimationFrame(loop);

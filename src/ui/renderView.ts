@@ -1,6 +1,8 @@
 import type { Keyframe } from '../document/schema.ts';
 import type { DocumentStore } from '../document/store.ts';
+import type { Accumulator } from '../renderers/webgl2/accumulate.ts';
 import type { GLRenderer } from '../renderers/webgl2/glRenderer.ts';
+import { rayMarchSchema } from '../renderMethods/rayMarch.ts';
 import { keyframeScene, type SceneSpec } from '../scene/sceneSpec.ts';
 import type { KeyframeSelection } from './selection.ts';
 
@@ -17,6 +19,8 @@ export interface RenderStatus {
   /** the scene drawn last (precision, notices, size) */
   readonly spec: SceneSpec | undefined;
   readonly error: string | undefined;
+  /** anti-aliasing samples shown / planned while a ray-marched view refines; undefined otherwise */
+  readonly samples: readonly [number, number] | undefined;
 }
 
 /** Preview frames aim at this draw time, so a moving view stays above 20 frames per second. */
@@ -37,6 +41,7 @@ export class RenderView {
   readonly glCanvas: HTMLCanvasElement;
   readonly drawCanvas: HTMLCanvasElement;
   #gl: Promise<GLRenderer> | undefined;
+  #accumulator: Promise<Accumulator> | undefined;
   #running = false;
   #pending: Quality | undefined;
   #controller: AbortController | undefined;
@@ -53,6 +58,7 @@ export class RenderView {
     lastMs: undefined,
     spec: undefined,
     error: undefined,
+    samples: undefined,
   };
   readonly #statusListeners = new Set<(status: RenderStatus) => void>();
   #waiters: Waiter[] = [];
@@ -192,7 +198,7 @@ export class RenderView {
     const started = performance.now();
     try {
       spec = keyframeScene(this.shownKeyframe(), this.#size(quality));
-      this.#emit({ quality, progress: [0, 0], spec, error: undefined });
+      this.#emit({ quality, progress: [0, 0], spec, error: undefined, samples: undefined });
       const ms = await this.#draw(spec, quality, controller.signal);
       if (ms === undefined) return; // cancelled, or the GPU context is gone until it returns
       // User Timing entries: frame rate while moving and time to first picture can be read in devtools or tests
@@ -252,6 +258,8 @@ export class RenderView {
     const gl = await this.#renderer();
     if (gl.contextLost || signal.aborted) return undefined;
     try {
+      const samples = quality === 'full' ? accumulatedSamples(spec) : 1;
+      if (samples > 1) return await this.#accumulate(gl, spec, samples, signal);
       const stats = await gl.renderToCanvas(spec, { signal, onProgress });
       this.#show(this.glCanvas);
       return stats.ms - stats.compileMs;
@@ -259,6 +267,28 @@ export class RenderView {
       if (signal.aborted || gl.contextLost) return undefined;
       throw error;
     }
+  }
+
+  /**
+   * The settled picture of a ray-marched view: jittered samples averaged on the GPU, each its own draw, the
+   * running mean on screen after each one. A move of the view aborts it before the next sample.
+   */
+  async #accumulate(gl: GLRenderer, spec: SceneSpec, samples: number, signal: AbortSignal): Promise<number> {
+    this.#accumulator ??= import('../renderers/webgl2/accumulate.ts').then(
+      ({ Accumulator }) => new Accumulator(gl),
+    );
+    const accumulator = await this.#accumulator;
+    const start = performance.now();
+    this.#emit({ samples: [0, samples], progress: [0, samples] });
+    await accumulator.render(spec, {
+      samples,
+      signal,
+      onSample: (done) => {
+        this.#show(this.glCanvas);
+        this.#emit({ samples: [done, samples], progress: [done, samples] });
+      },
+    });
+    return performance.now() - start;
   }
 
   #show(canvas: HTMLCanvasElement): void {
@@ -281,4 +311,11 @@ export class RenderView {
     this.#status = { ...this.#status, ...patch };
     for (const listener of [...this.#statusListeners]) listener(this.#status);
   }
+}
+
+/** Samples the settled picture averages: the document's `samples` for ray marching, one for the rest. */
+function accumulatedSamples(spec: SceneSpec): number {
+  if (spec.method.id !== 'rayMarch' || !spec.program) return 1;
+  const params = rayMarchSchema.safeParse(spec.keyframe.render);
+  return params.success ? params.data.samples : 1;
 }

@@ -1,3 +1,4 @@
+import { describeCorrected, onDeepFrame, type DeepFrameStats } from '../precision/deepFrame.ts';
 import { el } from './dom.ts';
 import type { RenderStatus, RenderView } from './renderView.ts';
 
@@ -13,17 +14,32 @@ export function statusBar(view: RenderView): HTMLElement {
   const time = el('span', { 'data-field': 'time' });
   const precision = el('span', { 'data-field': 'precision' });
   const size = el('span', { 'data-field': 'size' });
+  // error indicators of the shown perturbation frame
+  const corrected = el('span', { 'data-field': 'corrected' });
   const notices = el('ul', { class: 'status-notices', 'data-field': 'notices' });
   const bar = el('footer', { class: 'status-bar', role: 'status' }, [
     state,
     progress,
     time,
     precision,
+    corrected,
     size,
     notices,
   ]);
   let shownNotices = '';
+  let shown: RenderStatus | undefined;
+  let deepFrame: { spec: RenderStatus['spec']; stats: DeepFrameStats } | undefined;
+  const showCorrected = (): void => {
+    const frame = shown?.spec && deepFrame?.spec === shown.spec ? deepFrame.stats : undefined;
+    corrected.textContent = frame ? describeCorrected(frame) : '';
+  };
+  onDeepFrame((spec, stats) => {
+    deepFrame = { spec, stats };
+    showCorrected();
+  });
   view.onStatus((s: RenderStatus) => {
+    shown = s;
+    showCorrected();
     const [done, total] = s.progress;
     state.textContent =
       s.state === 'error'
@@ -32,7 +48,9 @@ export function statusBar(view: RenderView): HTMLElement {
           ? 'done'
           : s.quality === 'preview'
             ? 'preview'
-            : 'rendering';
+            : s.samples
+              ? `anti-aliasing ${s.samples[0]}/${s.samples[1]}`
+              : 'rendering';
     bar.dataset.state = s.state;
     progress.value = s.state === 'done' ? 1 : total ? done / total : 0;
     progress.hidden = s.state !== 'rendering';

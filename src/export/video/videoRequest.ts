@@ -1,7 +1,7 @@
 import { parseDocument } from '../../document/document.ts';
 import { blobToBase64 } from '../base64.ts';
 import type { RenderFailure } from '../renderApi.ts';
-import type { EncoderChoice, EncoderName } from './exportVideo.ts';
+import type { EncoderChoice, EncoderName, VideoProgress } from './exportVideo.ts';
 import { VIDEO_FORMATS, type VideoFormat } from './videoConfig.ts';
 
 /** `window.chaosRender.video`: the command line and browser tests export whole animations through it. */
@@ -13,6 +13,17 @@ export interface VideoRequestOptions {
   readonly height?: number;
   /** render all frames before encoding, so `encodeMs` is the encoder's alone */
   readonly separateStages?: boolean;
+  /** names the export, so `videoStatus(id)` can follow it and `cancelVideo(id)` stop it */
+  readonly id?: string;
+}
+
+/** Where an export named by `id` stands: its last progress and how it ended. */
+export interface VideoStatus {
+  readonly state: 'running' | 'done' | 'cancelled' | 'failed';
+  /** frames rendered so far */
+  readonly frame: number;
+  readonly frames: number;
+  readonly stage: VideoProgress['stage'] | 'starting';
 }
 
 export type VideoResult =
@@ -34,6 +45,33 @@ export type VideoResult =
 
 const ENCODERS: readonly EncoderChoice[] = ['auto', 'webcodecs', 'ffmpeg'];
 
+// Running exports by id, and the outcome of the last few (a status is a few numbers; the frames, encoder and
+// GPU context are freed by the export itself when it ends).
+const controllers = new Map<string, AbortController>();
+const statuses = new Map<string, VideoStatus>();
+const KEPT_STATUSES = 16;
+
+function setStatus(id: string, status: VideoStatus): void {
+  statuses.delete(id);
+  statuses.set(id, status);
+  for (const old of statuses.keys()) {
+    if (statuses.size <= KEPT_STATUSES) break;
+    if (!controllers.has(old)) statuses.delete(old);
+  }
+}
+
+export function videoStatus(id: string): VideoStatus | undefined {
+  return statuses.get(id);
+}
+
+/** Stops the running export `id` at once; false when no export of that id is running. */
+export function cancelVideo(id: string): boolean {
+  const controller = controllers.get(id);
+  if (!controller) return false;
+  controller.abort(new DOMException('video export cancelled', 'AbortError'));
+  return true;
+}
+
 function checkOptions(opts: VideoRequestOptions): string | undefined {
   if (opts.format !== undefined && !VIDEO_FORMATS.includes(opts.format)) {
     return `format: expected one of ${VIDEO_FORMATS.map((f) => `"${f}"`).join(', ')}`;
@@ -41,6 +79,8 @@ function checkOptions(opts: VideoRequestOptions): string | undefined {
   if (opts.encoder !== undefined && !ENCODERS.includes(opts.encoder)) {
     return `encoder: expected one of ${ENCODERS.map((f) => `"${f}"`).join(', ')}`;
   }
+  if (opts.id !== undefined && (typeof opts.id !== 'string' || opts.id.length === 0 || opts.id.length > 100))
+    return 'id: expected a string of 1 to 100 characters';
   for (const key of ['width', 'height'] as const) {
     const v = opts[key];
     if (v !== undefined && (!Number.isInteger(v) || v < 2 || v > 8192))
@@ -62,9 +102,27 @@ export async function videoRequest(doc: unknown, opts: VideoRequestOptions = {})
   }
   const parsed = parseDocument(json);
   if (!parsed.ok) return { ok: false, error: parsed.errors.join('; ') };
+  const id = opts?.id;
+  if (id !== undefined && controllers.has(id))
+    return { ok: false, error: `id: an export named ${id} is running` };
+  const controller = new AbortController();
+  let last: VideoStatus = { state: 'running', frame: 0, frames: 0, stage: 'starting' };
+  if (id !== undefined) {
+    controllers.set(id, controller);
+    setStatus(id, last);
+  }
+  const track = (status: VideoStatus) => {
+    last = status;
+    if (id !== undefined) setStatus(id, status);
+  };
   try {
     const { exportVideoWithStats } = await import('./exportVideo.ts');
-    const { blob, stats } = await exportVideoWithStats(parsed.doc, opts);
+    const { blob, stats } = await exportVideoWithStats(parsed.doc, {
+      ...opts,
+      signal: controller.signal,
+      onProgress: ({ stage, frame, frames }) => track({ state: 'running', stage, frame, frames }),
+    });
+    track({ ...last, state: 'done' });
     return {
       ok: true,
       base64: await blobToBase64(blob),
@@ -80,6 +138,9 @@ export async function videoRequest(doc: unknown, opts: VideoRequestOptions = {})
       encodeMs: stats.encodeMs,
     };
   } catch (error) {
+    track({ ...last, state: controller.signal.aborted ? 'cancelled' : 'failed' });
     return { ok: false, error: error instanceof Error ? error.message : String(error) };
+  } finally {
+    if (id !== undefined) controllers.delete(id);
   }
 }

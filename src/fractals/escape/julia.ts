@@ -2,6 +2,7 @@ import { z } from 'zod';
 import { complexNumber, int, num } from '../../document/fields.ts';
 import type { EscapeChannels, EscapeFractalPlugin } from '../../plugins/types.ts';
 import { cpow, smoothCount } from './complex.ts';
+import { iterateEscape } from './escapeLoop.ts';
 import { orbitShaderSlots } from './orbit.ts';
 
 export const juliaSchema = z.strictObject({
@@ -46,40 +47,31 @@ export const julia: EscapeFractalPlugin<typeof juliaSchema> = {
     };
   },
   reference: (p, ctx) => {
-    const bailout2 = p.bailout * p.bailout;
     const trap = ctx.needs.includes('trap');
     const [cx, cy] = p.c;
+    const loop = {
+      step: (x: number, y: number): [number, number] => {
+        const [zx, zy] = cpow(x, y, p.power);
+        return [zx + cx, zy + cy];
+      },
+      iterations: p.iterations,
+      bailout: p.bailout,
+      power: p.power,
+      periodicity: p.periodicity,
+      trap,
+    };
     return (px: number, py: number): EscapeChannels => {
-      let x = px;
-      let y = py;
-      let r2 = x * x + y * y;
-      let minTrap = Math.sqrt(r2);
-      if (r2 > bailout2)
-        return { count: 0, cls: 0, nu: smoothCount(0, x, y, p.bailout, p.power), trap: trap ? minTrap : 0 };
-      let savedX = x;
-      let savedY = y;
-      let since = 0;
-      let window = 8;
-      for (let n = 1; n <= p.iterations; n++) {
-        [x, y] = cpow(x, y, p.power);
-        x += cx;
-        y += cy;
-        r2 = x * x + y * y;
-        if (trap) minTrap = Math.min(minTrap, Math.sqrt(r2));
-        if (r2 > bailout2) {
-          return { count: n, cls: 0, nu: smoothCount(n, x, y, p.bailout, p.power), trap: trap ? minTrap : 0 };
-        }
-        if (p.periodicity) {
-          if (x === savedX && y === savedY) break;
-          if (++since === window) {
-            savedX = x;
-            savedY = y;
-            since = 0;
-            window *= 2;
-          }
-        }
+      // Julia also tests z_0, the point itself.
+      const r2 = px * px + py * py;
+      if (r2 > p.bailout * p.bailout) {
+        return {
+          count: 0,
+          cls: 0,
+          nu: smoothCount(0, px, py, p.bailout, p.power),
+          trap: trap ? Math.sqrt(r2) : 0,
+        };
       }
-      return { count: -1, cls: 1, nu: -1, trap: trap ? minTrap : 0 };
+      return iterateEscape(loop, px, py, Math.sqrt(r2));
     };
   },
 };

@@ -1,7 +1,8 @@
 import { z } from 'zod';
 import { int, num } from '../../document/fields.ts';
 import type { EscapeChannels, EscapeFractalPlugin } from '../../plugins/types.ts';
-import { cpowi, smoothCount } from './complex.ts';
+import { cpowi } from './complex.ts';
+import { iterateEscape } from './escapeLoop.ts';
 import { orbitShaderSlots } from './orbit.ts';
 
 export const mandelbrotSchema = z.strictObject({
@@ -59,38 +60,22 @@ export const mandelbrot: EscapeFractalPlugin<typeof mandelbrotSchema> = {
     },
   }),
   reference: (p, ctx) => {
-    const bailout2 = p.bailout * p.bailout;
     const trap = ctx.needs.includes('trap');
     const interior = p.interiorCheck && p.power === 2 && !trap;
     return (cx: number, cy: number): EscapeChannels => {
-      let minTrap = Infinity;
       if (interior && inMainComponents(cx, cy)) return { count: -1, cls: 1, nu: -1, trap: 0 };
-      let x = 0;
-      let y = 0;
-      let savedX = 0;
-      let savedY = 0;
-      let since = 0;
-      let window = 8;
-      for (let n = 1; n <= p.iterations; n++) {
-        [x, y] = cpowi(x, y, p.power);
-        x += cx;
-        y += cy;
-        const r2 = x * x + y * y;
-        if (trap) minTrap = Math.min(minTrap, Math.sqrt(r2));
-        if (r2 > bailout2) {
-          return { count: n, cls: 0, nu: smoothCount(n, x, y, p.bailout, p.power), trap: trap ? minTrap : 0 };
-        }
-        if (p.periodicity) {
-          if (x === savedX && y === savedY) break;
-          if (++since === window) {
-            savedX = x;
-            savedY = y;
-            since = 0;
-            window *= 2;
-          }
-        }
-      }
-      return { count: -1, cls: 1, nu: -1, trap: trap ? minTrap : 0 };
+      const loop = {
+        step: (x: number, y: number): [number, number] => {
+          const [zx, zy] = cpowi(x, y, p.power);
+          return [zx + cx, zy + cy];
+        },
+        iterations: p.iterations,
+        bailout: p.bailout,
+        power: p.power,
+        periodicity: p.periodicity,
+        trap,
+      };
+      return iterateEscape(loop, 0, 0, Infinity);
     };
   },
 };

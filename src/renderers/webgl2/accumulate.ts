@@ -6,7 +6,9 @@ import { RenderAborted, type GLRenderer } from './glRenderer.ts';
 /**
  * Progressive anti-aliasing for ray-marched scenes: the first sample is the pixel centre (the fast preview
  * while the camera moves), then jittered samples (R2 low-discrepancy sequence) are averaged on the GPU in
- * float targets, running mean mix(mean, sample, 1/(k+1)), and the mean is shown after each sample.
+ * float targets, running mean mix(mean, sample, 1/(k+1)), and the mean is shown after each sample. Each
+ * sample is its own draw and the loop waits for the GPU between samples, so a cancel (the view moved) takes
+ * effect after at most one sample and never leaves queued work in front of the next preview.
  */
 
 const VERTEX = `in vec2 position;
@@ -20,7 +22,11 @@ out vec4 fragColor;
 uniform sampler2D u_mean;
 uniform sampler2D u_sample;
 uniform float u_weight;
-void main() { fragColor = mix(texture(u_mean, v_uv), texture(u_sample, v_uv), u_weight); }
+void main() {
+  vec4 next = texture(u_sample, v_uv);
+  // The first sample replaces the mean outright: a reused target may hold anything, and NaN·0 is NaN.
+  fragColor = u_weight >= 1.0 ? next : mix(texture(u_mean, v_uv), next, u_weight);
+}
 `;
 
 const COPY = `precision highp float;
@@ -96,7 +102,9 @@ export class Accumulator {
     const [sample, meanA, meanB] = this.#ensureTargets(spec.width, spec.height);
     let mean = meanA!;
     let spare = meanB!;
-    three.setSize(spec.width, spec.height, false);
+    // Resizing clears the canvas even to the same size: only resize when it differs (no black flash).
+    const size = three.getSize(new THREE.Vector2());
+    if (size.x !== spec.width || size.y !== spec.height) three.setSize(spec.width, spec.height, false);
     for (let k = 0; k < opts.samples; k++) {
       if (opts.signal?.aborted) throw new RenderAborted();
       this.#gl.drawToTarget(jitteredScene(spec, sampleJitter(k)), sample!);
@@ -107,8 +115,9 @@ export class Accumulator {
       [mean, spare] = [spare, mean];
       this.#copy.uniforms.u_image!.value = mean.texture;
       this.#pass(this.#copy, null, spec);
+      await this.#gl.finish();
+      if (this.#gl.contextLost) throw new RenderAborted();
       opts.onSample?.(k + 1);
-      if (k + 1 < opts.samples) await new Promise((resolve) => setTimeout(resolve, 0));
     }
     return opts.samples;
   }

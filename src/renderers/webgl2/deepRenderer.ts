@@ -1,13 +1,14 @@
 import * as THREE from 'three';
 import type { UniformValue } from '../../plugins/types.ts';
 import { correctUnreliable } from '../../precision/correct.ts';
+import { publishDeepFrame } from '../../precision/deepFrame.ts';
 import { ORBIT_TEXTURE_WIDTH, type DeepPlan } from '../../precision/deepScene.ts';
 import { pixelGeometry, type DeepView } from '../../precision/deepView.ts';
 import { computeReferenceOrbit } from '../../precision/orbitClient.ts';
 import type { OrbitArrays, ReferenceOrbit } from '../../precision/referenceOrbit.ts';
 import type { AssembledProgram } from '../../shaders/assemble.ts';
 import type { SceneSpec } from '../../scene/sceneSpec.ts';
-import { planTiles } from '../tiles.ts';
+import { DEFAULT_TILE_BUDGET, planTiles, type TileRect } from '../tiles.ts';
 import { GLRenderer, RenderAborted, type RenderOptions, type RenderStats } from './glRenderer.ts';
 
 /**
@@ -166,8 +167,57 @@ function material(
   return mat;
 }
 
-function yieldToBrowser(): Promise<void> {
-  return new Promise((resolve) => setTimeout(resolve, 0));
+/** Shortest pass worth a draw of its own: below it, draw overhead would dominate. */
+const MIN_PASS_ITERATIONS = 256;
+
+/** Longest pass even for a tiny image: progress keeps moving and a cancel waits for one pass at most. */
+const MAX_PASS_ITERATIONS = 65536;
+
+/** Iterations one pass of this tile may run within the pixel-iteration budget of one draw. */
+export function passLength(budget: number, tile: TileRect): number {
+  const fit = Math.floor(budget / (DEEP_COST * tile.width * tile.height));
+  return Math.max(1, Math.min(MAX_PASS_ITERATIONS, fit));
+}
+
+/** [start, end) iteration ranges covering firstN..maxiter, `length` iterations each. */
+export function passRanges(firstN: number, maxiter: number, length: number): [number, number][] {
+  const ranges: [number, number][] = [];
+  for (let n = firstN; n <= maxiter; n += length) ranges.push([n, Math.min(n + length, maxiter + 1)]);
+  // maxiter 0 for Mandelbrot: one pass still writes the initial state
+  if (ranges.length === 0) ranges.push([firstN, firstN]);
+  return ranges;
+}
+
+function stateTarget(width: number, height: number): THREE.WebGLRenderTarget {
+  return new THREE.WebGLRenderTarget(width, height, {
+    count: 2,
+    type: THREE.FloatType,
+    format: THREE.RGBAFormat,
+    depthBuffer: false,
+    stencilBuffer: false,
+    minFilter: THREE.NearestFilter,
+    magFilter: THREE.NearestFilter,
+    generateMipmaps: false,
+  });
+}
+
+/** Resolves once the GPU has finished the commands issued so far (a fence, polled between tasks). */
+async function gpuDone(gl: GLRenderer): Promise<void> {
+  const ctx = gl.three.getContext() as WebGL2RenderingContext;
+  const fence = ctx.fenceSync(ctx.SYNC_GPU_COMMANDS_COMPLETE, 0);
+  if (!fence) return;
+  ctx.flush();
+  try {
+    for (;;) {
+      if (ctx.isContextLost()) throw new Error('the GPU context was lost during a deep render');
+      const status = ctx.clientWaitSync(fence, 0, 0);
+      if (status === ctx.ALREADY_SIGNALED || status === ctx.CONDITION_SATISFIED) return;
+      if (status === ctx.WAIT_FAILED) throw new Error('waiting for the GPU failed during a deep render');
+      await new Promise((resolve) => setTimeout(resolve, 1));
+    }
+  } finally {
+    ctx.deleteSync(fence);
+  }
 }
 
 /** Raw channels [count, class, nu, trap] rows from the top, corrected. */
@@ -200,9 +250,13 @@ export async function renderDeepRaw(
   const compileStart = performance.now();
   const mat = material(gl, res, program, [
     'd_orbit',
+    'd_state0',
+    'd_state1',
     'd_mainLength',
     'd_rebaseStart',
     'd_rebaseLength',
+    'd_passStart',
+    'd_passEnd',
     'r_pixelMant',
     'r_pixelExp',
   ]);
@@ -217,51 +271,62 @@ export async function renderDeepRaw(
   mat.uniforms.u_imageSize!.value = new THREE.Vector2(spec.width, spec.height);
   res.mesh.material = mat;
 
+  const budget = opts.tileBudget ?? DEFAULT_TILE_BUDGET;
   const maxSide = Math.min(gl.maxTextureSize, 4096);
-  const tiles = planTiles(spec.width, spec.height, Math.max(1, plan.maxiter * DEEP_COST), {
-    budget: opts.tileBudget,
+  const tiles = planTiles(spec.width, spec.height, DEEP_COST * Math.min(plan.maxiter, MIN_PASS_ITERATIONS), {
+    budget,
     maxSide,
   });
+  const firstN = plan.fractal === 'julia' ? 0 : 1;
+  const schedule = tiles.map((tile) => passRanges(firstN, plan.maxiter, passLength(budget, tile)));
+  const totalDraws = schedule.reduce((n, passes) => n + passes.length, 0);
   const tileW = Math.max(...tiles.map((t) => t.width));
   const tileH = Math.max(...tiles.map((t) => t.height));
-  const target = new THREE.WebGLRenderTarget(tileW, tileH, {
-    type: THREE.FloatType,
-    format: THREE.RGBAFormat,
-    depthBuffer: false,
-    stencilBuffer: false,
-    minFilter: THREE.NearestFilter,
-    magFilter: THREE.NearestFilter,
-    generateMipmaps: false,
-  });
+  // two states, ping-ponged: a pass reads one and writes the other
+  const targets = [stateTarget(tileW, tileH), stateTarget(tileW, tileH)] as const;
   const all = new Float32Array(spec.width * spec.height * 4);
+  let draws = 0;
   try {
     for (let k = 0; k < tiles.length; k++) {
-      if (opts.signal?.aborted) throw new RenderAborted();
       const tile = tiles[k]!;
-      gl.three.setRenderTarget(target);
-      gl.three.setViewport(0, 0, tile.width, tile.height);
       mat.uniforms.u_tileOrigin!.value = new THREE.Vector2(tile.x, tile.y);
-      gl.three.render(res.scene, res.camera);
+      let read = 0;
+      for (const [passStart, passEnd] of schedule[k]!) {
+        if (opts.signal?.aborted) throw new RenderAborted();
+        const write = 1 - read;
+        mat.uniforms.d_state0!.value = targets[read].textures[0];
+        mat.uniforms.d_state1!.value = targets[read].textures[1];
+        mat.uniforms.d_passStart!.value = passStart;
+        mat.uniforms.d_passEnd!.value = passEnd;
+        // set again each pass: other work may have run on this context while the last one finished
+        res.mesh.material = mat;
+        gl.three.setRenderTarget(targets[write]);
+        gl.three.setViewport(0, 0, tile.width, tile.height);
+        gl.three.render(res.scene, res.camera);
+        read = write;
+        // wait for each draw: keeps the page responsive, the queue shallow and cancelling prompt
+        await gpuDone(gl);
+        opts.onProgress?.(++draws, totalDraws + 1);
+      }
       const data = new Float32Array(tile.width * tile.height * 4);
-      gl.three.readRenderTargetPixels(target, 0, 0, tile.width, tile.height, data);
+      // attachment 1 holds the raw channels
+      gl.three.readRenderTargetPixels(targets[read], 0, 0, tile.width, tile.height, data, undefined, 1);
       // GL rows run from the bottom; the output runs from the top
       const top = spec.height - tile.y - tile.height;
       for (let row = 0; row < tile.height; row++) {
         const src = (tile.height - 1 - row) * tile.width * 4;
         all.set(data.subarray(src, src + tile.width * 4), ((top + row) * spec.width + tile.x) * 4);
       }
-      opts.onProgress?.(k + 1, tiles.length + 1);
-      if (k + 1 < tiles.length) await yieldToBrowser();
     }
   } finally {
     gl.three.setRenderTarget(null);
-    target.dispose();
+    for (const target of targets) target.dispose();
   }
   const correctStart = performance.now();
   const keepTrap = spec.coloring.needs.includes('trap');
   const corrected = correctUnreliable(all, view, plan, orbit, keepTrap);
   const correctMs = performance.now() - correctStart;
-  opts.onProgress?.(tiles.length + 1, tiles.length + 1);
+  opts.onProgress?.(totalDraws + 1, totalDraws + 1);
   const end = performance.now();
   return {
     pixels: all,
@@ -269,7 +334,7 @@ export async function renderDeepRaw(
     stats: {
       ms: end - start,
       compileMs,
-      tiles: tiles.length,
+      tiles: totalDraws,
       precision: 'perturbation',
       corrected,
       correctedRate: corrected / (spec.width * spec.height),
@@ -314,6 +379,7 @@ export async function renderDeepToCanvas(
   gl.three.setViewport(0, 0, spec.width, spec.height);
   const start = performance.now();
   colorize(gl, spec, pixels);
+  publishDeepFrame(spec, { ...stats, draws: stats.tiles });
   return { ...stats, ms: stats.ms + performance.now() - start };
 }
 

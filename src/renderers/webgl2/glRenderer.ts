@@ -258,6 +258,16 @@ export class GLRenderer {
     this.#draw(program, spec, { x: 0, y: 0 });
   }
 
+  /** Resolves once the GPU has finished every draw issued so far (without a stalling readPixels). */
+  async finish(): Promise<void> {
+    const fence = this.#fence();
+    try {
+      await this.#waitFence(fence);
+    } finally {
+      if (fence) (this.three.getContext() as WebGL2RenderingContext).deleteSync(fence);
+    }
+  }
+
   /** Compiles (once per source) and returns the milliseconds spent. */
   #prepare(program: AssembledProgram, spec: SceneSpec): number {
     const cached = this.#material(program);

@@ -3,7 +3,7 @@
 precision highp float;
 precision highp int;
 
-out vec4 fragColor;
+layout(location = 0) out vec4 fragColor;  // a location, so a program may add more outputs (deep passes)
 
 uniform vec2 u_imageSize;   // full image W, H in pixels
 uniform vec2 u_tileOrigin;  // this tile's lower-left pixel in the full image (GL orientation)

@@ -1,2 +1,3 @@
-  // raw channels of the perturbation pass; class + 2 marks a pixel the CPU must recompute
-  fragColor = vec4(ch.count, ch.cls + (d_unreliable ? 2.0 : 0.0), ch.nu, ch.trap);
+  // the pass state: location 0 the deltas, location 1 the raw channels (class + 2 marks a pixel to correct)
+  fragColor = state0;
+  d_fragState = state1;

@@ -2,17 +2,32 @@
 // δ ← (Z + δ)^p − Z^p (+ δc for Mandelbrot). Rebasing (Zhuoran): when |z| < |δ| or the reference ends,
 // continue from the rebase orbit's start with δ = z. A rebase that cancels more than D_LOSS_BITS bits marks
 // the pixel unreliable; the renderer recomputes those on the CPU with double deltas.
+// The iterations run in passes: each draw advances every pixel through iterations [d_passStart, d_passEnd)
+// from the state the previous draw left in two RGBA32F textures (all values exact in float32), so no draw
+// runs long enough to trip a GPU watchdog whatever the iteration count.
+//   state 0: (δ.m, δ.e, m), m the orbit index, stored as −(m + 1) once on the rebase orbit
+//   state 1: the raw channels so far (count, class + 2 if unreliable, nu, trap); count ≥ 0 once escaped
 #include <deep/floatexp>
 precision highp sampler2D;
 uniform sampler2D d_orbit;  // RGBA32F (m.x, m.y, e, 0), D_ORBIT_WIDTH texels a row
+uniform sampler2D d_state0; // the previous pass's state, tile-sized (ignored by the first pass)
+uniform sampler2D d_state1;
 uniform int d_mainLength;         // points of the main orbit, Z_0..Z_{len-1}
 uniform int d_rebaseStart;        // first texel of the rebase orbit
 uniform int d_rebaseLength;
+uniform int d_passStart;          // first iteration of this pass; D_FIRST_N on the first pass
+uniform int d_passEnd;            // one past its last iteration, at most f_iterations + 1
 uniform int f_iterations;
 uniform float f_bailout2;
 uniform float f_logBailout;
 
-bool d_unreliable = false;
+layout(location = 1) out vec4 d_fragState;
+
+#if D_JULIA
+const int D_FIRST_N = 0;
+#else
+const int D_FIRST_N = 1;
+#endif
 
 FE orbitAt(int k) {
   vec4 t = texelFetch(d_orbit, ivec2(k % D_ORBIT_WIDTH, k / D_ORBIT_WIDTH), 0);
@@ -49,20 +64,32 @@ FE perturbStep(FE Z, FE d, FE dc) {
 #endif
 }
 
-Channels fractal(FE dc) {
+// One pass of one pixel: the state it leaves for the next pass (state 1 holds the raw channels).
+void fractalPass(FE dc, out vec4 state0, out vec4 state1) {
   Channels ch = Channels(-1.0, 1.0, -1.0, 0.0);
-#slot orbit_init
-  int m = 0;
-  int base = 0;
-  int len = d_mainLength;
-#if D_JULIA
-  FE d = dc;
-  int n0 = 0;
-#else
   FE d = FE(vec2(0.0), FE_ZERO);
-  int n0 = 1;
+  int m = 0;
+  bool onRebase = false;
+  bool unreliable = false;
+  if (d_passStart == D_FIRST_N) {
+#slot orbit_init
+#if D_JULIA
+    d = dc;
 #endif
-  for (int n = n0; n <= f_iterations; n++) {
+  } else {
+    ivec2 p = ivec2(gl_FragCoord.xy);
+    state0 = texelFetch(d_state0, p, 0);
+    state1 = texelFetch(d_state1, p, 0);
+    if (state1.x >= 0.0) return;  // escaped in an earlier pass
+    unreliable = state1.y >= 2.0;
+    ch = Channels(state1.x, state1.y - (unreliable ? 2.0 : 0.0), state1.z, state1.w);
+    d = FE(state0.xy, int(state0.z));
+    onRebase = state0.w < 0.0;
+    m = onRebase ? int(-state0.w) - 1 : int(state0.w);
+  }
+  int base = onRebase ? d_rebaseStart : 0;
+  int len = onRebase ? d_rebaseLength : d_mainLength;
+  for (int n = d_passStart; n < d_passEnd; n++) {
     if (n > 0) {
       d = perturbStep(orbitAt(base + m), d, dc);
       m++;
@@ -76,16 +103,18 @@ Channels fractal(FE dc) {
       ch.count = float(n);
       ch.cls = 0.0;
       ch.nu = float(n) - log(0.5 * log(r2) / f_logBailout) / log(float(F_POWER));
-      return ch;
+      break;
     }
     bool end = m == len - 1;
     if (end || fe_less(w, d)) {
-      if (!end && max(Z.e, d.e) - w.e > D_LOSS_BITS) d_unreliable = true;
+      if (!end && max(Z.e, d.e) - w.e > D_LOSS_BITS) unreliable = true;
       d = w;
       base = d_rebaseStart;
       len = d_rebaseLength;
       m = 0;
+      onRebase = true;
     }
   }
-  return ch;
+  state0 = vec4(d.m, float(d.e), onRebase ? -float(m + 1) : float(m));
+  state1 = vec4(ch.count, ch.cls + (unreliable ? 2.0 : 0.0), ch.nu, ch.trap);
 }

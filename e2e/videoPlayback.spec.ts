@@ -1,0 +1,140 @@
+import { expect, test, type Page } from '@playwright/test';
+import { readFile } from 'node:fs/promises';
+import { sample } from '../src/animation/timeline.ts';
+import { parseDocument } from '../src/document/document.ts';
+import type { ChaosDocument } from '../src/document/schema.ts';
+import { previewSize } from '../src/ui/playback.ts';
+import { canvasPixels, differingFraction, distinctColors, waitRendered } from './appHelpers.ts';
+import { callRender, openRenderPage } from './renderPageClient.ts';
+import { demux } from './videoClient.ts';
+
+/**
+ * The animation in the app: playback in `[data-slot="playback"]` advances through the frames and scrubbing
+ * shows `sample(doc, t)`; "Export video" downloads the clip with a progress bar, and Cancel stops it.
+ */
+
+function animation(width: number, height: number, framesPerKeyframe: number): ChaosDocument {
+  const parsed = parseDocument({
+    settings: { width, height, fps: 10, framesPerKeyframe },
+    keyframes: [
+      { fractal: { type: 'mandelbrot', iterations: 150 }, render: { center: ['-0.5', '0'], scale: '2.5' } },
+      {
+        fractal: { type: 'mandelbrot', iterations: 150 },
+        render: { center: ['-0.7453', '0.1127'], scale: '0.05', rotation: 0.5 },
+      },
+    ],
+  });
+  if (!parsed.ok) throw new Error(parsed.errors.join('; '));
+  return parsed.doc;
+}
+
+async function openApp(page: Page, doc: ChaosDocument): Promise<void> {
+  await page.goto('/');
+  await waitRendered(page);
+  await page.evaluate((d) => window.chaos!.setDocument(d), doc as unknown);
+  await waitRendered(page);
+}
+
+/** What render.html draws for `sample(doc, t)` at the playback's preview size. */
+async function sampledPixels(page: Page, doc: ChaosDocument, t: number) {
+  const size = previewSize(doc);
+  const render = await page.context().newPage();
+  await openRenderPage(render);
+  const result = await callRender(render, 'rgba', {
+    settings: { width: size.width, height: size.height },
+    keyframes: [sample(doc, t)],
+  });
+  await render.close();
+  if (!result.ok) throw new Error(result.error);
+  return { ...size, data: new Uint8Array(Buffer.from(result.base64, 'base64')) };
+}
+
+const label = (page: Page) => page.locator('[data-slot="playback"] .chaos-playback output');
+
+test.describe('playback', () => {
+  test('play advances through the frames to the last one, which is the last keyframe', async ({ page }) => {
+    const doc = animation(320, 240, 10);
+    await openApp(page, doc);
+    const root = page.locator('[data-slot="playback"] .chaos-playback');
+    await expect(label(page)).toHaveText('0.0 s / 1.0 s · frame 1/11');
+    await page.getByRole('button', { name: 'Play animation' }).click();
+    // Playing, then stopped at the end by itself with the last frame shown.
+    await expect(root).toHaveAttribute('data-playback', 'paused');
+    await expect(label(page)).toHaveText('1.0 s / 1.0 s · frame 11/11');
+    await expect(page.getByRole('button', { name: 'Play animation' })).toBeVisible();
+    await waitRendered(page);
+    const shown = await canvasPixels(page);
+    const expected = await sampledPixels(page, doc, 1);
+    expect([shown.width, shown.height]).toEqual([expected.width, expected.height]);
+    expect(distinctColors(shown)).toBeGreaterThan(50);
+    expect(differingFraction(shown, expected)).toBeLessThan(0.02);
+  });
+
+  test('scrub shows the sampled frame at reduced size; releasing returns to the keyframe', async ({
+    page,
+  }) => {
+    const doc = animation(320, 240, 10);
+    await openApp(page, doc);
+    const full = await canvasPixels(page);
+    const slider = page.getByRole('slider', { name: 'Animation time' });
+    // A drag fires `input` events; `change` comes when the pointer lets go.
+    await slider.evaluate((input: HTMLInputElement) => {
+      input.value = '0.5';
+      input.dispatchEvent(new Event('input', { bubbles: true }));
+    });
+    await expect(label(page)).toHaveText('0.5 s / 1.0 s · frame 6/11');
+    await waitRendered(page);
+    const shown = await canvasPixels(page);
+    const expected = await sampledPixels(page, doc, 0.5);
+    expect([shown.width, shown.height]).toEqual([160, 120]);
+    expect(distinctColors(shown)).toBeGreaterThan(50);
+    expect(differingFraction(shown, expected)).toBeLessThan(0.02);
+    // Not either keyframe: the frame between them.
+    expect(differingFraction(shown, await sampledPixels(page, doc, 0))).toBeGreaterThan(0.2);
+
+    await slider.evaluate((input: HTMLInputElement) =>
+      input.dispatchEvent(new Event('change', { bubbles: true })),
+    );
+    await expect.poll(async () => (await canvasPixels(page)).width).toBe(full.width);
+    await waitRendered(page);
+  });
+});
+
+test.describe('export video in the app', () => {
+  test('downloads the clip; progress shows frames and time left; cancel stops it', async ({ page }) => {
+    await openApp(page, animation(64, 48, 3));
+    const exportRoot = page.locator('.chaos-video-export');
+    await expect(exportRoot).toHaveAttribute('data-video-export', 'idle');
+    const [download] = await Promise.all([
+      page.waitForEvent('download'),
+      page.getByRole('button', { name: 'Export video', exact: true }).click(),
+    ]);
+    expect(download.suggestedFilename()).toBe('chaos.mp4');
+    const clip = await demux(new Uint8Array(await readFile((await download.path())!)));
+    expect(clip.packets.length).toBe(4);
+    expect([clip.width, clip.height]).toEqual([64, 48]);
+    await expect(exportRoot).toHaveAttribute('data-video-export', 'done');
+
+    // A longer clip: watch the progress, then cancel part way.
+    await page.evaluate((d) => window.chaos!.setDocument(d), animation(320, 240, 60) as unknown);
+    await waitRendered(page);
+    let downloads = 0;
+    page.on('download', () => downloads++);
+    await page.getByRole('button', { name: 'Export video', exact: true }).click();
+    await expect(exportRoot).toHaveAttribute('data-video-export', 'running');
+    const progress = exportRoot.locator('progress');
+    await expect(page.getByRole('progressbar', { name: 'Video export progress' })).toBeVisible();
+    await expect(progress).toHaveAttribute('max', '61');
+    await expect(page.locator('[data-role="video-progress"]')).toHaveText(
+      /^frame ([2-9]|\d\d) \/ 61 · \d+ s left$/,
+    );
+    await page.locator('[data-action="cancel-video"]').click();
+    await expect(exportRoot).toHaveAttribute('data-video-export', 'cancelled');
+    const stoppedAt = Number(await progress.evaluate((p: HTMLProgressElement) => p.value));
+    expect(stoppedAt).toBeLessThan(61);
+    await expect(page.getByRole('button', { name: 'Export video', exact: true })).toBeVisible();
+    // The app still renders afterwards, and nothing was downloaded.
+    await waitRendered(page);
+    expect(downloads).toBe(0);
+  });
+});

@@ -1,0 +1,52 @@
+import type { EscapeChannels } from '../../plugins/types.ts';
+import { smoothCount } from './complex.ts';
+
+/** What the escape-time loop needs of a fractal: its step z ← f(z) and the stopping rules. */
+export interface EscapeLoop {
+  /** One iteration from (x, y); returns the next z. */
+  step(x: number, y: number): [number, number];
+  readonly iterations: number;
+  readonly bailout: number;
+  readonly power: number;
+  readonly periodicity: boolean;
+  readonly trap: boolean;
+}
+
+/**
+ * CPU twin of `shaders/fractal/escape_loop.glsl` in double precision: count = the first n in 1..iterations
+ * with |z_n| > bailout from z_0 (which the caller has tested), else −1. Cycle detection stops on an exact
+ * repeat (Brent), which cannot change a count because the iteration is deterministic.
+ */
+export function iterateEscape(loop: EscapeLoop, x0: number, y0: number, trap0: number): EscapeChannels {
+  const bailout2 = loop.bailout * loop.bailout;
+  let x = x0;
+  let y = y0;
+  let minTrap = trap0;
+  let savedX = x;
+  let savedY = y;
+  let since = 0;
+  let window = 8;
+  for (let n = 1; n <= loop.iterations; n++) {
+    [x, y] = loop.step(x, y);
+    const r2 = x * x + y * y;
+    if (loop.trap) minTrap = Math.min(minTrap, Math.sqrt(r2));
+    if (r2 > bailout2) {
+      return {
+        count: n,
+        cls: 0,
+        nu: smoothCount(n, x, y, loop.bailout, loop.power),
+        trap: loop.trap ? minTrap : 0,
+      };
+    }
+    if (loop.periodicity) {
+      if (x === savedX && y === savedY) break;
+      if (++since === window) {
+        savedX = x;
+        savedY = y;
+        since = 0;
+        window *= 2;
+      }
+    }
+  }
+  return { count: -1, cls: 1, nu: -1, trap: loop.trap ? minTrap : 0 };
+}
