@@ -133,11 +133,18 @@ test.describe('touch', () => {
     expect(await page.evaluate(({ x, y }) => document.elementFromPoint(x, y)?.className, tap)).toBe(
       'view-canvas',
     );
-    for (let k = 0; k < 2; k++) {
+    const tapOnce = async () => {
       await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ ...tap, id: 0 }] });
       await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+    };
+    // two taps within 320 ms; on a loaded machine the second may come late: a single tap changes nothing,
+    // so tap again until the double tap registers (once: the scale is then exactly half)
+    for (let attempt = 0; attempt < 4; attempt++) {
+      await tapOnce();
+      await tapOnce();
+      if ((await view(page)).scale !== before.scale) break;
     }
-    await expect.poll(async () => Number((await view(page)).scale)).toBeCloseTo(Number(before.scale) / 2, 12);
+    expect(Number((await view(page)).scale)).toBeCloseTo(Number(before.scale) / 2, 12);
     const after = await view(page);
     expectSamePoint(screenToPlane(after, size, tap), screenToPlane(before, size, tap), Number(after.scale));
     expect(after.rotation).toBe(before.rotation);

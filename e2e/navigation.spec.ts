@@ -113,20 +113,22 @@ test.describe('touch', () => {
         type,
         touchPoints: points.map((p, id) => ({ x: p.x, y: p.y, id })),
       });
-    const a0 = { x: 260, y: 200 };
-    const b0 = { x: 360, y: 200 };
+    // below the touch layout's dock, which covers the top of the view
+    const FINGER_Y = 320;
+    const a0 = { x: 260, y: FINGER_Y };
+    const b0 = { x: 360, y: FINGER_Y };
     await touch('touchStart', [a0, b0]);
     for (let k = 1; k <= 4; k++)
       await touch('touchMove', [
-        { x: 260 - 25 * k, y: 200 },
-        { x: 360 + 25 * k, y: 200 },
+        { x: 260 - 25 * k, y: FINGER_Y },
+        { x: 360 + 25 * k, y: FINGER_Y },
       ]);
     await touch('touchEnd', []);
     await waitRendered(page);
     const after = await view(page);
     // fingers 100 px apart went to 300 px apart: three times closer, about the unchanged midpoint
     expect(Number(after.scale)).toBeCloseTo(Number(before.scale) / 3, 9);
-    const mid = { x: 310, y: 200 };
+    const mid = { x: 310, y: FINGER_Y };
     expectSamePoint(screenToPlane(after, size, mid), screenToPlane(before, size, mid), Number(after.scale));
     expect(after.rotation).toBeCloseTo(0.7, 9);
   });

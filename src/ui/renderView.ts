@@ -185,6 +185,12 @@ export class RenderView {
         await task();
       } finally {
         this.#running = false;
+        // A caller that asked for the next frame while a thumbnail ran gets the frame already on screen.
+        if (this.#pending === undefined && this.#status.state === 'done' && this.#waiters.length) {
+          const waiters = this.#waiters;
+          this.#waiters = [];
+          for (const waiter of waiters) waiter.resolve({ ms: this.#status.lastMs ?? 0 });
+        }
         void this.#pump();
       }
       return;
