@@ -142,7 +142,7 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
   });
   root.append(viewHost);
   const view = new RenderView(viewHost, store, selection);
-  view.request('preview'); // the first frame comes fast, then refines
+  view.request('full'); // compile and context creation dominate the first frame: a preview first would only add a draw
   // the panels are built once it is on screen (or after a while, for a slow scene): they would compete with it
   const firstFrame = Promise.race([
     view.whenRendered().catch(() => undefined),

@@ -62,6 +62,8 @@ export class RenderView {
   };
   readonly #statusListeners = new Set<(status: RenderStatus) => void>();
   #waiters: Waiter[] = [];
+  /** size of the latest full-resolution frame, drawn or in flight */
+  #fullSize: { width: number; height: number } | undefined;
   readonly #idleTasks: (() => Promise<void>)[] = [];
 
   constructor(
@@ -81,7 +83,13 @@ export class RenderView {
     this.#setState('rendering');
     store.subscribe(() => this.request());
     selection.subscribe(() => this.request());
-    new ResizeObserver(() => this.request()).observe(host);
+    // The observer also fires once when it starts: a frame already being drawn at this size is not stale.
+    new ResizeObserver(() => {
+      const size = this.#size('full');
+      const last = this.#fullSize;
+      if (last && last.width === size.width && last.height === size.height) return;
+      this.request();
+    }).observe(host);
   }
 
   /** The canvas showing the current scene (it carries `data-render-state`). */
@@ -149,7 +157,9 @@ export class RenderView {
 
   #renderer(): Promise<GLRenderer> {
     this.#gl ??= import('../renderers/webgl2/glRenderer.ts').then(({ GLRenderer }) => {
+      performance.mark('chaos:renderer-loaded');
       const renderer = new GLRenderer(this.glCanvas);
+      performance.mark('chaos:renderer-ready');
       renderer.onContextRestored(() => this.request('full'));
       this.glCanvas.addEventListener('webglcontextlost', (event) => {
         // Without preventDefault the browser never restores the context.
@@ -203,7 +213,9 @@ export class RenderView {
     let spec: SceneSpec | undefined;
     const started = performance.now();
     try {
-      spec = keyframeScene(this.shownKeyframe(), this.#size(quality));
+      const size = this.#size(quality);
+      if (quality === 'full') this.#fullSize = size;
+      spec = keyframeScene(this.shownKeyframe(), size);
       this.#emit({ quality, progress: [0, 0], spec, error: undefined, samples: undefined });
       const ms = await this.#draw(spec, quality, controller.signal);
       if (ms === undefined) return; // cancelled, or the GPU context is gone until it returns
