@@ -7,33 +7,17 @@
  * mirrors of the GPU programs (Math.fround), so their error is the GPU algorithm's; times are CPU times for
  * the evaluated samples, which rank the modes but are not GPU frame times.
  */
-import { readFileSync, writeFileSync } from 'node:fs';
-import { dirname, resolve } from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { writeFileSync } from 'node:fs';
+import { resolve } from 'node:path';
 import { decimalToFloatExp } from '../src/precision/bigFixed.ts';
 import { pixelGeometry, pixelOffset, type DeepView } from '../src/precision/deepView.ts';
 import { offsetOf, perturbPixel, type PixelOffset } from '../src/precision/perturb.ts';
 import { referenceOrbit, type ReferenceOrbit } from '../src/precision/referenceOrbit.ts';
-
-interface Sample {
-  i: number;
-  j: number;
-  count: number;
-  stable: boolean;
-}
-interface Case {
-  id: string;
-  fractal: 'mandelbrot' | 'julia';
-  c?: [string, string];
-  center: [string, string];
-  scale: string;
-  rotation?: number;
-  width: number;
-  height: number;
-  maxiter: number;
-  bailout: number;
-  samples: Sample[];
-}
+import {
+  referenceCases,
+  type ReferenceCase as Case,
+  type ReferenceSample as Sample,
+} from '../tests/referenceCases.ts';
 
 type Mode = 'f32' | 'f64' | 'perturbation' | 'perturbation-f64';
 const MODES: readonly Mode[] = ['f32', 'f64', 'perturbation', 'perturbation-f64'];
@@ -51,10 +35,7 @@ interface Row {
   ms: number;
 }
 
-const here = dirname(fileURLToPath(import.meta.url));
-const cases = JSON.parse(
-  readFileSync(resolve(here, '../../shared/reference/escape-reference.json'), 'utf8'),
-) as Case[];
+const cases = referenceCases();
 
 /** float32 mirror of `fractal/mandelbrot.glsl` / `fractal/julia.glsl` with `method/complexPlot.glsl`. */
 function f32Count(c: Case, s: Sample): number {
@@ -406,8 +387,8 @@ function main(): void {
     '![error against time](accuracy.svg)',
     '',
   ];
-  writeFileSync(resolve(here, 'accuracy.md'), md.join('\n'));
-  writeFileSync(resolve(here, 'accuracy.svg'), svg(rows));
+  writeFileSync(resolve(import.meta.dirname, 'accuracy.md'), md.join('\n'));
+  writeFileSync(resolve(import.meta.dirname, 'accuracy.svg'), svg(rows));
   console.log('wrote bench/accuracy.md and bench/accuracy.svg');
 }
 

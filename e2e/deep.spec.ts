@@ -1,13 +1,6 @@
 import { expect, test, type Page } from '@playwright/test';
 import { waitRendered } from './appHelpers.ts';
-import {
-  callRender,
-  caseDocument,
-  escapeCase,
-  float32s,
-  openRenderPage,
-  referenceSamples,
-} from './renderPageClient.ts';
+import { callRender, caseDocument, referenceCase, float32s, openRenderPage } from './renderPageClient.ts';
 
 /**
  * Deep zoom in a real browser (WebGL2 in SwiftShader): a shallow view loads no worker and no
@@ -29,7 +22,7 @@ test('shallow views load no deep-zoom code; a 1e-300 view loads it and renders w
 }) => {
   const loaded = scripts(page);
   await openRenderPage(page);
-  const shallow = await callRender(page, 'channels', caseDocument(escapeCase('pub-full')), {
+  const shallow = await callRender(page, 'channels', caseDocument(referenceCase('pub-full')), {
     width: 160,
     height: 90,
   });
@@ -70,7 +63,7 @@ function compareWithReference(id: string, ch: Float32Array, width: number) {
   let exact = 0;
   let withinOne = 0;
   let flips = 0;
-  for (const s of referenceSamples(id)) {
+  for (const s of referenceCase(id).samples) {
     if (!s.stable) continue;
     stable++;
     const got = ch[(s.j * width + s.i) * 4]!;
@@ -85,7 +78,7 @@ test('pub-m41-1e-50 and a perturbed Julia match the MPFR reference, iterations s
   page,
 }) => {
   await openRenderPage(page);
-  const m41 = escapeCase('pub-m41-1e-50');
+  const m41 = referenceCase('pub-m41-1e-50');
   const out = await callRender(page, 'channels', caseDocument(m41));
   if (!out.ok) throw new Error(out.error);
   expect(out.precision).toBe('perturbation');
@@ -99,7 +92,7 @@ test('pub-m41-1e-50 and a perturbed Julia match the MPFR reference, iterations s
   expect(m.withinOne).toBeGreaterThanOrEqual(0.99);
 
   // Julia perturbs around the view center and rebases to the critical orbit (a second orbit in the texture)
-  const julia = escapeCase('pub-julia');
+  const julia = referenceCase('pub-julia');
   const jout = await callRender(page, 'channels', caseDocument(julia), { precision: 'perturbation' });
   if (!jout.ok) throw new Error(jout.error);
   expect(jout.precision).toBe('perturbation');

@@ -2,16 +2,15 @@ import { expect, test } from '@playwright/test';
 import {
   callRender,
   caseDocument,
-  escapeCase,
+  referenceCase,
   float32s,
   openRenderPage,
   pngSize,
-  referenceSamples,
 } from './renderPageClient.ts';
 
 /** Raw-export counts at the stable reference samples of a case: fraction that match exactly. */
 function stableMatch(id: string, counts: Float32Array, width: number): { matched: number; total: number } {
-  const stable = referenceSamples(id).filter((s) => s.stable);
+  const stable = referenceCase(id).samples.filter((s) => s.stable);
   const matched = stable.filter((s) => counts[2 * (s.j * width + s.i)] === s.count).length;
   return { matched, total: stable.length };
 }
@@ -21,7 +20,7 @@ test.describe('export through render.html', () => {
 
   for (const id of ['pub-full', 'pub-julia']) {
     test(`raw export of ${id} matches the stable reference samples`, async ({ page }) => {
-      const c = escapeCase(id);
+      const c = referenceCase(id);
       const result = await callRender(page, 'raw', caseDocument(c));
       if (!result.ok) throw new Error(result.error);
       expect([result.width, result.height]).toEqual([c.width, c.height]);
@@ -42,7 +41,7 @@ test.describe('export through render.html', () => {
   }
 
   test('interior check and periodicity leave every count of pub-full unchanged', async ({ page }) => {
-    const c = escapeCase('pub-full');
+    const c = referenceCase('pub-full');
     const fast = await callRender(page, 'raw', caseDocument(c, { interiorCheck: true, periodicity: true }));
     const plain = await callRender(
       page,

@@ -1,5 +1,3 @@
-import { readFileSync } from 'node:fs';
-import { resolve } from 'node:path';
 import type { Page } from '@playwright/test';
 import type { ChaosRenderApi, RenderRequestOptions } from '../src/export/renderApi.ts';
 
@@ -37,49 +35,12 @@ export function float32s(base64: string): Float32Array {
   return out;
 }
 
-// The references sit beside the clone (CI has shared/ next to it).
-const REFERENCE_DIR = resolve(import.meta.dirname, '../../shared/reference');
+import type { ReferenceCase } from '../tests/referenceCases.ts';
 
-export interface EscapeCase {
-  readonly id: string;
-  readonly fractal: 'mandelbrot' | 'julia';
-  readonly c?: readonly [string, string];
-  readonly center: readonly [string, string];
-  readonly scale: string;
-  readonly rotation?: number;
-  readonly width: number;
-  readonly height: number;
-  readonly maxiter: number;
-  readonly bailout: number;
-}
-
-export interface ReferenceSample {
-  readonly i: number;
-  readonly j: number;
-  readonly count: number;
-  readonly stable: boolean;
-}
-
-export function escapeCase(id: string): EscapeCase {
-  const cases = JSON.parse(readFileSync(resolve(REFERENCE_DIR, 'escape-cases.json'), 'utf8')) as EscapeCase[];
-  const found = cases.find((c) => c.id === id);
-  if (!found) throw new Error(`escape-cases.json has no case ${id}`);
-  return found;
-}
-
-export function referenceSamples(id: string): ReferenceSample[] {
-  const refs = JSON.parse(
-    readFileSync(resolve(REFERENCE_DIR, 'escape-reference.json'), 'utf8'),
-  ) as (EscapeCase & {
-    samples: ReferenceSample[];
-  })[];
-  const found = refs.find((c) => c.id === id);
-  if (!found) throw new Error(`escape-reference.json has no case ${id}`);
-  return found.samples;
-}
+export { referenceCase, type ReferenceCase } from '../tests/referenceCases.ts';
 
 /** The Chaos document of a reference view. */
-export function caseDocument(c: EscapeCase, fractal: Record<string, unknown> = {}): unknown {
+export function caseDocument(c: ReferenceCase, fractal: Record<string, unknown> = {}): unknown {
   return {
     format: 'chaos',
     version: 1,

@@ -2,7 +2,7 @@ import { describe, expect, it } from 'vitest';
 import { julia, juliaSchema } from '../../src/fractals/escape/julia.ts';
 import { mandelbrot, mandelbrotSchema } from '../../src/fractals/escape/mandelbrot.ts';
 import { pixelToPoint } from '../../src/scene/pixelContract.ts';
-import { referenceCase, type ReferenceCase } from './referenceCases.ts';
+import { referenceCase, type ReferenceCase } from '../referenceCases.ts';
 
 const noNeeds = { needs: [] } as const;
 

@@ -1,7 +1,5 @@
-import { readFileSync } from 'node:fs';
-import { dirname, resolve } from 'node:path';
-import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
+import { referenceCases, type ReferenceCase as Case } from '../referenceCases.ts';
 import { decimalToFloatExp } from '../../src/precision/bigFixed.ts';
 import { pixelGeometry, pixelOffset, type DeepView } from '../../src/precision/deepView.ts';
 import {
@@ -12,24 +10,7 @@ import {
 } from '../../src/precision/perturb.ts';
 import { referenceOrbit } from '../../src/precision/referenceOrbit.ts';
 
-interface Case {
-  id: string;
-  fractal: 'mandelbrot' | 'julia';
-  c?: [string, string];
-  center: [string, string];
-  scale: string;
-  rotation?: number;
-  width: number;
-  height: number;
-  maxiter: number;
-  bailout: number;
-  samples: { i: number; j: number; count: number; stable: boolean }[];
-}
-
-const here = dirname(fileURLToPath(import.meta.url));
-const cases = JSON.parse(
-  readFileSync(resolve(here, '../../../shared/reference/escape-reference.json'), 'utf8'),
-) as Case[];
+const cases = referenceCases();
 
 function renderSamples(c: Case, precision: DeltaPrecision) {
   const view: DeepView = {
