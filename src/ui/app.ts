@@ -156,10 +156,7 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
       if (!parsed.ok) throw new Error(`invalid document: ${parsed.errors.join('; ')}`);
       store.load(parsed.doc, 'script');
     },
-    // The view's state is 'done' exactly when its latest frame is drawn at full resolution, also while a
-    // thumbnail renders in its idle time — when the view's own whenRendered would wait for a next frame.
-    whenRendered: () =>
-      view.status.state === 'done' ? Promise.resolve({ ms: view.status.lastMs ?? 0 }) : view.whenRendered(),
+    whenRendered: () => view.whenRendered(),
     flushAutosave: () => autosaver.flush(),
   };
 

@@ -141,7 +141,8 @@ export class RenderView {
 
   /** Resolves with the draw time of the next finished full-resolution render (now, if one is on screen). */
   whenRendered(): Promise<{ ms: number }> {
-    if (this.#status.state === 'done' && !this.#running && this.#pending === undefined) {
+    // 'done' means the latest frame is on screen at full resolution, also while a thumbnail renders.
+    if (this.#status.state === 'done' && this.#pending === undefined) {
       return Promise.resolve({ ms: this.#status.lastMs ?? 0 });
     }
     return new Promise((resolve, reject) => this.#waiters.push({ resolve, reject }));
@@ -195,12 +196,6 @@ export class RenderView {
         await task();
       } finally {
         this.#running = false;
-        // A caller that asked for the next frame while a thumbnail ran gets the frame already on screen.
-        if (this.#pending === undefined && this.#status.state === 'done' && this.#waiters.length) {
-          const waiters = this.#waiters;
-          this.#waiters = [];
-          for (const waiter of waiters) waiter.resolve({ ms: this.#status.lastMs ?? 0 });
-        }
         void this.#pump();
       }
       return;

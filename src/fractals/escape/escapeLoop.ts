@@ -1,23 +1,39 @@
 import type { EscapeChannels } from '../../plugins/types.ts';
 import { smoothCount } from './complex.ts';
 
-/** What the escape-time loop needs of a fractal: its step z ← f(z) and the stopping rules. */
+/** What the escape-time loop needs of a fractal: its power map z ↦ z^p and the stopping rules. */
 export interface EscapeLoop {
-  /** One iteration from (x, y); returns the next z. */
-  step(x: number, y: number): [number, number];
+  power(x: number, y: number): [number, number];
   readonly iterations: number;
   readonly bailout: number;
-  readonly power: number;
+  readonly exponent: number;
   readonly periodicity: boolean;
   readonly trap: boolean;
 }
 
+/** The loop of a fractal's parameters; built once per reference, not per pixel. */
+export function escapeLoop(
+  params: { iterations: number; bailout: number; power: number; periodicity: boolean },
+  trap: boolean,
+  power: (x: number, y: number) => [number, number],
+): EscapeLoop {
+  const { iterations, bailout, periodicity } = params;
+  return { power, iterations, bailout, exponent: params.power, periodicity, trap };
+}
+
 /**
- * CPU twin of `shaders/fractal/escape_loop.glsl` in double precision: count = the first n in 1..iterations
- * with |z_n| > bailout from z_0 (which the caller has tested), else −1. Cycle detection stops on an exact
+ * CPU twin of `shaders/fractal/escape_loop.glsl` in double precision, z ← z^p + c: count = the first n in
+ * 1..iterations with |z_n| > bailout from z_0 (which the caller has tested), else −1. Cycle detection stops on an exact
  * repeat (Brent), which cannot change a count because the iteration is deterministic.
  */
-export function iterateEscape(loop: EscapeLoop, x0: number, y0: number, trap0: number): EscapeChannels {
+export function iterateEscape(
+  loop: EscapeLoop,
+  x0: number,
+  y0: number,
+  cx: number,
+  cy: number,
+  trap0: number,
+): EscapeChannels {
   const bailout2 = loop.bailout * loop.bailout;
   let x = x0;
   let y = y0;
@@ -27,14 +43,16 @@ export function iterateEscape(loop: EscapeLoop, x0: number, y0: number, trap0: n
   let since = 0;
   let window = 8;
   for (let n = 1; n <= loop.iterations; n++) {
-    [x, y] = loop.step(x, y);
+    [x, y] = loop.power(x, y);
+    x += cx;
+    y += cy;
     const r2 = x * x + y * y;
     if (loop.trap) minTrap = Math.min(minTrap, Math.sqrt(r2));
     if (r2 > bailout2) {
       return {
         count: n,
         cls: 0,
-        nu: smoothCount(n, x, y, loop.bailout, loop.power),
+        nu: smoothCount(n, x, y, loop.bailout, loop.exponent),
         trap: loop.trap ? minTrap : 0,
       };
     }

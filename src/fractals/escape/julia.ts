@@ -2,7 +2,7 @@ import { z } from 'zod';
 import { complexNumber, int, num } from '../../document/fields.ts';
 import type { EscapeChannels, EscapeFractalPlugin } from '../../plugins/types.ts';
 import { cpow, smoothCount } from './complex.ts';
-import { iterateEscape } from './escapeLoop.ts';
+import { escapeLoop, iterateEscape } from './escapeLoop.ts';
 import { orbitShaderSlots } from './orbit.ts';
 
 export const juliaSchema = z.strictObject({
@@ -49,17 +49,7 @@ export const julia: EscapeFractalPlugin<typeof juliaSchema> = {
   reference: (p, ctx) => {
     const trap = ctx.needs.includes('trap');
     const [cx, cy] = p.c;
-    const loop = {
-      step: (x: number, y: number): [number, number] => {
-        const [zx, zy] = cpow(x, y, p.power);
-        return [zx + cx, zy + cy];
-      },
-      iterations: p.iterations,
-      bailout: p.bailout,
-      power: p.power,
-      periodicity: p.periodicity,
-      trap,
-    };
+    const loop = escapeLoop(p, trap, (x, y) => cpow(x, y, p.power));
     return (px: number, py: number): EscapeChannels => {
       // Julia also tests z_0, the point itself.
       const r2 = px * px + py * py;
@@ -71,7 +61,7 @@ export const julia: EscapeFractalPlugin<typeof juliaSchema> = {
           trap: trap ? Math.sqrt(r2) : 0,
         };
       }
-      return iterateEscape(loop, px, py, Math.sqrt(r2));
+      return iterateEscape(loop, px, py, cx, cy, Math.sqrt(r2));
     };
   },
 };

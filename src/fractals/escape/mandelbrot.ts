@@ -2,7 +2,7 @@ import { z } from 'zod';
 import { int, num } from '../../document/fields.ts';
 import type { EscapeChannels, EscapeFractalPlugin } from '../../plugins/types.ts';
 import { cpowi } from './complex.ts';
-import { iterateEscape } from './escapeLoop.ts';
+import { escapeLoop, iterateEscape } from './escapeLoop.ts';
 import { orbitShaderSlots } from './orbit.ts';
 
 export const mandelbrotSchema = z.strictObject({
@@ -62,20 +62,10 @@ export const mandelbrot: EscapeFractalPlugin<typeof mandelbrotSchema> = {
   reference: (p, ctx) => {
     const trap = ctx.needs.includes('trap');
     const interior = p.interiorCheck && p.power === 2 && !trap;
+    const loop = escapeLoop(p, trap, (x, y) => cpowi(x, y, p.power));
     return (cx: number, cy: number): EscapeChannels => {
       if (interior && inMainComponents(cx, cy)) return { count: -1, cls: 1, nu: -1, trap: 0 };
-      const loop = {
-        step: (x: number, y: number): [number, number] => {
-          const [zx, zy] = cpowi(x, y, p.power);
-          return [zx + cx, zy + cy];
-        },
-        iterations: p.iterations,
-        bailout: p.bailout,
-        power: p.power,
-        periodicity: p.periodicity,
-        trap,
-      };
-      return iterateEscape(loop, 0, 0, Infinity);
+      return iterateEscape(loop, 0, 0, cx, cy, Infinity);
     };
   },
 };
