@@ -1,7 +1,9 @@
 import { existsSync, readdirSync, statSync } from 'node:fs';
 import { createServer } from 'node:net';
 import { join, resolve } from 'node:path';
+import { chromium, type Browser, type Page } from '@playwright/test';
 import { build, preview } from 'vite';
+import { chromiumLaunchOptions } from '../e2e/browser.ts';
 
 /** The built app the command line drives: built when missing or older than its sources, then served. */
 
@@ -68,4 +70,42 @@ export async function serveApp(dir = outDir()): Promise<ServedApp> {
     preview: { host: '127.0.0.1', port, strictPort: true, open: false },
   });
   return { url: `http://127.0.0.1:${port}`, close: () => server.close() };
+}
+
+/** A problem of the app or the browser, not of the input: the build failed, the render page did not start. */
+export class RenderPageError extends Error {
+  override name = 'RenderPageError';
+}
+
+/**
+ * Builds the app if needed, serves it, opens `render.html` in headless Chromium and runs `task` on the page;
+ * everything is closed afterwards, whatever happens.
+ */
+export async function withRenderPage<T>(task: (page: Page) => Promise<T>): Promise<T> {
+  try {
+    await ensureBuilt();
+  } catch (error) {
+    throw new RenderPageError(`could not build the app: ${(error as Error).message}`);
+  }
+  let app: ServedApp | undefined;
+  let browser: Browser | undefined;
+  try {
+    app = await serveApp();
+    browser = await chromium.launch({ ...chromiumLaunchOptions(), headless: true });
+    const page = await browser.newPage();
+    const pageErrors: string[] = [];
+    page.on('pageerror', (error) => pageErrors.push(error.message));
+    await page.goto(`${app.url}/render.html`);
+    try {
+      await page.waitForFunction(() => window.chaosRender !== undefined, undefined, { timeout: 60_000 });
+    } catch {
+      throw new RenderPageError(
+        `the render page did not start${pageErrors.length ? `: ${pageErrors.join('; ')}` : ''}`,
+      );
+    }
+    return await task(page);
+  } finally {
+    await browser?.close();
+    await app?.close();
+  }
 }

@@ -1,10 +1,8 @@
 import { mkdir, writeFile } from 'node:fs/promises';
 import { dirname, resolve } from 'node:path';
-import type { Browser } from '@playwright/test';
-import { chromiumLaunchOptions } from '../e2e/browser.ts';
+import type { Page } from '@playwright/test';
 import { prepareRender } from '../src/export/prepare.ts';
 import type { RenderRequestOptions } from '../src/export/renderApi.ts';
-import type { ServedApp } from './app.ts';
 import { parseCliArgs, USAGE, type CliArgs } from './args.ts';
 import { loadDocument } from './source.ts';
 
@@ -43,64 +41,48 @@ async function render(args: CliArgs): Promise<Outcome> {
   }
 
   // Loaded only now: vite and Playwright take seconds to import, and bad input needs neither.
-  const [{ ensureBuilt, serveApp }, { chromium }] = await Promise.all([
-    import('./app.ts'),
-    import('@playwright/test'),
-  ]);
+  const { withRenderPage, RenderPageError } = await import('./app.ts');
   try {
-    await ensureBuilt();
+    return await withRenderPage((page) => renderOnPage(page, args, loaded.doc, options));
   } catch (error) {
-    throw new CliError(`could not build the app: ${(error as Error).message}`);
+    throw error instanceof RenderPageError ? new CliError(error.message) : error;
   }
-  let app: ServedApp | undefined;
-  let browser: Browser | undefined;
-  try {
-    app = await serveApp();
-    browser = await chromium.launch({ ...chromiumLaunchOptions(), headless: true });
-    const page = await browser.newPage();
-    const pageErrors: string[] = [];
-    page.on('pageerror', (error) => pageErrors.push(error.message));
-    await page.goto(`${app.url}/render.html`);
-    try {
-      await page.waitForFunction(() => window.chaosRender !== undefined, undefined, { timeout: 60_000 });
-    } catch {
-      throw new CliError(
-        `the render page did not start${pageErrors.length ? `: ${pageErrors.join('; ')}` : ''}`,
-      );
-    }
-    const doc = loaded.doc;
-    const image =
-      args.format === 'svg'
-        ? await page.evaluate(([d, o]) => window.chaosRender!.svg(d, o), [doc, options] as const)
-        : await page.evaluate(([d, o]) => window.chaosRender!.png(d, o), [doc, options] as const);
-    if (!image.ok) throw new CliError(image.error);
-    const out = resolve(args.out);
-    await mkdir(dirname(out), { recursive: true });
-    await writeFile(out, 'svg' in image ? image.svg : Buffer.from(image.base64, 'base64'));
-    const outcome: Outcome = {
-      ok: true,
-      out,
-      width: image.width,
-      height: image.height,
-      backend: image.backend,
-      precision: image.precision,
-      renderMs: Math.round(image.renderMs * 10) / 10,
-    };
-    if (args.raw !== undefined) {
-      const raw = await page.evaluate(([d, o]) => window.chaosRender!.raw(d, o), [doc, options] as const);
-      if (!raw.ok) throw new CliError(`--raw: ${raw.error}`);
-      const rawPath = resolve(args.raw);
-      await mkdir(dirname(rawPath), { recursive: true });
-      await writeFile(rawPath, Buffer.from(raw.base64, 'base64'));
-      outcome.raw = rawPath;
-      outcome.rawRenderMs = Math.round(raw.renderMs * 10) / 10;
-    }
-    if (image.notices.length) outcome.notices = image.notices;
-    return outcome;
-  } finally {
-    await browser?.close();
-    await app?.close();
+}
+
+async function renderOnPage(
+  page: Page,
+  args: CliArgs,
+  doc: unknown,
+  options: RenderRequestOptions,
+): Promise<Outcome> {
+  const image =
+    args.format === 'svg'
+      ? await page.evaluate(([d, o]) => window.chaosRender!.svg(d, o), [doc, options] as const)
+      : await page.evaluate(([d, o]) => window.chaosRender!.png(d, o), [doc, options] as const);
+  if (!image.ok) throw new CliError(image.error);
+  const out = resolve(args.out);
+  await mkdir(dirname(out), { recursive: true });
+  await writeFile(out, 'svg' in image ? image.svg : Buffer.from(image.base64, 'base64'));
+  const outcome: Outcome = {
+    ok: true,
+    out,
+    width: image.width,
+    height: image.height,
+    backend: image.backend,
+    precision: image.precision,
+    renderMs: Math.round(image.renderMs * 10) / 10,
+  };
+  if (args.raw !== undefined) {
+    const raw = await page.evaluate(([d, o]) => window.chaosRender!.raw(d, o), [doc, options] as const);
+    if (!raw.ok) throw new CliError(`--raw: ${raw.error}`);
+    const rawPath = resolve(args.raw);
+    await mkdir(dirname(rawPath), { recursive: true });
+    await writeFile(rawPath, Buffer.from(raw.base64, 'base64'));
+    outcome.raw = rawPath;
+    outcome.rawRenderMs = Math.round(raw.renderMs * 10) / 10;
   }
+  if (image.notices.length) outcome.notices = image.notices;
+  return outcome;
 }
 
 async function main(argv: readonly string[]): Promise<number> {

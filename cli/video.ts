@@ -1,13 +1,11 @@
 import { mkdir, writeFile } from 'node:fs/promises';
 import { dirname, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
-import { chromium, type Browser } from '@playwright/test';
-import { chromiumLaunchOptions } from '../e2e/browser.ts';
 import { timeline } from '../src/animation/timeline.ts';
 import type { EncoderChoice } from '../src/export/video/exportVideo.ts';
 import type { VideoFormat } from '../src/export/video/videoConfig.ts';
 import type { VideoRequestOptions } from '../src/export/video/videoRequest.ts';
-import { ensureBuilt, serveApp, type ServedApp } from './app.ts';
+import { RenderPageError, withRenderPage } from './app.ts';
 import { loadDocument } from './source.ts';
 
 /**
@@ -91,44 +89,34 @@ async function exportClip(args: VideoCliArgs): Promise<Outcome> {
   if (!loaded.ok) return { ok: false, error: loaded.error };
   const start = performance.now();
   try {
-    await ensureBuilt();
+    return await withRenderPage(async (page) => {
+      const video = await page.evaluate(([d, o]) => window.chaosRender!.video(d, o), [
+        JSON.stringify(loaded.doc),
+        args.options,
+      ] as const);
+      if (!video.ok) return { ok: false, error: video.error };
+      const out = resolve(args.out);
+      await mkdir(dirname(out), { recursive: true });
+      await writeFile(out, Buffer.from(video.base64, 'base64'));
+      const round = (ms: number) => Math.round(ms * 10) / 10;
+      return {
+        ok: true,
+        out,
+        width: video.width,
+        height: video.height,
+        format: video.format,
+        encoder: video.encoder,
+        frames: video.frames,
+        fps: video.fps,
+        duration: timeline(loaded.doc).duration,
+        renderMs: round(video.renderMs),
+        encodeMs: round(video.encodeMs),
+        ms: round(performance.now() - start),
+      };
+    });
   } catch (error) {
-    return { ok: false, error: `could not build the app: ${(error as Error).message}` };
-  }
-  let app: ServedApp | undefined;
-  let browser: Browser | undefined;
-  try {
-    app = await serveApp();
-    browser = await chromium.launch({ ...chromiumLaunchOptions(), headless: true });
-    const page = await browser.newPage();
-    await page.goto(`${app.url}/render.html`);
-    await page.waitForFunction(() => window.chaosRender !== undefined, undefined, { timeout: 60_000 });
-    const video = await page.evaluate(([d, o]) => window.chaosRender!.video(d, o), [
-      JSON.stringify(loaded.doc),
-      args.options,
-    ] as const);
-    if (!video.ok) return { ok: false, error: video.error };
-    const out = resolve(args.out);
-    await mkdir(dirname(out), { recursive: true });
-    await writeFile(out, Buffer.from(video.base64, 'base64'));
-    const round = (ms: number) => Math.round(ms * 10) / 10;
-    return {
-      ok: true,
-      out,
-      width: video.width,
-      height: video.height,
-      format: video.format,
-      encoder: video.encoder,
-      frames: video.frames,
-      fps: video.fps,
-      duration: timeline(loaded.doc).duration,
-      renderMs: round(video.renderMs),
-      encodeMs: round(video.encodeMs),
-      ms: round(performance.now() - start),
-    };
-  } finally {
-    await browser?.close();
-    await app?.close();
+    if (error instanceof RenderPageError) return { ok: false, error: error.message };
+    throw error;
   }
 }
 
