@@ -3,7 +3,7 @@ import { color, num } from '../../document/fields.ts';
 import type { LineFractalPlugin } from '../../plugins/types.ts';
 import { hexToRgb } from '../../colorings/palettes.ts';
 import { cantorRule, checkKeep, depthField, keptParts } from './fields.ts';
-import type { LineSink, LineView } from './primitives.ts';
+import { parallelogramVisible, type LineSink, type LineView } from './primitives.ts';
 
 export const cantorSchema = z
   .strictObject({
@@ -76,9 +76,7 @@ function cantorBar(
   // Everything below this bar: the parallelogram spanned by e and the remaining rows (and a bar's thickness).
   const dx = f.gx * rowsBelow + f.tx;
   const dy = f.gy * rowsBelow + f.ty;
-  const xs = [x, x + ex, x + dx, x + ex + dx];
-  const ys = [y, y + ey, y + dy, y + ey + dy];
-  if (!f.view.visible(Math.min(...xs), Math.min(...ys), Math.max(...xs), Math.max(...ys))) return;
+  if (!parallelogramVisible(f.view, x, y, ex, ey, dx, dy)) return;
   const t = 0.5 * (t0 + t1);
   bar(f, x, y, ex, ey, depth, branch, t);
   if (rowsBelow <= 0) return;

@@ -1,7 +1,7 @@
 import { z } from 'zod';
 import type { LineFractalPlugin } from '../../plugins/types.ts';
 import { cantorRule, checkKeep, depthField, keptParts } from './fields.ts';
-import type { LineSink, LineView } from './primitives.ts';
+import { parallelogramVisible, type LineSink, type LineView } from './primitives.ts';
 
 export const cantorFunctionSchema = z
   .strictObject({
@@ -34,9 +34,7 @@ function staircase(
   t0: number,
   t1: number,
 ): void {
-  const xs = [ox, ox + ex, ox + fx, ox + ex + fx];
-  const ys = [oy, oy + ey, oy + fy, oy + ey + fy];
-  if (!view.visible(Math.min(...xs), Math.min(...ys), Math.max(...xs), Math.max(...ys))) return;
+  if (!parallelogramVisible(view, ox, oy, ex, ey, fx, fy)) return;
   if (depth >= rule.maxDepth || Math.max(Math.hypot(ex, ey), Math.hypot(fx, fy)) < view.minSize) {
     sink.segment(ox, oy, ox + ex + fx, oy + ey + fy, depth, branch, 0.5 * (t0 + t1));
     return;

@@ -1,7 +1,7 @@
 import { z } from 'zod';
 import type { LineFractalPlugin } from '../../plugins/types.ts';
 import { depthField } from './fields.ts';
-import type { LineSink, LineView } from './primitives.ts';
+import { parallelogramVisible, type LineSink, type LineView } from './primitives.ts';
 
 export const sierpinskiCarpetSchema = z.strictObject({
   type: z.literal('sierpinskiCarpet'),
@@ -30,12 +30,7 @@ function carpet(
   t0: number,
   t1: number,
 ): void {
-  // The square's extent is its origin plus the negative and positive parts of both edges.
-  const minX = ox + Math.min(0, ex) + Math.min(0, fx);
-  const maxX = ox + Math.max(0, ex) + Math.max(0, fx);
-  const minY = oy + Math.min(0, ey) + Math.min(0, fy);
-  const maxY = oy + Math.max(0, ey) + Math.max(0, fy);
-  if (!view.visible(minX, minY, maxX, maxY)) return;
+  if (!parallelogramVisible(view, ox, oy, ex, ey, fx, fy)) return;
   if (depth >= maxDepth || Math.hypot(ex, ey) / 3 < view.minSize) {
     const square = [ox, oy, ox + ex, oy + ey, ox + ex + fx, oy + ey + fy, ox + fx, oy + fy];
     sink.polygon(square, depth, branch, 0.5 * (t0 + t1));
