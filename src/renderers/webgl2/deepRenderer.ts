@@ -1,5 +1,4 @@
 import * as THREE from 'three';
-import type { UniformValue } from '../../plugins/types.ts';
 import { correctUnreliable } from '../../precision/correct.ts';
 import { publishDeepFrame } from '../../precision/deepFrame.ts';
 import { ORBIT_TEXTURE_WIDTH, type DeepPlan } from '../../precision/deepScene.ts';
@@ -9,7 +8,14 @@ import type { OrbitArrays, ReferenceOrbit } from '../../precision/referenceOrbit
 import type { AssembledProgram } from '../../shaders/assemble.ts';
 import type { SceneSpec } from '../../scene/sceneSpec.ts';
 import { DEFAULT_TILE_BUDGET, planTiles, type TileRect } from '../tiles.ts';
-import { GLRenderer, RenderAborted, type RenderOptions, type RenderStats } from './glRenderer.ts';
+import {
+  FULL_SCREEN_VERTEX,
+  GLRenderer,
+  RenderAborted,
+  uniformValue,
+  type RenderOptions,
+  type RenderStats,
+} from './glRenderer.ts';
 
 /**
  * Perturbation rendering on WebGL2, loaded only for deep views (the GL renderer imports it dynamically).
@@ -25,10 +31,6 @@ export interface DeepRenderStats extends RenderStats {
   readonly referenceLength: number;
   readonly correctMs: number;
 }
-
-const VERTEX = `in vec2 position;
-void main() { gl_Position = vec4(position, 0.0, 1.0); }
-`;
 
 /** One perturbation iteration costs about four plain float32 iterations (extended-exponent arithmetic). */
 const DEEP_COST = 4;
@@ -106,13 +108,6 @@ function orbitTexture(
   return entry;
 }
 
-function uniformValue(value: UniformValue): unknown {
-  if (typeof value === 'number' || typeof value === 'boolean') return value;
-  if (value.length > 0 && Array.isArray(value[0]))
-    return new Float32Array((value as readonly (readonly number[])[]).flat());
-  return Float32Array.from(value as readonly number[]);
-}
-
 /** Compiles on first use; throws with the driver's log when the program does not link. */
 function material(
   gl: GLRenderer,
@@ -133,7 +128,7 @@ function material(
   }
   mat = new THREE.RawShaderMaterial({
     glslVersion: THREE.GLSL3,
-    vertexShader: VERTEX,
+    vertexShader: FULL_SCREEN_VERTEX,
     fragmentShader: program.source,
     uniforms,
     depthTest: false,
@@ -203,21 +198,9 @@ function stateTarget(width: number, height: number): THREE.WebGLRenderTarget {
 
 /** Resolves once the GPU has finished the commands issued so far (a fence, polled between tasks). */
 async function gpuDone(gl: GLRenderer): Promise<void> {
-  const ctx = gl.three.getContext() as WebGL2RenderingContext;
-  const fence = ctx.fenceSync(ctx.SYNC_GPU_COMMANDS_COMPLETE, 0);
-  if (!fence) return;
-  ctx.flush();
-  try {
-    for (;;) {
-      if (ctx.isContextLost()) throw new Error('the GPU context was lost during a deep render');
-      const status = ctx.clientWaitSync(fence, 0, 0);
-      if (status === ctx.ALREADY_SIGNALED || status === ctx.CONDITION_SATISFIED) return;
-      if (status === ctx.WAIT_FAILED) throw new Error('waiting for the GPU failed during a deep render');
-      await new Promise((resolve) => setTimeout(resolve, 1));
-    }
-  } finally {
-    ctx.deleteSync(fence);
-  }
+  await gl.finish();
+  // the shared wait returns on a lost context; a deep render must fail then rather than read garbage
+  if (gl.three.getContext().isContextLost()) throw new Error('the GPU context was lost during a deep render');
 }
 
 /** Raw channels [count, class, nu, trap] rows from the top, corrected. */

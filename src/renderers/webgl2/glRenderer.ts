@@ -5,7 +5,8 @@ import { chunkLibraries } from '../../shaders/library.ts';
 import type { OutputMode, SceneSpec } from '../../scene/sceneSpec.ts';
 import { planTiles, type TileRect } from '../tiles.ts';
 
-const VERTEX = `in vec2 position;
+/** The vertex stage of every full-screen pass: one triangle, positions in clip space. */
+export const FULL_SCREEN_VERTEX = `in vec2 position;
 void main() { gl_Position = vec4(position, 0.0, 1.0); }
 `;
 
@@ -300,7 +301,7 @@ export class GLRenderer {
         uniforms[name] = { value: 0 };
       const material = new THREE.RawShaderMaterial({
         glslVersion: THREE.GLSL3,
-        vertexShader: VERTEX,
+        vertexShader: FULL_SCREEN_VERTEX,
         fragmentShader: program.source,
         uniforms,
         depthTest: false,
@@ -381,7 +382,8 @@ export class GLRenderer {
   }
 }
 
-function uniformValue(value: UniformValue): unknown {
+/** A plugin's uniform value as three.js wants it: numbers as they are, vectors and arrays flattened. */
+export function uniformValue(value: UniformValue): unknown {
   if (typeof value === 'number' || typeof value === 'boolean') return value;
   if (value.length > 0 && Array.isArray(value[0]))
     return new Float32Array((value as readonly (readonly number[])[]).flat());
