@@ -1,4 +1,4 @@
-import { setParam, setPart, setSettings } from '../../document/commands.ts';
+import { setParam, setPart, setSettings, type Command } from '../../document/commands.ts';
 import { DocumentError } from '../../document/errors.ts';
 import { settingsSchema, type Keyframe } from '../../document/schema.ts';
 import { colorings, fractals, renderMethods } from '../../plugins/registry.ts';
@@ -74,6 +74,22 @@ export function mountPanel(app: AppContext, panel: HTMLElement): void {
   panel.replaceChildren(handle, tabList, ...bodies.values());
   select(active);
 
+  /** One edit from a form: a drag coalesces into one undo step, sealed when the control commits. */
+  const send = (
+    command: Command,
+    coalesceKey: string,
+    phase: Parameters<FormWriter>[2],
+    origin: unknown,
+  ): string | undefined => {
+    try {
+      store.dispatch(command, { history: 'coalesce', coalesceKey, origin });
+    } catch (error) {
+      return errorText(error);
+    } finally {
+      if (phase === 'commit') store.seal();
+    }
+    return undefined;
+  };
   const partWriter =
     (part: Part): FormWriter =>
     (path, value, phase, origin) => {
@@ -81,18 +97,7 @@ export function mountPanel(app: AppContext, panel: HTMLElement): void {
       const params = store.document.keyframes[index]![part];
       const key = String(path[0]);
       const next = path.length === 1 ? value : setIn(params[key], path.slice(1), value);
-      try {
-        store.dispatch(setParam(index, part, key, next), {
-          history: 'coalesce',
-          coalesceKey: `${index}:${part}.${path.join('.')}`,
-          origin,
-        });
-      } catch (error) {
-        return errorText(error);
-      } finally {
-        if (phase === 'commit') store.seal();
-      }
-      return undefined;
+      return send(setParam(index, part, key, next), `${index}:${part}.${path.join('.')}`, phase, origin);
     };
   const settingsWriter: FormWriter = (path, value, phase, origin) => {
     const key = String(path[0]);
@@ -100,18 +105,7 @@ export function mountPanel(app: AppContext, panel: HTMLElement): void {
       path.length === 1
         ? value
         : setIn(store.document.settings[key as keyof typeof store.document.settings], path.slice(1), value);
-    try {
-      store.dispatch(setSettings({ [key]: next }), {
-        history: 'coalesce',
-        coalesceKey: `settings.${path.join('.')}`,
-        origin,
-      });
-    } catch (error) {
-      return errorText(error);
-    } finally {
-      if (phase === 'commit') store.seal();
-    }
-    return undefined;
+    return send(setSettings({ [key]: next }), `settings.${path.join('.')}`, phase, origin);
   };
 
   let forms: { part: Part; form: SchemaForm }[] = [];
