@@ -139,7 +139,6 @@ function targetLines(cases: readonly BenchCase[], rows: readonly GpuRow[]): stri
 function criteriaLines(
   cases: readonly BenchCase[],
   gpu: readonly GpuRow[],
-  cpu: readonly CpuRow[],
 ): { auto: string[]; accurate: string[] } {
   const auto: string[] = [];
   const accurate: string[] = [];
@@ -159,9 +158,12 @@ function criteriaLines(
         parts.push(`GPU perturbation ${k.text}: ${verdict(k.pass)}`);
       }
     }
-    for (const r of cpu.filter((x) => x.case === c.id && x.mode === 'perturbation-f64')) {
-      const k = accurateCriterion(r.error);
-      parts.push(`CPU perturbation-f64 ${k.text}: ${verdict(k.pass)}`);
+    for (const r of gpu.filter((x) => x.case === c.id && x.mode === 'perturbation-f64')) {
+      if (!r.result) parts.push(`perturbation-f64 not measured (${r.skipped})`);
+      else {
+        const k = accurateCriterion(r.result.error);
+        parts.push(`perturbation-f64 (double deltas, CPU workers) ${k.text}: ${verdict(k.pass)}`);
+      }
     }
     accurate.push(`- ${c.id}: ${parts.join('; ')}`);
   }
@@ -208,8 +210,8 @@ async function main(): Promise<void> {
   const cpu: CpuRow[] = [];
   for (const c of cases) {
     for (const mode of CPU_MODES) {
-      // the target views' reference is perturbation-f64 itself
-      if (mode === 'perturbation-f64' && c.source === 'perturbation-f64') continue;
+      // the target views' reference is the mirror itself
+      if (mode === 'mirror-f64' && c.source === 'perturbation-f64') continue;
       const row = runCpu(c, mode);
       cpu.push(row);
       log(
@@ -227,7 +229,7 @@ async function main(): Promise<void> {
   const exact = exactChecks();
   log('checking the own-reference method against MPFR …');
   const cross = cases.filter((c) => c.source === 'mpfr').map((c) => ({ id: c.id, ...crossCheck(c) }));
-  const { auto, accurate } = criteriaLines(cases, gpu, cpu);
+  const { auto, accurate } = criteriaLines(cases, gpu);
   const gpuList = GPU_MODES.filter((m) => m !== 'auto');
 
   const md: string[] = [
@@ -247,16 +249,17 @@ async function main(): Promise<void> {
         ]
       : []),
     '',
-    'GPU rows: the whole image rendered in headless Chromium (WebGL2) through the built',
+    'Browser rows: the whole image rendered in headless Chromium (WebGL2) through the built',
     `\`render.html\` (\`chaosRender.raw\`) with \`render.precision\` forced to each mode the app offers (${gpuList.map((m) => `\`${m}\``).join(', ')}),`,
     `then \`auto\`, on ${device}.`,
     '"used" is the mode the renderer reports. "render ms" is the renderer\'s own time (reference orbit,',
     'shader compile, draws, CPU correction), "wall ms" the whole call seen from the page. "corrected" is the share of',
-    'pixels the GPU marked unreliable and the CPU recomputed; "max backward px" the frame\'s largest backward error',
+    'pixels whose backward error flagged them, recomputed by the per-pixel mirror; "max backward px" the frame\'s largest backward error',
     `(the estimated distance, in pixels, from a pixel to the point whose exact count it shows). Renders still running after ${capS} s are abandoned and`,
-    'marked capped (`CHAOS_ACCURACY_CAP_S` raises the cap). CPU rows: accurate modes that exist only on the CPU,',
-    'timed in Node over the stable samples only (not a whole image): `f64` direct double iteration,',
-    '`perturbation-f64` perturbation with double deltas.',
+    'marked capped (`CHAOS_ACCURACY_CAP_S` raises the cap). `perturbation-f64` iterates double deltas in one',
+    'worker per core (the GPU only colors); `perturbation` iterates float32 deltas on the GPU. CPU rows, timed in',
+    'Node over the stable samples only (not a whole image): `f64` direct double iteration (no app mode: WebGL2 has',
+    'no doubles), `mirror-f64` the per-pixel double-delta mirror (`perturbPixel`).',
     '',
     '## Targets',
     '',
@@ -272,11 +275,11 @@ async function main(): Promise<void> {
     '',
     ...accurate,
     '',
-    '## GPU renders (whole image, headless Chromium)',
+    '## App renders (whole image, headless Chromium)',
     '',
     ...gpuTable(cases, gpu),
     '',
-    '## CPU-only modes (Node, samples only)',
+    '## CPU comparisons (Node, samples only)',
     '',
     ...cpuTable(cases, cpu),
     '',

@@ -5,11 +5,13 @@ import type { BenchCase } from './accuracyCases.ts';
 import { compareCounts, type ErrorStats } from './accuracyCompare.ts';
 
 /**
- * CPU rows of the accuracy benchmark: the accurate modes that exist only on the CPU (WebGL2 has no doubles).
- * Times are Node milliseconds for the case's samples only, not for a whole image.
+ * CPU rows of the accuracy benchmark, for comparison with the app's modes: direct double iteration (`f64`, no
+ * app mode: WebGL2 has no doubles) and `perturbPixel` with double deltas (`mirror-f64`, the per-pixel mirror
+ * that corrects flagged pixels and counts the target views' references). Times are Node milliseconds for the
+ * case's samples only, not for a whole image.
  */
-export type CpuMode = 'f64' | 'perturbation-f64';
-export const CPU_MODES: readonly CpuMode[] = ['f64', 'perturbation-f64'];
+export type CpuMode = 'f64' | 'mirror-f64';
+export const CPU_MODES: readonly CpuMode[] = ['f64', 'mirror-f64'];
 
 export interface CpuRow {
   readonly case: string;

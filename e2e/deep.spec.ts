@@ -77,12 +77,13 @@ function compareWithReference(id: string, ch: Float32Array, width: number) {
   return { stable, exact: exact / stable, withinOne: withinOne / stable, flips };
 }
 
-test('pub-m41-1e-50 and a perturbed Julia match the MPFR reference, iterations split across draws', async ({
+test('GPU float32 deltas: pub-m41-1e-50 and a perturbed Julia match the MPFR reference, iterations split across draws', async ({
   page,
 }) => {
   await openRenderPage(page);
   const m41 = referenceCase('pub-m41-1e-50');
-  const out = await callRender(page, 'channels', caseDocument(m41));
+  // forced: on this machine's software GL, auto runs the deltas on the CPU (next test)
+  const out = await callRender(page, 'channels', caseDocument(m41), { precision: 'perturbation' });
   if (!out.ok) throw new Error(out.error);
   expect(out.precision).toBe('perturbation');
   // 5000 iterations of 640×360 pixels do not fit one draw's budget: the passes carry the state
@@ -106,7 +107,7 @@ test('pub-m41-1e-50 and a perturbed Julia match the MPFR reference, iterations s
   expect(j.exact).toBeGreaterThanOrEqual(0.95);
 });
 
-test('an exact count of 314160 iterations (A097486) survives perturbation with BLA', async ({ page }) => {
+test('an exact count of 314160 iterations (A097486) survives GPU perturbation with BLA', async ({ page }) => {
   await openRenderPage(page);
   const doc = (width: number, scale: string) => ({
     format: 'chaos',
@@ -122,13 +123,13 @@ test('an exact count of 314160 iterations (A097486) survives perturbation with B
   });
   // a 1×1 image's only pixel is the view center: c = −0.75 + 10⁻⁵ i exactly, which needs 314160 iterations;
   // its δ stays exactly 0, so bilinear approximation may skip the whole orbit
-  const one = await callRender(page, 'channels', doc(1, '1e-20'));
+  const one = await callRender(page, 'channels', doc(1, '1e-20'), { precision: 'perturbation' });
   if (!one.ok) throw new Error(one.error);
   expect(one.precision).toBe('perturbation');
   expect(Array.from(float32s(one.base64).slice(0, 2))).toEqual([314160, 0]);
   // pixels ±5e-13 off the center crawl past the parabolic point (BLA steps where valid, single steps
   // elsewhere): the count must equal the CPU's double-delta count
-  const two = await callRender(page, 'channels', doc(2, '1e-12'));
+  const two = await callRender(page, 'channels', doc(2, '1e-12'), { precision: 'perturbation' });
   if (!two.ok) throw new Error(two.error);
   const ch = float32s(two.base64);
   const view = { center: ['-0.75', '0.00001'] as const, scale: '1e-12', rotation: 0, width: 2, height: 1 };
@@ -147,6 +148,27 @@ test('an exact count of 314160 iterations (A097486) survives perturbation with B
     expect(Math.abs(cpu.count - 314160)).toBeLessThanOrEqual(2);
     expect(ch[4 * i]).toBe(cpu.count);
   }
+});
+
+test('on software GL, auto iterates double deltas in a worker per core: every stable MPFR sample exact', async ({
+  page,
+}) => {
+  const loaded = scripts(page);
+  await openRenderPage(page);
+  for (const id of ['pub-m41-1e-50', 'pub-cusp-1e-14']) {
+    const c = referenceCase(id);
+    const out = await callRender(page, 'channels', caseDocument(c));
+    if (!out.ok) throw new Error(out.error);
+    expect(out.precision).toBe('perturbation-f64');
+    expect(out.deep!.backwardMax).toBeLessThan(1 / 64);
+    const m = compareWithReference(id, float32s(out.base64), c.width);
+    expect(m.stable).toBeGreaterThan(190);
+    expect(m.exact).toBe(1);
+  }
+  expect(loaded.some((u) => /perturbRows\.worker/.test(u))).toBe(true);
+  // the GPU's delta program is never assembled for it: no pass beyond the coloring draw
+  const again = await callRender(page, 'channels', caseDocument(referenceCase('pub-m41-1e-50')));
+  expect(again.ok && again.tiles).toBe(1);
 });
 
 test('the status bar shows the corrected pixels of a perturbation frame', async ({ page }) => {

@@ -1,5 +1,6 @@
 import type { GLRenderer, RenderStats } from '../renderers/webgl2/glRenderer.ts';
 import type { SceneSpec } from '../scene/sceneSpec.ts';
+import { deviceRecorded } from '../scene/device.ts';
 import { blobToBase64, bytesToBase64 } from './base64.ts';
 import { prepareRender, type PreparedRender } from './prepare.ts';
 import { exportRaw, float32LE } from './raw.ts';
@@ -151,8 +152,14 @@ let queue: Promise<unknown> = Promise.resolve();
 function request<T>(run: (prepared: PreparedRender) => Promise<RenderResult<T>>) {
   return (doc: unknown, opts?: RenderRequestOptions): Promise<RenderResult<T>> => {
     const job = queue.then(async (): Promise<RenderResult<T>> => {
-      const prepared = prepareRender(doc, opts);
+      let prepared = prepareRender(doc, opts);
       if (!prepared.ok) return prepared;
+      // where a deep view's deltas run depends on the GPU: meet it before choosing
+      if (prepared.spec.deep && !deviceRecorded()) {
+        await webgl();
+        prepared = prepareRender(doc, opts);
+        if (!prepared.ok) return prepared;
+      }
       try {
         return await run(prepared);
       } catch (error) {

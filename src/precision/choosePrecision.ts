@@ -1,3 +1,5 @@
+import type { DeviceProfile } from '../scene/device.ts';
+
 /**
  * Which precision a complex-plot view gets. Light on purpose: the scene spec imports it for every view, so it
  * holds only decisions on plain numbers and strings; the arbitrary-precision code loads with the deep renderer.
@@ -5,10 +7,16 @@
  * - `f32`: the fractal's own float32 program. Adequate while a pixel spans many float32 steps.
  * - `perturbation`: a reference orbit at arbitrary precision (Web Worker) plus float32 deltas with an
  *   extended exponent on the GPU; unreliable pixels are recomputed with double deltas on the CPU.
+ * - `perturbation-f64`: the same orbit with double deltas, iterated on the CPU in one worker per core. The
+ *   accurate mode, for pixels ≥ 2^-960 (about 1e-289); and `auto`'s deep mode where WebGL2 is a software
+ *   rasterizer: measured on this machine (2 cores, Chromium's SwiftShader), a perturbation loop step costs
+ *   90–120 ns on the software "GPU" (both cores) and 10–17 ns in one JavaScript worker with double deltas,
+ *   so two workers are 10–20× faster, and exact where float32 deltas are not. On a hardware GPU the float32
+ *   passes are far faster than any CPU and stay `auto`'s choice.
  * - `df64`: float-float arithmetic (about 48 bits) on the GPU, no worker; Mandelbrot, multibrot and Julia
  *   with integer powers, down to pixels of about 2^-42 relative to the center.
  */
-export type ResolvedPrecision = 'f32' | 'perturbation' | 'df64';
+export type ResolvedPrecision = 'f32' | 'perturbation' | 'perturbation-f64' | 'df64';
 
 /** float32 carries 24 significant bits. */
 const F32_EPSILON = 2 ** -23;
@@ -79,6 +87,17 @@ export const DF64_ITERATION_COST = 12;
  */
 export const DF64_COST_PER_PERTURBATION = 0.57;
 
+/**
+ * Smallest pixel size (log2) double deltas serve without an extended exponent (`perturbRows.ts`): deltas a
+ * few thousand pixels wide and their squares stay far above the double range's floor (2^-1022).
+ */
+export const PLAIN_F64_MIN_LOG2 = -960;
+
+/** log2 of the pixel size, from decimal strings (finite at any depth). */
+export function pixelLog2(scale: string, height: number): number {
+  return (decimalLog10(scale) - Math.log10(height)) * Math.log2(10);
+}
+
 function absText(text: string): string {
   return text.trim().replace(/^[+-]/, '');
 }
@@ -109,6 +128,7 @@ export function choosePrecision(
   scale: string,
   height: number,
   df64CostPerPerturbation = DF64_COST_PER_PERTURBATION,
+  device: Pick<DeviceProfile, 'softwareGl'> = { softwareGl: false },
 ): PrecisionChoice {
   const marginLog10 = float32MarginLog10(center, scale, height);
   const f32Adequate = marginLog10 >= Math.log10(AUTO_F32_MARGIN);
@@ -135,16 +155,28 @@ export function choosePrecision(
       );
     return { precision: 'df64', notices, marginLog10 };
   }
-  if (requested === 'perturbation' || !f32Adequate) {
+  const forced = requested === 'perturbation' || requested === 'perturbation-f64';
+  if (forced || !f32Adequate) {
     if (typeof capability === 'string') {
       if (!f32Adequate) notices.push(`${inadequate()}; ${capability}`);
       else notices.push(`${capability}; using float32`);
       return { precision: 'f32', notices, marginLog10 };
     }
+    const plainDoubles = pixelLog2(scale, height) >= PLAIN_F64_MIN_LOG2;
+    // auto on a software GL: double deltas on the CPU beat df64 too (pub-seahorse-1e-5: 0.43 s against 1.1 s)
+    const cpuFirst = plainDoubles && device.softwareGl;
     // auto: df64 where it resolves the view and costs less than perturbation would
-    if (requested !== 'perturbation' && df64Adequate && df64CostPerPerturbation < 1)
+    if (!forced && !cpuFirst && df64Adequate && df64CostPerPerturbation < 1)
       return { precision: 'df64', notices, marginLog10 };
-    return { precision: 'perturbation', notices, marginLog10 };
+    if (requested === 'perturbation-f64' && !plainDoubles) {
+      notices.push(
+        'double deltas reach pixels of about 1e-289; this deeper view uses float32 deltas with an ' +
+          'extended exponent (perturbation)',
+      );
+      return { precision: 'perturbation', notices, marginLog10 };
+    }
+    const cpu = requested === 'perturbation-f64' || (requested !== 'perturbation' && cpuFirst);
+    return { precision: cpu ? 'perturbation-f64' : 'perturbation', notices, marginLog10 };
   }
   return { precision: 'f32', notices, marginLog10 };
 }

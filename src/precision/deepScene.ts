@@ -1,5 +1,5 @@
 import type { ShaderPart } from '../plugins/types.ts';
-import { decimalLog10, type DeepCapability } from './choosePrecision.ts';
+import { pixelLog2, type DeepCapability } from './choosePrecision.ts';
 import { BACKWARD_LIMIT, BLA_MAX_LEVELS, BLA_MIN_LEVEL } from './deepLimits.ts';
 
 /**
@@ -16,8 +16,11 @@ export interface DeepPlan {
   readonly c?: readonly [number, number];
   readonly maxiter: number;
   readonly bailout: number;
-  /** plain float32 deltas while the pixels stay inside float32's range, else extended exponents */
-  readonly deltas: 'plain' | 'extended';
+  /**
+   * GPU: plain float32 deltas while the pixels stay inside float32's range, else extended exponents.
+   * `double`: double deltas on the CPU (`perturbRows.ts`), the GPU only colors.
+   */
+  readonly deltas: 'plain' | 'extended' | 'double';
 }
 
 /**
@@ -37,7 +40,7 @@ export interface DeepParams extends Pick<DeepPlan, 'center' | 'scale' | 'rotatio
   readonly height: number;
 }
 
-export function deepPlan(cap: DeepCapability, p: DeepParams): DeepPlan {
+export function deepPlan(cap: DeepCapability, p: DeepParams, engine: 'gpu' | 'cpu' = 'gpu'): DeepPlan {
   return {
     fractal: cap.fractal,
     power: cap.power,
@@ -48,9 +51,11 @@ export function deepPlan(cap: DeepCapability, p: DeepParams): DeepPlan {
     maxiter: p.iterations,
     bailout: p.bailout,
     deltas:
-      (decimalLog10(p.scale) - Math.log10(p.height)) * Math.log2(10) >= PLAIN_DELTA_MIN_LOG2
-        ? 'plain'
-        : 'extended',
+      engine === 'cpu'
+        ? 'double'
+        : pixelLog2(p.scale, p.height) >= PLAIN_DELTA_MIN_LOG2
+          ? 'plain'
+          : 'extended',
   };
 }
 
@@ -73,7 +78,7 @@ export function deepRawPart(
       },
       slots: {
         ...orbitSlots,
-        delta: [plan.deltas === 'plain' ? 'deep/delta_plain' : 'deep/delta_fe'],
+        delta: [plan.deltas === 'extended' ? 'deep/delta_fe' : 'deep/delta_plain'],
         output: ['deep/output_raw'],
       },
       uniforms: {

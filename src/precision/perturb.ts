@@ -134,7 +134,7 @@ function smaller(ax: number, ay: number, ae: number, bx: number, by: number, be:
   return (ax * ax + ay * ay) * POW2[2 * d + POW2_BIAS]! < bx * bx + by * by;
 }
 
-function binomials(p: number): number[] {
+export function binomials(p: number): number[] {
   const b = [1];
   for (let k = 1; k <= p; k++) b.push((b[k - 1]! * (p - k + 1)) / k);
   return b;

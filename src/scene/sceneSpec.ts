@@ -10,6 +10,7 @@ import {
 import { deepColorParts, deepPlan, deepRawPart, type DeepPlan } from '../precision/deepScene.ts';
 import { df64Parts, df64Program, type Df64View } from '../precision/df64Scene.ts';
 import { colorings, fractals, renderMethods } from '../plugins/registry.ts';
+import { deviceProfile, type DeviceProfile } from './device.ts';
 import type {
   ColoringPlugin,
   FractalPlugin,
@@ -60,7 +61,12 @@ export function float32Margin(center: readonly [string, string], scale: string, 
   return pixel / (magnitude * F32_EPSILON);
 }
 
-export function keyframeScene(keyframe: Keyframe, size: ViewSize): SceneSpec {
+/** `device`: where deep deltas run best depends on the GPU (see `choosePrecision`). */
+export function keyframeScene(
+  keyframe: Keyframe,
+  size: ViewSize,
+  device: DeviceProfile = deviceProfile(),
+): SceneSpec {
   const fractal = fractals.require(keyframe.fractal.type);
   const coloring = colorings.require(keyframe.shader.type);
   const method = renderMethods.require(keyframe.render.method);
@@ -80,17 +86,24 @@ export function keyframeScene(keyframe: Keyframe, size: ViewSize): SceneSpec {
     const render = complexPlotSchema.parse(keyframe.render);
     const fp = fractalParams as { power?: number; bailout?: number; c?: readonly [number, number] };
     const capability = deepCapability(fractal.id, fp.power ?? 2);
-    const choice = choosePrecision(render.precision, capability, render.center, render.scale, size.height);
+    const choice = choosePrecision(
+      render.precision,
+      capability,
+      render.center,
+      render.scale,
+      size.height,
+      undefined,
+      device,
+    );
     precision = choice.precision;
     notices.push(...choice.notices);
-    if (choice.precision === 'perturbation' && typeof capability !== 'string') {
-      deep = deepPlan(capability, {
-        ...render,
-        c: fp.c,
-        iterations,
-        bailout: fp.bailout ?? 2,
-        height: size.height,
-      });
+    const perturbation = choice.precision === 'perturbation' || choice.precision === 'perturbation-f64';
+    if (perturbation && typeof capability !== 'string') {
+      deep = deepPlan(
+        capability,
+        { ...render, c: fp.c, iterations, bailout: fp.bailout ?? 2, height: size.height },
+        choice.precision === 'perturbation-f64' ? 'cpu' : 'gpu',
+      );
     }
     if (choice.precision === 'df64' && typeof capability !== 'string') {
       const flags = fractalParams as { interiorCheck?: boolean; periodicity?: boolean };
@@ -124,8 +137,12 @@ export function keyframeScene(keyframe: Keyframe, size: ViewSize): SceneSpec {
     const fractalPart = fractal.shader(fractalParams, { needs });
     const methodPart = method.shader(methodParams, size);
     const coloringPart = coloring.shader(coloringParams, { iterations });
+    // double deltas are iterated on the CPU: the GPU only colors their channels
     program = deep
-      ? { color: deepColorParts(coloringPart), raw: deepRawPart(deep, orbitShaderSlots(needs)) }
+      ? {
+          color: deepColorParts(coloringPart),
+          raw: deep.deltas === 'double' ? [] : deepRawPart(deep, orbitShaderSlots(needs)),
+        }
       : {
           color: [
             fractalPart,
@@ -168,8 +185,13 @@ export function keyframeScene(keyframe: Keyframe, size: ViewSize): SceneSpec {
   };
 }
 
-export function documentScene(doc: ChaosDocument, index = 0, size?: ViewSize): SceneSpec {
+export function documentScene(
+  doc: ChaosDocument,
+  index = 0,
+  size?: ViewSize,
+  device: DeviceProfile = deviceProfile(),
+): SceneSpec {
   const keyframe = doc.keyframes[index];
   if (!keyframe) throw new Error(`keyframes[${index}]: no such keyframe`);
-  return keyframeScene(keyframe, size ?? { width: doc.settings.width, height: doc.settings.height });
+  return keyframeScene(keyframe, size ?? { width: doc.settings.width, height: doc.settings.height }, device);
 }

@@ -4,6 +4,7 @@ import type { Accumulator } from '../renderers/webgl2/accumulate.ts';
 import type { GLRenderer } from '../renderers/webgl2/glRenderer.ts';
 import { rayMarchSchema } from '../renderMethods/rayMarch.ts';
 import { keyframeScene, type SceneSpec } from '../scene/sceneSpec.ts';
+import { deviceRecorded } from '../scene/device.ts';
 import type { KeyframeSelection } from './selection.ts';
 
 export type Quality = 'preview' | 'full';
@@ -235,6 +236,11 @@ export class RenderView {
       const size = this.#size(quality);
       if (quality === 'full') this.#fullSize = size;
       spec = keyframeScene(this.shownKeyframe(), size);
+      // where a deep view's deltas run depends on the GPU: meet it before choosing
+      if (spec.deep && !deviceRecorded()) {
+        await this.#renderer();
+        spec = keyframeScene(this.shownKeyframe(), size);
+      }
       this.#emit({ quality, progress: [0, 0], spec, error: undefined, samples: undefined });
       const ms = await this.#draw(spec, quality, controller.signal);
       if (ms === undefined) return; // cancelled, or the GPU context is gone until it returns

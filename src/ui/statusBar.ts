@@ -11,6 +11,7 @@ const PRECISION_LABELS: Record<string, string> = {
   f32: 'float32',
   df64: 'df64 (float-float, ~48 bits)',
   perturbation: 'perturbation (deep zoom)',
+  'perturbation-f64': 'perturbation, double deltas (deep zoom, CPU)',
 };
 
 /** Render progress, the last render time, the precision in use and the scene's notices. */

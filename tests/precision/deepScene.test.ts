@@ -4,13 +4,25 @@ import { assemble } from '../../src/shaders/assemble.ts';
 import { chunkLibraries } from '../../src/shaders/library.ts';
 import { keyframeScene, type SceneSpec } from '../../src/scene/sceneSpec.ts';
 import { choosePrecision, decimalLog10, deepCapability } from '../../src/precision/choosePrecision.ts';
+import { glDeviceProfile, type DeviceProfile } from '../../src/scene/device.ts';
 import { nagaAvailable, nagaErrors } from '../shaders/nagaGlsl.ts';
 
-function scene(keyframe: Record<string, unknown>, width = 640, height = 360): SceneSpec {
+function scene(
+  keyframe: Record<string, unknown>,
+  width = 640,
+  height = 360,
+  device: DeviceProfile = HARDWARE,
+): SceneSpec {
   const parsed = parseDocument({ keyframes: [keyframe] });
   if (!parsed.ok) throw new Error(parsed.errors.join('; '));
-  return keyframeScene(parsed.doc.keyframes[0]!, { width, height });
+  return keyframeScene(parsed.doc.keyframes[0]!, { width, height }, device);
 }
+
+const HARDWARE: DeviceProfile = { softwareGl: false, renderer: 'ANGLE (NVIDIA, H100)' };
+const SWIFTSHADER: DeviceProfile = {
+  softwareGl: true,
+  renderer: 'ANGLE (Google, Vulkan 1.3.0 (SwiftShader Device (Subzero)), SwiftShader driver)',
+};
 
 const SEAHORSE = ['-0.743643887037158704752191506114774', '0.131825904205311970493132056385139'];
 
@@ -38,6 +50,69 @@ describe('auto precision', () => {
       expect(chunks).not.toContain('method/complexPlot');
     }
     expect(spec.notices).toEqual([]);
+  });
+  it('on a software GL runs deep deltas as doubles on the CPU: the program holds only the coloring', () => {
+    const keyframe = {
+      fractal: { type: 'mandelbrot', iterations: 5000 },
+      render: { method: 'complexPlot', center: SEAHORSE, scale: '1e-12' },
+    };
+    const spec = scene(keyframe, 640, 360, SWIFTSHADER);
+    expect(spec.precision).toBe('perturbation-f64');
+    expect(spec.deep?.deltas).toBe('double');
+    expect(spec.program!.raw).toEqual([]);
+    const chunks = assemble(chunkLibraries.glsl, { language: 'glsl', parts: spec.program!.color }).chunks;
+    expect(chunks.filter((c) => c.startsWith('deep/'))).toEqual(['deep/colorize']);
+    // forcing the GPU's float32 deltas still works there, and a hardware GPU keeps them under auto
+    const forced = scene(
+      { ...keyframe, render: { ...keyframe.render, precision: 'perturbation' } },
+      640,
+      360,
+      SWIFTSHADER,
+    );
+    expect(forced.deep?.deltas).toBe('plain');
+    expect(scene(keyframe, 640, 360, HARDWARE).precision).toBe('perturbation');
+    // df64's range too: the CPU's doubles are faster there on a software GL
+    const df64View = { ...keyframe, render: { ...keyframe.render, scale: '1e-5' } };
+    expect(scene(df64View, 640, 360, SWIFTSHADER).precision).toBe('perturbation-f64');
+    expect(scene(df64View, 640, 360, HARDWARE).precision).toBe('df64');
+    // shallow views stay float32 on any device
+    expect(scene({ render: { method: 'complexPlot' } }, 640, 360, SWIFTSHADER).precision).toBe('f32');
+  });
+  it('forced double deltas work on any GPU down to 1e-289 and fall back with a notice below', () => {
+    const cap = deepCapability('mandelbrot', 2);
+    const at = (scale: string) =>
+      choosePrecision('perturbation-f64', cap, SEAHORSE as [string, string], scale, 360);
+    expect(at('1e-280').precision).toBe('perturbation-f64');
+    expect(at('1e-280').notices).toEqual([]);
+    const deep = at('1e-300');
+    expect(deep.precision).toBe('perturbation');
+    expect(deep.notices.join(' ')).toMatch(/double deltas reach pixels of about 1e-289/);
+    const auto = choosePrecision(
+      'auto',
+      cap,
+      SEAHORSE as [string, string],
+      '1e-300',
+      360,
+      undefined,
+      SWIFTSHADER,
+    );
+    expect(auto.precision).toBe('perturbation');
+  });
+  it('tells a software rasterizer from a GPU by the renderer string', () => {
+    const fake = (name: string) =>
+      ({
+        RENDERER: 0x1f01,
+        getExtension: () => ({ UNMASKED_RENDERER_WEBGL: 0x9246 }),
+        getParameter: (p: number) => (p === 0x9246 ? name : 'WebKit WebGL'),
+      }) as unknown as WebGL2RenderingContext;
+    expect(glDeviceProfile(fake(SWIFTSHADER.renderer)).softwareGl).toBe(true);
+    expect(glDeviceProfile(fake('llvmpipe (LLVM 15.0.6, 256 bits)')).softwareGl).toBe(true);
+    expect(
+      glDeviceProfile(fake('ANGLE (Apple, ANGLE Metal Renderer: Apple M2, Unspecified Version)')).softwareGl,
+    ).toBe(false);
+    expect(
+      glDeviceProfile(fake('ANGLE (NVIDIA, NVIDIA GeForce RTX 4090 Direct3D11 vs_5_0 ps_5_0)')).renderer,
+    ).toMatch(/4090/);
   });
   it('reports float32 as inadequate for pub-cusp-1e-14 and never picks it', () => {
     const cap = deepCapability('mandelbrot', 2);

@@ -20,7 +20,7 @@ import { GLRenderer, passTarget, RenderAborted, type RenderOptions, type RenderS
  * unreliable → (for images) a coloring pass over the channels.
  */
 export interface DeepRenderStats extends RenderStats {
-  readonly precision: 'perturbation';
+  readonly precision: 'perturbation' | 'perturbation-f64';
   /** pixels recomputed with double deltas */
   readonly corrected: number;
   /** the largest backward error of the final counts, in pixels */
@@ -281,6 +281,7 @@ export async function renderDeepRaw(
   );
   const referenceMs = performance.now() - start;
   if (opts.signal?.aborted) throw new RenderAborted();
+  if (plan.deltas === 'double') return { ...(await cpuChannels(spec, plan, orbit, opts, start)), orbit };
 
   const res = resourcesOf(gl);
   const program = GLRenderer.program(spec, 'raw');
@@ -425,6 +426,57 @@ export async function renderDeepRaw(
       referenceMs,
       referenceLength: orbit.main.length,
       correctMs,
+    },
+  };
+}
+
+/** The channels of a double-delta plan, iterated by the CPU's worker pool (`precision/doubleDeltas.ts`). */
+async function cpuChannels(
+  spec: SceneSpec,
+  plan: DeepPlan,
+  orbit: ReferenceOrbit,
+  opts: RenderOptions,
+  start: number,
+): Promise<{ pixels: Float32Array; stats: DeepRenderStats }> {
+  const referenceMs = performance.now() - start;
+  const { doubleDeltaChannels } = await import('../../precision/doubleDeltas.ts');
+  const total = spec.width * spec.height;
+  let result;
+  try {
+    result = await doubleDeltaChannels(
+      viewOf(spec, plan),
+      plan,
+      orbit,
+      spec.coloring.needs.includes('trap'),
+      {
+        ...(opts.signal ? { signal: opts.signal } : {}),
+        // the last step (correction, coloring) shows as the final sliver of progress
+        onProgress: (done) => opts.onProgress?.(done, total + 1),
+        checkpoint: () => {
+          if (opts.signal?.aborted) throw new RenderAborted();
+        },
+      },
+    );
+  } catch (error) {
+    if (opts.signal?.aborted) throw new RenderAborted();
+    throw error;
+  }
+  opts.onProgress?.(total + 1, total + 1);
+  return {
+    pixels: result.pixels,
+    stats: {
+      ms: performance.now() - start,
+      compileMs: 0,
+      tiles: 1,
+      precision: 'perturbation-f64',
+      corrected: result.corrected,
+      correctedRate: result.corrected / total,
+      backwardMax: result.backwardMax,
+      blaLevels: result.blaLevels,
+      blaMs: result.blaMs,
+      referenceMs,
+      referenceLength: orbit.main.length,
+      correctMs: result.correctMs,
     },
   };
 }

@@ -1,7 +1,9 @@
 import type { UniformValue } from '../../plugins/types.ts';
+import { recordDevice } from '../../scene/device.ts';
 import type { SceneSpec } from '../../scene/sceneSpec.ts';
 import { planTiles } from '../tiles.ts';
-import { FULL_SCREEN_TRIANGLE, FULL_SCREEN_VERTEX, sceneProgram } from './sceneProgram.ts';
+import { CONTEXT_ATTRIBUTES, FULL_SCREEN_TRIANGLE, FULL_SCREEN_VERTEX } from './fullScreen.ts';
+import { sceneProgram } from './sceneProgram.ts';
 
 /**
  * The app's first picture drawn with raw WebGL2, before three.js has loaded: loading three.js and building
@@ -10,21 +12,6 @@ import { FULL_SCREEN_TRIANGLE, FULL_SCREEN_VERTEX, sceneProgram } from './sceneP
  * context, and leaves the context in its default state, so `GLRenderer` adopts it afterwards without a
  * second context or a flicker.
  */
-
-/**
- * The attributes three.js's WebGLRenderer asks for with GLRenderer's options (three.js always asks for
- * alpha): the context it adopts is the one it would have created.
- */
-export const CONTEXT_ATTRIBUTES: WebGLContextAttributes = {
-  alpha: true,
-  depth: false,
-  stencil: false,
-  antialias: false,
-  premultipliedAlpha: true,
-  preserveDrawingBuffer: true,
-  powerPreference: 'high-performance',
-  failIfMajorPerformanceCaveat: false,
-};
 
 /** GL enums of the uniform types (WebGL2RenderingContext does not exist outside a browser). */
 const GL = {
@@ -134,7 +121,9 @@ export function firstFrameContext(
 ): WebGL2RenderingContext | null {
   if (canvas.width !== size.width) canvas.width = size.width;
   if (canvas.height !== size.height) canvas.height = size.height;
-  return canvas.getContext('webgl2', CONTEXT_ATTRIBUTES);
+  const gl = canvas.getContext('webgl2', CONTEXT_ATTRIBUTES);
+  if (gl) recordDevice(gl);
+  return gl;
 }
 
 export interface FirstFrameOptions {

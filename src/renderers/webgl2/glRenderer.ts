@@ -1,9 +1,11 @@
 import * as THREE from 'three';
 import type { UniformValue } from '../../plugins/types.ts';
 import type { AssembledProgram } from '../../shaders/assemble.ts';
+import { recordDevice } from '../../scene/device.ts';
 import type { OutputMode, SceneSpec } from '../../scene/sceneSpec.ts';
 import { planTiles, type TileRect } from '../tiles.ts';
-import { FULL_SCREEN_VERTEX, sceneProgram } from './sceneProgram.ts';
+import { FULL_SCREEN_VERTEX } from './fullScreen.ts';
+import { sceneProgram } from './sceneProgram.ts';
 
 export interface RenderOptions {
   readonly signal?: AbortSignal;
@@ -60,6 +62,7 @@ export class GLRenderer {
       powerPreference: 'high-performance',
     });
     if (context) this.three.resetState(); // whoever drew before left state three.js does not track
+    recordDevice(this.three.getContext() as WebGL2RenderingContext);
     this.three.autoClear = false;
     this.three.setPixelRatio(1);
     this.three.debug.checkShaderErrors = true;

@@ -1,0 +1,164 @@
+import { perturbRows, type RowsJob, type RowsResult } from './perturbRows.ts';
+
+/**
+ * Runs `perturbRows` over a whole image in a pool of workers, one per core, handing out batches of rows as
+ * workers come free (rows differ in cost by orders of magnitude, so a fixed split would leave a core idle).
+ * Without Worker (Node: tests, the bench) the batches run inline, yielding between them. A cancelled render
+ * terminates the pool: a batch cannot be interrupted, and a fresh pool serves the next render. Renders run
+ * one after another.
+ */
+export interface RowsRender extends RowsResult {
+  /** [count, class, nu, trap] per pixel, rows from the top */
+  readonly pixels: Float32Array;
+  readonly workers: number;
+}
+
+export interface RowsOptions {
+  readonly signal?: AbortSignal;
+  readonly onProgress?: (done: number, total: number) => void;
+}
+
+type Reply =
+  | ({ id: number; rowStart: number; rowEnd: number; out: Float32Array } & RowsResult)
+  | { id: number; rowStart: number; error: string };
+
+/** Pixels a batch holds: small enough that progress moves and the last batches balance the cores. */
+const BATCH_PIXELS = 4096;
+
+/** Most workers: beyond this the job copies cost more than the cores give. */
+const MAX_WORKERS = 8;
+
+let pool: Worker[] | undefined;
+let nextId = 1;
+let tail: Promise<unknown> = Promise.resolve();
+
+const cancelled = (): DOMException => new DOMException('render cancelled', 'AbortError');
+
+function poolSize(): number {
+  const cores = typeof navigator === 'undefined' ? 1 : navigator.hardwareConcurrency || 1;
+  return Math.max(1, Math.min(MAX_WORKERS, cores));
+}
+
+function getPool(): Worker[] {
+  pool ??= Array.from(
+    { length: poolSize() },
+    () => new Worker(new URL('../workers/perturbRows.worker.ts', import.meta.url), { type: 'module' }),
+  );
+  return pool;
+}
+
+function dropPool(): void {
+  for (const worker of pool ?? []) worker.terminate();
+  pool = undefined;
+}
+
+interface Accumulator {
+  backwardMax: number;
+  flagged: number;
+  steps: number;
+  rowsDone: number;
+}
+
+function place(
+  pixels: Float32Array,
+  width: number,
+  rowStart: number,
+  out: Float32Array,
+  acc: Accumulator,
+  r: RowsResult,
+): void {
+  pixels.set(out, rowStart * width * 4);
+  acc.backwardMax = Math.max(acc.backwardMax, r.backwardMax);
+  acc.flagged += r.flagged;
+  acc.steps += r.steps;
+}
+
+function result(pixels: Float32Array, acc: Accumulator, workers: number): RowsRender {
+  return { pixels, backwardMax: acc.backwardMax, flagged: acc.flagged, steps: acc.steps, workers };
+}
+
+function batches(job: RowsJob): [number, number][] {
+  const rows = Math.max(1, Math.floor(BATCH_PIXELS / job.width));
+  const list: [number, number][] = [];
+  for (let r = 0; r < job.height; r += rows) list.push([r, Math.min(job.height, r + rows)]);
+  return list;
+}
+
+async function inline(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
+  const pixels = new Float32Array(job.width * job.height * 4);
+  const acc: Accumulator = { backwardMax: 0, flagged: 0, steps: 0, rowsDone: 0 };
+  for (const [rowStart, rowEnd] of batches(job)) {
+    if (opts.signal?.aborted) throw cancelled();
+    const out = new Float32Array((rowEnd - rowStart) * job.width * 4);
+    place(pixels, job.width, rowStart, out, acc, perturbRows(job, rowStart, rowEnd, out));
+    acc.rowsDone += rowEnd - rowStart;
+    opts.onProgress?.(acc.rowsDone * job.width, job.width * job.height);
+    await new Promise((resolve) => setTimeout(resolve, 0));
+  }
+  return result(pixels, acc, 0);
+}
+
+function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
+  if (opts.signal?.aborted) return Promise.reject(cancelled());
+  const workers = getPool();
+  const id = nextId++;
+  const queue = batches(job);
+  const pixels = new Float32Array(job.width * job.height * 4);
+  const acc: Accumulator = { backwardMax: 0, flagged: 0, steps: 0, rowsDone: 0 };
+  return new Promise<RowsRender>((resolve, reject) => {
+    let active = 0;
+    let settled = false;
+    const finish = (error?: Error): void => {
+      if (settled) return;
+      settled = true;
+      opts.signal?.removeEventListener('abort', onAbort);
+      for (const worker of workers) {
+        worker.onmessage = null;
+        worker.onerror = null;
+      }
+      if (error) {
+        dropPool();
+        reject(error);
+      } else resolve(result(pixels, acc, workers.length));
+    };
+    const onAbort = (): void => finish(cancelled());
+    opts.signal?.addEventListener('abort', onAbort, { once: true });
+    const feed = (worker: Worker): void => {
+      const next = queue.shift();
+      if (!next) {
+        if (active === 0) finish();
+        return;
+      }
+      active++;
+      worker.postMessage({ type: 'rows', id, rowStart: next[0], rowEnd: next[1] });
+    };
+    for (const worker of workers) {
+      worker.onmessage = (event: MessageEvent<Reply>) => {
+        const reply = event.data;
+        if (reply.id !== id) return;
+        active--;
+        if ('error' in reply) {
+          finish(new Error(`perturbation worker: ${reply.error}`));
+          return;
+        }
+        place(pixels, job.width, reply.rowStart, reply.out, acc, reply);
+        acc.rowsDone += reply.rowEnd - reply.rowStart;
+        opts.onProgress?.(acc.rowsDone * job.width, job.width * job.height);
+        feed(worker);
+      };
+      worker.onerror = (event) => finish(new Error(`perturbation worker failed: ${event.message}`));
+      // the job is copied to each worker once; its batches then cost a few numbers each
+      worker.postMessage({ type: 'job', id, job });
+      feed(worker);
+    }
+  });
+}
+
+/** The whole image of `job`, [count, class, nu, trap] per pixel; rejects with an AbortError when cancelled. */
+export function renderRows(job: RowsJob, opts: RowsOptions = {}): Promise<RowsRender> {
+  const run = (): Promise<RowsRender> =>
+    typeof Worker === 'undefined' ? inline(job, opts) : inWorkers(job, opts);
+  const result = tail.then(run, run);
+  tail = result.catch(() => undefined);
+  return result;
+}

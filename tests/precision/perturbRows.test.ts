@@ -1,0 +1,250 @@
+import { describe, expect, it } from 'vitest';
+import { caseOrbit, referenceCase, referenceCases, type CaseView } from '../referenceCases.ts';
+import { buildBla } from '../../src/precision/bla.ts';
+import { BACKWARD_LIMIT } from '../../src/precision/deepLimits.ts';
+import { deepPlan } from '../../src/precision/deepScene.ts';
+import { doubleDeltaChannels } from '../../src/precision/doubleDeltas.ts';
+import { pixelGeometry, pixelOffset } from '../../src/precision/deepView.ts';
+import { perturbPixel } from '../../src/precision/perturb.ts';
+import { renderRows } from '../../src/precision/perturbPool.ts';
+import {
+  perturbRows,
+  plainBla,
+  rowsOrbits,
+  type BlaRadius,
+  type RowsJob,
+} from '../../src/precision/perturbRows.ts';
+import { referenceOrbit } from '../../src/precision/referenceOrbit.ts';
+
+/** A view's rows job and what `perturbPixel` needs to iterate the same pixels. */
+function setup(c: CaseView, radius: BlaRadius | 'none', power = 2) {
+  const { view, geometry: g, orbit } = caseOrbit(c);
+  const powered =
+    power === 2
+      ? orbit
+      : referenceOrbit({
+          fractal: c.fractal,
+          power,
+          center: c.center,
+          ...(c.c ? { c: [Number(c.c[0]), Number(c.c[1])] as const } : {}),
+          maxiter: c.maxiter,
+          bailout: c.bailout,
+          bits: g.bits,
+        });
+  const logMaxDc = Math.log2((Math.hypot(c.width, c.height) / 2) * g.mant) + g.exp;
+  const mandel = c.fractal === 'mandelbrot';
+  const main = buildBla(powered.main, mandel, logMaxDc);
+  const rebase = powered.rebase === powered.main ? main : buildBla(powered.rebase, mandel, logMaxDc);
+  const plain = rowsOrbits(powered);
+  const blaOf = (t: typeof main) => (radius === 'none' || power !== 2 ? null : plainBla(t, radius));
+  const job: RowsJob = {
+    mandelbrot: mandel,
+    power,
+    maxiter: c.maxiter,
+    bailout: c.bailout,
+    width: c.width,
+    height: c.height,
+    pixel: g.mant * 2 ** g.exp,
+    cos: g.cos,
+    sin: g.sin,
+    main: plain.main,
+    rebase: plain.rebase,
+    blaMain: blaOf(main),
+    blaRebase: blaOf(rebase),
+    keepTrap: true,
+  };
+  const params = { fractal: c.fractal, power, maxiter: c.maxiter, bailout: c.bailout };
+  const options = {
+    ...(radius === 'strict' && power === 2 ? { bla: { main, rebase } } : {}),
+    pixel: { mant: g.mant, exp: g.exp },
+  };
+  const mirror = (i: number, j: number) =>
+    perturbPixel(powered, params, pixelOffset(view, g, i, j), 'f64', options);
+  return { job, mirror, view, orbit: powered, tables: { main, rebase } };
+}
+
+function small(id: string, width = 24, height = 14, maxiter?: number): CaseView {
+  const c = referenceCase(id);
+  return { ...c, width, height, maxiter: maxiter ?? c.maxiter };
+}
+
+describe('double-delta rows against the per-pixel mirror', () => {
+  const views: [string, CaseView, number][] = [
+    ['seahorse 1e-14', small('pub-seahorse-1e-14'), 2],
+    ['m41 1e-50', small('pub-m41-1e-50'), 2],
+    ['cusp 1e-14', small('pub-cusp-1e-14', 12, 8), 2],
+    ['Julia', small('pub-julia'), 2],
+    [
+      'multibrot p = 3',
+      { ...small('pub-full', 20, 12), maxiter: 300, center: ['0.5', '0.6'], scale: '1e-3' },
+      3,
+    ],
+  ];
+  for (const radius of ['strict', 'none'] as const) {
+    for (const [name, c, power] of views) {
+      it(`${name}, ${radius === 'none' ? 'no BLA' : 'strict BLA'}: the same counts, nu and trap`, () => {
+        const { job, mirror } = setup(c, radius, power);
+        const out = new Float32Array(c.width * c.height * 4);
+        const r = perturbRows(job, 0, c.height, out);
+        expect(r.flagged).toBe(0);
+        let escaped = 0;
+        for (let j = 0; j < c.height; j++) {
+          for (let i = 0; i < c.width; i++) {
+            const o = (j * c.width + i) * 4;
+            const m = mirror(i, j);
+            expect(out[o], `pixel ${i},${j}`).toBe(m.count);
+            expect(out[o + 1]).toBe(m.cls);
+            if (m.count >= 0) {
+              escaped++;
+              // nu is stored as float32
+              expect(Math.abs(out[o + 2]! - m.nu)).toBeLessThan(1e-6 * m.nu + 1e-6);
+            }
+            expect(out[o + 3]).toBeCloseTo(m.trap, 5);
+          }
+        }
+        expect(escaped).toBeGreaterThan(0);
+      });
+    }
+  }
+
+  it('rows can be computed in any batches: the same pixels as one call', () => {
+    const c = small('pub-seahorse-1e-14');
+    const { job } = setup(c, 'loose');
+    const whole = new Float32Array(c.width * c.height * 4);
+    perturbRows(job, 0, c.height, whole);
+    const part = new Float32Array(3 * c.width * 4);
+    perturbRows(job, 5, 8, part);
+    expect(part).toEqual(whole.subarray(5 * c.width * 4, 8 * c.width * 4));
+  });
+});
+
+describe('loose BLA radii', () => {
+  it('skip far more iterations at 1e-30 than the strict ones, and count their truncation in β', () => {
+    const c: CaseView = {
+      fractal: 'mandelbrot',
+      center: ['-0.743643887037158704752191506114774', '0.131825904205311970493132056385139'],
+      scale: '1e-30',
+      width: 16,
+      height: 9,
+      maxiter: 200_000,
+      bailout: 2,
+    };
+    const run = (radius: BlaRadius) => {
+      const { job } = setup(c, radius);
+      const out = new Float32Array(c.width * c.height * 4);
+      return perturbRows(job, 0, c.height, out);
+    };
+    const strict = run('strict');
+    const loose = run('loose');
+    // every pixel needs ≥ 29,926 iterations here
+    expect(strict.steps / (c.width * c.height)).toBeLessThan(29_926);
+    expect(loose.steps).toBeLessThan(strict.steps / 3);
+    expect(loose.backwardMax).toBeGreaterThan(strict.backwardMax * 100);
+    expect(loose.backwardMax).toBeLessThan(BACKWARD_LIMIT);
+  });
+
+  for (const c of referenceCases()) {
+    it(`${c.id}: every stable MPFR sample is exact through the whole perturbation-f64 pass`, async () => {
+      // the sample pixels only: a 1-row image per sample would change |δc|max, so iterate rows of the view
+      const { job, orbit, tables, view } = setup(c, 'loose');
+      const rows = [...new Set(c.samples.filter((s) => s.stable).map((s) => s.j))];
+      const out = new Float32Array(c.width * 4);
+      let exact = 0;
+      let stable = 0;
+      for (const j of rows) {
+        perturbRows(job, j, j + 1, out);
+        for (const s of c.samples.filter((x) => x.stable && x.j === j)) {
+          stable++;
+          let count = out[s.i * 4]!;
+          if (out[s.i * 4 + 1]! >= 2) {
+            // flagged: what the correction pass would compute
+            const g = pixelGeometry(view);
+            const params = { fractal: c.fractal, power: 2, maxiter: c.maxiter, bailout: c.bailout };
+            count = perturbPixel(orbit, params, pixelOffset(view, g, s.i, s.j), 'f64', {
+              bla: tables,
+              pixel: { mant: g.mant, exp: g.exp },
+            }).count;
+          }
+          if (count === s.count) exact++;
+        }
+      }
+      expect(exact).toBe(stable);
+    });
+  }
+});
+
+describe('known exact counts through double-delta rows', () => {
+  // OEIS A097486: c = −0.75 + 10^−k i escapes after these many iterations; pixel (0, 0) of a 1×2 image of
+  // height 4·10^−k centered at −0.75 is that point (its pixels are 2·10^−k, its center half a pixel up)
+  const A097486 = [3, 33, 315, 3143, 31417, 314160];
+  A097486.forEach((count, k) => {
+    it(`−0.75 + 1e-${k} i escapes at ${count}`, () => {
+      const c: CaseView = {
+        fractal: 'mandelbrot',
+        center: ['-0.75', '0'],
+        scale: `4e-${k}`,
+        width: 1,
+        height: 2,
+        maxiter: 400_000,
+        bailout: 2,
+      };
+      const { job } = setup(c, 'loose');
+      const out = new Float32Array(2 * 4);
+      const r = perturbRows(job, 0, 2, out);
+      expect(out[0]).toBe(count);
+      expect(out[1]).toBe(0);
+      expect(r.flagged).toBe(0);
+    });
+  });
+});
+
+describe('the row pool', () => {
+  const c = small('pub-m41-1e-50', 40, 30);
+  it('renders the image in batches (inline without Worker) exactly as one call does', async () => {
+    const { job } = setup(c, 'loose');
+    const whole = new Float32Array(c.width * c.height * 4);
+    perturbRows(job, 0, c.height, whole);
+    const progress: number[] = [];
+    const pooled = await renderRows(job, { onProgress: (done) => progress.push(done) });
+    expect(pooled.pixels).toEqual(whole);
+    expect(progress.at(-1)).toBe(c.width * c.height);
+    expect(pooled.workers).toBe(0);
+  });
+  it('stops on an aborted signal with an AbortError', async () => {
+    const { job } = setup({ ...c, width: 128, height: 64 }, 'loose');
+    const controller = new AbortController();
+    const pending = renderRows(job, { signal: controller.signal, onProgress: () => controller.abort() });
+    await expect(pending).rejects.toThrow('render cancelled');
+    // the next render is not held up by the cancelled one
+    await expect(renderRows(job)).resolves.toHaveProperty('pixels');
+  });
+});
+
+describe('doubleDeltaChannels', () => {
+  it('gives every stable sample of pub-seahorse-1e-14 at 64×36 the count of its own pixel', async () => {
+    const c = referenceCase('pub-seahorse-1e-14');
+    const view = { center: c.center, scale: c.scale, rotation: 0, width: 64, height: 36 };
+    const { orbit } = caseOrbit({ ...c, width: 64, height: 36 });
+    const plan = deepPlan(
+      { fractal: 'mandelbrot', power: 2 },
+      { ...view, iterations: c.maxiter, bailout: c.bailout, height: 36 },
+      'cpu',
+    );
+    expect(plan.deltas).toBe('double');
+    const result = await doubleDeltaChannels(view, plan, orbit, false);
+    const g = pixelGeometry(view);
+    const params = { fractal: 'mandelbrot' as const, power: 2, maxiter: c.maxiter, bailout: c.bailout };
+    let same = 0;
+    for (let k = 0; k < 64 * 36; k += 37) {
+      const i = k % 64;
+      const j = Math.floor(k / 64);
+      const m = perturbPixel(orbit, params, pixelOffset(view, g, i, j), 'f64');
+      if (m.count === result.pixels[k * 4]) same++;
+    }
+    // the loose radii move a few boundary pixels by their backward error (< 1/64 px); most agree exactly
+    expect(same / Math.ceil((64 * 36) / 37)).toBeGreaterThan(0.9);
+    expect(result.backwardMax).toBeLessThan(BACKWARD_LIMIT);
+    expect(result.blaLevels).toBeGreaterThan(0);
+    expect(result.pixels.some((v) => Number.isNaN(v))).toBe(false);
+  });
+});
