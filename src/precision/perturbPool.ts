@@ -28,6 +28,21 @@ const BATCH_PIXELS = 4096;
 /** Most workers: beyond this the job copies cost more than the cores give. */
 const MAX_WORKERS = 8;
 
+/**
+ * Bytes of job copies (one per worker: orbits and BLA tables, ~50 MB at 10⁶ iterations) the pool may hold
+ * at once; a phone with 8 cores gets fewer workers for a long orbit rather than 400 MB of copies.
+ */
+const JOB_COPIES_BUDGET = 256 * 2 ** 20;
+
+function jobBytes(job: RowsJob): number {
+  const orbit = (o: RowsJob['main']) => o.x.byteLength + o.y.byteLength;
+  const bla = (t: RowsJob['blaMain']) =>
+    t ? t.ax.byteLength * 6 + t.count.byteLength * 2 + t.weight.byteLength : 0;
+  const rebase = job.rebase === job.main ? 0 : orbit(job.rebase);
+  const blaRebase = job.blaRebase === job.blaMain ? 0 : bla(job.blaRebase);
+  return orbit(job.main) + rebase + bla(job.blaMain) + blaRebase;
+}
+
 let pool: Worker[] | undefined;
 let nextId = 1;
 let tail: Promise<unknown> = Promise.resolve();
@@ -100,7 +115,11 @@ async function inline(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
 
 function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
   if (opts.signal?.aborted) return Promise.reject(cancelled());
-  const workers = getPool();
+  const all = getPool();
+  const workers = all.slice(
+    0,
+    Math.max(1, Math.min(all.length, Math.floor(JOB_COPIES_BUDGET / jobBytes(job)))),
+  );
   const id = nextId++;
   const queue = batches(job);
   const pixels = new Float32Array(job.width * job.height * 4);

@@ -1,0 +1,124 @@
+import { afterEach, beforeEach, describe, expect, it, vi } from 'vitest';
+import { caseOrbit, referenceCase } from '../referenceCases.ts';
+import { buildBla } from '../../src/precision/bla.ts';
+import { perturbRows, plainBla, rowsOrbits, type RowsJob } from '../../src/precision/perturbRows.ts';
+
+/**
+ * A Worker stand-in that runs `perturbRows` as the real worker script does (`workers/perturbRows.worker.ts`),
+ * a few milliseconds later, and records what it was sent and whether it was terminated.
+ */
+class FakeWorker {
+  static instances: FakeWorker[] = [];
+  onmessage: ((event: { data: unknown }) => void) | null = null;
+  onerror: ((event: { message: string }) => void) | null = null;
+  terminated = false;
+  jobs = 0;
+  batches = 0;
+  #job: { id: number; job: RowsJob } | undefined;
+  constructor() {
+    FakeWorker.instances.push(this);
+  }
+  postMessage(message: {
+    type: string;
+    id: number;
+    job?: RowsJob;
+    rowStart?: number;
+    rowEnd?: number;
+  }): void {
+    if (message.type === 'job') {
+      this.jobs++;
+      this.#job = { id: message.id, job: message.job! };
+      return;
+    }
+    this.batches++;
+    setTimeout(() => {
+      if (this.terminated || !this.#job) return;
+      const { rowStart, rowEnd } = message as { rowStart: number; rowEnd: number };
+      const out = new Float32Array((rowEnd - rowStart) * this.#job.job.width * 4);
+      const r = perturbRows(this.#job.job, rowStart, rowEnd, out);
+      this.onmessage?.({ data: { id: message.id, rowStart, rowEnd, out, ...r } });
+    }, 2);
+  }
+  terminate(): void {
+    this.terminated = true;
+  }
+}
+
+function job(width: number, height: number): RowsJob {
+  const c = referenceCase('pub-m41-1e-50');
+  const { geometry: g, orbit } = caseOrbit({ ...c, width, height });
+  const logMaxDc = Math.log2((Math.hypot(width, height) / 2) * g.mant) + g.exp;
+  const bla = plainBla(buildBla(orbit.main, true, logMaxDc), 'loose');
+  const plain = rowsOrbits(orbit);
+  return {
+    mandelbrot: true,
+    power: 2,
+    maxiter: c.maxiter,
+    bailout: 2,
+    width,
+    height,
+    pixel: g.mant * 2 ** g.exp,
+    cos: 1,
+    sin: 0,
+    main: plain.main,
+    rebase: plain.rebase,
+    blaMain: bla,
+    blaRebase: bla,
+    keepTrap: false,
+  };
+}
+
+describe('the row pool with workers', () => {
+  beforeEach(() => {
+    FakeWorker.instances = [];
+    vi.stubGlobal('Worker', FakeWorker);
+    vi.stubGlobal('navigator', { hardwareConcurrency: 3 });
+    vi.resetModules();
+  });
+  afterEach(() => vi.unstubAllGlobals());
+
+  it('hands batches to every worker and assembles the image a single call would give', async () => {
+    const { renderRows } = await import('../../src/precision/perturbPool.ts');
+    const j = job(64, 200);
+    const whole = new Float32Array(64 * 200 * 4);
+    perturbRows(j, 0, 200, whole);
+    const progress: number[] = [];
+    const r = await renderRows(j, { onProgress: (done) => progress.push(done) });
+    expect(r.workers).toBe(3);
+    expect(r.pixels).toEqual(whole);
+    expect(FakeWorker.instances.map((w) => w.jobs)).toEqual([1, 1, 1]);
+    // 200 rows in batches of 64 rows: 4 batches over 3 workers, each worker used
+    expect(FakeWorker.instances.reduce((n, w) => n + w.batches, 0)).toBe(4);
+    expect(FakeWorker.instances.every((w) => w.batches >= 1)).toBe(true);
+    expect(progress.at(-1)).toBe(64 * 200);
+    // the workers stay for the next render
+    await renderRows(j);
+    expect(FakeWorker.instances).toHaveLength(3);
+  });
+
+  it('a cancelled render terminates its workers; the next one gets fresh ones', async () => {
+    const { renderRows } = await import('../../src/precision/perturbPool.ts');
+    const j = job(64, 300);
+    const controller = new AbortController();
+    const pending = renderRows(j, { signal: controller.signal, onProgress: () => controller.abort() });
+    await expect(pending).rejects.toMatchObject({ name: 'AbortError' });
+    expect(FakeWorker.instances.every((w) => w.terminated)).toBe(true);
+    const next = await renderRows(j);
+    expect(next.workers).toBe(3);
+    expect(FakeWorker.instances).toHaveLength(6);
+  });
+
+  it('a long orbit gets fewer workers rather than hundreds of megabytes of copies', async () => {
+    const { renderRows } = await import('../../src/precision/perturbPool.ts');
+    const j = job(8, 8);
+    // 120 MB of orbit per copy: two copies fit the pool's budget, three do not
+    const n = 7_500_000;
+    const x = new Float64Array(n);
+    const y = new Float64Array(n);
+    x.set(j.main.x);
+    y.set(j.main.y);
+    const orbit = { length: j.main.length, x, y };
+    const r = await renderRows({ ...j, main: orbit, rebase: orbit });
+    expect(r.workers).toBe(2);
+  });
+});
