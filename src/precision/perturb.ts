@@ -51,7 +51,10 @@ const U32 = 2 ** -24;
 const U64 = 2 ** -53;
 /** Root-mean-square rounding of a plain step, in units of u times the sum of its terms' magnitudes. */
 export const STEP_ROUNDINGS = 2;
-/** The same for a BLA step: A and B rounded to the delta type, two products, a sum, the dropped terms. */
+/**
+ * The same for a BLA step: A and B rounded to the delta type, two products, a sum. The terms its radius lets
+ * it drop come on top, √l for a skip of l iterations (see the BLA commit below).
+ */
 export const BLA_ROUNDINGS = 3;
 
 const POW2_BIAS = 1100;
@@ -305,7 +308,9 @@ export function perturbPixel(
         D.copy(zp);
         d.copy(t);
       }
-      commit(BLA_ROUNDINGS, t, mandel ? acc : null);
+      // the skip's own roundings, and the terms its radius let it drop: at most u of each constituent
+      // step's linear term, which the rest of the skip carries to u·|A·δ|, √l of them in quadrature
+      commit(BLA_ROUNDINGS + Math.sqrt(skipLen), t, mandel ? acc : null);
       trap = Math.min(trap, table.minZ[q]!);
       m += skipLen;
       it += skipLen;

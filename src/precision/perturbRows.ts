@@ -87,7 +87,8 @@ export function rowsOrbits(orbit: ReferenceOrbit): { main: PlainOrbit; rebase: P
 /** A step whose A or B leaves the double range is never valid for such pixels: its R² is 0. */
 export function plainBla(t: BlaTable, radius: BlaRadius): PlainBla {
   const logR = radius === 'loose' ? t.logR32 : t.logR64;
-  const eps = radius === 'loose' ? LOOSE_EPS / U64 : 0;
+  // the radius's ε in units of the rounding: what a skip may drop, as in `perturbPixel`
+  const eps = radius === 'loose' ? LOOSE_EPS / U64 : 1;
   const n = t.ax.length;
   const ax = new Float64Array(n);
   const ay = new Float64Array(n);

@@ -175,16 +175,17 @@ void fractalPass(Delta dc, out vec4 state0, out vec4 state1, out vec4 state2) {
     if (skip > 0) {
       vec4 t0 = texelFetch(d_bla, d_texel(2 * entry), 0);
       vec4 t1 = texelFetch(d_bla, d_texel(2 * entry + 1), 0);
+      // β: the skip's roundings (3) and its dropped terms, u of each of its `skip` steps, in quadrature
       Delta Ad = dl_entryMul(t0.xy, t1.x, d);
       D = dv_entryMul(t0.xy, t1.x, D);
 #if D_JULIA
       d = Ad;
-      beta2 = d_commit(beta2, 3.0, Ad, dl_zero(), D);
+      beta2 = d_commit(beta2, 3.0 + sqrt(float(skip)), Ad, dl_zero(), D);
 #else
       Delta Bc = dl_entryMul(t0.zw, t1.y, dc);
       D = dv_entryAdd(D, t0.zw, t1.y);
       d = dl_add(Ad, Bc);
-      beta2 = d_commit(beta2, 3.0, Ad, Bc, D);
+      beta2 = d_commit(beta2, 3.0 + sqrt(float(skip)), Ad, Bc, D);
 #endif
       ch.trap = min(ch.trap, t1.w);
       m += skip;
