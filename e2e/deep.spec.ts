@@ -235,3 +235,50 @@ test('extremes on the GPU: 10⁶ iterations, an 8000-pixel-wide strip, bailout 1
   const far = await counts(doc(1, ['1e6', '0'], 100));
   expect(far[0]).toBe(1);
 });
+
+test('the Render tab forces either delta engine; a new view cancels a CPU render in flight', async ({
+  page,
+}) => {
+  await page.setViewportSize({ width: 480, height: 320 });
+  await page.goto('/');
+  await waitRendered(page);
+  const m41 = referenceCase('pub-m41-1e-50');
+  const deepDoc = (center: readonly string[], scale: string, iterations: number) => ({
+    format: 'chaos',
+    version: 1,
+    keyframes: [
+      {
+        fractal: { type: 'mandelbrot', iterations },
+        render: { method: 'complexPlot', center, scale },
+        shader: { type: 'smooth' },
+      },
+    ],
+  });
+  const precision = page.locator('.status-bar [data-field="precision"]');
+  await page.evaluate((doc) => window.chaos!.setDocument(doc), deepDoc(m41.center, m41.scale, m41.maxiter));
+  await waitRendered(page);
+  await expect(precision).toHaveText('precision: perturbation, double deltas (deep zoom, CPU)');
+  await page.locator('[data-tab="render"]').click();
+  const select = page.locator('#render-precision');
+  await select.selectOption('perturbation');
+  await waitRendered(page);
+  await expect(precision).toHaveText('precision: perturbation (deep zoom)');
+  await select.selectOption('perturbation-f64');
+  await waitRendered(page);
+  await expect(precision).toHaveText('precision: perturbation, double deltas (deep zoom, CPU)');
+  expect(await page.evaluate(() => window.chaos!.getDocument().keyframes[0]!.render.precision)).toBe(
+    'perturbation-f64',
+  );
+
+  // seconds of CPU work (every pixel needs ≥ 29,926 iterations), replaced by a light view a moment later
+  const seahorse = ['-0.743643887037158704752191506114774', '0.131825904205311970493132056385139'];
+  await page.evaluate((doc) => window.chaos!.setDocument(doc), deepDoc(seahorse, '1e-30', 200_000));
+  await expect(page.locator('.status-bar [data-field="state"]')).toHaveText(/render/);
+  await page.waitForTimeout(300);
+  await page.evaluate((doc) => window.chaos!.setDocument(doc), deepDoc(m41.center, m41.scale, m41.maxiter));
+  // the cancelled render's workers are terminated and fresh ones draw the light view
+  await waitRendered(page);
+  await expect(page.locator('.status-bar [data-field="state"]')).toHaveText('done');
+  await expect(precision).toHaveText(/double deltas/);
+  expect(await page.evaluate(() => window.chaos!.getDocument().keyframes[0]!.render.scale)).toBe(m41.scale);
+});
