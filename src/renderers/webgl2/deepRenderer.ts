@@ -281,7 +281,8 @@ export async function renderDeepRaw(
   );
   const referenceMs = performance.now() - start;
   if (opts.signal?.aborted) throw new RenderAborted();
-  if (plan.deltas === 'double') return { ...(await cpuChannels(spec, plan, orbit, opts, start)), orbit };
+  if (plan.deltas === 'double')
+    return { ...(await cpuChannels(spec, plan, orbit, opts, { start, referenceMs })), orbit };
 
   const res = resourcesOf(gl);
   const program = GLRenderer.program(spec, 'raw');
@@ -436,36 +437,28 @@ async function cpuChannels(
   plan: DeepPlan,
   orbit: ReferenceOrbit,
   opts: RenderOptions,
-  start: number,
+  times: { readonly start: number; readonly referenceMs: number },
 ): Promise<{ pixels: Float32Array; stats: DeepRenderStats }> {
-  const referenceMs = performance.now() - start;
   const { doubleDeltaChannels } = await import('../../precision/doubleDeltas.ts');
   const total = spec.width * spec.height;
-  let result;
-  try {
-    result = await doubleDeltaChannels(
-      viewOf(spec, plan),
-      plan,
-      orbit,
-      spec.coloring.needs.includes('trap'),
-      {
-        ...(opts.signal ? { signal: opts.signal } : {}),
-        // the last step (correction, coloring) shows as the final sliver of progress
-        onProgress: (done) => opts.onProgress?.(done, total + 1),
-        checkpoint: () => {
-          if (opts.signal?.aborted) throw new RenderAborted();
-        },
-      },
-    );
-  } catch (error) {
+  const keepTrap = spec.coloring.needs.includes('trap');
+  const result = await doubleDeltaChannels(viewOf(spec, plan), plan, orbit, keepTrap, {
+    ...(opts.signal ? { signal: opts.signal } : {}),
+    // the last step (correction, coloring) shows as the final sliver of progress
+    onProgress: (done) => opts.onProgress?.(done, total + 1),
+    checkpoint: () => {
+      if (opts.signal?.aborted) throw new RenderAborted();
+    },
+  }).catch((error: unknown) => {
+    // the pool's own AbortError becomes the renderer's
     if (opts.signal?.aborted) throw new RenderAborted();
     throw error;
-  }
+  });
   opts.onProgress?.(total + 1, total + 1);
   return {
     pixels: result.pixels,
     stats: {
-      ms: performance.now() - start,
+      ms: performance.now() - times.start,
       compileMs: 0,
       tiles: 1,
       precision: 'perturbation-f64',
@@ -474,7 +467,7 @@ async function cpuChannels(
       backwardMax: result.backwardMax,
       blaLevels: result.blaLevels,
       blaMs: result.blaMs,
-      referenceMs,
+      referenceMs: times.referenceMs,
       referenceLength: orbit.main.length,
       correctMs: result.correctMs,
     },
