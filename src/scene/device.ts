@@ -1,6 +1,7 @@
 /**
- * What the scene spec needs to know of the machine to choose where deep-zoom deltas run. Recorded by whoever
- * first creates a WebGL2 context (the first frame, the GL renderer); until then the GPU is taken as hardware.
+ * What the scene spec needs to know of the machine to choose where deep-zoom deltas run. Recorded by the GL
+ * renderer when it starts (not by the first frame, which draws only shallow scenes and must not wait on a GL
+ * query); until then the GPU is taken as hardware, and views that would ask wait for the renderer first.
  * Light on purpose: every scene spec reads it.
  */
 export interface DeviceProfile {

@@ -1,5 +1,4 @@
 import type { UniformValue } from '../../plugins/types.ts';
-import { recordDevice } from '../../scene/device.ts';
 import type { SceneSpec } from '../../scene/sceneSpec.ts';
 import { planTiles } from '../tiles.ts';
 import { CONTEXT_ATTRIBUTES, FULL_SCREEN_TRIANGLE, FULL_SCREEN_VERTEX } from './fullScreen.ts';
@@ -121,9 +120,7 @@ export function firstFrameContext(
 ): WebGL2RenderingContext | null {
   if (canvas.width !== size.width) canvas.width = size.width;
   if (canvas.height !== size.height) canvas.height = size.height;
-  const gl = canvas.getContext('webgl2', CONTEXT_ATTRIBUTES);
-  if (gl) recordDevice(gl);
-  return gl;
+  return canvas.getContext('webgl2', CONTEXT_ATTRIBUTES);
 }
 
 export interface FirstFrameOptions {
