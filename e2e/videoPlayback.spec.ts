@@ -115,8 +115,9 @@ test.describe('export video in the app', () => {
     expect([clip.width, clip.height]).toEqual([64, 48]);
     await expect(exportRoot).toHaveAttribute('data-video-export', 'done');
 
-    // A longer clip: watch the progress, then cancel part way.
-    await page.evaluate((d) => window.chaos!.setDocument(d), animation(320, 240, 60) as unknown);
+    // A longer clip: watch the progress, then cancel part way (long enough that the cancel always lands
+    // before the end, however fast the machine draws).
+    await page.evaluate((d) => window.chaos!.setDocument(d), animation(320, 240, 600) as unknown);
     await waitRendered(page);
     let downloads = 0;
     page.on('download', () => downloads++);
@@ -124,14 +125,14 @@ test.describe('export video in the app', () => {
     await expect(exportRoot).toHaveAttribute('data-video-export', 'running');
     const progress = exportRoot.locator('progress');
     await expect(page.getByRole('progressbar', { name: 'Video export progress' })).toBeVisible();
-    await expect(progress).toHaveAttribute('max', '61');
+    await expect(progress).toHaveAttribute('max', '601');
     await expect(page.locator('[data-role="video-progress"]')).toHaveText(
-      /^frame ([2-9]|\d\d) \/ 61 · \d+ s left$/,
+      /^frame ([2-9]|\d\d+) \/ 601 · \d+ s left$/,
     );
     await page.locator('[data-action="cancel-video"]').click();
     await expect(exportRoot).toHaveAttribute('data-video-export', 'cancelled');
     const stoppedAt = Number(await progress.evaluate((p: HTMLProgressElement) => p.value));
-    expect(stoppedAt).toBeLessThan(61);
+    expect(stoppedAt).toBeLessThan(601);
     await expect(page.getByRole('button', { name: 'Export video', exact: true })).toBeVisible();
     // The app still renders afterwards, and nothing was downloaded.
     await waitRendered(page);

@@ -1,14 +1,20 @@
-import { buildBla, type BlaTable } from './bla.ts';
-import { correctUnreliable } from './correct.ts';
+import { buildBla } from './bla.ts';
 import type { DeepPlan } from './deepScene.ts';
 import { pixelGeometry, type DeepView } from './deepView.ts';
 import { renderRows, type RowsOptions } from './perturbPool.ts';
-import { plainBla, rowsOrbits, type PlainBla, type PlainOrbit, type RowsJob } from './perturbRows.ts';
+import {
+  plainBla,
+  rowsOrbits,
+  type BlaRadius,
+  type PlainBla,
+  type PlainOrbit,
+  type RowsJob,
+} from './perturbRows.ts';
 import type { ReferenceOrbit } from './referenceOrbit.ts';
 
 /**
  * The `perturbation-f64` channels of a view: double deltas in the worker pool with the loose BLA radii, then
- * the pixels their backward error flags recomputed with the strict ones (`correct.ts`). No GPU involved; the
+ * the pixels their backward error flags recomputed in the pool with the strict ones. No GPU involved; the
  * renderer only colors the result.
  */
 export interface DoubleDeltaChannels {
@@ -24,12 +30,18 @@ export interface DoubleDeltaChannels {
   readonly workers: number;
 }
 
+interface Tables {
+  readonly main: PlainBla | null;
+  readonly rebase: PlainBla | null;
+}
+
 interface Prepared {
   readonly orbit: ReferenceOrbit;
   readonly logMaxDc: number;
-  readonly tables: { readonly main: BlaTable; readonly rebase: BlaTable };
+  readonly levels: number;
   readonly plain: { readonly main: PlainOrbit; readonly rebase: PlainOrbit };
-  readonly bla: { readonly main: PlainBla; readonly rebase: PlainBla };
+  readonly loose: Tables;
+  readonly strict: Tables;
   readonly ms: number;
 }
 
@@ -43,13 +55,20 @@ function prepare(orbit: ReferenceOrbit, plan: DeepPlan, logMaxDc: number): Prepa
   const mandel = plan.fractal === 'mandelbrot';
   const main = buildBla(orbit.main, mandel, logMaxDc);
   const rebase = orbit.rebase === orbit.main ? main : buildBla(orbit.rebase, mandel, logMaxDc);
-  const blaMain = plainBla(main, 'loose');
+  const tables = (radius: BlaRadius): Tables => {
+    const m = main.levels > 0 ? plainBla(main, radius) : null;
+    return {
+      main: m,
+      rebase: rebase === main ? m : rebase.levels > 0 ? plainBla(rebase, radius) : null,
+    };
+  };
   cache = {
     orbit,
     logMaxDc,
-    tables: { main, rebase },
+    levels: main.levels,
     plain: rowsOrbits(orbit),
-    bla: { main: blaMain, rebase: rebase === main ? blaMain : plainBla(rebase, 'loose') },
+    loose: tables('loose'),
+    strict: tables('strict'),
     ms: performance.now() - start,
   };
   return cache;
@@ -60,7 +79,7 @@ export async function doubleDeltaChannels(
   plan: DeepPlan,
   orbit: ReferenceOrbit,
   keepTrap: boolean,
-  opts: RowsOptions & { readonly checkpoint?: () => void } = {},
+  opts: RowsOptions = {},
 ): Promise<DoubleDeltaChannels> {
   const g = pixelGeometry(view);
   const logMaxDc = Math.log2((Math.hypot(view.width, view.height) / 2) * g.mant) + g.exp;
@@ -77,24 +96,48 @@ export async function doubleDeltaChannels(
     sin: g.sin,
     main: prepared.plain.main,
     rebase: prepared.plain.rebase,
-    blaMain: prepared.tables.main.levels > 0 ? prepared.bla.main : null,
-    blaRebase: prepared.tables.rebase.levels > 0 ? prepared.bla.rebase : null,
+    blaMain: prepared.loose.main,
+    blaRebase: prepared.loose.rebase,
     keepTrap,
   };
   const rows = await renderRows(job, opts);
   const correctStart = performance.now();
-  const correction =
-    rows.flagged > 0
-      ? await correctUnreliable(rows.pixels, view, plan, orbit, keepTrap, prepared.tables, opts.checkpoint)
-      : { corrected: 0, backwardMax: 0 };
+  const correction = await correctFlagged(rows.pixels, job, prepared.strict, opts.signal);
   return {
     pixels: rows.pixels,
     corrected: correction.corrected,
     backwardMax: Math.max(rows.backwardMax, correction.backwardMax),
-    blaLevels: prepared.tables.main.levels,
+    blaLevels: prepared.levels,
     blaMs: prepared.ms,
     correctMs: performance.now() - correctStart,
-    steps: rows.steps,
+    steps: rows.steps + correction.steps,
     workers: rows.workers,
   };
+}
+
+/**
+ * Recomputes the pixels of `pixels` whose class carries the unreliable mark (+ 2) with the strict BLA radii,
+ * in the pool, and clears the mark. Returns how many there were and their largest backward error, which may
+ * still exceed the limit (a rounding-bound pixel): the frame's report then says so.
+ */
+export async function correctFlagged(
+  pixels: Float32Array,
+  job: RowsJob,
+  strict: Tables,
+  signal?: AbortSignal,
+): Promise<{ corrected: number; backwardMax: number; steps: number }> {
+  const flagged: number[] = [];
+  for (let k = 0; k < pixels.length / 4; k++) if (pixels[4 * k + 1]! >= 2) flagged.push(k);
+  if (flagged.length === 0) return { corrected: 0, backwardMax: 0, steps: 0 };
+  const only = Int32Array.from(flagged);
+  const redo = await renderRows(
+    { ...job, blaMain: strict.main, blaRebase: strict.rebase, only },
+    signal ? { signal } : {},
+  );
+  for (let q = 0; q < only.length; q++) {
+    const o = only[q]! * 4;
+    pixels.set(redo.pixels.subarray(4 * q, 4 * q + 4), o);
+    pixels[o + 1] = pixels[o + 1]! % 2;
+  }
+  return { corrected: only.length, backwardMax: redo.worstBackward, steps: redo.steps };
 }

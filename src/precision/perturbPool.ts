@@ -1,14 +1,15 @@
-import { perturbRows, type RowsJob, type RowsResult } from './perturbRows.ts';
+import { perturbRange, type RowsJob, type RowsResult } from './perturbRows.ts';
 
 /**
- * Runs `perturbRows` over a whole image in a pool of workers, one per core, handing out batches of rows as
- * workers come free (rows differ in cost by orders of magnitude, so a fixed split would leave a core idle).
+ * Runs `perturbRange` over a job's pixels (the whole image, or the listed ones) in a pool of workers, one per
+ * core, handing out batches as workers come free (rows differ in cost by orders of magnitude, so a fixed
+ * split would leave a core idle).
  * Without Worker (Node: tests, the bench) the batches run inline, yielding between them. A cancelled render
  * terminates the pool: a batch cannot be interrupted, and a fresh pool serves the next render. Renders run
  * one after another.
  */
 export interface RowsRender extends RowsResult {
-  /** [count, class, nu, trap] per pixel, rows from the top */
+  /** [count, class, nu, trap] per pixel: rows from the top, or the job's listed pixels in their order */
   readonly pixels: Float32Array;
   readonly workers: number;
 }
@@ -19,8 +20,8 @@ export interface RowsOptions {
 }
 
 type Reply =
-  | ({ id: number; rowStart: number; rowEnd: number; out: Float32Array } & RowsResult)
-  | { id: number; rowStart: number; error: string };
+  | ({ id: number; start: number; end: number; out: Float32Array } & RowsResult)
+  | { id: number; start: number; error: string };
 
 /** Pixels a batch holds: small enough that progress moves and the last batches balance the cores. */
 const BATCH_PIXELS = 4096;
@@ -69,45 +70,53 @@ function dropPool(): void {
 
 interface Accumulator {
   backwardMax: number;
+  worstBackward: number;
   flagged: number;
   steps: number;
-  rowsDone: number;
+  done: number;
 }
 
 function place(
   pixels: Float32Array,
-  width: number,
-  rowStart: number,
+  start: number,
   out: Float32Array,
   acc: Accumulator,
   r: RowsResult,
 ): void {
-  pixels.set(out, rowStart * width * 4);
+  pixels.set(out, start * 4);
   acc.backwardMax = Math.max(acc.backwardMax, r.backwardMax);
+  acc.worstBackward = Math.max(acc.worstBackward, r.worstBackward);
   acc.flagged += r.flagged;
   acc.steps += r.steps;
+  acc.done += out.length / 4;
 }
 
 function result(pixels: Float32Array, acc: Accumulator, workers: number): RowsRender {
-  return { pixels, backwardMax: acc.backwardMax, flagged: acc.flagged, steps: acc.steps, workers };
+  const { backwardMax, worstBackward, flagged, steps } = acc;
+  return { pixels, backwardMax, worstBackward, flagged, steps, workers };
 }
 
+function size(job: RowsJob): number {
+  return job.only?.length ?? job.width * job.height;
+}
+
+/** Whole rows for an image (about BATCH_PIXELS each), plain ranges for a list. */
 function batches(job: RowsJob): [number, number][] {
-  const rows = Math.max(1, Math.floor(BATCH_PIXELS / job.width));
+  const step = job.only ? BATCH_PIXELS : Math.max(1, Math.floor(BATCH_PIXELS / job.width)) * job.width;
+  const total = size(job);
   const list: [number, number][] = [];
-  for (let r = 0; r < job.height; r += rows) list.push([r, Math.min(job.height, r + rows)]);
+  for (let q = 0; q < total; q += step) list.push([q, Math.min(total, q + step)]);
   return list;
 }
 
 async function inline(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
-  const pixels = new Float32Array(job.width * job.height * 4);
-  const acc: Accumulator = { backwardMax: 0, flagged: 0, steps: 0, rowsDone: 0 };
-  for (const [rowStart, rowEnd] of batches(job)) {
+  const pixels = new Float32Array(size(job) * 4);
+  const acc: Accumulator = { backwardMax: 0, worstBackward: 0, flagged: 0, steps: 0, done: 0 };
+  for (const [start, end] of batches(job)) {
     if (opts.signal?.aborted) throw cancelled();
-    const out = new Float32Array((rowEnd - rowStart) * job.width * 4);
-    place(pixels, job.width, rowStart, out, acc, perturbRows(job, rowStart, rowEnd, out));
-    acc.rowsDone += rowEnd - rowStart;
-    opts.onProgress?.(acc.rowsDone * job.width, job.width * job.height);
+    const out = new Float32Array((end - start) * 4);
+    place(pixels, start, out, acc, perturbRange(job, start, end, out));
+    opts.onProgress?.(acc.done, size(job));
     await new Promise((resolve) => setTimeout(resolve, 0));
   }
   return result(pixels, acc, 0);
@@ -122,8 +131,8 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
   );
   const id = nextId++;
   const queue = batches(job);
-  const pixels = new Float32Array(job.width * job.height * 4);
-  const acc: Accumulator = { backwardMax: 0, flagged: 0, steps: 0, rowsDone: 0 };
+  const pixels = new Float32Array(size(job) * 4);
+  const acc: Accumulator = { backwardMax: 0, worstBackward: 0, flagged: 0, steps: 0, done: 0 };
   return new Promise<RowsRender>((resolve, reject) => {
     let active = 0;
     let settled = false;
@@ -149,7 +158,7 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
         return;
       }
       active++;
-      worker.postMessage({ type: 'rows', id, rowStart: next[0], rowEnd: next[1] });
+      worker.postMessage({ type: 'range', id, start: next[0], end: next[1] });
     };
     for (const worker of workers) {
       worker.onmessage = (event: MessageEvent<Reply>) => {
@@ -160,9 +169,8 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
           finish(new Error(`perturbation worker: ${reply.error}`));
           return;
         }
-        place(pixels, job.width, reply.rowStart, reply.out, acc, reply);
-        acc.rowsDone += reply.rowEnd - reply.rowStart;
-        opts.onProgress?.(acc.rowsDone * job.width, job.width * job.height);
+        place(pixels, reply.start, reply.out, acc, reply);
+        opts.onProgress?.(acc.done, size(job));
         feed(worker);
       };
       worker.onerror = (event) => finish(new Error(`perturbation worker failed: ${event.message}`));
@@ -173,7 +181,7 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
   });
 }
 
-/** The whole image of `job`, [count, class, nu, trap] per pixel; rejects with an AbortError when cancelled. */
+/** The job's pixels, [count, class, nu, trap] each; rejects with an AbortError when cancelled. */
 export function renderRows(job: RowsJob, opts: RowsOptions = {}): Promise<RowsRender> {
   const run = (): Promise<RowsRender> =>
     typeof Worker === 'undefined' ? inline(job, opts) : inWorkers(job, opts);

@@ -1,13 +1,13 @@
 /// <reference lib="webworker" />
-import { perturbRows, type RowsJob } from '../precision/perturbRows.ts';
+import { perturbRange, type RowsJob } from '../precision/perturbRows.ts';
 
 /**
- * Double-delta perturbation of image rows off the main thread, one worker per core (`perturbPool.ts`). A
- * render sends its job (orbits and BLA tables) once, then batches of rows; each batch comes back transferred.
+ * Double-delta perturbation of image pixels off the main thread, one worker per core (`perturbPool.ts`). A
+ * render sends its job (orbits and BLA tables) once, then ranges of pixels; each comes back transferred.
  */
 export type RowsMessage =
   | { readonly type: 'job'; readonly id: number; readonly job: RowsJob }
-  | { readonly type: 'rows'; readonly id: number; readonly rowStart: number; readonly rowEnd: number };
+  | { readonly type: 'range'; readonly id: number; readonly start: number; readonly end: number };
 
 const scope = self as unknown as DedicatedWorkerGlobalScope;
 let current: { id: number; job: RowsJob } | undefined;
@@ -18,13 +18,13 @@ scope.onmessage = (event: MessageEvent<RowsMessage>) => {
     current = { id: message.id, job: message.job };
     return;
   }
-  const { id, rowStart, rowEnd } = message;
+  const { id, start, end } = message;
   try {
-    if (current?.id !== id) throw new Error(`rows for job ${id} arrived before the job`);
-    const out = new Float32Array((rowEnd - rowStart) * current.job.width * 4);
-    const result = perturbRows(current.job, rowStart, rowEnd, out);
-    scope.postMessage({ id, rowStart, rowEnd, out, ...result }, [out.buffer]);
+    if (current?.id !== id) throw new Error(`pixels for job ${id} arrived before the job`);
+    const out = new Float32Array((end - start) * 4);
+    const result = perturbRange(current.job, start, end, out);
+    scope.postMessage({ id, start, end, out, ...result }, [out.buffer]);
   } catch (error) {
-    scope.postMessage({ id, rowStart, error: error instanceof Error ? error.message : String(error) });
+    scope.postMessage({ id, start, error: error instanceof Error ? error.message : String(error) });
   }
 };

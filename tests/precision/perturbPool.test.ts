@@ -1,10 +1,16 @@
 import { afterEach, beforeEach, describe, expect, it, vi } from 'vitest';
 import { caseOrbit, referenceCase } from '../referenceCases.ts';
 import { buildBla } from '../../src/precision/bla.ts';
-import { perturbRows, plainBla, rowsOrbits, type RowsJob } from '../../src/precision/perturbRows.ts';
+import {
+  perturbRange,
+  perturbRows,
+  plainBla,
+  rowsOrbits,
+  type RowsJob,
+} from '../../src/precision/perturbRows.ts';
 
 /**
- * A Worker stand-in that runs `perturbRows` as the real worker script does (`workers/perturbRows.worker.ts`),
+ * A Worker stand-in that runs `perturbRange` as the real worker script does (`workers/perturbRows.worker.ts`),
  * a few milliseconds later, and records what it was sent and whether it was terminated.
  */
 class FakeWorker {
@@ -18,13 +24,7 @@ class FakeWorker {
   constructor() {
     FakeWorker.instances.push(this);
   }
-  postMessage(message: {
-    type: string;
-    id: number;
-    job?: RowsJob;
-    rowStart?: number;
-    rowEnd?: number;
-  }): void {
+  postMessage(message: { type: string; id: number; job?: RowsJob; start?: number; end?: number }): void {
     if (message.type === 'job') {
       this.jobs++;
       this.#job = { id: message.id, job: message.job! };
@@ -33,10 +33,10 @@ class FakeWorker {
     this.batches++;
     setTimeout(() => {
       if (this.terminated || !this.#job) return;
-      const { rowStart, rowEnd } = message as { rowStart: number; rowEnd: number };
-      const out = new Float32Array((rowEnd - rowStart) * this.#job.job.width * 4);
-      const r = perturbRows(this.#job.job, rowStart, rowEnd, out);
-      this.onmessage?.({ data: { id: message.id, rowStart, rowEnd, out, ...r } });
+      const { start, end } = message as { start: number; end: number };
+      const out = new Float32Array((end - start) * 4);
+      const r = perturbRange(this.#job.job, start, end, out);
+      this.onmessage?.({ data: { id: message.id, start, end, out, ...r } });
     }, 2);
   }
   terminate(): void {
@@ -91,9 +91,13 @@ describe('the row pool with workers', () => {
     expect(FakeWorker.instances.reduce((n, w) => n + w.batches, 0)).toBe(4);
     expect(FakeWorker.instances.every((w) => w.batches >= 1)).toBe(true);
     expect(progress.at(-1)).toBe(64 * 200);
-    // the workers stay for the next render
-    await renderRows(j);
+    // the workers stay for the next render, which may list its pixels
+    const only = Int32Array.from([5, 64 * 100 + 7, 64 * 199 + 63]);
+    const listed = await renderRows({ ...j, only });
     expect(FakeWorker.instances).toHaveLength(3);
+    only.forEach((p, q) =>
+      expect(listed.pixels.subarray(4 * q, 4 * q + 4)).toEqual(whole.subarray(4 * p, 4 * p + 4)),
+    );
   });
 
   it('a cancelled render terminates its workers; the next one gets fresh ones', async () => {

@@ -3,11 +3,12 @@ import { caseOrbit, referenceCase, referenceCases, type CaseView } from '../refe
 import { buildBla } from '../../src/precision/bla.ts';
 import { BACKWARD_LIMIT } from '../../src/precision/deepLimits.ts';
 import { deepPlan } from '../../src/precision/deepScene.ts';
-import { doubleDeltaChannels } from '../../src/precision/doubleDeltas.ts';
+import { correctFlagged, doubleDeltaChannels } from '../../src/precision/doubleDeltas.ts';
 import { pixelGeometry, pixelOffset } from '../../src/precision/deepView.ts';
 import { perturbPixel } from '../../src/precision/perturb.ts';
 import { renderRows } from '../../src/precision/perturbPool.ts';
 import {
+  perturbRange,
   perturbRows,
   plainBla,
   rowsOrbits,
@@ -115,6 +116,41 @@ describe('double-delta rows against the per-pixel mirror', () => {
     const part = new Float32Array(3 * c.width * 4);
     perturbRows(job, 5, 8, part);
     expect(part).toEqual(whole.subarray(5 * c.width * 4, 8 * c.width * 4));
+  });
+});
+
+describe('listed pixels and their correction', () => {
+  const c = small('pub-seahorse-1e-14', 32, 18);
+  it('a job that lists pixels computes those, in list order, as the whole image does', () => {
+    const { job } = setup(c, 'loose');
+    const whole = new Float32Array(c.width * c.height * 4);
+    perturbRows(job, 0, c.height, whole);
+    const only = Int32Array.from([0, 33, 200, 575, 17]);
+    const out = new Float32Array(only.length * 4);
+    perturbRange({ ...job, only }, 0, only.length, out);
+    only.forEach((p, q) => expect(out.subarray(4 * q, 4 * q + 4)).toEqual(whole.subarray(4 * p, 4 * p + 4)));
+  });
+  it('flagged pixels are recomputed with the strict radii and unmarked; the rest stay as they were', async () => {
+    const loose = setup(c, 'loose');
+    const strict = setup(c, 'strict');
+    const pixels = new Float32Array(c.width * c.height * 4);
+    perturbRows(loose.job, 0, c.height, pixels);
+    const strictImage = new Float32Array(c.width * c.height * 4);
+    perturbRows(strict.job, 0, c.height, strictImage);
+    const before = pixels.slice();
+    // as a loose pass would mark pixels whose skips dropped too much
+    const marked = [3, 40, 41, 300];
+    for (const p of marked) pixels[4 * p + 1]! += 2;
+    const r = await correctFlagged(pixels, loose.job, {
+      main: strict.job.blaMain,
+      rebase: strict.job.blaRebase,
+    });
+    expect(r.corrected).toBe(marked.length);
+    expect(r.backwardMax).toBeLessThan(BACKWARD_LIMIT);
+    for (let p = 0; p < c.width * c.height; p++) {
+      const want = marked.includes(p) ? strictImage : before;
+      expect(pixels.subarray(4 * p, 4 * p + 4)).toEqual(want.subarray(4 * p, 4 * p + 4));
+    }
   });
 });
 

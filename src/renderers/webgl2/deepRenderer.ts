@@ -446,9 +446,6 @@ async function cpuChannels(
     ...(opts.signal ? { signal: opts.signal } : {}),
     // the last step (correction, coloring) shows as the final sliver of progress
     onProgress: (done) => opts.onProgress?.(done, total + 1),
-    checkpoint: () => {
-      if (opts.signal?.aborted) throw new RenderAborted();
-    },
   }).catch((error: unknown) => {
     // the pool's own AbortError becomes the renderer's
     if (opts.signal?.aborted) throw new RenderAborted();
