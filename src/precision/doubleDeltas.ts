@@ -74,13 +74,13 @@ function prepare(orbit: ReferenceOrbit, plan: DeepPlan, logMaxDc: number): Prepa
   return cache;
 }
 
-export async function doubleDeltaChannels(
+/** The view's rows job with the loose tables, and its prepared tables. */
+function viewJob(
   view: DeepView,
   plan: DeepPlan,
   orbit: ReferenceOrbit,
   keepTrap: boolean,
-  opts: RowsOptions = {},
-): Promise<DoubleDeltaChannels> {
+): { job: RowsJob; prepared: Prepared } {
   const g = pixelGeometry(view);
   const logMaxDc = Math.log2((Math.hypot(view.width, view.height) / 2) * g.mant) + g.exp;
   const prepared = prepare(orbit, plan, logMaxDc);
@@ -100,6 +100,17 @@ export async function doubleDeltaChannels(
     blaRebase: prepared.loose.rebase,
     keepTrap,
   };
+  return { job, prepared };
+}
+
+export async function doubleDeltaChannels(
+  view: DeepView,
+  plan: DeepPlan,
+  orbit: ReferenceOrbit,
+  keepTrap: boolean,
+  opts: RowsOptions = {},
+): Promise<DoubleDeltaChannels> {
+  const { job, prepared } = viewJob(view, plan, orbit, keepTrap);
   const rows = await renderRows(job, opts);
   const correctStart = performance.now();
   const correction = await correctFlagged(rows.pixels, job, prepared.strict, opts.signal);
@@ -113,6 +124,23 @@ export async function doubleDeltaChannels(
     steps: rows.steps + correction.steps,
     workers: rows.workers,
   };
+}
+
+/**
+ * The GPU float32 pass's correction, for views double deltas serve: its flagged pixels (class + 2 in `raw`,
+ * [count, class, nu, trap] rows from the top) recomputed in the pool with the strict radii, ~30× faster
+ * than the per-pixel mirror on the main thread.
+ */
+export function correctWithDoubles(
+  raw: Float32Array,
+  view: DeepView,
+  plan: DeepPlan,
+  orbit: ReferenceOrbit,
+  keepTrap: boolean,
+  signal?: AbortSignal,
+): Promise<{ corrected: number; backwardMax: number; steps: number }> {
+  const { job, prepared } = viewJob(view, plan, orbit, keepTrap);
+  return correctFlagged(raw, job, prepared.strict, signal);
 }
 
 /**

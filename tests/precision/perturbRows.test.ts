@@ -3,7 +3,7 @@ import { caseOrbit, referenceCase, referenceCases, type CaseView } from '../refe
 import { buildBla } from '../../src/precision/bla.ts';
 import { BACKWARD_LIMIT } from '../../src/precision/deepLimits.ts';
 import { deepPlan } from '../../src/precision/deepScene.ts';
-import { correctFlagged, doubleDeltaChannels } from '../../src/precision/doubleDeltas.ts';
+import { correctFlagged, correctWithDoubles, doubleDeltaChannels } from '../../src/precision/doubleDeltas.ts';
 import { pixelGeometry, pixelOffset } from '../../src/precision/deepView.ts';
 import { perturbPixel } from '../../src/precision/perturb.ts';
 import { renderRows } from '../../src/precision/perturbPool.ts';
@@ -253,6 +253,32 @@ describe('the row pool', () => {
     await expect(pending).rejects.toThrow('render cancelled');
     // the next render is not held up by the cancelled one
     await expect(renderRows(job)).resolves.toHaveProperty('pixels');
+  });
+});
+
+describe('correctWithDoubles (the GPU pass’s correction)', () => {
+  it('recomputes the pixels a float32 pass flagged with double deltas and clears their marks', async () => {
+    const c = referenceCase('pub-m41-1e-50');
+    const view = { center: c.center, scale: c.scale, rotation: 0, width: 24, height: 14 };
+    const { orbit } = caseOrbit({ ...c, width: 24, height: 14 });
+    const plan = deepPlan(
+      { fractal: 'mandelbrot', power: 2 },
+      { ...view, iterations: c.maxiter, bailout: c.bailout, height: 14 },
+    );
+    // a stand-in for the GPU's channels: garbage counts on the flagged pixels
+    const raw = new Float32Array(24 * 14 * 4);
+    const flagged = [0, 25, 200, 335];
+    for (const p of flagged) raw.set([12345, 2, 12345, 0], 4 * p);
+    const r = await correctWithDoubles(raw, view, plan, orbit, false);
+    expect(r.corrected).toBe(flagged.length);
+    const g = pixelGeometry(view);
+    const params = { fractal: 'mandelbrot' as const, power: 2, maxiter: c.maxiter, bailout: c.bailout };
+    for (const p of flagged) {
+      const m = perturbPixel(orbit, params, pixelOffset(view, g, p % 24, Math.floor(p / 24)), 'f64');
+      expect(raw[4 * p]).toBe(m.count);
+      expect(raw[4 * p + 1]).toBe(m.cls);
+    }
+    expect(raw[4 * 1]).toBe(0); // untouched
   });
 });
 

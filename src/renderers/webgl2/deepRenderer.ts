@@ -1,6 +1,7 @@
 import * as THREE from 'three';
 import { buildBla, type BlaTable } from '../../precision/bla.ts';
 import { correctUnreliable } from '../../precision/correct.ts';
+import { pixelLog2, PLAIN_F64_MIN_LOG2 } from '../../precision/choosePrecision.ts';
 import { BLA_MAX_LEVELS } from '../../precision/deepLimits.ts';
 import { publishDeepFrame } from '../../precision/deepFrame.ts';
 import { deepProbeParts, ORBIT_TEXTURE_WIDTH, type DeepPlan } from '../../precision/deepScene.ts';
@@ -402,10 +403,7 @@ export async function renderDeepRaw(
     for (const target of [...targets, probeTarget]) target.dispose();
   }
   const correctStart = performance.now();
-  const keepTrap = spec.coloring.needs.includes('trap');
-  const correction = await correctUnreliable(all, view, plan, orbit, keepTrap, bla.tables, () => {
-    if (opts.signal?.aborted) throw new RenderAborted();
-  });
+  const correction = await correct(all, spec, plan, orbit, bla.tables, opts.signal);
   const corrected = correction.corrected;
   const backwardMax = Math.max(Math.sqrt(gpuBackward), correction.backwardMax);
   const correctMs = performance.now() - correctStart;
@@ -429,6 +427,35 @@ export async function renderDeepRaw(
       correctMs,
     },
   };
+}
+
+/**
+ * Recomputes the pixels the GPU flagged (class + 2): in the worker pool with double deltas where the pixels
+ * are inside the double range (and there are any), else on the main thread with the extended-exponent mirror.
+ */
+async function correct(
+  raw: Float32Array,
+  spec: SceneSpec,
+  plan: DeepPlan,
+  orbit: ReferenceOrbit,
+  tables: BlaEntry['tables'],
+  signal?: AbortSignal,
+): Promise<{ corrected: number; backwardMax: number }> {
+  const view = viewOf(spec, plan);
+  const keepTrap = spec.coloring.needs.includes('trap');
+  const any = raw.some((v, k) => k % 4 === 1 && v >= 2);
+  if (!any) return { corrected: 0, backwardMax: 0 };
+  const aborted = () => {
+    if (signal?.aborted) throw new RenderAborted();
+  };
+  if (pixelLog2(plan.scale, spec.height) >= PLAIN_F64_MIN_LOG2) {
+    const { correctWithDoubles } = await import('../../precision/doubleDeltas.ts');
+    return correctWithDoubles(raw, view, plan, orbit, keepTrap, signal).catch((error: unknown) => {
+      aborted();
+      throw error;
+    });
+  }
+  return correctUnreliable(raw, view, plan, orbit, keepTrap, tables, aborted);
 }
 
 /** The channels of a double-delta plan, iterated by the CPU's worker pool (`precision/doubleDeltas.ts`). */
