@@ -41,12 +41,18 @@ interface Prepared {
   readonly levels: number;
   readonly plain: { readonly main: PlainOrbit; readonly rebase: PlainOrbit };
   readonly loose: Tables;
-  readonly strict: Tables;
+  /** built when a pixel is first flagged: most views never need them */
+  readonly strict: () => Tables;
   readonly ms: number;
 }
 
 // the last view's tables: recoloring and re-rendering at the same center reuse them
 let cache: Prepared | undefined;
+
+function lazy<T>(make: () => T): () => T {
+  let value: T | undefined;
+  return () => (value ??= make());
+}
 
 function prepare(orbit: ReferenceOrbit, plan: DeepPlan, logMaxDc: number): Prepared {
   // the radius depends on |δc|max continuously: reuse a table built for an image up to 2× larger
@@ -68,7 +74,7 @@ function prepare(orbit: ReferenceOrbit, plan: DeepPlan, logMaxDc: number): Prepa
     levels: main.levels,
     plain: rowsOrbits(orbit),
     loose: tables('loose'),
-    strict: tables('strict'),
+    strict: lazy(() => tables('strict')),
     ms: performance.now() - start,
   };
   return cache;
@@ -151,15 +157,16 @@ export function correctWithDoubles(
 export async function correctFlagged(
   pixels: Float32Array,
   job: RowsJob,
-  strict: Tables,
+  strict: Tables | (() => Tables),
   signal?: AbortSignal,
 ): Promise<{ corrected: number; backwardMax: number; steps: number }> {
   const flagged: number[] = [];
   for (let k = 0; k < pixels.length / 4; k++) if (pixels[4 * k + 1]! >= 2) flagged.push(k);
   if (flagged.length === 0) return { corrected: 0, backwardMax: 0, steps: 0 };
   const only = Int32Array.from(flagged);
+  const tables = typeof strict === 'function' ? strict() : strict;
   const redo = await renderRows(
-    { ...job, blaMain: strict.main, blaRebase: strict.rebase, only },
+    { ...job, blaMain: tables.main, blaRebase: tables.rebase, only },
     signal ? { signal } : {},
   );
   for (let q = 0; q < only.length; q++) {
