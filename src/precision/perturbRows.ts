@@ -4,7 +4,7 @@ import { binomials, BLA_ROUNDINGS, STEP_ROUNDINGS } from './perturb.ts';
 import type { OrbitArrays, ReferenceOrbit } from './referenceOrbit.ts';
 
 /**
- * Perturbation with double deltas over rows of an image, as tight as JavaScript allows: the `perturbation-f64`
+ * Perturbation with double deltas over an image's pixels, as tight as JavaScript allows: the `perturbation-f64`
  * mode for views whose pixels stay inside the double range, run in workers (`perturbPool.ts`).
  *
  * The algorithm is `perturbPixel`'s (rebasing, aligned BLA steps, backward error) with plain doubles in place
@@ -19,6 +19,8 @@ import type { OrbitArrays, ReferenceOrbit } from './referenceOrbit.ts';
  * which the rest of the skip multiplies to ε·|A·δ| (A_{k+1→end} · 2Z_k · A_{s→k} = A), so the whole skip
  * errs by ε·√l·|A·δ + B·δc| with the constituent errors added in quadrature like roundings. A pixel whose β
  * passes `BACKWARD_LIMIT` is flagged (class + 2) and the correction pass recomputes it with the strict table.
+ * (Measured on the 1e-12 and 1e-30 targets: 2^-22 saves 13–17 % of the steps but quadruples the backward
+ * error, to 1.3e-2 px at 1e-30; 2^-20 flags most pixels there.)
  *
  * Norms are Euclidean and squared (no square roots or max-norms in the loop): β² += 2k²(|a|² + |b|²)/|D|²
  * bounds (k(|a| + |b|)/|D|)².
