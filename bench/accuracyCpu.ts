@@ -1,5 +1,8 @@
+import { julia, juliaSchema } from '../src/fractals/escape/julia.ts';
+import { mandelbrot, mandelbrotSchema } from '../src/fractals/escape/mandelbrot.ts';
 import { pixelOffset } from '../src/precision/deepView.ts';
 import { perturbPixel } from '../src/precision/perturb.ts';
+import { pixelToPoint } from '../src/scene/pixelContract.ts';
 import { caseOrbit } from '../tests/referenceCases.ts';
 import type { BenchCase } from './accuracyCases.ts';
 import { compareCounts, type ErrorStats } from './accuracyCompare.ts';
@@ -22,45 +25,44 @@ export interface CpuRow {
   readonly referenceMs?: number;
 }
 
-/** Direct double-precision iteration with exact-repeat periodicity, as the GPU chunks do. */
-function f64Count(c: BenchCase, i: number, j: number): number {
-  const px = Number(c.scale) / c.height;
-  const u = (i + 0.5 - c.width / 2) * px;
-  const v = (c.height / 2 - j - 0.5) * px;
-  const r = c.rotation ?? 0;
-  const x0 = Number(c.center[0]) + (u * Math.cos(r) - v * Math.sin(r));
-  const y0 = Number(c.center[1]) + (u * Math.sin(r) + v * Math.cos(r));
-  const b2 = c.bailout * c.bailout;
-  const julia = c.fractal === 'julia';
-  const cx = julia ? Number(c.c![0]) : x0;
-  const cy = julia ? Number(c.c![1]) : y0;
-  let x = julia ? x0 : 0;
-  let y = julia ? y0 : 0;
-  if (julia && x * x + y * y > b2) return 0;
-  let sx = x;
-  let sy = y;
-  let since = 0;
-  let window = 8;
-  for (let n = 1; n <= c.maxiter; n++) {
-    const nx = x * x - y * y + cx;
-    y = 2 * x * y + cy;
-    x = nx;
-    if (x * x + y * y > b2) return n;
-    if (x === sx && y === sy) break;
-    if (++since === window) {
-      sx = x;
-      sy = y;
-      since = 0;
-      window *= 2;
-    }
-  }
-  return -1;
+const NO_NEEDS = { needs: [] } as const;
+
+/** Direct double-precision iteration of Mandelbrot at a point: the plugin's own CPU reference. */
+export function directMandelbrot(maxiter: number): (cx: number, cy: number) => number {
+  const at = mandelbrot.reference(
+    mandelbrotSchema.parse({ type: 'mandelbrot', iterations: maxiter, bailout: 2 }),
+    NO_NEEDS,
+  );
+  return (cx, cy) => at(cx, cy).count;
+}
+
+/** Direct double-precision counts of a view's pixels: the fractal's CPU reference at the pixel contract's points. */
+function directCounts(c: BenchCase): (i: number, j: number) => number {
+  const at =
+    c.fractal === 'julia'
+      ? julia.reference(
+          juliaSchema.parse({
+            type: 'julia',
+            c: [Number(c.c![0]), Number(c.c![1])],
+            iterations: c.maxiter,
+            bailout: c.bailout,
+          }),
+          NO_NEEDS,
+        )
+      : mandelbrot.reference(
+          mandelbrotSchema.parse({ type: 'mandelbrot', iterations: c.maxiter, bailout: c.bailout }),
+          NO_NEEDS,
+        );
+  const center = [Number(c.center[0]), Number(c.center[1])] as const;
+  return (i, j) =>
+    at(...pixelToPoint(i, j, c.width, c.height, center, Number(c.scale), c.rotation ?? 0)).count;
 }
 
 export function runCpu(c: BenchCase, mode: CpuMode): CpuRow {
   const start = performance.now();
   if (mode === 'f64') {
-    const error = compareCounts(c.samples, (s) => f64Count(c, s.i, s.j));
+    const count = directCounts(c);
+    const error = compareCounts(c.samples, (s) => count(s.i, s.j));
     return { case: c.id, mode, error, ms: performance.now() - start };
   }
   const { view, geometry: g, orbit, params } = caseOrbit(c);

@@ -1,6 +1,7 @@
 import { decimalToFloatExp } from '../src/precision/bigFixed.ts';
 import { offsetOf, perturbPixel, type PixelOffset, type PixelResult } from '../src/precision/perturb.ts';
 import { referenceOrbit } from '../src/precision/referenceOrbit.ts';
+import { directMandelbrot } from './accuracyCpu.ts';
 
 /**
  * "Exact counts of our own" (CPU, Node): OEIS A097486 at c = −0.75 + 10^−k i, the cusp c = 1/4 + 1e-12, and
@@ -19,15 +20,10 @@ export function exactChecks(): string[] {
     const d = decimalToFloatExp(text);
     return offsetOf(d.mant, 0, d.exp);
   };
-  const direct = (cx: number, cy: number, maxiter: number): number => {
-    let x = 0;
-    let y = 0;
-    for (let n = 1; n <= maxiter; n++) {
-      [x, y] = [x * x - y * y + cx, 2 * x * y + cy];
-      if (x * x + y * y > 4) return n;
-    }
-    return -1;
-  };
+  const direct = directMandelbrot(3_200_000);
+  // exact reference orbits of Mandelbrot (bailout 2) at decimal centers
+  const orbitAt = (center: readonly [string, string], maxiter: number, bits: number) =>
+    referenceOrbit({ fractal: 'mandelbrot', power: 2, center, maxiter, bailout: 2, bits });
   // a count the backward error flags is one the renderer would recompute: say so next to it
   const shown = (r: PixelResult): string => `${r.count}${r.unreliable ? ' (flagged)' : ''}`;
   lines.push(
@@ -36,14 +32,7 @@ export function exactChecks(): string[] {
   lines.push('| --- | ---: | ---: | ---: | ---: | ---: |');
   const A097486 = [3, 33, 315, 3143, 31417, 314160, 3141593];
   const t0 = performance.now();
-  const ref = referenceOrbit({
-    fractal: 'mandelbrot',
-    power: 2,
-    center: ['-0.75', '0'],
-    maxiter: 3_200_000,
-    bailout: 2,
-    bits: 96,
-  });
+  const ref = orbitAt(['-0.75', '0'], 3_200_000, 96);
   const refMs = performance.now() - t0;
   A097486.forEach((exact, k) => {
     const a = performance.now();
@@ -52,18 +41,11 @@ export function exactChecks(): string[] {
     const p64 = shown(perturbPixel(ref, mandel(3_200_000), im(`1e-${k}`), 'f64'));
     const e = performance.now();
     lines.push(
-      `| A097486 −0.75 + 1e-${k} i | ${exact} | ${direct(-0.75, 10 ** -k, 3_200_000)} | ${p32} | ${p64} | ${(b - a).toFixed(0)} / ${(e - b).toFixed(0)} ms |`,
+      `| A097486 −0.75 + 1e-${k} i | ${exact} | ${direct(-0.75, 10 ** -k)} | ${p32} | ${p64} | ${(b - a).toFixed(0)} / ${(e - b).toFixed(0)} ms |`,
     );
   });
   const t1 = performance.now();
-  const cusp = referenceOrbit({
-    fractal: 'mandelbrot',
-    power: 2,
-    center: ['0.25', '0'],
-    maxiter: 3_200_000,
-    bailout: 2,
-    bits: 96,
-  });
+  const cusp = orbitAt(['0.25', '0'], 3_200_000, 96);
   const cuspMs = performance.now() - t1;
   {
     const a = performance.now();
@@ -72,7 +54,7 @@ export function exactChecks(): string[] {
     const p64 = shown(perturbPixel(cusp, mandel(3_200_000), re('1e-12'), 'f64'));
     const e = performance.now();
     lines.push(
-      `| c = 1/4 + 1e-12 | 3141591 | ${direct(0.25 + 1e-12, 0, 3_200_000)} | ${p32} | ${p64} | ${(b - a).toFixed(0)} / ${(e - b).toFixed(0)} ms |`,
+      `| c = 1/4 + 1e-12 | 3141591 | ${direct(0.25 + 1e-12, 0)} | ${p32} | ${p64} | ${(b - a).toFixed(0)} / ${(e - b).toFixed(0)} ms |`,
     );
   }
   lines.push('');
@@ -80,14 +62,7 @@ export function exactChecks(): string[] {
     `Reference orbits (BigInt, 96 bits, 3.2e6 iterations): −0.75 in ${refMs.toFixed(0)} ms, 1/4 in ${cuspMs.toFixed(0)} ms.`,
   );
   // Misiurewicz c = i: ρ = 4(1 + i), ρ⁸ = 2^20, so n(i + δ·2^-20j) = n(i + δ) + 16j at every depth
-  const mis = referenceOrbit({
-    fractal: 'mandelbrot',
-    power: 2,
-    center: ['0', '1'],
-    maxiter: 10000,
-    bailout: 2,
-    bits: 64,
-  });
+  const mis = orbitAt(['0', '1'], 10000, 64);
   const d = offsetOf(0.37, 0.21, -12);
   const base = perturbPixel(mis, mandel(10000), d, 'f64').count;
   let ok32 = 0;

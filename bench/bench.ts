@@ -7,9 +7,7 @@ import { execFileSync, spawnSync } from 'node:child_process';
 import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { chromium } from '@playwright/test';
-import { createServer } from 'vite';
-import { chromiumLaunchOptions } from '../e2e/browser.ts';
+import { withDevPage } from './devPage.ts';
 import { firstFrameLines, measureFirstFrame } from './firstFrame.ts';
 import type { ViewCase } from './gpuBench.ts';
 import { writeSection } from './results.ts';
@@ -45,29 +43,14 @@ interface BenchRow extends ViewCase {
 }
 
 async function gpuBench() {
-  // Pre-bundle from the bench page up front, so the dev server never reloads the page mid-run.
-  const server = await createServer({
-    server: { host: '127.0.0.1', port: 5199, strictPort: false, hmr: false, watch: null },
-    optimizeDeps: { entries: ['bench/gpu.html'] },
-    logLevel: 'error',
-  });
-  await server.listen();
-  const url = server.resolvedUrls!.local[0]!;
-  const browser = await chromium.launch(chromiumLaunchOptions());
-  try {
-    const page = await browser.newPage();
-    await page.goto(`${url}bench/gpu.html`);
-    await page.waitForFunction(() => typeof window.runBench === 'function', undefined, { timeout: 60_000 });
+  return withDevPage({ page: 'bench/gpu.html', ready: 'runBench', port: 5199 }, async (page) => {
     return (await page.evaluate(([v, r]) => window.runBench(v, r), [views, REPEATS] as const)) as {
       comparison: BenchRow[];
       compile: { fractal: string; coloring: string; compileMs: number; sourceBytes: number }[];
       renderer: string;
       ablation: { view: string; iterations: number; variant: string; ms: number }[];
     };
-  } finally {
-    await browser.close();
-    await server.close();
-  }
+  });
 }
 
 /** XaoS 4.2.1 renders the same full view to PNG; the process time with maxiter 1 is its start-up. */

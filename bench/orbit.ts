@@ -8,13 +8,12 @@
 import { readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { gzipSync } from 'node:zlib';
 import { resolve } from 'node:path';
-import { chromium } from '@playwright/test';
 import type { GMPFunctions } from 'gmp-wasm';
-import { createServer } from 'vite';
-import { chromiumLaunchOptions } from '../e2e/browser.ts';
+import type { InlineConfig } from 'vite';
 import { pixelGeometry } from '../src/precision/deepView.ts';
 import type { OrbitRequest } from '../src/precision/referenceOrbit.ts';
 import { referenceCases } from '../tests/referenceCases.ts';
+import { withDevPage } from './devPage.ts';
 import type { LoadResult } from './orbitPage.ts';
 import {
   agreement,
@@ -167,39 +166,29 @@ async function browserRun(
   warmup: readonly OrbitTask[],
   all: readonly OrbitTask[],
 ): Promise<{ version: string; load: LoadResult; results: Timing[] }> {
-  const server = await createServer({
+  const vite: InlineConfig = {
     configFile: false,
     root: resolve(import.meta.dirname, '..'),
-    server: { host: '127.0.0.1', port: 4183, strictPort: false, hmr: false, watch: null },
-    optimizeDeps: { entries: ['bench/orbit.html'], include: ['gmp-wasm'] },
+    optimizeDeps: { include: ['gmp-wasm'] },
     worker: { format: 'es' },
-    logLevel: 'error',
-  });
-  await server.listen();
-  const url = server.resolvedUrls!.local[0]!;
-  const browser = await chromium.launch(chromiumLaunchOptions());
-  try {
-    const page = await browser.newPage();
-    await page.goto(`${url}bench/orbit.html`);
-    await page.waitForFunction(() => typeof window.runOrbitTask === 'function', undefined, {
-      timeout: 60_000,
-    });
-    const load = await page.evaluate(() => window.loadOrbitGmp());
-    for (const task of warmup) await page.evaluate((t) => window.runOrbitTask(t), task);
-    // Playwright starts Chromium from this process: every descendant of it is Chromium's (or an idle helper)
-    const pids = processTree(process.pid).filter((pid) => pid !== process.pid);
-    if (pids.length === 0) throw new Error('no Chromium process to read CPU time from');
-    const results: Timing[] = [];
-    for (const task of all) {
-      const before = processCpuMs(pids);
-      const result = await page.evaluate((t) => window.runOrbitTask(t), task);
-      results.push({ ...result, cpuMs: processCpuMs(pids) - before });
-    }
-    return { version: browser.version(), load, results };
-  } finally {
-    await browser.close();
-    await server.close();
-  }
+  };
+  return withDevPage(
+    { page: 'bench/orbit.html', ready: 'runOrbitTask', port: 4183, vite },
+    async (page, browser) => {
+      const load = await page.evaluate(() => window.loadOrbitGmp());
+      for (const task of warmup) await page.evaluate((t) => window.runOrbitTask(t), task);
+      // Playwright starts Chromium from this process: every descendant of it is Chromium's (or an idle helper)
+      const pids = processTree(process.pid).filter((pid) => pid !== process.pid);
+      if (pids.length === 0) throw new Error('no Chromium process to read CPU time from');
+      const results: Timing[] = [];
+      for (const task of all) {
+        const before = processCpuMs(pids);
+        const result = await page.evaluate((t) => window.runOrbitTask(t), task);
+        results.push({ ...result, cpuMs: processCpuMs(pids) - before });
+      }
+      return { version: browser.version(), load, results };
+    },
+  );
 }
 
 /** What a deep view would download: gmp-wasm's minified ES bundle (the wasm is inlined in it as base64). */

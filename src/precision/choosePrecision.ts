@@ -121,14 +121,22 @@ export interface PrecisionChoice {
   readonly marginLog10: number;
 }
 
+/** What the choice depends on besides the view: the measured df64 cost and the device (hardware GPU by default). */
+export interface ChoiceContext {
+  readonly df64CostPerPerturbation?: number;
+  readonly device?: Pick<DeviceProfile, 'softwareGl'>;
+}
+
 export function choosePrecision(
   requested: string,
   capability: DeepCapability | string,
   center: readonly [string, string],
   scale: string,
   height: number,
-  df64CostPerPerturbation = DF64_COST_PER_PERTURBATION,
-  device: Pick<DeviceProfile, 'softwareGl'> = { softwareGl: false },
+  {
+    df64CostPerPerturbation = DF64_COST_PER_PERTURBATION,
+    device = { softwareGl: false },
+  }: ChoiceContext = {},
 ): PrecisionChoice {
   const marginLog10 = float32MarginLog10(center, scale, height);
   const f32Adequate = marginLog10 >= Math.log10(AUTO_F32_MARGIN);

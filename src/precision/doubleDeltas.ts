@@ -1,4 +1,4 @@
-import { buildBla } from './bla.ts';
+import { buildBla, type BlaTable } from './bla.ts';
 import type { DeepPlan } from './deepScene.ts';
 import { pixelGeometry, type DeepView } from './deepView.ts';
 import { renderRows, type RowsOptions } from './perturbPool.ts';
@@ -30,6 +30,9 @@ export interface DoubleDeltaChannels {
   readonly workers: number;
 }
 
+/** The BLA tables of a view's main and rebase orbits (the same object for Mandelbrot). */
+type BlaTables = { readonly main: BlaTable; readonly rebase: BlaTable };
+
 interface Tables {
   readonly main: PlainBla | null;
   readonly rebase: PlainBla | null;
@@ -54,13 +57,15 @@ function lazy<T>(make: () => T): () => T {
   return () => (value ??= make());
 }
 
-function prepare(orbit: ReferenceOrbit, plan: DeepPlan, logMaxDc: number): Prepared {
+/** `built`: the view's BLA tables when the GPU pass has them already (the same `buildBla` of the same view). */
+function prepare(orbit: ReferenceOrbit, plan: DeepPlan, logMaxDc: number, built?: BlaTables): Prepared {
   // the radius depends on |δc|max continuously: reuse a table built for an image up to 2× larger
   if (cache?.orbit === orbit && cache.logMaxDc >= logMaxDc && cache.logMaxDc - 1 <= logMaxDc) return cache;
   const start = performance.now();
   const mandel = plan.fractal === 'mandelbrot';
-  const main = buildBla(orbit.main, mandel, logMaxDc);
-  const rebase = orbit.rebase === orbit.main ? main : buildBla(orbit.rebase, mandel, logMaxDc);
+  const main = built?.main ?? buildBla(orbit.main, mandel, logMaxDc);
+  const rebase =
+    built?.rebase ?? (orbit.rebase === orbit.main ? main : buildBla(orbit.rebase, mandel, logMaxDc));
   const tables = (radius: BlaRadius): Tables => {
     const m = main.levels > 0 ? plainBla(main, radius) : null;
     return {
@@ -86,10 +91,11 @@ function viewJob(
   plan: DeepPlan,
   orbit: ReferenceOrbit,
   keepTrap: boolean,
+  built?: BlaTables,
 ): { job: RowsJob; prepared: Prepared } {
   const g = pixelGeometry(view);
   const logMaxDc = Math.log2((Math.hypot(view.width, view.height) / 2) * g.mant) + g.exp;
-  const prepared = prepare(orbit, plan, logMaxDc);
+  const prepared = prepare(orbit, plan, logMaxDc, built);
   const job: RowsJob = {
     mandelbrot: plan.fractal === 'mandelbrot',
     power: plan.power,
@@ -119,7 +125,10 @@ export async function doubleDeltaChannels(
   const { job, prepared } = viewJob(view, plan, orbit, keepTrap);
   const rows = await renderRows(job, opts);
   const correctStart = performance.now();
-  const correction = await correctFlagged(rows.pixels, job, prepared.strict, opts.signal);
+  const correction =
+    rows.flagged > 0
+      ? await correctFlagged(rows.pixels, job, prepared.strict, opts.signal)
+      : { corrected: 0, backwardMax: 0, steps: 0 };
   return {
     pixels: rows.pixels,
     corrected: correction.corrected,
@@ -143,9 +152,10 @@ export function correctWithDoubles(
   plan: DeepPlan,
   orbit: ReferenceOrbit,
   keepTrap: boolean,
+  built: BlaTables,
   signal?: AbortSignal,
 ): Promise<{ corrected: number; backwardMax: number; steps: number }> {
-  const { job, prepared } = viewJob(view, plan, orbit, keepTrap);
+  const { job, prepared } = viewJob(view, plan, orbit, keepTrap, built);
   return correctFlagged(raw, job, prepared.strict, signal);
 }
 
@@ -157,14 +167,14 @@ export function correctWithDoubles(
 export async function correctFlagged(
   pixels: Float32Array,
   job: RowsJob,
-  strict: Tables | (() => Tables),
+  strict: () => Tables,
   signal?: AbortSignal,
 ): Promise<{ corrected: number; backwardMax: number; steps: number }> {
   const flagged: number[] = [];
   for (let k = 0; k < pixels.length / 4; k++) if (pixels[4 * k + 1]! >= 2) flagged.push(k);
   if (flagged.length === 0) return { corrected: 0, backwardMax: 0, steps: 0 };
   const only = Int32Array.from(flagged);
-  const tables = typeof strict === 'function' ? strict() : strict;
+  const tables = strict();
   const redo = await renderRows(
     { ...job, blaMain: tables.main, blaRebase: tables.rebase, only },
     signal ? { signal } : {},

@@ -76,6 +76,10 @@ interface Accumulator {
   done: number;
 }
 
+function accumulator(): Accumulator {
+  return { backwardMax: 0, worstBackward: 0, flagged: 0, steps: 0, done: 0 };
+}
+
 function place(
   pixels: Float32Array,
   start: number,
@@ -111,7 +115,7 @@ function batches(job: RowsJob): [number, number][] {
 
 async function inline(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
   const pixels = new Float32Array(size(job) * 4);
-  const acc: Accumulator = { backwardMax: 0, worstBackward: 0, flagged: 0, steps: 0, done: 0 };
+  const acc = accumulator();
   for (const [start, end] of batches(job)) {
     if (opts.signal?.aborted) throw cancelled();
     const out = new Float32Array((end - start) * 4);
@@ -132,7 +136,7 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
   const id = nextId++;
   const queue = batches(job);
   const pixels = new Float32Array(size(job) * 4);
-  const acc: Accumulator = { backwardMax: 0, worstBackward: 0, flagged: 0, steps: 0, done: 0 };
+  const acc = accumulator();
   return new Promise<RowsRender>((resolve, reject) => {
     let active = 0;
     let settled = false;

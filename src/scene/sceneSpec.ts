@@ -86,15 +86,9 @@ export function keyframeScene(
     const render = complexPlotSchema.parse(keyframe.render);
     const fp = fractalParams as { power?: number; bailout?: number; c?: readonly [number, number] };
     const capability = deepCapability(fractal.id, fp.power ?? 2);
-    const choice = choosePrecision(
-      render.precision,
-      capability,
-      render.center,
-      render.scale,
-      size.height,
-      undefined,
+    const choice = choosePrecision(render.precision, capability, render.center, render.scale, size.height, {
       device,
-    );
+    });
     precision = choice.precision;
     notices.push(...choice.notices);
     const perturbation = choice.precision === 'perturbation' || choice.precision === 'perturbation-f64';

@@ -5,7 +5,7 @@ import { chunkLibraries } from '../../src/shaders/library.ts';
 import { keyframeScene, type SceneSpec } from '../../src/scene/sceneSpec.ts';
 import { choosePrecision, decimalLog10, deepCapability } from '../../src/precision/choosePrecision.ts';
 import { glDeviceProfile, type DeviceProfile } from '../../src/scene/device.ts';
-import { nagaAvailable, nagaErrors } from '../shaders/nagaGlsl.ts';
+import { nagaAvailable, sceneNagaErrors } from '../shaders/nagaGlsl.ts';
 
 function scene(
   keyframe: Record<string, unknown>,
@@ -87,15 +87,9 @@ describe('auto precision', () => {
     const deep = at('1e-300');
     expect(deep.precision).toBe('perturbation');
     expect(deep.notices.join(' ')).toMatch(/double deltas reach pixels of about 1e-289/);
-    const auto = choosePrecision(
-      'auto',
-      cap,
-      SEAHORSE as [string, string],
-      '1e-300',
-      360,
-      undefined,
-      SWIFTSHADER,
-    );
+    const auto = choosePrecision('auto', cap, SEAHORSE as [string, string], '1e-300', 360, {
+      device: SWIFTSHADER,
+    });
     expect(auto.precision).toBe('perturbation');
   });
   it('tells a software rasterizer from a GPU by the renderer string', () => {
@@ -192,13 +186,7 @@ describe.skipIf(!nagaAvailable)('deep programs validate (naga)', () => {
       if (!parsed.ok) return; // a coloring another helper has not registered yet
       const spec = keyframeScene(parsed.doc.keyframes[0]!, { width: 64, height: 36 });
       expect(spec.precision).toBe('perturbation');
-      for (const output of ['raw', 'color'] as const) {
-        const source = assemble(chunkLibraries.glsl, {
-          language: 'glsl',
-          parts: spec.program![output],
-        }).source;
-        expect(nagaErrors(source, `${name} ${output}`)).toBeUndefined();
-      }
+      expect(sceneNagaErrors(spec, name)).toEqual([]);
     });
   }
 });

@@ -9,7 +9,7 @@ import {
 import { assemble } from '../../src/shaders/assemble.ts';
 import { chunkLibraries } from '../../src/shaders/library.ts';
 import { keyframeScene, type SceneSpec } from '../../src/scene/sceneSpec.ts';
-import { nagaAvailable, nagaErrors } from '../shaders/nagaGlsl.ts';
+import { nagaAvailable, sceneNagaErrors } from '../shaders/nagaGlsl.ts';
 
 function scene(keyframe: Record<string, unknown>, width = 640, height = 360): SceneSpec {
   const parsed = parseDocument({ keyframes: [keyframe] });
@@ -52,16 +52,27 @@ describe('df64 precision choice', () => {
   it('auto picks df64 only where it resolves the view and costs less than perturbation', () => {
     const cheaper = 0.5;
     const dearer = 2;
-    expect(choosePrecision('auto', mandel, SEAHORSE_1E5, '1e-5', 360, cheaper).precision).toBe('df64');
-    expect(choosePrecision('auto', mandel, SEAHORSE_1E5, '1e-5', 360, dearer).precision).toBe('perturbation');
+    expect(
+      choosePrecision('auto', mandel, SEAHORSE_1E5, '1e-5', 360, { df64CostPerPerturbation: cheaper })
+        .precision,
+    ).toBe('df64');
+    expect(
+      choosePrecision('auto', mandel, SEAHORSE_1E5, '1e-5', 360, { df64CostPerPerturbation: dearer })
+        .precision,
+    ).toBe('perturbation');
     // shallow: float32 whatever df64 costs; beyond df64's reach: perturbation however cheap df64 is
-    expect(choosePrecision('auto', mandel, ['-0.5', '0'], '2.5', 360, cheaper).precision).toBe('f32');
-    expect(choosePrecision('auto', mandel, SEAHORSE_1E5, '1e-14', 360, cheaper).precision).toBe(
-      'perturbation',
-    );
-    expect(choosePrecision('perturbation', mandel, SEAHORSE_1E5, '1e-5', 360, cheaper).precision).toBe(
-      'perturbation',
-    );
+    expect(
+      choosePrecision('auto', mandel, ['-0.5', '0'], '2.5', 360, { df64CostPerPerturbation: cheaper })
+        .precision,
+    ).toBe('f32');
+    expect(
+      choosePrecision('auto', mandel, SEAHORSE_1E5, '1e-14', 360, { df64CostPerPerturbation: cheaper })
+        .precision,
+    ).toBe('perturbation');
+    expect(
+      choosePrecision('perturbation', mandel, SEAHORSE_1E5, '1e-5', 360, { df64CostPerPerturbation: cheaper })
+        .precision,
+    ).toBe('perturbation');
     // the measured cost on this machine decides the default
     const measured = choosePrecision('auto', mandel, SEAHORSE_1E5, '1e-5', 360).precision;
     expect(measured).toBe(DF64_COST_PER_PERTURBATION < 1 ? 'df64' : 'perturbation');
@@ -143,13 +154,7 @@ describe.skipIf(!nagaAvailable)('df64 programs validate (naga)', () => {
         render: { method: 'complexPlot', center: ['0', '1'], scale: '1e-6', precision: 'df64' },
       });
       expect(spec.precision).toBe('df64');
-      for (const output of ['raw', 'color'] as const) {
-        const source = assemble(chunkLibraries.glsl, {
-          language: 'glsl',
-          parts: spec.program![output],
-        }).source;
-        expect(nagaErrors(source, `${name} ${output}`)).toBeUndefined();
-      }
+      expect(sceneNagaErrors(spec, name)).toEqual([]);
     });
   }
 });

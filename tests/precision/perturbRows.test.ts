@@ -141,10 +141,10 @@ describe('listed pixels and their correction', () => {
     // as a loose pass would mark pixels whose skips dropped too much
     const marked = [3, 40, 41, 300];
     for (const p of marked) pixels[4 * p + 1]! += 2;
-    const r = await correctFlagged(pixels, loose.job, {
+    const r = await correctFlagged(pixels, loose.job, () => ({
       main: strict.job.blaMain,
       rebase: strict.job.blaRebase,
-    });
+    }));
     expect(r.corrected).toBe(marked.length);
     expect(r.backwardMax).toBeLessThan(BACKWARD_LIMIT);
     for (let p = 0; p < c.width * c.height; p++) {
@@ -256,23 +256,31 @@ describe('the row pool', () => {
   });
 });
 
+/** A Mandelbrot reference view at another size: its orbit, pixel geometry, parameters and deep plan. */
+function resizedCase(id: string, width: number, height: number, engine: 'gpu' | 'cpu') {
+  const c = referenceCase(id);
+  const view = { center: c.center, scale: c.scale, rotation: 0, width, height };
+  const { orbit } = caseOrbit({ ...c, width, height });
+  const plan = deepPlan(
+    { fractal: 'mandelbrot', power: 2 },
+    { ...view, iterations: c.maxiter, bailout: c.bailout, height },
+    engine,
+  );
+  const params = { fractal: 'mandelbrot' as const, power: 2, maxiter: c.maxiter, bailout: c.bailout };
+  return { view, orbit, g: pixelGeometry(view), params, plan };
+}
+
 describe('correctWithDoubles (the GPU pass’s correction)', () => {
   it('recomputes the pixels a float32 pass flagged with double deltas and clears their marks', async () => {
-    const c = referenceCase('pub-m41-1e-50');
-    const view = { center: c.center, scale: c.scale, rotation: 0, width: 24, height: 14 };
-    const { orbit } = caseOrbit({ ...c, width: 24, height: 14 });
-    const plan = deepPlan(
-      { fractal: 'mandelbrot', power: 2 },
-      { ...view, iterations: c.maxiter, bailout: c.bailout, height: 14 },
-    );
+    const { view, orbit, g, params, plan } = resizedCase('pub-m41-1e-50', 24, 14, 'gpu');
+    // the GPU pass's tables of the view, which the correction reuses
+    const main = buildBla(orbit.main, true, Math.log2((Math.hypot(24, 14) / 2) * g.mant) + g.exp);
     // a stand-in for the GPU's channels: garbage counts on the flagged pixels
     const raw = new Float32Array(24 * 14 * 4);
     const flagged = [0, 25, 200, 335];
     for (const p of flagged) raw.set([12345, 2, 12345, 0], 4 * p);
-    const r = await correctWithDoubles(raw, view, plan, orbit, false);
+    const r = await correctWithDoubles(raw, view, plan, orbit, false, { main, rebase: main });
     expect(r.corrected).toBe(flagged.length);
-    const g = pixelGeometry(view);
-    const params = { fractal: 'mandelbrot' as const, power: 2, maxiter: c.maxiter, bailout: c.bailout };
     for (const p of flagged) {
       const m = perturbPixel(orbit, params, pixelOffset(view, g, p % 24, Math.floor(p / 24)), 'f64');
       expect(raw[4 * p]).toBe(m.count);
@@ -284,18 +292,9 @@ describe('correctWithDoubles (the GPU pass’s correction)', () => {
 
 describe('doubleDeltaChannels', () => {
   it('gives every stable sample of pub-seahorse-1e-14 at 64×36 the count of its own pixel', async () => {
-    const c = referenceCase('pub-seahorse-1e-14');
-    const view = { center: c.center, scale: c.scale, rotation: 0, width: 64, height: 36 };
-    const { orbit } = caseOrbit({ ...c, width: 64, height: 36 });
-    const plan = deepPlan(
-      { fractal: 'mandelbrot', power: 2 },
-      { ...view, iterations: c.maxiter, bailout: c.bailout, height: 36 },
-      'cpu',
-    );
+    const { view, orbit, g, params, plan } = resizedCase('pub-seahorse-1e-14', 64, 36, 'cpu');
     expect(plan.deltas).toBe('double');
     const result = await doubleDeltaChannels(view, plan, orbit, false);
-    const g = pixelGeometry(view);
-    const params = { fractal: 'mandelbrot' as const, power: 2, maxiter: c.maxiter, bailout: c.bailout };
     let same = 0;
     for (let k = 0; k < 64 * 36; k += 37) {
       const i = k % 64;

@@ -2,6 +2,8 @@ import { execFileSync } from 'node:child_process';
 import { existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
+import { sceneProgram } from '../../src/renderers/webgl2/sceneProgram.ts';
+import type { SceneSpec } from '../../src/scene/sceneSpec.ts';
 
 /**
  * Rewrites an assembled WebGL2 fragment program (GLSL ES 3.00 as three.js compiles it) into the Vulkan-style
@@ -73,4 +75,12 @@ export function nagaErrors(source: string, name: string): string | undefined {
   } finally {
     rmSync(dir, { recursive: true, force: true });
   }
+}
+
+/** naga's complaints about both programs of a scene (raw and color output); empty when both validate. */
+export function sceneNagaErrors(spec: SceneSpec, name: string): string[] {
+  return (['raw', 'color'] as const).flatMap((output) => {
+    const error = nagaErrors(sceneProgram(spec, output).source, `${name} ${output}`);
+    return error === undefined ? [] : [error];
+  });
 }

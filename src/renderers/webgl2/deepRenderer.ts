@@ -353,6 +353,7 @@ export async function renderDeepRaw(
   let donePixels = 0;
   let draws = 0;
   let gpuBackward = 0;
+  let flagged = 0;
   try {
     for (const tile of tiles) {
       u.u_tileOrigin!.value = new THREE.Vector2(tile.x, tile.y);
@@ -391,6 +392,7 @@ export async function renderDeepRaw(
       // the counts the CPU will not recompute keep the GPU's backward error
       for (let k = 0; k < tile.width * tile.height; k++)
         if (data[4 * k + 1]! < 2) gpuBackward = Math.max(gpuBackward, errors[4 * k + 3]!);
+        else flagged++;
       // GL rows run from the bottom; the output runs from the top
       const top = spec.height - tile.y - tile.height;
       for (let row = 0; row < tile.height; row++) {
@@ -403,7 +405,10 @@ export async function renderDeepRaw(
     for (const target of [...targets, probeTarget]) target.dispose();
   }
   const correctStart = performance.now();
-  const correction = await correct(all, spec, plan, orbit, bla.tables, opts.signal);
+  const correction =
+    flagged > 0
+      ? await correct(all, spec, plan, orbit, bla.tables, opts.signal)
+      : { corrected: 0, backwardMax: 0 };
   const corrected = correction.corrected;
   const backwardMax = Math.max(Math.sqrt(gpuBackward), correction.backwardMax);
   const correctMs = performance.now() - correctStart;
@@ -431,7 +436,7 @@ export async function renderDeepRaw(
 
 /**
  * Recomputes the pixels the GPU flagged (class + 2): in the worker pool with double deltas where the pixels
- * are inside the double range (and there are any), else on the main thread with the extended-exponent mirror.
+ * are inside the double range, else on the main thread with the extended-exponent mirror.
  */
 async function correct(
   raw: Float32Array,
@@ -443,14 +448,12 @@ async function correct(
 ): Promise<{ corrected: number; backwardMax: number }> {
   const view = viewOf(spec, plan);
   const keepTrap = spec.coloring.needs.includes('trap');
-  const any = raw.some((v, k) => k % 4 === 1 && v >= 2);
-  if (!any) return { corrected: 0, backwardMax: 0 };
   const aborted = () => {
     if (signal?.aborted) throw new RenderAborted();
   };
   if (pixelLog2(plan.scale, spec.height) >= PLAIN_F64_MIN_LOG2) {
     const { correctWithDoubles } = await import('../../precision/doubleDeltas.ts');
-    return correctWithDoubles(raw, view, plan, orbit, keepTrap, signal).catch((error: unknown) => {
+    return correctWithDoubles(raw, view, plan, orbit, keepTrap, tables, signal).catch((error: unknown) => {
       aborted();
       throw error;
     });
