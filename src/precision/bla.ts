@@ -103,10 +103,11 @@ function log2Minus(a: number, b: number): number {
 
 /**
  * The BLA tree of one orbit. `mandelbrot`: the step adds δc (B = 1); Julia's does not (B = 0).
- * `logMaxDc`: log2 of the largest |δc| of the image.
+ * `logMaxDc`: log2 of the largest |δc| of the image. The entries linearize z² + c (A = 2Z): for another
+ * power the table is empty and no step skips (z³'s would need A = 3Z² and its own radius).
  */
-export function buildBla(orbit: OrbitArrays, mandelbrot: boolean, logMaxDc: number): BlaTable {
-  const L = orbit.length;
+export function buildBla(orbit: OrbitArrays, mandelbrot: boolean, logMaxDc: number, power: number): BlaTable {
+  const L = power === 2 ? orbit.length : 0;
   // level 0: one step from s = 1 + j to s + 1, for s + 1 ≤ L − 1
   let n = Math.max(0, L - 2);
   let cur = level(n);

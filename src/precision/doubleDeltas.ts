@@ -3,6 +3,7 @@ import type { DeepPlan } from './deepScene.ts';
 import { pixelGeometry, type DeepView } from './deepView.ts';
 import { renderRows, type RowsOptions } from './perturbPool.ts';
 import {
+  directConstant,
   plainBla,
   rowsOrbits,
   type BlaRadius,
@@ -63,9 +64,10 @@ function prepare(orbit: ReferenceOrbit, plan: DeepPlan, logMaxDc: number, built?
   if (cache?.orbit === orbit && cache.logMaxDc >= logMaxDc && cache.logMaxDc - 1 <= logMaxDc) return cache;
   const start = performance.now();
   const mandel = plan.fractal === 'mandelbrot';
-  const main = built?.main ?? buildBla(orbit.main, mandel, logMaxDc);
+  const main = built?.main ?? buildBla(orbit.main, mandel, logMaxDc, plan.power);
   const rebase =
-    built?.rebase ?? (orbit.rebase === orbit.main ? main : buildBla(orbit.rebase, mandel, logMaxDc));
+    built?.rebase ??
+    (orbit.rebase === orbit.main ? main : buildBla(orbit.rebase, mandel, logMaxDc, plan.power));
   const tables = (radius: BlaRadius): Tables => {
     const m = main.levels > 0 ? plainBla(main, radius) : null;
     return {
@@ -111,6 +113,7 @@ function viewJob(
     blaMain: prepared.loose.main,
     blaRebase: prepared.loose.rebase,
     keepTrap,
+    constant: directConstant(plan.fractal, view.center, plan.c),
   };
   return { job, prepared };
 }
@@ -160,8 +163,8 @@ export function correctWithDoubles(
 }
 
 /**
- * Recomputes the pixels of `pixels` whose class carries the unreliable mark (+ 2) with the strict BLA radii,
- * in the pool, and clears the mark. Returns how many there were and their largest backward error, which may
+ * Recomputes the pixels of `pixels` whose class carries the unreliable mark (+ 2) with the strict BLA radii
+ * and no direct phase, in the pool, and clears the mark. Returns how many there were and their largest backward error, which may
  * still exceed the limit (a rounding-bound pixel): the frame's report then says so.
  */
 export async function correctFlagged(
@@ -176,7 +179,7 @@ export async function correctFlagged(
   const only = Int32Array.from(flagged);
   const tables = strict();
   const redo = await renderRows(
-    { ...job, blaMain: tables.main, blaRebase: tables.rebase, only },
+    { ...job, blaMain: tables.main, blaRebase: tables.rebase, direct: false, only },
     signal ? { signal } : {},
   );
   for (let q = 0; q < only.length; q++) {

@@ -73,11 +73,12 @@ interface Accumulator {
   worstBackward: number;
   flagged: number;
   steps: number;
+  direct: number;
   done: number;
 }
 
 function accumulator(): Accumulator {
-  return { backwardMax: 0, worstBackward: 0, flagged: 0, steps: 0, done: 0 };
+  return { backwardMax: 0, worstBackward: 0, flagged: 0, steps: 0, direct: 0, done: 0 };
 }
 
 function place(
@@ -92,12 +93,13 @@ function place(
   acc.worstBackward = Math.max(acc.worstBackward, r.worstBackward);
   acc.flagged += r.flagged;
   acc.steps += r.steps;
+  acc.direct += r.direct;
   acc.done += out.length / 4;
 }
 
 function result(pixels: Float32Array, acc: Accumulator, workers: number): RowsRender {
-  const { backwardMax, worstBackward, flagged, steps } = acc;
-  return { pixels, backwardMax, worstBackward, flagged, steps, workers };
+  const { backwardMax, worstBackward, flagged, steps, direct } = acc;
+  return { pixels, backwardMax, worstBackward, flagged, steps, direct, workers };
 }
 
 function size(job: RowsJob): number {

@@ -1,3 +1,4 @@
+import { decimalToFixed, fixedToNumber, numberToFixed } from './bigFixed.ts';
 import { trailingZeros, type BlaTable } from './bla.ts';
 import { BACKWARD_LIMIT, BLA_MIN_LEVEL } from './deepLimits.ts';
 import { binomials, BLA_ROUNDINGS, STEP_ROUNDINGS } from './perturb.ts';
@@ -21,6 +22,16 @@ import type { OrbitArrays, ReferenceOrbit } from './referenceOrbit.ts';
  * passes `BACKWARD_LIMIT` is flagged (class + 2) and the correction pass recomputes it with the strict table.
  * (Measured on the 1e-12 and 1e-30 targets: 2^-22 saves 13–17 % of the steps but quadruples the backward
  * error, to 1.3e-2 px at 1e-30; 2^-20 flags most pixels there.)
+ *
+ * Direct phase (z² + c): once δ is no longer small beside Z (|δ| > 2^-12·|Z|), a delta buys no accuracy, since
+ * its roundings are those of z itself, and the loop iterates z ← z² + c directly, with c = hi + (lo + δc) so
+ * the pixel's c is exact to ~2^-106. A step then has no orbit loads and no rebase test (measured on the 1e-12
+ * target: 1070 of 1374 loop steps direct, 1.8× faster in all, the same largest backward error, 9.2e-4 px).
+ * It stays accounted: β adds each direct step's roundings, ≤ 6u(|z|² + |z'|) a component, over the pixel's
+ * own derivative. Where the derivative is small, z's absolute roundings would weigh more than a delta's
+ * relative ones: a direct step may add at most a quarter of the β² budget over maxiter, and one that would
+ * add more (right after z passes near 0, or all along a parabolic crawl) is not taken; the loop rebases to
+ * the orbit's start instead, where a delta relative to a small z is exact again.
  *
  * Norms are Euclidean and squared (no square roots or max-norms in the loop): β² += 2k²(|a|² + |b|²)/|D|²
  * bounds (k(|a| + |b|)/|D|)².
@@ -62,8 +73,38 @@ export interface RowsJob {
   readonly blaMain: PlainBla | null;
   readonly blaRebase: PlainBla | null;
   readonly keepTrap: boolean;
+  /** c of the direct phase (Mandelbrot: the view center; Julia: the parameter), see `directConstant` */
+  readonly constant: DirectConstant;
+  /** false: perturbation to the end, no direct phase (the per-pixel mirror's algorithm; the strict pass) */
+  readonly direct?: boolean;
   /** pixel indices (j·W + i) to compute instead of the whole image: the correction of flagged pixels */
   readonly only?: Int32Array;
+}
+
+/** A constant as hi + lo doubles: x = hx + lx, y = hy + ly to ~2^-106. */
+export interface DirectConstant {
+  readonly hx: number;
+  readonly lx: number;
+  readonly hy: number;
+  readonly ly: number;
+}
+
+function split(text: string): [number, number] {
+  const hi = Number(text);
+  const bits = 1200;
+  return [hi, fixedToNumber(decimalToFixed(text, bits) - numberToFixed(hi, bits), bits)];
+}
+
+/** The c of z² + c for the direct phase: the center's decimal strings (Mandelbrot) or the Julia parameter. */
+export function directConstant(
+  fractal: 'mandelbrot' | 'julia',
+  center: readonly [string, string],
+  c?: readonly [number, number],
+): DirectConstant {
+  if (fractal === 'julia') return { hx: c?.[0] ?? 0, lx: 0, hy: c?.[1] ?? 0, ly: 0 };
+  const [hx, lx] = split(center[0]);
+  const [hy, ly] = split(center[1]);
+  return { hx, lx, hy, ly };
 }
 
 /** 'strict': the double radii (dropped terms below the rounding); 'loose': the float32 radii (see above). */
@@ -122,6 +163,10 @@ export function plainBla(t: BlaTable, radius: BlaRadius): PlainBla {
 /** β² weights of a plain step and of a rebase (see `plainBla` for skips). */
 const STEP_WEIGHT = 2 * STEP_ROUNDINGS * STEP_ROUNDINGS;
 const REBASE_WEIGHT = 2;
+/** a direct step's β² weight on |z|⁴ + |z'|²: (3u|z|² + 2u|z'|)² a component, doubled */
+const DIRECT_WEIGHT = 36;
+/** the direct phase starts where δ² > 2^-8·Z², where δ is within a few bits of z */
+const DIRECT_DEPARTURE = 2 ** -8;
 
 export interface RowsResult {
   /** largest backward error (pixels) of the counts not flagged */
@@ -132,6 +177,8 @@ export interface RowsResult {
   readonly flagged: number;
   /** loop steps: iterations plus BLA skips */
   readonly steps: number;
+  /** of those, direct steps (z² + c) */
+  readonly direct: number;
 }
 
 /** Rows `rowStart` ≤ j < `rowEnd` of the whole image (see `perturbRange`). */
@@ -145,32 +192,119 @@ export function perturbRows(job: RowsJob, rowStart: number, rowEnd: number, out:
  * bounded, + 2 when the backward error flags the count.
  */
 export function perturbRange(job: RowsJob, start: number, end: number, out: Float32Array): RowsResult {
-  const { width, height, pixel, cos, sin, maxiter } = job;
+  const totals = new Totals(job, out, start);
+  if (Math.round(job.power) === 2) quadratic(job, start, end, totals);
+  else higherPower(job, start, end, totals);
+  return totals.result();
+}
+
+/** A pixel's offset δc from the view center (the pixel contract, rotation included). */
+function pixelOffset(job: RowsJob, q: number): [number, number] {
+  const { width, height, pixel, cos, sin } = job;
+  const index = job.only === undefined ? q : job.only[q]!;
+  const j = Math.floor(index / width);
+  const i = index - j * width;
+  const v = (height / 2 - j - 0.5) * pixel;
+  const u = (i + 0.5 - width / 2) * pixel;
+  return [u * cos - v * sin, u * sin + v * cos];
+}
+
+/** Writes each pixel's channels and sums the range's statistics. */
+class Totals {
+  backwardMax = 0;
+  worstBackward = 0;
+  flagged = 0;
+  steps = 0;
+  direct = 0;
+  private readonly unit: number;
+  readonly limit2: number;
+  private readonly logBailout: number;
+  private readonly logP: number;
+
+  constructor(
+    private readonly job: RowsJob,
+    private readonly out: Float32Array,
+    private readonly start: number,
+  ) {
+    this.unit = U64 / job.pixel;
+    this.limit2 = (BACKWARD_LIMIT / this.unit) ** 2;
+    this.logBailout = Math.log(job.bailout);
+    this.logP = Math.log(Math.round(job.power));
+  }
+
+  pixel(q: number, count: number, r2: number, trap2: number, beta2: number, steps: number, direct: number) {
+    this.steps += steps;
+    this.direct += direct;
+    // NaN (a vanishing derivative) counts as unreliable too
+    const reliable = beta2 < this.limit2;
+    const backward = beta2 >= 0 ? Math.sqrt(beta2) * this.unit : Infinity;
+    if (reliable) this.backwardMax = Math.max(this.backwardMax, backward);
+    else this.flagged++;
+    this.worstBackward = Math.max(this.worstBackward, backward);
+    const o = (q - this.start) * 4;
+    const out = this.out;
+    out[o] = count;
+    out[o + 1] = (count < 0 ? 1 : 0) + (reliable ? 0 : 2);
+    out[o + 2] = count < 0 ? -1 : count - Math.log((0.5 * Math.log(r2)) / this.logBailout) / this.logP;
+    out[o + 3] = this.job.keepTrap ? Math.sqrt(trap2) : 0;
+  }
+
+  result(): RowsResult {
+    const { backwardMax, worstBackward, flagged, steps, direct } = this;
+    return { backwardMax, worstBackward, flagged, steps, direct };
+  }
+}
+
+/**
+ * The level of the longest valid skip from reference index s + 1 (−1: none). Levels grow while s stays
+ * aligned, the step stays inside the table and the cap, and |δ|² < R².
+ */
+function longestSkip(
+  levels: number,
+  count: Int32Array,
+  offset: Int32Array,
+  r2: Float64Array,
+  s: number,
+  it: number,
+  maxiter: number,
+  d2: number,
+): number {
+  let level = -1;
+  const top = Math.min(levels, trailingZeros(s) - BLA_MIN_LEVEL + 1);
+  for (let k = 0; k < top; k++) {
+    const j = s >> (BLA_MIN_LEVEL + k);
+    if (j >= count[k]! || it + (1 << (BLA_MIN_LEVEL + k)) > maxiter) break;
+    if (!(d2 < r2[offset[k]! + j]!)) break;
+    level = k;
+  }
+  return level;
+}
+
+const EMPTY = new Float64Array(0);
+const NO_LEVELS = new Int32Array(0);
+
+/**
+ * z² + c (Mandelbrot, Julia): skips at the lookup points (reference index ≡ 1 mod 4), single steps between
+ * them, and the direct phase. Its own loop, apart from the general power's: V8 keeps this one's state in
+ * registers (measured: 20 % faster than one loop for every power).
+ */
+function quadratic(job: RowsJob, start: number, end: number, totals: Totals): void {
+  const { maxiter } = job;
   const mandel = job.mandelbrot;
-  const p = Math.round(job.power);
-  const coef = binomials(p);
   const b2 = job.bailout * job.bailout;
-  const logBailout = Math.log(job.bailout);
-  const logP = Math.log(p);
-  const keepTrap = job.keepTrap;
-  const unit = U64 / pixel;
-  const limit2 = (BACKWARD_LIMIT / unit) ** 2;
-  // locals, not fields: a field that turns from 0 to a fraction makes V8 throw away the optimized loop
-  let backwardMax = 0;
-  let worstBackward = 0;
-  let flagged = 0;
-  const empty = new Float64Array(0);
-  const noLevels = new Int32Array(0);
-  let totalSteps = 0;
-  const only = job.only;
+  // the β² a direct step may add: a quarter of the budget over maxiter steps (negative: no direct phase)
+  const perStep = job.direct === false ? -1 : totals.limit2 / (4 * maxiter);
+  const { hx, hy, lx, ly } = job.constant;
+  const one = mandel ? 1 : 0;
+  const rebaseOrbit = job.rebase;
   for (let q = start; q < end; q++) {
-    const index = only === undefined ? q : only[q]!;
-    const j = Math.floor(index / width);
-    const i = index - j * width;
-    const v = (height / 2 - j - 0.5) * pixel;
-    const u = (i + 0.5 - width / 2) * pixel;
-    const dcx = u * cos - v * sin;
-    const dcy = u * sin + v * cos;
+    const [dcx, dcy] = pixelOffset(job, q);
+    // the direct phase's c less its high part: lo + δc (Mandelbrot), lo (Julia)
+    const cx0 = mandel ? lx + dcx : lx;
+    const cy0 = mandel ? ly + dcy : ly;
+    // the constant of a step's δ: δc (Mandelbrot), none (Julia)
+    const ax0 = mandel ? dcx : 0;
+    const ay0 = mandel ? dcy : 0;
     let zx = job.main.x;
     let zy = job.main.y;
     let last = job.main.length - 1;
@@ -178,9 +312,159 @@ export function perturbRange(job: RowsJob, start: number, end: number, out: Floa
     // target 2.6× slower (V8 reloads fields of an object a loop reassigns)
     let bla = job.blaMain;
     let levels = bla ? bla.levels : 0;
-    let bCount = bla ? bla.count : noLevels;
-    let bOffset = bla ? bla.offset : noLevels;
-    let bR2 = bla ? bla.r2 : empty;
+    let bCount = bla ? bla.count : NO_LEVELS;
+    let bOffset = bla ? bla.offset : NO_LEVELS;
+    let bR2 = bla ? bla.r2 : EMPTY;
+    // Mandelbrot from z_1 = c (Z_1 + δc, D_1 = 1); Julia from z_0 = Z_0 + δc (D_0 = 1)
+    let m = mandel ? 1 : 0;
+    let it = m;
+    let dx = dcx;
+    let dy = dcy;
+    let Dx = 1;
+    let Dy = 0;
+    let beta2 = 0;
+    let steps = m;
+    let direct = 0;
+    let wx = zx[m]! + dx;
+    let wy = zy[m]! + dy;
+    let r2 = wx * wx + wy * wy;
+    let d2 = dx * dx + dy * dy;
+    let trap2 = r2;
+    let count = r2 > b2 ? it : -1;
+    pixel: while (count < 0 && it < maxiter) {
+      const s = m - 1;
+      let level = (s & 3) === 0 && m > 0 ? longestSkip(levels, bCount, bOffset, bR2, s, it, maxiter, d2) : -1;
+      if (level >= 0 && bla !== null) {
+        steps++;
+        // δ ← A·δ + B·δc, D ← A·D + B (Julia: B = 0)
+        const e = bOffset[level]! + (s >> (BLA_MIN_LEVEL + level));
+        const ax = bla.ax[e]!;
+        const ay = bla.ay[e]!;
+        const bx = bla.bx[e]!;
+        const by = bla.by[e]!;
+        const tx = ax * dx - ay * dy;
+        const ty = ax * dy + ay * dx;
+        const cx = bx * dcx - by * dcy;
+        const cy = bx * dcy + by * dcx;
+        const ex = ax * Dx - ay * Dy;
+        Dy = ax * Dy + ay * Dx + by;
+        Dx = ex + bx;
+        dx = tx + cx;
+        dy = ty + cy;
+        beta2 += (bla.weight[level]! * (tx * tx + ty * ty + cx * cx + cy * cy)) / (Dx * Dx + Dy * Dy);
+        const tz = bla.minZ2[e]!;
+        if (tz < trap2) trap2 = tz;
+        const skip = 1 << (BLA_MIN_LEVEL + level);
+        m += skip;
+        it += skip;
+      }
+      // single steps up to the next lookup point; after a skip, only the tests
+      do {
+        if (level >= 0) level = -1;
+        else {
+          steps++;
+          // 2Z·δ formed as (2Z)·δ, which rounds identically and shortens the chain
+          const Zx2 = 2 * zx[m]!;
+          const Zy2 = 2 * zy[m]!;
+          // D ← 2zD + 1 (Julia: 2zD), z = w from the last test
+          const nx = 2 * (wx * Dx - wy * Dy) + one;
+          Dy = 2 * (wx * Dy + wy * Dx);
+          Dx = nx;
+          // 2Zδ + δ² (+ δc)
+          const x1 = Zx2 * dx - Zy2 * dy;
+          const y1 = Zx2 * dy + Zy2 * dx;
+          const x2 = dx * dx - dy * dy;
+          const y2 = 2 * dx * dy;
+          beta2 += (STEP_WEIGHT * (x1 * x1 + y1 * y1 + x2 * x2 + y2 * y2)) / (Dx * Dx + Dy * Dy);
+          dx = x1 + x2 + ax0;
+          dy = y1 + y2 + ay0;
+          m++;
+          it++;
+        }
+        // z = Z_m + δ: escape, then rebase (not after the last iteration: it would only add rounding)
+        const Zx = zx[m]!;
+        const Zy = zy[m]!;
+        wx = Zx + dx;
+        wy = Zy + dy;
+        r2 = wx * wx + wy * wy;
+        d2 = dx * dx + dy * dy;
+        if (r2 < trap2) trap2 = r2;
+        if (r2 > b2) {
+          count = it;
+          break pixel;
+        }
+        if (it >= maxiter) break pixel;
+        let rebase = m === last || r2 < d2;
+        // δ becomes Z + δ: that sum rounds, and Z itself is stored rounded
+        if (rebase) beta2 += (REBASE_WEIGHT * (Zx * Zx + Zy * Zy + r2)) / (Dx * Dx + Dy * Dy);
+        else if (
+          d2 > DIRECT_DEPARTURE * (Zx * Zx + Zy * Zy) &&
+          DIRECT_WEIGHT * (r2 * r2 + r2) < perStep * (Dx * Dx + Dy * Dy)
+        ) {
+          // the direct phase, until escape, the cap, or a step whose roundings would weigh more than
+          // `perStep` over its derivative: that step is not taken, and perturbation resumes from Z_0 = 0
+          // with δ = z exactly (a rebase)
+          while (it < maxiter) {
+            const nx = 2 * (wx * Dx - wy * Dy) + one;
+            const ny = 2 * (wx * Dy + wy * Dx);
+            const x = wx * wx - wy * wy + cx0 + hx;
+            const y = 2 * wx * wy + cy0 + hy;
+            const next = x * x + y * y;
+            const e2 = DIRECT_WEIGHT * (r2 * r2 + next);
+            const dd = nx * nx + ny * ny;
+            if (!(e2 < perStep * dd)) {
+              rebase = true;
+              break;
+            }
+            beta2 += e2 / dd;
+            Dx = nx;
+            Dy = ny;
+            wx = x;
+            wy = y;
+            r2 = next;
+            it++;
+            steps++;
+            direct++;
+            if (r2 < trap2) trap2 = r2;
+            if (r2 > b2) {
+              count = it;
+              break pixel;
+            }
+          }
+          if (!rebase) break pixel;
+        }
+        if (rebase) {
+          dx = wx;
+          dy = wy;
+          d2 = r2;
+          zx = rebaseOrbit.x;
+          zy = rebaseOrbit.y;
+          last = rebaseOrbit.length - 1;
+          bla = job.blaRebase;
+          levels = bla ? bla.levels : 0;
+          bCount = bla ? bla.count : NO_LEVELS;
+          bOffset = bla ? bla.offset : NO_LEVELS;
+          bR2 = bla ? bla.r2 : EMPTY;
+          m = 0;
+        }
+      } while (((m - 1) & 3) !== 0);
+    }
+    totals.pixel(q, count, r2, trap2, beta2, steps, direct);
+  }
+}
+
+/** z^p + c for p ≥ 3: the perturbation step by Horner in δ; no BLA (`buildBla`) and no direct phase. */
+function higherPower(job: RowsJob, start: number, end: number, totals: Totals): void {
+  const { maxiter } = job;
+  const mandel = job.mandelbrot;
+  const p = Math.round(job.power);
+  const coef = binomials(p);
+  const b2 = job.bailout * job.bailout;
+  for (let q = start; q < end; q++) {
+    const [dcx, dcy] = pixelOffset(job, q);
+    let zx = job.main.x;
+    let zy = job.main.y;
+    let last = job.main.length - 1;
     let m = 0;
     let it = 0;
     let dx = mandel ? 0 : dcx;
@@ -197,113 +481,51 @@ export function perturbRange(job: RowsJob, start: number, end: number, out: Floa
     let count = !mandel && r2 > b2 ? 0 : -1;
     while (count < 0 && it < maxiter) {
       steps++;
-      // the longest valid skip from m: levels grow while aligned, inside the table and valid
-      let q = -1;
-      let level = 0;
-      const s = m - 1;
-      if ((s & 3) === 0 && levels > 0 && m >= 1) {
-        const d2 = dx * dx + dy * dy;
-        const top = Math.min(levels, trailingZeros(s) - BLA_MIN_LEVEL + 1);
-        for (let k = 0; k < top; k++) {
-          const jj = s >> (BLA_MIN_LEVEL + k);
-          if (jj >= bCount[k]! || it + (1 << (BLA_MIN_LEVEL + k)) > maxiter) break;
-          const qq = bOffset[k]! + jj;
-          if (!(d2 < bR2[qq]!)) break;
-          q = qq;
-          level = k;
-        }
-      }
-      if (q >= 0 && bla !== null) {
-        // δ ← A·δ + B·δc, D ← A·D + B (Julia: B = 0)
-        const ax = bla.ax[q]!;
-        const ay = bla.ay[q]!;
-        const bx = bla.bx[q]!;
-        const by = bla.by[q]!;
-        const tx = ax * dx - ay * dy;
-        const ty = ax * dy + ay * dx;
-        const cx = mandel ? bx * dcx - by * dcy : 0;
-        const cy = mandel ? bx * dcy + by * dcx : 0;
-        const ex = ax * Dx - ay * Dy;
-        Dy = ax * Dy + ay * Dx + by;
-        Dx = ex + bx;
-        dx = tx + cx;
-        dy = ty + cy;
-        beta2 += (bla.weight[level]! * (tx * tx + ty * ty + cx * cx + cy * cy)) / (Dx * Dx + Dy * Dy);
-        const tz = bla.minZ2[q]!;
-        if (tz < trap2) trap2 = tz;
-        const skip = 1 << (BLA_MIN_LEVEL + level);
-        m += skip;
-        it += skip;
-      } else if (p === 2) {
-        // z² + c, the common case: 2Z·δ formed as (2Z)·δ, which rounds identically and shortens the chain
-        const Zx2 = 2 * zx[m]!;
-        const Zy2 = 2 * zy[m]!;
-        // D ← 2zD + 1, z = w from the last test; D_1 = 1 for Mandelbrot (z_0 = 0)
-        if (it === 0 && mandel) {
-          Dx = 1;
-          Dy = 0;
-        } else {
-          const nx = 2 * (wx * Dx - wy * Dy);
-          Dy = 2 * (wx * Dy + wy * Dx);
-          Dx = mandel ? nx + 1 : nx;
-        }
-        // 2Zδ + δ² (+ δc)
-        const x1 = Zx2 * dx - Zy2 * dy;
-        const y1 = Zx2 * dy + Zy2 * dx;
-        const x2 = dx * dx - dy * dy;
-        const y2 = 2 * dx * dy;
-        beta2 += (STEP_WEIGHT * (x1 * x1 + y1 * y1 + x2 * x2 + y2 * y2)) / (Dx * Dx + Dy * Dy);
-        dx = mandel ? x1 + x2 + dcx : x1 + x2;
-        dy = mandel ? y1 + y2 + dcy : y1 + y2;
-        m++;
-        it++;
-      } else {
-        const Zx = zx[m]!;
-        const Zy = zy[m]!;
-        // D ← p z^(p−1) D (+ 1)
-        if (it === 0 && mandel) {
-          Dx = 1;
-          Dy = 0;
-        } else {
-          let px = p;
-          let py = 0;
-          for (let k = 1; k < p; k++) {
-            const t = px * wx - py * wy;
-            py = px * wy + py * wx;
-            px = t;
-          }
-          const nx = px * Dx - py * Dy;
-          Dy = px * Dy + py * Dx;
-          Dx = mandel ? nx + 1 : nx;
-        }
-        // z^p − Z^p = δ·Σ_k binom(p, k) Z^(p−k) δ^(k−1), by Horner in δ
-        let accx = 1;
-        let accy = 0;
-        for (let k = p - 1; k >= 1; k--) {
-          let zpx = coef[k]!;
-          let zpy = 0;
-          for (let n = 0; n < p - k; n++) {
-            const t = zpx * Zx - zpy * Zy;
-            zpy = zpx * Zy + zpy * Zx;
-            zpx = t;
-          }
-          const tx = dx * accx - dy * accy;
-          accy = zpy + dx * accy + dy * accx;
-          accx = zpx + tx;
-        }
-        const sx = dx * accx - dy * accy;
-        const sy = dx * accy + dy * accx;
-        beta2 += (STEP_WEIGHT * p * p * (sx * sx + sy * sy)) / (Dx * Dx + Dy * Dy);
-        dx = mandel ? sx + dcx : sx;
-        dy = mandel ? sy + dcy : sy;
-        m++;
-        it++;
-      }
-      // z = Z_m + δ: escape, then rebase (not after the last iteration: it would only add rounding)
       const Zx = zx[m]!;
       const Zy = zy[m]!;
-      wx = Zx + dx;
-      wy = Zy + dy;
+      // D ← p z^(p−1) D (+ 1)
+      if (it === 0 && mandel) {
+        Dx = 1;
+        Dy = 0;
+      } else {
+        let px = p;
+        let py = 0;
+        for (let k = 1; k < p; k++) {
+          const t = px * wx - py * wy;
+          py = px * wy + py * wx;
+          px = t;
+        }
+        const nx = px * Dx - py * Dy;
+        Dy = px * Dy + py * Dx;
+        Dx = mandel ? nx + 1 : nx;
+      }
+      // z^p − Z^p = δ·Σ_k binom(p, k) Z^(p−k) δ^(k−1), by Horner in δ
+      let accx = 1;
+      let accy = 0;
+      for (let k = p - 1; k >= 1; k--) {
+        let zpx = coef[k]!;
+        let zpy = 0;
+        for (let n = 0; n < p - k; n++) {
+          const t = zpx * Zx - zpy * Zy;
+          zpy = zpx * Zy + zpy * Zx;
+          zpx = t;
+        }
+        const tx = dx * accx - dy * accy;
+        accy = zpy + dx * accy + dy * accx;
+        accx = zpx + tx;
+      }
+      const sx = dx * accx - dy * accy;
+      const sy = dx * accy + dy * accx;
+      beta2 += (STEP_WEIGHT * p * p * (sx * sx + sy * sy)) / (Dx * Dx + Dy * Dy);
+      dx = mandel ? sx + dcx : sx;
+      dy = mandel ? sy + dcy : sy;
+      m++;
+      it++;
+      // z = Z_m + δ: escape, then rebase (not after the last iteration: it would only add rounding)
+      const Wx = zx[m]!;
+      const Wy = zy[m]!;
+      wx = Wx + dx;
+      wy = Wy + dy;
       r2 = wx * wx + wy * wy;
       if (r2 < trap2) trap2 = r2;
       if (r2 > b2) {
@@ -312,33 +534,15 @@ export function perturbRange(job: RowsJob, start: number, end: number, out: Floa
       }
       if (it >= maxiter) break;
       if (m === last || r2 < dx * dx + dy * dy) {
-        // δ becomes Z + δ: that sum rounds, and Z itself is stored rounded
-        beta2 += (REBASE_WEIGHT * (Zx * Zx + Zy * Zy + r2)) / (Dx * Dx + Dy * Dy);
+        beta2 += (REBASE_WEIGHT * (Wx * Wx + Wy * Wy + r2)) / (Dx * Dx + Dy * Dy);
         dx = wx;
         dy = wy;
         zx = job.rebase.x;
         zy = job.rebase.y;
         last = job.rebase.length - 1;
-        bla = job.blaRebase;
-        levels = bla ? bla.levels : 0;
-        bCount = bla ? bla.count : noLevels;
-        bOffset = bla ? bla.offset : noLevels;
-        bR2 = bla ? bla.r2 : empty;
         m = 0;
       }
     }
-    totalSteps += steps;
-    // NaN (a vanishing derivative) counts as unreliable too
-    const reliable = beta2 < limit2;
-    const backward = beta2 >= 0 ? Math.sqrt(beta2) * unit : Infinity;
-    if (reliable) backwardMax = Math.max(backwardMax, backward);
-    else flagged++;
-    worstBackward = Math.max(worstBackward, backward);
-    const o = (q - start) * 4;
-    out[o] = count;
-    out[o + 1] = (count < 0 ? 1 : 0) + (reliable ? 0 : 2);
-    out[o + 2] = count < 0 ? -1 : count - Math.log((0.5 * Math.log(r2)) / logBailout) / logP;
-    out[o + 3] = keepTrap ? Math.sqrt(trap2) : 0;
+    totals.pixel(q, count, r2, trap2, beta2, steps, 0);
   }
-  return { backwardMax, worstBackward, flagged, steps: totalSteps };
 }

@@ -19,7 +19,7 @@ function setup(scale: string, maxiter: number) {
     bits: g.bits,
   });
   const logMaxDc = Math.log2((Math.hypot(64, 36) / 2) * g.mant) + g.exp;
-  const bla = buildBla(orbit.main, true, logMaxDc);
+  const bla = buildBla(orbit.main, true, logMaxDc, 2);
   return { view, g, orbit, bla };
 }
 

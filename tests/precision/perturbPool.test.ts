@@ -2,6 +2,7 @@ import { afterEach, beforeEach, describe, expect, it, vi } from 'vitest';
 import { caseOrbit, referenceCase } from '../referenceCases.ts';
 import { buildBla } from '../../src/precision/bla.ts';
 import {
+  directConstant,
   perturbRange,
   perturbRows,
   plainBla,
@@ -48,7 +49,7 @@ function job(width: number, height: number): RowsJob {
   const c = referenceCase('pub-m41-1e-50');
   const { geometry: g, orbit } = caseOrbit({ ...c, width, height });
   const logMaxDc = Math.log2((Math.hypot(width, height) / 2) * g.mant) + g.exp;
-  const bla = plainBla(buildBla(orbit.main, true, logMaxDc), 'loose');
+  const bla = plainBla(buildBla(orbit.main, true, logMaxDc, 2), 'loose');
   const plain = rowsOrbits(orbit);
   return {
     mandelbrot: true,
@@ -65,6 +66,7 @@ function job(width: number, height: number): RowsJob {
     blaMain: bla,
     blaRebase: bla,
     keepTrap: false,
+    constant: directConstant('mandelbrot', c.center),
   };
 }
 

@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { caseOrbit, referenceCase, referenceCases, type CaseView } from '../referenceCases.ts';
+import { decimalToFixed, fixedToNumber, numberToFixed } from '../../src/precision/bigFixed.ts';
 import { buildBla } from '../../src/precision/bla.ts';
 import { BACKWARD_LIMIT } from '../../src/precision/deepLimits.ts';
 import { deepPlan } from '../../src/precision/deepScene.ts';
@@ -8,6 +9,7 @@ import { pixelGeometry, pixelOffset } from '../../src/precision/deepView.ts';
 import { perturbPixel } from '../../src/precision/perturb.ts';
 import { renderRows } from '../../src/precision/perturbPool.ts';
 import {
+  directConstant,
   perturbRange,
   perturbRows,
   plainBla,
@@ -18,7 +20,7 @@ import {
 import { referenceOrbit } from '../../src/precision/referenceOrbit.ts';
 
 /** A view's rows job and what `perturbPixel` needs to iterate the same pixels. */
-function setup(c: CaseView, radius: BlaRadius | 'none', power = 2) {
+function setup(c: CaseView, radius: BlaRadius | 'none', power = 2, direct = true) {
   const { view, geometry: g, orbit } = caseOrbit(c);
   const powered =
     power === 2
@@ -34,8 +36,8 @@ function setup(c: CaseView, radius: BlaRadius | 'none', power = 2) {
         });
   const logMaxDc = Math.log2((Math.hypot(c.width, c.height) / 2) * g.mant) + g.exp;
   const mandel = c.fractal === 'mandelbrot';
-  const main = buildBla(powered.main, mandel, logMaxDc);
-  const rebase = powered.rebase === powered.main ? main : buildBla(powered.rebase, mandel, logMaxDc);
+  const main = buildBla(powered.main, mandel, logMaxDc, power);
+  const rebase = powered.rebase === powered.main ? main : buildBla(powered.rebase, mandel, logMaxDc, power);
   const plain = rowsOrbits(powered);
   const blaOf = (t: typeof main) => (radius === 'none' || power !== 2 ? null : plainBla(t, radius));
   const job: RowsJob = {
@@ -53,6 +55,8 @@ function setup(c: CaseView, radius: BlaRadius | 'none', power = 2) {
     blaMain: blaOf(main),
     blaRebase: blaOf(rebase),
     keepTrap: true,
+    constant: directConstant(c.fractal, c.center, c.c ? [Number(c.c[0]), Number(c.c[1])] : undefined),
+    direct,
   };
   const params = { fractal: c.fractal, power, maxiter: c.maxiter, bailout: c.bailout };
   const options = {
@@ -84,7 +88,8 @@ describe('double-delta rows against the per-pixel mirror', () => {
   for (const radius of ['strict', 'none'] as const) {
     for (const [name, c, power] of views) {
       it(`${name}, ${radius === 'none' ? 'no BLA' : 'strict BLA'}: the same counts, nu and trap`, () => {
-        const { job, mirror } = setup(c, radius, power);
+        // perturbation to the end: the direct phase rounds differently from the mirror
+        const { job, mirror } = setup(c, radius, power, false);
         const out = new Float32Array(c.width * c.height * 4);
         const r = perturbRows(job, 0, c.height, out);
         expect(r.flagged).toBe(0);
@@ -132,7 +137,7 @@ describe('listed pixels and their correction', () => {
   });
   it('flagged pixels are recomputed with the strict radii and unmarked; the rest stay as they were', async () => {
     const loose = setup(c, 'loose');
-    const strict = setup(c, 'strict');
+    const strict = setup(c, 'strict', 2, false);
     const pixels = new Float32Array(c.width * c.height * 4);
     perturbRows(loose.job, 0, c.height, pixels);
     const strictImage = new Float32Array(c.width * c.height * 4);
@@ -166,7 +171,7 @@ describe('loose BLA radii', () => {
       bailout: 2,
     };
     const run = (radius: BlaRadius) => {
-      const { job } = setup(c, radius);
+      const { job } = setup(c, radius, 2, false);
       const out = new Float32Array(c.width * c.height * 4);
       return perturbRows(job, 0, c.height, out);
     };
@@ -207,6 +212,70 @@ describe('loose BLA radii', () => {
       expect(exact).toBe(stable);
     });
   }
+});
+
+describe('the direct phase (z² + c once δ is as large as z)', () => {
+  it('splits the center into hi + lo doubles exact to 2^-106', () => {
+    const center = ['-0.743643887037158704752191506114774', '0.131825904205311970493132056385139'] as const;
+    const k = directConstant('mandelbrot', center);
+    const bits = 200;
+    for (const [hi, lo, text] of [
+      [k.hx, k.lx, center[0]],
+      [k.hy, k.ly, center[1]],
+    ] as const) {
+      expect(hi).toBe(Number(text));
+      const error = decimalToFixed(text, bits) - numberToFixed(hi, bits) - numberToFixed(lo, bits);
+      expect(Math.abs(fixedToNumber(error, bits))).toBeLessThan(2 ** -106);
+    }
+    expect(directConstant('julia', center, [-0.8, 0.156])).toEqual({ hx: -0.8, lx: 0, hy: 0.156, ly: 0 });
+  });
+
+  const target: CaseView = {
+    fractal: 'mandelbrot',
+    center: ['-0.743643887037158704752191506114774', '0.131825904205311970493132056385139'],
+    scale: '1e-12',
+    width: 32,
+    height: 18,
+    maxiter: 5000,
+    bailout: 2,
+  };
+  // the reference marks ~30 % of its seahorse samples unstable at 1/1000 px: two exact counts of points within
+  // β (~1e-3 px) of the pixel may differ there
+  for (const [name, c, agree] of [
+    ['target 1e-12', target, 0.9],
+    ['seahorse 1e-14', small('pub-seahorse-1e-14', 32, 18), 0.8],
+    ['seahorse 1e-14, bailout 1e10', { ...small('pub-seahorse-1e-14', 32, 18), bailout: 1e10 }, 0.8],
+    ['Julia', small('pub-julia', 32, 18), 0.9],
+  ] as const) {
+    it(`${name}: many steps direct, counts as perturbation to the end gives them up to β`, () => {
+      const run = (direct: boolean) => {
+        const { job } = setup(c, 'loose', 2, direct);
+        const out = new Float32Array(c.width * c.height * 4);
+        return { r: perturbRows(job, 0, c.height, out), out };
+      };
+      const on = run(true);
+      const off = run(false);
+      expect(off.r.direct).toBe(0);
+      expect(on.r.direct / on.r.steps).toBeGreaterThan(0.2);
+      expect(on.r.flagged).toBe(0);
+      expect(on.r.backwardMax).toBeLessThan(BACKWARD_LIMIT);
+      let same = 0;
+      for (let p = 0; p < c.width * c.height; p++) {
+        if (on.out[4 * p] === off.out[4 * p]) same++;
+        // never in for out
+        expect(on.out[4 * p + 1], `pixel ${p}`).toBe(off.out[4 * p + 1]);
+      }
+      expect(same / (c.width * c.height)).toBeGreaterThan(agree);
+    });
+  }
+
+  it('stays out of a parabolic crawl (cusp 1e-14): the derivative never clears the floor', () => {
+    const c = small('pub-cusp-1e-14', 16, 9);
+    const { job } = setup(c, 'loose');
+    const r = perturbRows(job, 0, c.height, new Float32Array(c.width * c.height * 4));
+    expect(r.direct).toBe(0);
+    expect(r.backwardMax).toBeLessThan(BACKWARD_LIMIT);
+  });
 });
 
 describe('known exact counts through double-delta rows', () => {
@@ -274,7 +343,7 @@ describe('correctWithDoubles (the GPU pass’s correction)', () => {
   it('recomputes the pixels a float32 pass flagged with double deltas and clears their marks', async () => {
     const { view, orbit, g, params, plan } = resizedCase('pub-m41-1e-50', 24, 14, 'gpu');
     // the GPU pass's tables of the view, which the correction reuses
-    const main = buildBla(orbit.main, true, Math.log2((Math.hypot(24, 14) / 2) * g.mant) + g.exp);
+    const main = buildBla(orbit.main, true, Math.log2((Math.hypot(24, 14) / 2) * g.mant) + g.exp, 2);
     // a stand-in for the GPU's channels: garbage counts on the flagged pixels
     const raw = new Float32Array(24 * 14 * 4);
     const flagged = [0, 25, 200, 335];
@@ -302,10 +371,44 @@ describe('doubleDeltaChannels', () => {
       const m = perturbPixel(orbit, params, pixelOffset(view, g, i, j), 'f64');
       if (m.count === result.pixels[k * 4]) same++;
     }
-    // the loose radii move a few boundary pixels by their backward error (< 1/64 px); most agree exactly
-    expect(same / Math.ceil((64 * 36) / 37)).toBeGreaterThan(0.9);
+    // the loose radii and the direct phase move a few boundary pixels by their backward error (< 1/64 px);
+    // most agree exactly
+    expect(same / Math.ceil((64 * 36) / 37)).toBeGreaterThan(0.85);
     expect(result.backwardMax).toBeLessThan(BACKWARD_LIMIT);
     expect(result.blaLevels).toBeGreaterThan(0);
     expect(result.pixels.some((v) => Number.isNaN(v))).toBe(false);
+  });
+});
+
+describe('a multibrot (power 3) deep view', () => {
+  it('gets no BLA table (its entries linearize z² + c), and renders without one', async () => {
+    const view = {
+      center: ['0.3', '0.69035550507008536'] as const,
+      scale: '1e-10',
+      rotation: 0,
+      width: 24,
+      height: 14,
+    };
+    const g = pixelGeometry(view);
+    const params = { fractal: 'mandelbrot' as const, power: 3, maxiter: 2000, bailout: 2 };
+    const orbit = referenceOrbit({ ...params, center: view.center, bits: g.bits });
+    expect(buildBla(orbit.main, true, -30, 3).levels).toBe(0);
+    expect(buildBla(orbit.main, true, -30, 2).levels).toBeGreaterThan(0);
+    const plan = deepPlan(
+      { fractal: 'mandelbrot', power: 3 },
+      { ...view, iterations: params.maxiter, bailout: 2, height: view.height },
+      'cpu',
+    );
+    const result = await doubleDeltaChannels(view, plan, orbit, false);
+    expect(result.blaLevels).toBe(0);
+    expect(result.pixels.some((v) => Number.isNaN(v))).toBe(false);
+    for (const [i, j] of [
+      [0, 0],
+      [23, 13],
+      [11, 6],
+    ] as const) {
+      const m = perturbPixel(orbit, params, pixelOffset(view, g, i, j), 'f64');
+      expect(result.pixels[(j * view.width + i) * 4]).toBe(m.count);
+    }
   });
 });

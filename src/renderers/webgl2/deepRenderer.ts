@@ -143,8 +143,8 @@ function blaTables(res: Resources, orbit: ReferenceOrbit, plan: DeepPlan, logMax
   hit?.texture.dispose();
   const start = performance.now();
   const mandel = plan.fractal === 'mandelbrot';
-  const main = buildBla(orbit.main, mandel, logMaxDc);
-  const rebase = orbit.rebase === orbit.main ? main : buildBla(orbit.rebase, mandel, logMaxDc);
+  const main = buildBla(orbit.main, mandel, logMaxDc, plan.power);
+  const rebase = orbit.rebase === orbit.main ? main : buildBla(orbit.rebase, mandel, logMaxDc, plan.power);
   const tables = rebase === main ? [main] : [main, rebase];
   const entries = tables.reduce((n, t) => n + t.ax.length, 0);
   const rows = Math.max(1, Math.ceil((2 * entries) / ORBIT_TEXTURE_WIDTH));
