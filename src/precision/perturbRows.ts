@@ -23,10 +23,12 @@ import type { OrbitArrays, ReferenceOrbit } from './referenceOrbit.ts';
  * (Measured on the 1e-12 and 1e-30 targets: 2^-22 saves 13–17 % of the steps but quadruples the backward
  * error, to 1.3e-2 px at 1e-30; 2^-20 flags most pixels there.)
  *
- * Direct phase (z² + c): once δ is no longer small beside Z (|δ| > 2^-12·|Z|), a delta buys no accuracy, since
- * its roundings are those of z itself, and the loop iterates z ← z² + c directly, with c = hi + (lo + δc) so
- * the pixel's c is exact to ~2^-106. A step then has no orbit loads and no rebase test (measured on the 1e-12
- * target: 1070 of 1374 loop steps direct, 1.8× faster in all, the same largest backward error, 9.2e-4 px).
+ * Direct phase (z² + c): once δ is as large as z within a few bits (|δ| > |Z|/16), a delta buys no accuracy,
+ * since its roundings are those of z itself, and the loop iterates z ← z² + c directly, with c = hi + (lo + δc)
+ * so the pixel's c is exact to ~2^-106. A step then has no orbit loads and no rebase test (measured on the
+ * 1e-12 target in one Chromium worker: 620 of 1277 loop steps a pixel direct, 2.6 s against 3.3–4.2 s, the
+ * same largest backward error, 9.5e-4 px; entering at |Z|/128 tripled it at 1e-30, and at |Z|/1024 flagged
+ * pixels there).
  * It stays accounted: β adds each direct step's roundings, ≤ 6u(|z|² + |z'|) a component, over the pixel's
  * own derivative. Where the derivative is small, z's absolute roundings would weigh more than a delta's
  * relative ones: a direct step may add at most a quarter of the β² budget over maxiter, and one that would
