@@ -19,6 +19,9 @@ import {
 } from '../../src/precision/perturbRows.ts';
 import { referenceOrbit } from '../../src/precision/referenceOrbit.ts';
 
+/** The issue's target point in the seahorse valley. */
+const SEAHORSE = ['-0.743643887037158704752191506114774', '0.131825904205311970493132056385139'] as const;
+
 /** A view's rows job and what `perturbPixel` needs to iterate the same pixels. */
 function setup(c: CaseView, radius: BlaRadius | 'none', power = 2, direct = true) {
   const { view, geometry: g, orbit } = caseOrbit(c);
@@ -163,7 +166,7 @@ describe('loose BLA radii', () => {
   it('skip far more iterations at 1e-30 than the strict ones, and count their truncation in β', () => {
     const c: CaseView = {
       fractal: 'mandelbrot',
-      center: ['-0.743643887037158704752191506114774', '0.131825904205311970493132056385139'],
+      center: SEAHORSE,
       scale: '1e-30',
       width: 16,
       height: 9,
@@ -216,7 +219,7 @@ describe('loose BLA radii', () => {
 
 describe('the direct phase (z² + c once δ is as large as z)', () => {
   it('splits the center into hi + lo doubles exact to 2^-106', () => {
-    const center = ['-0.743643887037158704752191506114774', '0.131825904205311970493132056385139'] as const;
+    const center = SEAHORSE;
     const k = directConstant('mandelbrot', center);
     const bits = 200;
     for (const [hi, lo, text] of [
@@ -232,7 +235,7 @@ describe('the direct phase (z² + c once δ is as large as z)', () => {
 
   const target: CaseView = {
     fractal: 'mandelbrot',
-    center: ['-0.743643887037158704752191506114774', '0.131825904205311970493132056385139'],
+    center: SEAHORSE,
     scale: '1e-12',
     width: 32,
     height: 18,
