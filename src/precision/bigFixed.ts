@@ -63,6 +63,16 @@ export function fixedToNumber(raw: bigint, bits: number): number {
   return Number(raw >> BigInt(shift)) * 2 ** (shift - bits);
 }
 
+/**
+ * A decimal string as hi + lo doubles, hi = Number(text) and lo the nearest double to the rest: the value to
+ * ~2^-106 relative while |x| ≥ 2^-1000 (the fixed point's 1200 bits hold lo's digits that far down).
+ */
+export function decimalToDoubles(text: string): [number, number] {
+  const hi = Number(text);
+  const bits = 1200;
+  return [hi, fixedToNumber(decimalToFixed(text, bits) - numberToFixed(hi, bits), bits)];
+}
+
 /** x = mant · 2^exp with mant in [0.5, 1); frexp(0) = [0, 0]. */
 export function frexp(x: number): [number, number] {
   if (x === 0 || !Number.isFinite(x)) return [x, 0];

@@ -39,6 +39,11 @@ export function pixelGeometry(view: DeepView): PixelGeometry {
   };
 }
 
+/** log2 of the largest |δc| of a width × height image (its half diagonal): what BLA radii are built for. */
+export function maxOffsetLog2(width: number, height: number, g: PixelGeometry): number {
+  return Math.log2((Math.hypot(width, height) / 2) * g.mant) + g.exp;
+}
+
 /** δc of pixel (i, j): its point minus the view center. */
 export function pixelOffset(view: DeepView, g: PixelGeometry, i: number, j: number): PixelOffset {
   const u = (i + 0.5 - view.width / 2) * g.mant;

@@ -1,4 +1,4 @@
-import { decimalToFixed, fixedToNumber, numberToFixed } from './bigFixed.ts';
+import { decimalToDoubles } from './bigFixed.ts';
 import { trailingZeros, type BlaTable } from './bla.ts';
 import { BACKWARD_LIMIT, BLA_MIN_LEVEL } from './deepLimits.ts';
 import { binomials, BLA_ROUNDINGS, STEP_ROUNDINGS } from './perturb.ts';
@@ -9,8 +9,8 @@ import type { OrbitArrays, ReferenceOrbit } from './referenceOrbit.ts';
  * mode for views whose pixels stay inside the double range, run in workers (`perturbPool.ts`).
  *
  * The algorithm is `perturbPixel`'s (rebasing, aligned BLA steps, backward error) with plain doubles in place
- * of mantissa-exponent pairs; scaling by powers of two is exact, so with the same BLA table both round alike
- * and give the same counts (a test holds them to it). What it saves is the per-operation bookkeeping of the
+ * of mantissa-exponent pairs; scaling by powers of two is exact, so with the same BLA table and no direct phase
+ * (below) both round alike and give the same counts (a test holds them to it). What it saves is the per-operation bookkeeping of the
  * mirror: ~10 ns a loop step here against ~300 ns.
  *
  * BLA radius: the table's float32 radii R = 2^-24·|Z| (`BlaRadius` 'loose'), not the double ones (2^-53·|Z|),
@@ -91,12 +91,6 @@ export interface DirectConstant {
   readonly ly: number;
 }
 
-function split(text: string): [number, number] {
-  const hi = Number(text);
-  const bits = 1200;
-  return [hi, fixedToNumber(decimalToFixed(text, bits) - numberToFixed(hi, bits), bits)];
-}
-
 /** The c of z² + c for the direct phase: the center's decimal strings (Mandelbrot) or the Julia parameter. */
 export function directConstant(
   fractal: 'mandelbrot' | 'julia',
@@ -104,8 +98,8 @@ export function directConstant(
   c?: readonly [number, number],
 ): DirectConstant {
   if (fractal === 'julia') return { hx: c?.[0] ?? 0, lx: 0, hy: c?.[1] ?? 0, ly: 0 };
-  const [hx, lx] = split(center[0]);
-  const [hy, ly] = split(center[1]);
+  const [hx, lx] = decimalToDoubles(center[0]);
+  const [hy, ly] = decimalToDoubles(center[1]);
   return { hx, lx, hy, ly };
 }
 
@@ -115,7 +109,7 @@ export type BlaRadius = 'strict' | 'loose';
 const U64 = 2 ** -53;
 const LOOSE_EPS = 2 ** -24;
 
-export function plainOrbit(o: OrbitArrays): PlainOrbit {
+function plainOrbit(o: OrbitArrays): PlainOrbit {
   const x = new Float64Array(o.length);
   const y = new Float64Array(o.length);
   for (let n = 0; n < o.length; n++) {
@@ -201,7 +195,7 @@ export function perturbRange(job: RowsJob, start: number, end: number, out: Floa
 }
 
 /** A pixel's offset δc from the view center (the pixel contract, rotation included). */
-function pixelOffset(job: RowsJob, q: number): [number, number] {
+function plainOffset(job: RowsJob, q: number): [number, number] {
   const { width, height, pixel, cos, sin } = job;
   const index = job.only === undefined ? q : job.only[q]!;
   const j = Math.floor(index / width);
@@ -300,7 +294,7 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
   const one = mandel ? 1 : 0;
   const rebaseOrbit = job.rebase;
   for (let q = start; q < end; q++) {
-    const [dcx, dcy] = pixelOffset(job, q);
+    const [dcx, dcy] = plainOffset(job, q);
     // the direct phase's c less its high part: lo + δc (Mandelbrot), lo (Julia)
     const cx0 = mandel ? lx + dcx : lx;
     const cy0 = mandel ? ly + dcy : ly;
@@ -463,7 +457,7 @@ function higherPower(job: RowsJob, start: number, end: number, totals: Totals): 
   const coef = binomials(p);
   const b2 = job.bailout * job.bailout;
   for (let q = start; q < end; q++) {
-    const [dcx, dcy] = pixelOffset(job, q);
+    const [dcx, dcy] = plainOffset(job, q);
     let zx = job.main.x;
     let zy = job.main.y;
     let last = job.main.length - 1;
