@@ -1,6 +1,5 @@
 import type { GLRenderer, RenderStats } from '../renderers/webgl2/glRenderer.ts';
-import type { SceneSpec } from '../scene/sceneSpec.ts';
-import { deviceRecorded } from '../scene/device.ts';
+import { awaitsDevice, type SceneSpec } from '../scene/sceneSpec.ts';
 import { blobToBase64, bytesToBase64 } from './base64.ts';
 import { prepareRender, type PreparedRender } from './prepare.ts';
 import { exportRaw, float32LE } from './raw.ts';
@@ -154,8 +153,7 @@ function request<T>(run: (prepared: PreparedRender) => Promise<RenderResult<T>>)
     const job = queue.then(async (): Promise<RenderResult<T>> => {
       let prepared = prepareRender(doc, opts);
       if (!prepared.ok) return prepared;
-      // where a deep view's deltas run depends on the GPU: meet it before choosing
-      if (prepared.spec.deep && !deviceRecorded()) {
+      if (awaitsDevice(prepared.spec)) {
         await webgl();
         prepared = prepareRender(doc, opts);
         if (!prepared.ok) return prepared;

@@ -1,5 +1,5 @@
 import { BLA_MAX_LEVELS, BLA_MIN_LEVEL } from './deepLimits.ts';
-import { ZERO_EXP, type OrbitArrays } from './referenceOrbit.ts';
+import { ZERO_EXP, type OrbitArrays, type ReferenceOrbit } from './referenceOrbit.ts';
 
 /**
  * Bilinear approximation (BLA) of perturbation: l iterations of δ ← 2Zδ + δ² + δc starting at reference index
@@ -35,6 +35,41 @@ export interface BlaTable {
   readonly logR64: Float64Array;
   /** min |Z| over the points the step lands on (s + 1 .. s + l): the orbit trap of skipped iterations */
   readonly minZ: Float64Array;
+}
+
+/** The tables of a view's main and rebase orbits (the same object for Mandelbrot). */
+export interface BlaPair {
+  readonly main: BlaTable;
+  readonly rebase: BlaTable;
+}
+
+/** A view's tables as `viewBla` built them: for which orbit and image size, in how long. */
+export interface ViewBla {
+  readonly orbit: ReferenceOrbit;
+  readonly logMaxDc: number;
+  readonly tables: BlaPair;
+  readonly ms: number;
+}
+
+// the last view's: the GPU pass, its correction and the CPU pool of one view share them, and so do re-renders
+let last: ViewBla | undefined;
+
+/**
+ * The BLA tables of a view's orbit for an image whose largest |δc| is 2^logMaxDc. The radii depend on
+ * |δc|max continuously, so the last tables serve an image up to 2× smaller as well.
+ */
+export function viewBla(
+  orbit: ReferenceOrbit,
+  mandelbrot: boolean,
+  power: number,
+  logMaxDc: number,
+): ViewBla {
+  if (last?.orbit === orbit && last.logMaxDc >= logMaxDc && last.logMaxDc - 1 <= logMaxDc) return last;
+  const start = performance.now();
+  const main = buildBla(orbit.main, mandelbrot, logMaxDc, power);
+  const rebase = orbit.rebase === orbit.main ? main : buildBla(orbit.rebase, mandelbrot, logMaxDc, power);
+  last = { orbit, logMaxDc, tables: { main, rebase }, ms: performance.now() - start };
+  return last;
 }
 
 const LOG_EPS32 = -24;

@@ -49,7 +49,7 @@ export function decimalLog10(text: string): number {
  * resolves only 1.2e-7, even when the view sits at 0.
  */
 export function float32MarginLog10(center: readonly [string, string], scale: string, height: number): number {
-  const pixelLog = decimalLog10(scale) - Math.log10(height);
+  const pixelLog = pixelLog2(scale, height) / Math.log2(10);
   const magLog = Math.max(decimalLog10(absText(center[0])), decimalLog10(absText(center[1])), 0);
   return pixelLog - magLog - Math.log10(F32_EPSILON);
 }
@@ -62,7 +62,11 @@ const DF64_EPSILON = 2 ** -46;
 
 /** How many df64 steps a pixel spans at this view, in log10 (the float32 margin with df64's epsilon). */
 export function df64MarginLog10(center: readonly [string, string], scale: string, height: number): number {
-  return float32MarginLog10(center, scale, height) + Math.log10(F32_EPSILON) - Math.log10(DF64_EPSILON);
+  return df64FromFloat32(float32MarginLog10(center, scale, height));
+}
+
+function df64FromFloat32(marginLog10: number): number {
+  return marginLog10 + Math.log10(F32_EPSILON) - Math.log10(DF64_EPSILON);
 }
 
 /**
@@ -140,7 +144,7 @@ export function choosePrecision(
 ): PrecisionChoice {
   const marginLog10 = float32MarginLog10(center, scale, height);
   const f32Adequate = marginLog10 >= Math.log10(AUTO_F32_MARGIN);
-  const df64Log10 = df64MarginLog10(center, scale, height);
+  const df64Log10 = df64FromFloat32(marginLog10);
   const df64Adequate = df64Log10 >= Math.log10(AUTO_F32_MARGIN);
   const notices: string[] = [];
   const inadequate = (): string =>
@@ -183,7 +187,7 @@ export function choosePrecision(
       );
       return { precision: 'perturbation', notices, marginLog10 };
     }
-    const cpu = requested === 'perturbation-f64' || (requested !== 'perturbation' && cpuFirst);
+    const cpu = requested === 'perturbation-f64' || (!forced && cpuFirst);
     return { precision: cpu ? 'perturbation-f64' : 'perturbation', notices, marginLog10 };
   }
   return { precision: 'f32', notices, marginLog10 };

@@ -1,4 +1,4 @@
-import type { BlaTable } from './bla.ts';
+import type { BlaPair } from './bla.ts';
 import type { DeepPlan } from './deepScene.ts';
 import { pixelGeometry, pixelOffset, type DeepView } from './deepView.ts';
 import { perturbPixel } from './perturb.ts';
@@ -20,7 +20,7 @@ export async function correctUnreliable(
   plan: DeepPlan,
   orbit: ReferenceOrbit,
   keepTrap: boolean,
-  bla?: { readonly main: BlaTable; readonly rebase: BlaTable },
+  bla?: BlaPair,
   checkpoint?: () => void,
 ): Promise<{ corrected: number; backwardMax: number }> {
   const g = pixelGeometry(view);

@@ -11,3 +11,18 @@ export const BLA_MIN_LEVEL = 2;
 
 /** Most BLA levels a table may have on the GPU: steps up to 2^(BLA_MIN_LEVEL + 23) iterations. */
 export const BLA_MAX_LEVELS = 24;
+
+/**
+ * Root-mean-square rounding of a plain perturbation step, in units of u times the sum of its terms'
+ * magnitudes; every backward-error tally (GPU pass, mirror, double-delta rows) weighs its steps with these.
+ */
+export const STEP_ROUNDINGS = 2;
+
+/**
+ * The same for a BLA step: A and B rounded to the delta type, two products, a sum. The terms its radius lets
+ * it drop come on top, √l for a skip of l iterations.
+ */
+export const BLA_ROUNDINGS = 3;
+
+/** The same for a rebase: the sum Z + δ, and Z itself stored rounded. */
+export const REBASE_ROUNDINGS = 1;

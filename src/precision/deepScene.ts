@@ -1,6 +1,13 @@
 import type { ShaderPart } from '../plugins/types.ts';
-import { pixelLog2, type DeepCapability } from './choosePrecision.ts';
-import { BACKWARD_LIMIT, BLA_MAX_LEVELS, BLA_MIN_LEVEL } from './deepLimits.ts';
+import { pixelLog2, PLAIN_F64_MIN_LOG2, type DeepCapability } from './choosePrecision.ts';
+import {
+  BACKWARD_LIMIT,
+  BLA_MAX_LEVELS,
+  BLA_MIN_LEVEL,
+  BLA_ROUNDINGS,
+  REBASE_ROUNDINGS,
+  STEP_ROUNDINGS,
+} from './deepLimits.ts';
 
 /**
  * The perturbation variant of a complex-plot scene: what the deep renderer needs (strings and numbers only,
@@ -21,6 +28,11 @@ export interface DeepPlan {
    * `double`: double deltas on the CPU (`perturbRows.ts`), the GPU only colors.
    */
   readonly deltas: 'plain' | 'extended' | 'double';
+  /**
+   * Where the GPU pass's flagged pixels are recomputed: `pool`, double deltas in the workers, for pixels
+   * double deltas serve (≥ 2^PLAIN_F64_MIN_LOG2); `mirror`, the per-pixel extended-exponent mirror, deeper.
+   */
+  readonly correction: 'pool' | 'mirror';
 }
 
 /**
@@ -41,6 +53,7 @@ export interface DeepParams extends Pick<DeepPlan, 'center' | 'scale' | 'rotatio
 }
 
 export function deepPlan(cap: DeepCapability, p: DeepParams, engine: 'gpu' | 'cpu' = 'gpu'): DeepPlan {
+  const pixel = pixelLog2(p.scale, p.height);
   return {
     fractal: cap.fractal,
     power: cap.power,
@@ -50,12 +63,8 @@ export function deepPlan(cap: DeepCapability, p: DeepParams, engine: 'gpu' | 'cp
     ...(cap.fractal === 'julia' && p.c ? { c: p.c } : {}),
     maxiter: p.iterations,
     bailout: p.bailout,
-    deltas:
-      engine === 'cpu'
-        ? 'double'
-        : pixelLog2(p.scale, p.height) >= PLAIN_DELTA_MIN_LOG2
-          ? 'plain'
-          : 'extended',
+    deltas: engine === 'cpu' ? 'double' : pixel >= PLAIN_DELTA_MIN_LOG2 ? 'plain' : 'extended',
+    correction: pixel >= PLAIN_F64_MIN_LOG2 ? 'pool' : 'mirror',
   };
 }
 
@@ -75,6 +84,9 @@ export function deepRawPart(
         D_BLA_MAX_LEVELS: BLA_MAX_LEVELS,
         D_BLA_MIN_LEVEL: BLA_MIN_LEVEL,
         D_BACKWARD_LIMIT: BACKWARD_LIMIT,
+        D_STEP_ROUNDINGS: STEP_ROUNDINGS,
+        D_BLA_ROUNDINGS: BLA_ROUNDINGS,
+        D_REBASE_ROUNDINGS: REBASE_ROUNDINGS,
       },
       slots: {
         ...orbitSlots,

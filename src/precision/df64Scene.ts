@@ -65,16 +65,3 @@ export function df64Parts(
     },
   };
 }
-
-/** The color and raw programs of a df64 scene, in the float32 program's order. */
-export function df64Program(
-  parts: { readonly fractal: ShaderPart; readonly method: ShaderPart },
-  coloring: ShaderPart,
-  outputs: { readonly color: string; readonly raw: string },
-): { readonly color: readonly ShaderPart[]; readonly raw: readonly ShaderPart[] } {
-  const output = (chunk: string): ShaderPart => ({ chunks: [], slots: { output: [chunk] }, uniforms: {} });
-  return {
-    color: [parts.fractal, coloring, parts.method, output(outputs.color)],
-    raw: [parts.fractal, parts.method, output(outputs.raw)],
-  };
-}

@@ -1,6 +1,6 @@
-import { buildBla, type BlaTable } from './bla.ts';
+import { viewBla, type BlaPair } from './bla.ts';
 import type { DeepPlan } from './deepScene.ts';
-import { pixelGeometry, type DeepView } from './deepView.ts';
+import { maxOffsetLog2, pixelGeometry, type DeepView } from './deepView.ts';
 import { renderRows, type RowsOptions } from './perturbPool.ts';
 import {
   directConstant,
@@ -26,13 +26,7 @@ export interface DoubleDeltaChannels {
   readonly blaLevels: number;
   readonly blaMs: number;
   readonly correctMs: number;
-  /** loop steps over the image (iterations plus BLA skips) */
-  readonly steps: number;
-  readonly workers: number;
 }
-
-/** The BLA tables of a view's main and rebase orbits (the same object for Mandelbrot). */
-type BlaTables = { readonly main: BlaTable; readonly rebase: BlaTable };
 
 interface Tables {
   readonly main: PlainBla | null;
@@ -41,16 +35,16 @@ interface Tables {
 
 interface Prepared {
   readonly orbit: ReferenceOrbit;
-  readonly logMaxDc: number;
+  readonly tables: BlaPair;
   readonly levels: number;
   readonly plain: { readonly main: PlainOrbit; readonly rebase: PlainOrbit };
-  readonly loose: Tables;
-  /** built when a pixel is first flagged: most views never need them */
+  /** the GPU pass's correction needs only the strict ones; most views never need them */
+  readonly loose: () => Tables;
   readonly strict: () => Tables;
   readonly ms: number;
 }
 
-// the last view's tables: recoloring and re-rendering at the same center reuse them
+// the last view's doubles: recoloring and re-rendering at the same center reuse them
 let cache: Prepared | undefined;
 
 function lazy<T>(make: () => T): () => T {
@@ -58,46 +52,45 @@ function lazy<T>(make: () => T): () => T {
   return () => (value ??= make());
 }
 
-/** `built`: the view's BLA tables when the GPU pass has them already (the same `buildBla` of the same view). */
-function prepare(orbit: ReferenceOrbit, plan: DeepPlan, logMaxDc: number, built?: BlaTables): Prepared {
-  // the radius depends on |δc|max continuously: reuse a table built for an image up to 2× larger
-  if (cache?.orbit === orbit && cache.logMaxDc >= logMaxDc && cache.logMaxDc - 1 <= logMaxDc) return cache;
+/** `built`: the view's BLA tables when the GPU pass has them already (else `viewBla`'s). */
+function prepare(orbit: ReferenceOrbit, plan: DeepPlan, logMaxDc: number, built?: BlaPair): Prepared {
+  const view = built ? undefined : viewBla(orbit, plan.fractal === 'mandelbrot', plan.power, logMaxDc);
+  const tables = built ?? view!.tables;
+  if (cache?.tables === tables) return cache;
   const start = performance.now();
-  const mandel = plan.fractal === 'mandelbrot';
-  const main = built?.main ?? buildBla(orbit.main, mandel, logMaxDc, plan.power);
-  const rebase =
-    built?.rebase ??
-    (orbit.rebase === orbit.main ? main : buildBla(orbit.rebase, mandel, logMaxDc, plan.power));
-  const tables = (radius: BlaRadius): Tables => {
+  const { main, rebase } = tables;
+  const plainTables = (radius: BlaRadius): Tables => {
     const m = main.levels > 0 ? plainBla(main, radius) : null;
     return {
       main: m,
       rebase: rebase === main ? m : rebase.levels > 0 ? plainBla(rebase, radius) : null,
     };
   };
+  const plain = cache?.orbit === orbit ? cache.plain : rowsOrbits(orbit);
   cache = {
     orbit,
-    logMaxDc,
+    tables,
     levels: main.levels,
-    plain: rowsOrbits(orbit),
-    loose: tables('loose'),
-    strict: lazy(() => tables('strict')),
-    ms: performance.now() - start,
+    plain,
+    loose: lazy(() => plainTables('loose')),
+    strict: lazy(() => plainTables('strict')),
+    ms: (view?.ms ?? 0) + performance.now() - start,
   };
   return cache;
 }
 
-/** The view's rows job with the loose tables, and its prepared tables. */
+/** The view's rows job with the tables of `radius`, and its prepared tables. */
 function viewJob(
   view: DeepView,
   plan: DeepPlan,
   orbit: ReferenceOrbit,
   keepTrap: boolean,
-  built?: BlaTables,
+  radius: BlaRadius,
+  built?: BlaPair,
 ): { job: RowsJob; prepared: Prepared } {
   const g = pixelGeometry(view);
-  const logMaxDc = Math.log2((Math.hypot(view.width, view.height) / 2) * g.mant) + g.exp;
-  const prepared = prepare(orbit, plan, logMaxDc, built);
+  const prepared = prepare(orbit, plan, maxOffsetLog2(view.width, view.height, g), built);
+  const tables = prepared[radius]();
   const job: RowsJob = {
     mandelbrot: plan.fractal === 'mandelbrot',
     power: plan.power,
@@ -110,8 +103,8 @@ function viewJob(
     sin: g.sin,
     main: prepared.plain.main,
     rebase: prepared.plain.rebase,
-    blaMain: prepared.loose.main,
-    blaRebase: prepared.loose.rebase,
+    blaMain: tables.main,
+    blaRebase: tables.rebase,
     keepTrap,
     constant: directConstant(plan.fractal, view.center, plan.c),
   };
@@ -125,13 +118,13 @@ export async function doubleDeltaChannels(
   keepTrap: boolean,
   opts: RowsOptions = {},
 ): Promise<DoubleDeltaChannels> {
-  const { job, prepared } = viewJob(view, plan, orbit, keepTrap);
+  const { job, prepared } = viewJob(view, plan, orbit, keepTrap, 'loose');
   const rows = await renderRows(job, opts);
   const correctStart = performance.now();
   const correction =
     rows.flagged > 0
       ? await correctFlagged(rows.pixels, job, prepared.strict, opts.signal)
-      : { corrected: 0, backwardMax: 0, steps: 0 };
+      : { corrected: 0, backwardMax: 0 };
   return {
     pixels: rows.pixels,
     corrected: correction.corrected,
@@ -139,8 +132,6 @@ export async function doubleDeltaChannels(
     blaLevels: prepared.levels,
     blaMs: prepared.ms,
     correctMs: performance.now() - correctStart,
-    steps: rows.steps + correction.steps,
-    workers: rows.workers,
   };
 }
 
@@ -155,27 +146,27 @@ export function correctWithDoubles(
   plan: DeepPlan,
   orbit: ReferenceOrbit,
   keepTrap: boolean,
-  built: BlaTables,
+  built: BlaPair,
   signal?: AbortSignal,
-): Promise<{ corrected: number; backwardMax: number; steps: number }> {
-  const { job, prepared } = viewJob(view, plan, orbit, keepTrap, built);
+): Promise<{ corrected: number; backwardMax: number }> {
+  const { job, prepared } = viewJob(view, plan, orbit, keepTrap, 'strict', built);
   return correctFlagged(raw, job, prepared.strict, signal);
 }
 
 /**
  * Recomputes the pixels of `pixels` whose class carries the unreliable mark (+ 2) with the strict BLA radii
- * and no direct phase, in the pool, and clears the mark. Returns how many there were and their largest backward error, which may
- * still exceed the limit (a rounding-bound pixel): the frame's report then says so.
+ * and no direct phase, in the pool, and clears the mark. Returns how many there were and their largest
+ * backward error, which may still exceed the limit (a rounding-bound pixel): the frame's report then says so.
  */
 export async function correctFlagged(
   pixels: Float32Array,
   job: RowsJob,
   strict: () => Tables,
   signal?: AbortSignal,
-): Promise<{ corrected: number; backwardMax: number; steps: number }> {
+): Promise<{ corrected: number; backwardMax: number }> {
   const flagged: number[] = [];
   for (let k = 0; k < pixels.length / 4; k++) if (pixels[4 * k + 1]! >= 2) flagged.push(k);
-  if (flagged.length === 0) return { corrected: 0, backwardMax: 0, steps: 0 };
+  if (flagged.length === 0) return { corrected: 0, backwardMax: 0 };
   const only = Int32Array.from(flagged);
   const tables = strict();
   const redo = await renderRows(
@@ -187,5 +178,5 @@ export async function correctFlagged(
     pixels.set(redo.pixels.subarray(4 * q, 4 * q + 4), o);
     pixels[o + 1] = pixels[o + 1]! % 2;
   }
-  return { corrected: only.length, backwardMax: redo.worstBackward, steps: redo.steps };
+  return { corrected: only.length, backwardMax: redo.worstBackward };
 }

@@ -94,7 +94,10 @@ export function computeReferenceOrbit(request: OrbitRequest, signal?: AbortSigna
     const onAbort = (): void => {
       if (!leave()) return;
       reject(cancelled());
-      if (job.waiting === 0) job.cancel();
+      if (job.waiting > 0) return;
+      // uncached at once: a request for the same orbit in this same task must start afresh
+      if (cached === job) cached = undefined;
+      job.cancel();
     };
     signal?.addEventListener('abort', onAbort, { once: true });
     job.orbit.then(

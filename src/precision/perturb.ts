@@ -1,5 +1,11 @@
-import { trailingZeros, type BlaTable } from './bla.ts';
-import { BACKWARD_LIMIT, BLA_MIN_LEVEL } from './deepLimits.ts';
+import { trailingZeros, type BlaPair } from './bla.ts';
+import {
+  BACKWARD_LIMIT,
+  BLA_MIN_LEVEL,
+  BLA_ROUNDINGS,
+  REBASE_ROUNDINGS,
+  STEP_ROUNDINGS,
+} from './deepLimits.ts';
 import { ZERO_EXP, type OrbitArrays, type ReferenceOrbit } from './referenceOrbit.ts';
 
 /**
@@ -49,14 +55,6 @@ export interface PixelResult {
 /** Unit roundoff of float32 deltas and of double deltas. */
 const U32 = 2 ** -24;
 const U64 = 2 ** -53;
-/** Root-mean-square rounding of a plain step, in units of u times the sum of its terms' magnitudes. */
-export const STEP_ROUNDINGS = 2;
-/**
- * The same for a BLA step: A and B rounded to the delta type, two products, a sum. The terms its radius lets
- * it drop come on top, √l for a skip of l iterations (see the BLA commit below).
- */
-export const BLA_ROUNDINGS = 3;
-
 const POW2_BIAS = 1100;
 const POW2 = new Float64Array(2 * POW2_BIAS + 1);
 for (let k = -POW2_BIAS; k <= POW2_BIAS; k++) POW2[k + POW2_BIAS] = 2 ** k;
@@ -145,7 +143,7 @@ export function binomials(p: number): number[] {
 
 export interface PerturbOptions {
   /** bilinear approximation of the orbit being iterated: `main` and (Julia) `rebase` */
-  readonly bla?: { readonly main: BlaTable; readonly rebase: BlaTable };
+  readonly bla?: BlaPair;
   /**
    * Pixel size mant · 2^exp that the backward error is measured in; a lone point (no image) is taken as one
    * pixel of an image 1024 pixels from its reference.
@@ -248,7 +246,7 @@ export function perturbPixel(
     const end = m === ref.length - 1;
     if (end || smaller(w.x, w.y, w.e, d.x, d.y, d.e)) {
       // δ becomes Z + δ: that sum rounds, and Z itself is stored rounded
-      commit(1, Z, w);
+      commit(REBASE_ROUNDINGS, Z, w);
       d.copy(w);
       ref = orbit.rebase;
       table = options.bla?.rebase;
@@ -273,11 +271,12 @@ export function perturbPixel(
     // the longest valid BLA skip from m: levels grow while aligned, inside the table and valid
     let skip = -1;
     let skipLen = 0;
-    if (table && m >= 1) {
+    const top = table && m >= 1 ? Math.min(table.levels, trailingZeros(m - 1) - BLA_MIN_LEVEL + 1) : 0;
+    if (table && top > 0) {
+      // a logarithm only where a skip may start (m − 1 aligned): three steps in four have none
       const s = m - 1;
       const logD = d.e + 0.5 * Math.log2(d.x * d.x + d.y * d.y);
       const logR = f32 ? table.logR32 : table.logR64;
-      const top = Math.min(table.levels, trailingZeros(s) - BLA_MIN_LEVEL + 1);
       for (let k = 0; k < top; k++) {
         const lev = BLA_MIN_LEVEL + k;
         const j = s >> lev;

@@ -1,3 +1,4 @@
+import type { RowsMessage, RowsReply } from '../workers/perturbRows.worker.ts';
 import { perturbRange, type RowsJob, type RowsResult } from './perturbRows.ts';
 
 /**
@@ -18,10 +19,6 @@ export interface RowsOptions {
   readonly signal?: AbortSignal;
   readonly onProgress?: (done: number, total: number) => void;
 }
-
-type Reply =
-  | ({ id: number; start: number; end: number; out: Float32Array } & RowsResult)
-  | { id: number; start: number; error: string };
 
 /** Pixels a batch holds: small enough that progress moves and the last batches balance the cores. */
 const BATCH_PIXELS = 4096;
@@ -164,10 +161,11 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
         return;
       }
       active++;
-      worker.postMessage({ type: 'range', id, start: next[0], end: next[1] });
+      const range: RowsMessage = { type: 'range', id, start: next[0], end: next[1] };
+      worker.postMessage(range);
     };
     for (const worker of workers) {
-      worker.onmessage = (event: MessageEvent<Reply>) => {
+      worker.onmessage = (event: MessageEvent<RowsReply>) => {
         const reply = event.data;
         if (reply.id !== id) return;
         active--;
@@ -181,7 +179,8 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
       };
       worker.onerror = (event) => finish(new Error(`perturbation worker failed: ${event.message}`));
       // the job is copied to each worker once; its batches then cost a few numbers each
-      worker.postMessage({ type: 'job', id, job });
+      const message: RowsMessage = { type: 'job', id, job };
+      worker.postMessage(message);
       feed(worker);
     }
   });
@@ -191,7 +190,7 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
 export function renderRows(job: RowsJob, opts: RowsOptions = {}): Promise<RowsRender> {
   const run = (): Promise<RowsRender> =>
     typeof Worker === 'undefined' ? inline(job, opts) : inWorkers(job, opts);
-  const result = tail.then(run, run);
-  tail = result.catch(() => undefined);
-  return result;
+  const rendered = tail.then(run, run);
+  tail = rendered.catch(() => undefined);
+  return rendered;
 }

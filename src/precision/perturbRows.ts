@@ -1,7 +1,13 @@
 import { decimalToDoubles } from './bigFixed.ts';
 import { trailingZeros, type BlaTable } from './bla.ts';
-import { BACKWARD_LIMIT, BLA_MIN_LEVEL } from './deepLimits.ts';
-import { binomials, BLA_ROUNDINGS, STEP_ROUNDINGS } from './perturb.ts';
+import {
+  BACKWARD_LIMIT,
+  BLA_MIN_LEVEL,
+  BLA_ROUNDINGS,
+  REBASE_ROUNDINGS,
+  STEP_ROUNDINGS,
+} from './deepLimits.ts';
+import { binomials } from './perturb.ts';
 import type { OrbitArrays, ReferenceOrbit } from './referenceOrbit.ts';
 
 /**
@@ -158,7 +164,7 @@ export function plainBla(t: BlaTable, radius: BlaRadius): PlainBla {
 
 /** β² weights of a plain step and of a rebase (see `plainBla` for skips). */
 const STEP_WEIGHT = 2 * STEP_ROUNDINGS * STEP_ROUNDINGS;
-const REBASE_WEIGHT = 2;
+const REBASE_WEIGHT = 2 * REBASE_ROUNDINGS * REBASE_ROUNDINGS;
 /** a direct step's β² weight on |z|⁴ + |z'|²: (3u|z|² + 2u|z'|)² a component, doubled */
 const DIRECT_WEIGHT = 36;
 /** the direct phase starts where δ² > 2^-8·Z², where δ is within a few bits of z */

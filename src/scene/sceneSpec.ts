@@ -8,9 +8,9 @@ import {
   type DeepCapability,
 } from '../precision/choosePrecision.ts';
 import { deepColorParts, deepPlan, deepRawPart, type DeepPlan } from '../precision/deepScene.ts';
-import { df64Parts, df64Program, type Df64View } from '../precision/df64Scene.ts';
+import { df64Parts, type Df64View } from '../precision/df64Scene.ts';
 import { colorings, fractals, renderMethods } from '../plugins/registry.ts';
-import { deviceProfile, type DeviceProfile } from './device.ts';
+import { deviceProfile, deviceRecorded, type DeviceProfile } from './device.ts';
 import type {
   ColoringPlugin,
   FractalPlugin,
@@ -59,6 +59,19 @@ export function float32Margin(center: readonly [string, string], scale: string, 
   const pixel = Number(scale) / height;
   const magnitude = Math.max(Math.abs(Number(center[0])), Math.abs(Number(center[1])), pixel * height);
   return pixel / (magnitude * F32_EPSILON);
+}
+
+/** The color and raw programs of one full-screen pass: fractal, coloring, pixel mapping, output. */
+function passProgram(
+  parts: { readonly fractal: ShaderPart; readonly method: ShaderPart },
+  coloring: ShaderPart,
+  outputs: { readonly color: string; readonly raw: string },
+): NonNullable<SceneSpec['program']> {
+  const output = (chunk: string): ShaderPart => ({ chunks: [], slots: { output: [chunk] }, uniforms: {} });
+  return {
+    color: [parts.fractal, coloring, parts.method, output(outputs.color)],
+    raw: [parts.fractal, parts.method, output(outputs.raw)],
+  };
 }
 
 /** `device`: where deep deltas run best depends on the GPU (see `choosePrecision`). */
@@ -128,38 +141,24 @@ export function keyframeScene(
   let program: SceneSpec['program'];
   if (method.renderer === 'webgl2' && fractal.kind !== 'line' && method.shader && coloring.shader) {
     const needs = coloring.needs;
-    const fractalPart = fractal.shader(fractalParams, { needs });
-    const methodPart = method.shader(methodParams, size);
     const coloringPart = coloring.shader(coloringParams, { iterations });
-    // double deltas are iterated on the CPU: the GPU only colors their channels
-    program = deep
-      ? {
-          color: deepColorParts(coloringPart),
-          raw: deep.deltas === 'double' ? [] : deepRawPart(deep, orbitShaderSlots(needs)),
-        }
-      : {
-          color: [
-            fractalPart,
-            coloringPart,
-            methodPart,
-            { chunks: [], slots: { output: [method.outputChunks?.color ?? 'output/color'] }, uniforms: {} },
-          ],
-          raw: [
-            fractalPart,
-            methodPart,
-            { chunks: [], slots: { output: [method.outputChunks?.raw ?? 'output/raw'] }, uniforms: {} },
-          ],
-        };
-    // df64 replaces the float32 fractal and pixel mapping; colorings and outputs stay the same
-    if (df64)
-      program = df64Program(
-        df64Parts(df64.cap, df64.view, orbitShaderSlots(needs), needs.includes('trap')),
-        coloringPart,
-        {
-          color: method.outputChunks?.color ?? 'output/color',
-          raw: method.outputChunks?.raw ?? 'output/raw',
-        },
-      );
+    const outputs = {
+      color: method.outputChunks?.color ?? 'output/color',
+      raw: method.outputChunks?.raw ?? 'output/raw',
+    };
+    if (deep) {
+      // double deltas are iterated on the CPU: the GPU only colors their channels
+      program = {
+        color: deepColorParts(coloringPart),
+        raw: deep.deltas === 'double' ? [] : deepRawPart(deep, orbitShaderSlots(needs)),
+      };
+    } else {
+      // df64 replaces the float32 fractal and pixel mapping; colorings and outputs stay the same
+      const parts = df64
+        ? df64Parts(df64.cap, df64.view, orbitShaderSlots(needs), needs.includes('trap'))
+        : { fractal: fractal.shader(fractalParams, { needs }), method: method.shader(methodParams, size) };
+      program = passProgram(parts, coloringPart, outputs);
+    }
   }
 
   return {
@@ -188,4 +187,12 @@ export function documentScene(
   const keyframe = doc.keyframes[index];
   if (!keyframe) throw new Error(`keyframes[${index}]: no such keyframe`);
   return keyframeScene(keyframe, size ?? { width: doc.settings.width, height: doc.settings.height }, device);
+}
+
+/**
+ * Whether this spec's precision was chosen for a device not yet known: past float32, `choosePrecision` picks
+ * df64 or where deltas run by the GPU. Such a spec is chosen again once the GL renderer has started.
+ */
+export function awaitsDevice(spec: SceneSpec): boolean {
+  return spec.precision !== 'f32' && !deviceRecorded();
 }

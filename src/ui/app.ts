@@ -222,8 +222,8 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
   const { mountNavigation } = await import('./navigation/navigation.ts');
   mountNavigation(ctx, viewHost);
   const [[{ mountPanel }, { mountTimeline }]] = await Promise.all([chunks, firstFrame]);
-  // The panel joins the page with its contents: its backdrop blur is redrawn whenever the canvas under it
-  // changes, which on a software GPU slowed every tile of the first frame.
+  // The panel joins the page with its contents once the first frame is done, so building it does not take
+  // the main thread from the first frame's tiles.
   bar.after(panel);
   mountPanel(ctx, panel);
   mountTimeline(ctx, timelineHost);

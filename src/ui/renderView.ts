@@ -3,8 +3,7 @@ import type { DocumentStore } from '../document/store.ts';
 import type { Accumulator } from '../renderers/webgl2/accumulate.ts';
 import type { GLRenderer } from '../renderers/webgl2/glRenderer.ts';
 import { rayMarchSchema } from '../renderMethods/rayMarch.ts';
-import { keyframeScene, type SceneSpec } from '../scene/sceneSpec.ts';
-import { deviceRecorded } from '../scene/device.ts';
+import { awaitsDevice, keyframeScene, type SceneSpec } from '../scene/sceneSpec.ts';
 import type { KeyframeSelection } from './selection.ts';
 
 export type Quality = 'preview' | 'full';
@@ -236,8 +235,7 @@ export class RenderView {
       const size = this.#size(quality);
       if (quality === 'full') this.#fullSize = size;
       spec = keyframeScene(this.shownKeyframe(), size);
-      // where a deep view's deltas run depends on the GPU: meet it before choosing
-      if (spec.deep && !deviceRecorded()) {
+      if (awaitsDevice(spec)) {
         await this.#renderer();
         spec = keyframeScene(this.shownKeyframe(), size);
       }

@@ -2,6 +2,7 @@ import * as THREE from 'three';
 import type { ShaderPart } from '../../plugins/types.ts';
 import type { SceneSpec } from '../../scene/sceneSpec.ts';
 import { passTarget, RenderAborted, type GLRenderer } from './glRenderer.ts';
+import { FULL_SCREEN_TRIANGLE } from './fullScreen.ts';
 
 /**
  * Progressive anti-aliasing for ray-marched scenes: the first sample is the pixel centre (the fast preview
@@ -74,7 +75,7 @@ export class Accumulator {
   constructor(gl: GLRenderer) {
     this.#gl = gl;
     const geometry = new THREE.BufferGeometry();
-    geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array([-1, -1, 3, -1, -1, 3]), 2));
+    geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(FULL_SCREEN_TRIANGLE), 2));
     geometry.boundingSphere = new THREE.Sphere(new THREE.Vector3(), Infinity);
     const material = (fragmentShader: string, uniforms: Record<string, THREE.IUniform>) =>
       new THREE.RawShaderMaterial({

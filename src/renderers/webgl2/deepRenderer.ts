@@ -1,11 +1,10 @@
 import * as THREE from 'three';
-import { buildBla, type BlaTable } from '../../precision/bla.ts';
+import { viewBla, type BlaPair, type BlaTable, type ViewBla } from '../../precision/bla.ts';
 import { correctUnreliable } from '../../precision/correct.ts';
-import { pixelLog2, PLAIN_F64_MIN_LOG2 } from '../../precision/choosePrecision.ts';
 import { BLA_MAX_LEVELS } from '../../precision/deepLimits.ts';
 import { publishDeepFrame } from '../../precision/deepFrame.ts';
 import { deepProbeParts, ORBIT_TEXTURE_WIDTH, type DeepPlan } from '../../precision/deepScene.ts';
-import { pixelGeometry, type DeepView } from '../../precision/deepView.ts';
+import { maxOffsetLog2, pixelGeometry, type DeepView } from '../../precision/deepView.ts';
 import { computeReferenceOrbit } from '../../precision/orbitClient.ts';
 import type { OrbitArrays, ReferenceOrbit } from '../../precision/referenceOrbit.ts';
 import { assemble } from '../../shaders/assemble.ts';
@@ -13,6 +12,7 @@ import { chunkLibraries } from '../../shaders/library.ts';
 import type { SceneSpec } from '../../scene/sceneSpec.ts';
 import { DEFAULT_TILE_BUDGET, planTiles, type TileRect } from '../tiles.ts';
 import { GLRenderer, passTarget, RenderAborted, type RenderOptions, type RenderStats } from './glRenderer.ts';
+import { FULL_SCREEN_TRIANGLE } from './fullScreen.ts';
 
 /**
  * Perturbation rendering on WebGL2, loaded only for deep views (the GL renderer imports it dynamically).
@@ -54,13 +54,10 @@ interface Resources {
 }
 
 interface BlaEntry {
-  readonly orbit: ReferenceOrbit;
-  readonly logMaxDc: number;
-  readonly tables: { readonly main: BlaTable; readonly rebase: BlaTable };
+  readonly view: ViewBla;
   readonly texture: THREE.DataTexture;
   /** first entry of the rebase table in the texture */
   readonly rebaseEntry: number;
-  readonly ms: number;
 }
 
 const resources = new WeakMap<GLRenderer, Resources>();
@@ -69,7 +66,7 @@ function resourcesOf(gl: GLRenderer): Resources {
   let res = resources.get(gl);
   if (res) return res;
   const geometry = new THREE.BufferGeometry();
-  geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array([-1, -1, 3, -1, -1, 3]), 2));
+  geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(FULL_SCREEN_TRIANGLE), 2));
   geometry.boundingSphere = new THREE.Sphere(new THREE.Vector3(), Infinity);
   const mesh = new THREE.Mesh(geometry);
   mesh.frustumCulled = false;
@@ -133,18 +130,14 @@ function orbitTexture(
 }
 
 /**
- * The BLA tables of the view (they depend on the orbit and on the largest pixel offset) and their texture:
- * two texels an entry, (A.m, B.m) and (A.e, B.e, log2 R for float32 deltas, min |Z|).
+ * The BLA tables of the view (`viewBla`) and their texture, rebuilt when the tables change: two texels an
+ * entry, (A.m, B.m) and (A.e, B.e, log2 R for float32 deltas, min |Z|).
  */
 function blaTables(res: Resources, orbit: ReferenceOrbit, plan: DeepPlan, logMaxDc: number): BlaEntry {
-  // the radius depends on |δc|max continuously: reuse a table built for an image up to 2× larger
-  const hit = res.bla;
-  if (hit?.orbit === orbit && hit.logMaxDc >= logMaxDc && hit.logMaxDc - 1 <= logMaxDc) return hit;
-  hit?.texture.dispose();
-  const start = performance.now();
-  const mandel = plan.fractal === 'mandelbrot';
-  const main = buildBla(orbit.main, mandel, logMaxDc, plan.power);
-  const rebase = orbit.rebase === orbit.main ? main : buildBla(orbit.rebase, mandel, logMaxDc, plan.power);
+  const view = viewBla(orbit, plan.fractal === 'mandelbrot', plan.power, logMaxDc);
+  if (res.bla?.view === view) return res.bla;
+  res.bla?.texture.dispose();
+  const { main, rebase } = view.tables;
   const tables = rebase === main ? [main] : [main, rebase];
   const entries = tables.reduce((n, t) => n + t.ax.length, 0);
   const rows = Math.max(1, Math.ceil((2 * entries) / ORBIT_TEXTURE_WIDTH));
@@ -163,16 +156,8 @@ function blaTables(res: Resources, orbit: ReferenceOrbit, plan: DeepPlan, logMax
       data[o + 7] = t.minZ[k]!;
     }
   }
-  const entry: BlaEntry = {
-    orbit,
-    logMaxDc,
-    tables: { main, rebase },
-    texture: floatTexture(data, rows),
-    rebaseEntry: rebase === main ? 0 : main.ax.length,
-    ms: performance.now() - start,
-  };
-  res.bla = entry;
-  return entry;
+  res.bla = { view, texture: floatTexture(data, rows), rebaseEntry: rebase === main ? 0 : main.ax.length };
+  return res.bla;
 }
 
 /** Per-level entry counts and first entries as the shader's fixed-size uniform arrays. */
@@ -253,11 +238,6 @@ function readProbe(gl: GLRenderer, target: THREE.WebGLRenderTarget, tile: TileRe
   return running;
 }
 
-/** log2 of the largest |δc| of the image: the half-diagonal in pixels times the pixel size. */
-function logMaxOffset(spec: SceneSpec, mant: number, exp: number): number {
-  return Math.log2((Math.hypot(spec.width, spec.height) / 2) * mant) + exp;
-}
-
 /** Raw channels [count, class, nu, trap] rows from the top, corrected. */
 export async function renderDeepRaw(
   gl: GLRenderer,
@@ -311,19 +291,19 @@ export async function renderDeepRaw(
   const probe = probeMaterial(gl);
   const compileMs = performance.now() - compileStart;
   const tex = orbitTexture(res, orbit);
-  const bla = blaTables(res, orbit, plan, logMaxOffset(spec, geometry.mant, geometry.exp));
-  const mainLevels = levelUniforms(bla.tables.main, 0);
-  const rebaseLevels = levelUniforms(bla.tables.rebase, bla.rebaseEntry);
+  const bla = blaTables(res, orbit, plan, maxOffsetLog2(spec.width, spec.height, geometry));
+  const mainLevels = levelUniforms(bla.view.tables.main, 0);
+  const rebaseLevels = levelUniforms(bla.view.tables.rebase, bla.rebaseEntry);
   const u = mat.uniforms;
   u.d_orbit!.value = tex.texture;
   u.d_bla!.value = bla.texture;
   u.d_mainLength!.value = orbit.main.length;
   u.d_rebaseStart!.value = tex.rebaseStart;
   u.d_rebaseLength!.value = orbit.rebase.length;
-  u.d_blaLevels!.value = bla.tables.main.levels;
+  u.d_blaLevels!.value = bla.view.tables.main.levels;
   u.d_blaCount!.value = mainLevels.count;
   u.d_blaOffset!.value = mainLevels.offset;
-  u.d_blaLevelsB!.value = bla.tables.rebase.levels;
+  u.d_blaLevelsB!.value = bla.view.tables.rebase.levels;
   u.d_blaCountB!.value = rebaseLevels.count;
   u.d_blaOffsetB!.value = rebaseLevels.offset;
   u.r_pixelMant!.value = geometry.mant;
@@ -407,7 +387,7 @@ export async function renderDeepRaw(
   const correctStart = performance.now();
   const correction =
     flagged > 0
-      ? await correct(all, spec, plan, orbit, bla.tables, opts.signal)
+      ? await correct(all, spec, plan, orbit, bla.view.tables, opts.signal)
       : { corrected: 0, backwardMax: 0 };
   const corrected = correction.corrected;
   const backwardMax = Math.max(Math.sqrt(gpuBackward), correction.backwardMax);
@@ -425,8 +405,8 @@ export async function renderDeepRaw(
       corrected,
       correctedRate: corrected / totalPixels,
       backwardMax,
-      blaLevels: bla.tables.main.levels,
-      blaMs: bla.ms,
+      blaLevels: bla.view.tables.main.levels,
+      blaMs: bla.view.ms,
       referenceMs,
       referenceLength: orbit.main.length,
       correctMs,
@@ -443,7 +423,7 @@ async function correct(
   spec: SceneSpec,
   plan: DeepPlan,
   orbit: ReferenceOrbit,
-  tables: BlaEntry['tables'],
+  tables: BlaPair,
   signal?: AbortSignal,
 ): Promise<{ corrected: number; backwardMax: number }> {
   const view = viewOf(spec, plan);
@@ -451,7 +431,7 @@ async function correct(
   const aborted = () => {
     if (signal?.aborted) throw new RenderAborted();
   };
-  if (pixelLog2(plan.scale, spec.height) >= PLAIN_F64_MIN_LOG2) {
+  if (plan.correction === 'pool') {
     const { correctWithDoubles } = await import('../../precision/doubleDeltas.ts');
     return correctWithDoubles(raw, view, plan, orbit, keepTrap, tables, signal).catch((error: unknown) => {
       aborted();

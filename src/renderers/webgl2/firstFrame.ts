@@ -1,7 +1,13 @@
 import type { UniformValue } from '../../plugins/types.ts';
-import type { SceneSpec } from '../../scene/sceneSpec.ts';
+import { awaitsDevice, type SceneSpec } from '../../scene/sceneSpec.ts';
 import { planTiles } from '../tiles.ts';
-import { CONTEXT_ATTRIBUTES, FULL_SCREEN_TRIANGLE, FULL_SCREEN_VERTEX } from './fullScreen.ts';
+import {
+  CONTEXT_ATTRIBUTES,
+  fencePassed,
+  FULL_SCREEN_TRIANGLE,
+  FULL_SCREEN_VERTEX,
+  yieldToBrowser,
+} from './fullScreen.ts';
 import { sceneProgram } from './sceneProgram.ts';
 
 /**
@@ -108,9 +114,14 @@ function applyUniform(gl: WebGL2RenderingContext, at: WebGLUniformLocation, s: U
   }
 }
 
-/** Whether the first frame of this scene can be drawn here: a single-pass WebGL2 program. */
+/**
+ * Whether the first frame of this scene can be drawn here: a single-pass WebGL2 program whose precision
+ * does not wait on the device (this frame never records it; see `awaitsDevice`).
+ */
 export function drawsFirstFrame(spec: SceneSpec): boolean {
-  return spec.renderer === 'webgl2' && spec.program !== undefined && spec.deep === undefined;
+  return (
+    spec.renderer === 'webgl2' && spec.program !== undefined && spec.deep === undefined && !awaitsDevice(spec)
+  );
 }
 
 /** The canvas's WebGL2 context, created at the scene's size (resizing a drawing buffer costs a reallocation). */
@@ -211,11 +222,11 @@ export async function drawFirstFrame(
       gl.flush();
       fences.push(fence);
       if (k >= 1) {
-        if (!(await passed(gl, fences[k - 1]))) return 'aborted';
+        if (!(await fencePassed(gl, fences[k - 1]))) return 'aborted';
         opts.onProgress?.(k, tiles.length);
       }
     }
-    if (!(await passed(gl, fences[fences.length - 1]))) return 'aborted';
+    if (!(await fencePassed(gl, fences[fences.length - 1]))) return 'aborted';
     opts.onProgress?.(tiles.length, tiles.length);
     return { ms: performance.now() - start, compileMs, tiles: tiles.length };
   } finally {
@@ -259,18 +270,4 @@ function setUniforms(
     applyUniform(gl, gl.getUniformLocation(program, info.name)!, setting);
   }
   return true;
-}
-
-/** Whether the GPU passed the fence (false: the context was lost meanwhile); polls between tasks. */
-async function passed(gl: WebGL2RenderingContext, fence: WebGLSync | null | undefined): Promise<boolean> {
-  if (!fence) return !gl.isContextLost();
-  for (;;) {
-    if (gl.isContextLost()) return false;
-    if (gl.clientWaitSync(fence, 0, 0) !== gl.TIMEOUT_EXPIRED) return true;
-    await yieldToBrowser();
-  }
-}
-
-function yieldToBrowser(): Promise<void> {
-  return new Promise((resolve) => setTimeout(resolve, 0));
 }

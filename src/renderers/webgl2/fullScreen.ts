@@ -1,6 +1,7 @@
 /**
- * What every full-screen WebGL2 pass shares: the context's attributes, the vertex stage and the one
- * triangle. Dependency-free, so the boot warm-up (`src/boot/warmup.ts`) can use it before anything loads.
+ * What every full-screen WebGL2 pass shares: the context's attributes, the vertex stage, the one triangle
+ * and waiting on a fence. Dependency-free, so the first frame (`firstFrame.ts`) can use it before three.js
+ * loads.
  */
 
 /**
@@ -25,3 +26,24 @@ void main() { gl_Position = vec4(position, 0.0, 1.0); }
 
 /** The one full-screen triangle, in clip space (`-1,-1  3,-1  -1,3`). */
 export const FULL_SCREEN_TRIANGLE: readonly number[] = [-1, -1, 3, -1, -1, 3];
+
+/** Lets input, progress and other frames in between draws. */
+export function yieldToBrowser(): Promise<void> {
+  return new Promise((resolve) => setTimeout(resolve, 0));
+}
+
+/**
+ * Whether the GPU passed the fence (false: the context was lost meanwhile). WebGL updates a fence's status
+ * between tasks, so this polls between them.
+ */
+export async function fencePassed(
+  gl: WebGL2RenderingContext,
+  fence: WebGLSync | null | undefined,
+): Promise<boolean> {
+  if (!fence) return !gl.isContextLost();
+  for (;;) {
+    if (gl.isContextLost()) return false;
+    if (gl.clientWaitSync(fence, 0, 0) !== gl.TIMEOUT_EXPIRED) return true;
+    await yieldToBrowser();
+  }
+}

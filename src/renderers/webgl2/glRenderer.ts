@@ -4,7 +4,7 @@ import type { AssembledProgram } from '../../shaders/assemble.ts';
 import { recordDevice } from '../../scene/device.ts';
 import type { OutputMode, SceneSpec } from '../../scene/sceneSpec.ts';
 import { planTiles, type TileRect } from '../tiles.ts';
-import { FULL_SCREEN_VERTEX } from './fullScreen.ts';
+import { fencePassed, FULL_SCREEN_TRIANGLE, FULL_SCREEN_VERTEX, yieldToBrowser } from './fullScreen.ts';
 import { sceneProgram } from './sceneProgram.ts';
 
 export interface RenderOptions {
@@ -73,7 +73,7 @@ export class GLRenderer {
         (gl.getProgramInfoLog(program) || '');
     };
     const geometry = new THREE.BufferGeometry();
-    geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array([-1, -1, 3, -1, -1, 3]), 2));
+    geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(FULL_SCREEN_TRIANGLE), 2));
     // 2D positions: three cannot derive bounds from them, and a full-screen pass needs none.
     geometry.boundingSphere = new THREE.Sphere(new THREE.Vector3(), Infinity);
     this.#mesh = new THREE.Mesh(geometry);
@@ -276,13 +276,18 @@ export class GLRenderer {
     this.three.render(this.#scene, this.#camera);
     this.three.setScissorTest(false);
     this.#sync();
+    this.#checkCompiled(program, cached);
+    return performance.now() - start;
+  }
+
+  /** After a compile: drops a program the driver rejected (throwing its log), else marks it compiled. */
+  #checkCompiled(program: AssembledProgram, cached: CachedProgram): void {
     if (this.#shaderError !== undefined) {
       this.#programs.delete(program.source);
       cached.material.dispose();
       throw new Error(`shader failed to compile: ${this.#shaderError}`);
     }
     cached.compiled = true;
-    return performance.now() - start;
   }
 
   /**
@@ -304,12 +309,7 @@ export class GLRenderer {
       currentProgram?: { getUniforms(): unknown };
     };
     props.currentProgram?.getUniforms();
-    if (this.#shaderError !== undefined) {
-      this.#programs.delete(program.source);
-      cached.material.dispose();
-      throw new Error(`shader failed to compile: ${this.#shaderError}`);
-    }
-    cached.compiled = true;
+    this.#checkCompiled(program, cached);
     return cached.material;
   }
 
@@ -369,16 +369,9 @@ export class GLRenderer {
     return fence;
   }
 
-  /** Resolves once the GPU passed the fence; WebGL updates fence status between tasks, so it polls. */
+  /** Resolves once the GPU passed the fence (or the context is lost). */
   async #waitFence(fence: WebGLSync | null): Promise<void> {
-    const gl = this.three.getContext() as WebGL2RenderingContext;
-    if (!fence || gl.isContextLost()) return;
-    for (;;) {
-      const status = gl.clientWaitSync(fence, 0, 0);
-      if (status !== gl.TIMEOUT_EXPIRED) return;
-      await yieldToBrowser();
-      if (gl.isContextLost()) return;
-    }
+    await fencePassed(this.three.getContext() as WebGL2RenderingContext, fence);
   }
 
   /** Waits for the GPU: a 1-pixel read cannot return before the draws before it finish. */
@@ -435,9 +428,4 @@ function flipRows<T extends Uint8Array | Float32Array>(data: T, width: number, h
   for (let y = 0; y < height; y++)
     out.set(data.subarray((height - 1 - y) * row, (height - y) * row), y * row);
   return out;
-}
-
-/** Lets input, progress and other frames in between tiles. */
-function yieldToBrowser(): Promise<void> {
-  return new Promise((resolve) => setTimeout(resolve, 0));
 }

@@ -68,7 +68,7 @@ Delta perturbStep(Delta Z, Delta d, Delta dc, Deriv D, inout float beta2) {
   Delta t1;
   Delta t2;
   Delta r = dl_step2(Z, d, dc, !bool(D_JULIA), t1, t2);
-  beta2 = d_commit(beta2, 2.0, t1, t2, D);
+  beta2 = d_commit(beta2, float(D_STEP_ROUNDINGS), t1, t2, D);
   return r;
 #else
   // Σ_k binom(p, k) Z^(p−k) δ^k by Horner in δ
@@ -81,7 +81,7 @@ Delta perturbStep(Delta Z, Delta d, Delta dc, Deriv D, inout float beta2) {
     acc = dl_add(zp, dl_mul(d, acc));
   }
   Delta r = dl_mul(d, acc);
-  beta2 = d_commit(beta2, 2.0 * float(F_POWER), r, dl_zero(), D);
+  beta2 = d_commit(beta2, float(D_STEP_ROUNDINGS * F_POWER), r, dl_zero(), D);
 #if D_JULIA
   return r;
 #else
@@ -180,12 +180,12 @@ void fractalPass(Delta dc, out vec4 state0, out vec4 state1, out vec4 state2) {
       D = dv_entryMul(t0.xy, t1.x, D);
 #if D_JULIA
       d = Ad;
-      beta2 = d_commit(beta2, 3.0 + sqrt(float(skip)), Ad, dl_zero(), D);
+      beta2 = d_commit(beta2, float(D_BLA_ROUNDINGS) + sqrt(float(skip)), Ad, dl_zero(), D);
 #else
       Delta Bc = dl_entryMul(t0.zw, t1.y, dc);
       D = dv_entryAdd(D, t0.zw, t1.y);
       d = dl_add(Ad, Bc);
-      beta2 = d_commit(beta2, 3.0 + sqrt(float(skip)), Ad, Bc, D);
+      beta2 = d_commit(beta2, float(D_BLA_ROUNDINGS) + sqrt(float(skip)), Ad, Bc, D);
 #endif
       ch.trap = min(ch.trap, t1.w);
       m += skip;
@@ -210,7 +210,7 @@ void fractalPass(Delta dc, out vec4 state0, out vec4 state1, out vec4 state2) {
     // (not after the last iteration: a rebase there would only add rounding)
     if (it < f_iterations && (m == len - 1 || dl_less(w, d))) {
       // δ becomes Z + δ: that sum rounds, and Z itself is stored rounded
-      beta2 = d_commit(beta2, 1.0, Z, w, D);
+      beta2 = d_commit(beta2, float(D_REBASE_ROUNDINGS), Z, w, D);
       d = w;
       base = d_rebaseStart;
       len = d_rebaseLength;
