@@ -1,7 +1,7 @@
 /**
  * `npm run bench:accuracy`: error against run time for every precision mode on every view.
  *
- * Views: `../shared/reference/escape-cases.json` (MPFR samples) plus the issue's two target views (samples of
+ * Views: `../shared/reference/escape-reference.json` (MPFR samples) plus the issue's two target views (samples of
  * our own, cached in `bench/accuracy-reference.json`). Each GPU mode the app offers (`PRECISIONS`, then
  * `auto`) renders the whole image in headless Chromium through the built `render.html`; the counts at the
  * sample pixels are compared with the reference. CPU-only accurate modes (direct f64, perturbation with double
@@ -24,7 +24,9 @@ import { exactChecks } from './accuracyExact.ts';
 import { accuracySvg, ERROR_FLOOR, type PlotPoint } from './accuracyPlot.ts';
 import { writeSection } from './results.ts';
 
-const GPU_MODES: readonly string[] = [...PRECISIONS.filter((p) => p !== 'auto'), 'auto'];
+/** the modes a document can force, then `auto` */
+const FORCED_MODES: readonly string[] = PRECISIONS.filter((p) => p !== 'auto');
+const GPU_MODES: readonly string[] = [...FORCED_MODES, 'auto'];
 
 function log(line: string): void {
   console.log(line);
@@ -63,28 +65,19 @@ function gpuTable(cases: readonly BenchCase[], rows: readonly GpuRow[]): string[
         );
         continue;
       }
-      const orbit =
-        r.referenceMs === undefined ? '–' : `${ms(r.referenceMs)}${r.referenceFrom === 'node' ? '*' : ''}`;
       const notices = [...r.notices, ...(r.nanPixels ? [`${r.nanPixels} NaN pixels`] : [])]
         .map(note)
         .join(' ');
       lines.push(
         `| ${c.id} | ${row.mode} | ${r.used} | ${errorCells(r.error)} | ` +
           `${r.correctedRate === undefined ? '–' : pct(r.correctedRate)} | ` +
-          `${r.backwardMax === undefined ? '–' : r.backwardMax.toExponential(1)} | ${orbit} | ${ms(r.renderMs)} | ` +
+          `${r.backwardMax === undefined ? '–' : r.backwardMax.toExponential(1)} | ${ms(r.referenceMs)} | ${ms(r.renderMs)} | ` +
           `${ms(r.wallMs)} | ${ms(r.compileMs)} | ${notices} |`,
       );
     }
   }
   lines.push('');
   notes.forEach((text, k) => lines.push(`${k + 1}. ${text}`));
-  if (rows.some((r) => r.result?.referenceFrom === 'node')) {
-    lines.push('');
-    lines.push(
-      '\\* The render page does not report its orbit time; this is the same orbit (same request) timed in Node. ' +
-        'The render ms include the orbit either way.',
-    );
-  }
   return lines;
 }
 
@@ -136,6 +129,12 @@ function targetLines(cases: readonly BenchCase[], rows: readonly GpuRow[]): stri
   return lines;
 }
 
+/** The forced accurate modes the criteria judge: mode, its name when not measured, its name with a result. */
+const ACCURATE_MODES = [
+  ['perturbation', 'GPU perturbation', 'GPU perturbation'],
+  ['perturbation-f64', 'perturbation-f64', 'perturbation-f64 (double deltas, CPU workers)'],
+] as const;
+
 function criteriaLines(
   cases: readonly BenchCase[],
   gpu: readonly GpuRow[],
@@ -151,18 +150,13 @@ function criteriaLines(
       auto.push(`- ${c.id}: auto not measured (${a?.skipped ?? 'not run'})`);
     }
     const parts: string[] = [];
-    for (const r of gpu.filter((x) => x.case === c.id && x.mode === 'perturbation')) {
-      if (!r.result) parts.push(`GPU perturbation not measured (${r.skipped})`);
-      else {
-        const k = accurateCriterion(r.result.error);
-        parts.push(`GPU perturbation ${k.text}: ${verdict(k.pass)}`);
-      }
-    }
-    for (const r of gpu.filter((x) => x.case === c.id && x.mode === 'perturbation-f64')) {
-      if (!r.result) parts.push(`perturbation-f64 not measured (${r.skipped})`);
-      else {
-        const k = accurateCriterion(r.result.error);
-        parts.push(`perturbation-f64 (double deltas, CPU workers) ${k.text}: ${verdict(k.pass)}`);
+    for (const [mode, name, label] of ACCURATE_MODES) {
+      for (const r of gpu.filter((x) => x.case === c.id && x.mode === mode)) {
+        if (!r.result) parts.push(`${name} not measured (${r.skipped})`);
+        else {
+          const k = accurateCriterion(r.result.error);
+          parts.push(`${label} ${k.text}: ${verdict(k.pass)}`);
+        }
       }
     }
     accurate.push(`- ${c.id}: ${parts.join('; ')}`);
@@ -230,7 +224,7 @@ async function main(): Promise<void> {
   log('checking the own-reference method against MPFR …');
   const cross = cases.filter((c) => c.source === 'mpfr').map((c) => ({ id: c.id, ...crossCheck(c) }));
   const { auto, accurate } = criteriaLines(cases, gpu);
-  const gpuList = GPU_MODES.filter((m) => m !== 'auto');
+  const targets = targetLines(cases, gpu);
 
   const md: string[] = [
     '# Accuracy against run time',
@@ -250,7 +244,7 @@ async function main(): Promise<void> {
       : []),
     '',
     'Browser rows: the whole image rendered in headless Chromium (WebGL2) through the built',
-    `\`render.html\` (\`chaosRender.raw\`) with \`render.precision\` forced to each mode the app offers (${gpuList.map((m) => `\`${m}\``).join(', ')}),`,
+    `\`render.html\` (\`chaosRender.raw\`) with \`render.precision\` forced to each mode the app offers (${FORCED_MODES.map((m) => `\`${m}\``).join(', ')}),`,
     `then \`auto\`, on ${device}.`,
     '"used" is the mode the renderer reports. "render ms" is the renderer\'s own time (reference orbit,',
     'shader compile, draws, CPU correction), "wall ms" the whole call seen from the page. "corrected" is the share of',
@@ -263,7 +257,7 @@ async function main(): Promise<void> {
     '',
     '## Targets',
     '',
-    ...targetLines(cases, gpu),
+    ...targets,
     '',
     '## Criteria',
     '',
@@ -303,7 +297,7 @@ async function main(): Promise<void> {
       '',
       `Whole-image renders (headless ${device}); full tables in [accuracy.md](accuracy.md).`,
       '',
-      ...targetLines(cases, gpu),
+      ...targets,
       '',
       '`auto` (no flips, ≥ 95 % exact, ≥ 99 % within one):',
       '',

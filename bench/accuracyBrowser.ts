@@ -1,7 +1,7 @@
 import type { Page } from '@playwright/test';
-import { withRenderPage } from '../cli/app.ts';
+import { renderApiReady, withRenderPage } from '../cli/app.ts';
 import type { RenderRequestOptions } from '../src/export/renderApi.ts';
-import { caseDocument, caseOrbit } from '../tests/referenceCases.ts';
+import { caseDocument } from '../tests/referenceCases.ts';
 import type { BenchCase } from './accuracyCases.ts';
 import { compareCounts, type ErrorStats } from './accuracyCompare.ts';
 
@@ -27,9 +27,8 @@ export interface GpuRow {
     readonly correctedRate?: number;
     /** perturbation: the largest backward error of the frame's counts, in pixels */
     readonly backwardMax?: number;
-    /** reference orbit: from the render stats when the page reports it, else the same orbit timed in Node */
+    /** reference orbit time from the render stats (deep renders only) */
     readonly referenceMs?: number;
-    readonly referenceFrom?: 'page' | 'node';
     /** pixels of the whole image whose count is NaN (must be 0) */
     readonly nanPixels: number;
   };
@@ -90,6 +89,8 @@ function renderInPage(
       const r = await window.chaosRender!.raw(text, o);
       const wallMs = performance.now() - start;
       if (!r.ok) return { ok: false, error: r.error, wallMs, counts: [], nanPixels: 0 };
+      // decoded here, not by raw.ts's unpackCountClass in Node: only the samples leave the page, not ~2.4 MB
+      // of base64 a render
       const binary = atob(r.base64);
       const bytes = new Uint8Array(binary.length);
       for (let k = 0; k < binary.length; k++) bytes[k] = binary.charCodeAt(k);
@@ -160,13 +161,8 @@ class Session {
     await this.#page.close().catch(() => undefined);
     this.#page = await browser.newPage();
     await this.#page.goto(this.#url);
-    await this.#page.waitForFunction(() => window.chaosRender !== undefined, undefined, { timeout: 60_000 });
+    await renderApiReady(this.#page);
   }
-}
-
-/** The best of two runs: the first pays for the JIT, which a warm worker does not. */
-function nodeOrbitMs(c: BenchCase): number {
-  return Math.min(caseOrbit(c).orbitMs, caseOrbit(c).orbitMs);
 }
 
 /** The browser and the WebGL renderer that drew, for the report (timings mean little without them). */
@@ -199,7 +195,6 @@ export async function runGpu(
     for (const c of cases) {
       const pixels = c.samples.map((s) => s.j * c.width + s.i);
       const cappedUsed = new Set<string>();
-      let orbitMs: number | undefined;
       for (const mode of modes) {
         const label = `${c.id.padEnd(22)} ${`gpu ${mode}`.padEnd(21)}`;
         if (mode === 'auto' && cappedUsed.size > 0) {
@@ -235,17 +230,6 @@ export async function runGpu(
         }
         const info = outcome.info;
         const error = compareCounts(c.samples, (_s, k) => outcome.counts[k]!);
-        const deep = info.corrected !== undefined;
-        let referenceMs: number | undefined;
-        let referenceFrom: 'page' | 'node' | undefined;
-        if (info.referenceMs !== undefined) {
-          referenceMs = info.referenceMs;
-          referenceFrom = 'page';
-        } else if (deep) {
-          orbitMs ??= nodeOrbitMs(c);
-          referenceMs = orbitMs;
-          referenceFrom = 'node';
-        }
         rows.push({
           case: c.id,
           mode,
@@ -256,9 +240,9 @@ export async function runGpu(
             renderMs: info.renderMs,
             compileMs: info.compileMs,
             wallMs: outcome.wallMs,
-            ...(deep ? { correctedRate: info.corrected! / (c.width * c.height) } : {}),
+            ...(info.corrected === undefined ? {} : { correctedRate: info.corrected / (c.width * c.height) }),
             ...(info.backwardMax === undefined ? {} : { backwardMax: info.backwardMax }),
-            ...(referenceMs === undefined ? {} : { referenceMs, referenceFrom }),
+            ...(info.referenceMs === undefined ? {} : { referenceMs: info.referenceMs }),
             nanPixels: outcome.nanPixels,
           },
         });

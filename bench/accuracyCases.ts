@@ -4,13 +4,14 @@ import { pixelOffset } from '../src/precision/deepView.ts';
 import { perturbPixel } from '../src/precision/perturb.ts';
 import {
   caseOrbit,
+  referenceCase,
   referenceCases,
   type ReferenceCase,
   type ReferenceSample,
 } from '../tests/referenceCases.ts';
 
 /**
- * The views of the accuracy benchmark: every case of `shared/reference/escape-cases.json` with its MPFR
+ * The views of the accuracy benchmark: every case of `shared/reference/escape-reference.json` with its MPFR
  * samples, plus the issue's two target views, whose samples we compute ourselves with the accurate CPU mode
  * (perturbation with double deltas) and cache in `bench/accuracy-reference.json`.
  */
@@ -29,14 +30,10 @@ export interface BenchCase extends ReferenceCase {
   readonly target?: Target;
 }
 
-const SHARED = resolve(import.meta.dirname, '../../shared/reference/escape-cases.json');
 const CACHE = resolve(import.meta.dirname, 'accuracy-reference.json');
 
-/** The seahorse-valley point of the issue's targets. */
-const SEAHORSE: [string, string] = [
-  '-0.743643887037158704752191506114774',
-  '0.131825904205311970493132056385139',
-];
+/** The seahorse-valley point of the issue's targets: the center of the shared view `pub-seahorse-1e-14`. */
+const SEAHORSE = referenceCase('pub-seahorse-1e-14').center;
 
 type View = Omit<ReferenceCase, 'samples'>;
 
@@ -166,15 +163,9 @@ export function ownCases(log: (line: string) => void = () => undefined): BenchCa
   return out;
 }
 
-/** The shared views in `escape-cases.json` order, with the MPFR samples of `escape-reference.json`. */
+/** The shared views in file order, with their MPFR samples. */
 export function sharedCases(): BenchCase[] {
-  const views = JSON.parse(readFileSync(SHARED, 'utf8')) as View[];
-  const references = referenceCases();
-  return views.map((view) => {
-    const ref = references.find((r) => r.id === view.id);
-    if (!ref) throw new Error(`case ${view.id} of ${SHARED} has no samples in escape-reference.json`);
-    return { ...view, samples: ref.samples, source: 'mpfr' };
-  });
+  return referenceCases().map((c) => ({ ...c, source: 'mpfr' as const }));
 }
 
 /**

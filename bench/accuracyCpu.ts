@@ -1,9 +1,7 @@
-import { julia, juliaSchema } from '../src/fractals/escape/julia.ts';
 import { mandelbrot, mandelbrotSchema } from '../src/fractals/escape/mandelbrot.ts';
 import { pixelOffset } from '../src/precision/deepView.ts';
 import { perturbPixel } from '../src/precision/perturb.ts';
-import { pixelToPoint } from '../src/scene/pixelContract.ts';
-import { caseOrbit } from '../tests/referenceCases.ts';
+import { caseOrbit, caseReference } from '../tests/referenceCases.ts';
 import type { BenchCase } from './accuracyCases.ts';
 import { compareCounts, type ErrorStats } from './accuracyCompare.ts';
 
@@ -36,37 +34,14 @@ export function directMandelbrot(maxiter: number): (cx: number, cy: number) => n
   return (cx, cy) => at(cx, cy).count;
 }
 
-/** Direct double-precision counts of a view's pixels: the fractal's CPU reference at the pixel contract's points. */
-function directCounts(c: BenchCase): (i: number, j: number) => number {
-  const at =
-    c.fractal === 'julia'
-      ? julia.reference(
-          juliaSchema.parse({
-            type: 'julia',
-            c: [Number(c.c![0]), Number(c.c![1])],
-            iterations: c.maxiter,
-            bailout: c.bailout,
-          }),
-          NO_NEEDS,
-        )
-      : mandelbrot.reference(
-          mandelbrotSchema.parse({ type: 'mandelbrot', iterations: c.maxiter, bailout: c.bailout }),
-          NO_NEEDS,
-        );
-  const center = [Number(c.center[0]), Number(c.center[1])] as const;
-  return (i, j) =>
-    at(...pixelToPoint(i, j, c.width, c.height, center, Number(c.scale), c.rotation ?? 0)).count;
-}
-
 export function runCpu(c: BenchCase, mode: CpuMode): CpuRow {
   const start = performance.now();
   if (mode === 'f64') {
-    const count = directCounts(c);
+    const count = caseReference(c);
     const error = compareCounts(c.samples, (s) => count(s.i, s.j));
     return { case: c.id, mode, error, ms: performance.now() - start };
   }
-  const { view, geometry: g, orbit, params } = caseOrbit(c);
-  const referenceMs = performance.now() - start;
+  const { view, geometry: g, orbit, orbitMs: referenceMs, params } = caseOrbit(c);
   const error = compareCounts(
     c.samples,
     (s) => perturbPixel(orbit, params, pixelOffset(view, g, s.i, s.j), 'f64').count,

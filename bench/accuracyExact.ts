@@ -1,14 +1,13 @@
 import { decimalToFloatExp } from '../src/precision/bigFixed.ts';
 import { offsetOf, perturbPixel, type PixelOffset, type PixelResult } from '../src/precision/perturb.ts';
-import { referenceOrbit } from '../src/precision/referenceOrbit.ts';
+import { referenceOrbit, type ReferenceOrbit } from '../src/precision/referenceOrbit.ts';
 import { directMandelbrot } from './accuracyCpu.ts';
 
 /**
  * "Exact counts of our own" (CPU, Node): OEIS A097486 at c = −0.75 + 10^−k i, the cusp c = 1/4 + 1e-12, and
- * the Misiurewicz self-similarity at c = i, each perturbed from a nearby exact reference orbit, with float32
- * deltas (the GPU algorithm, mirrored) and double deltas.
+ * the Misiurewicz self-similarity at c = i, one point each, perturbed from a nearby exact reference orbit
+ * with float32 deltas (the GPU algorithm, mirrored) and double deltas.
  */
-/** Exact counts of our own: one point each, perturbed from a nearby exact reference. */
 export function exactChecks(): string[] {
   const lines: string[] = [];
   const mandel = (maxiter: number) => ({ fractal: 'mandelbrot' as const, power: 2, maxiter, bailout: 2 });
@@ -20,7 +19,7 @@ export function exactChecks(): string[] {
     const d = decimalToFloatExp(text);
     return offsetOf(d.mant, 0, d.exp);
   };
-  const direct = directMandelbrot(3_200_000);
+  const doubleCount = directMandelbrot(3_200_000);
   // exact reference orbits of Mandelbrot (bailout 2) at decimal centers
   const orbitAt = (center: readonly [string, string], maxiter: number, bits: number) =>
     referenceOrbit({ fractal: 'mandelbrot', power: 2, center, maxiter, bailout: 2, bits });
@@ -34,29 +33,25 @@ export function exactChecks(): string[] {
   const t0 = performance.now();
   const ref = orbitAt(['-0.75', '0'], 3_200_000, 96);
   const refMs = performance.now() - t0;
-  A097486.forEach((exact, k) => {
+  // one table row: the exact count, the direct double one, and `at` perturbed from `orbit` with float32 and
+  // with double deltas, each timed
+  const row = (check: string, exact: number, direct: number, orbit: ReferenceOrbit, at: PixelOffset) => {
     const a = performance.now();
-    const p32 = shown(perturbPixel(ref, mandel(3_200_000), im(`1e-${k}`), 'f32'));
+    const p32 = shown(perturbPixel(orbit, mandel(3_200_000), at, 'f32'));
     const b = performance.now();
-    const p64 = shown(perturbPixel(ref, mandel(3_200_000), im(`1e-${k}`), 'f64'));
+    const p64 = shown(perturbPixel(orbit, mandel(3_200_000), at, 'f64'));
     const e = performance.now();
     lines.push(
-      `| A097486 −0.75 + 1e-${k} i | ${exact} | ${direct(-0.75, 10 ** -k)} | ${p32} | ${p64} | ${(b - a).toFixed(0)} / ${(e - b).toFixed(0)} ms |`,
+      `| ${check} | ${exact} | ${direct} | ${p32} | ${p64} | ${(b - a).toFixed(0)} / ${(e - b).toFixed(0)} ms |`,
     );
-  });
+  };
+  A097486.forEach((exact, k) =>
+    row(`A097486 −0.75 + 1e-${k} i`, exact, doubleCount(-0.75, 10 ** -k), ref, im(`1e-${k}`)),
+  );
   const t1 = performance.now();
   const cusp = orbitAt(['0.25', '0'], 3_200_000, 96);
   const cuspMs = performance.now() - t1;
-  {
-    const a = performance.now();
-    const p32 = shown(perturbPixel(cusp, mandel(3_200_000), re('1e-12'), 'f32'));
-    const b = performance.now();
-    const p64 = shown(perturbPixel(cusp, mandel(3_200_000), re('1e-12'), 'f64'));
-    const e = performance.now();
-    lines.push(
-      `| c = 1/4 + 1e-12 | 3141591 | ${direct(0.25 + 1e-12, 0)} | ${p32} | ${p64} | ${(b - a).toFixed(0)} / ${(e - b).toFixed(0)} ms |`,
-    );
-  }
+  row('c = 1/4 + 1e-12', 3141591, doubleCount(0.25 + 1e-12, 0), cusp, re('1e-12'));
   lines.push('');
   lines.push(
     `Reference orbits (BigInt, 96 bits, 3.2e6 iterations): −0.75 in ${refMs.toFixed(0)} ms, 1/4 in ${cuspMs.toFixed(0)} ms.`,

@@ -7,6 +7,7 @@ import { chromium } from '@playwright/test';
 import { createServer } from 'vite';
 import { chromiumLaunchOptions } from '../e2e/browser.ts';
 import { writeSection } from './results.ts';
+import { median } from './stats.ts';
 
 type CanvasModule = typeof import('../src/renderers/canvas2d/index.ts');
 type SceneModule = typeof import('../src/scene/sceneSpec.ts');
@@ -127,7 +128,6 @@ async function main(): Promise<void> {
       results.push(timing);
       console.log(c.name, JSON.stringify(timing));
     }
-    const median = (v: number[]) => [...v].sort((a, b) => a - b)[Math.floor(v.length / 2)]!;
     const rows = cases.map((c, i) => {
       const t = results[i]!;
       const total = median(t.pixels);

@@ -8,11 +8,13 @@ import { rmSync } from 'node:fs';
 import { loadavg } from 'node:os';
 import { pathToFileURL } from 'node:url';
 import { chromium } from '@playwright/test';
-import { build, preview } from 'vite';
+import { build } from 'vite';
+import { serveApp } from '../cli/app.ts';
 import { chromiumLaunchOptions } from '../e2e/browser.ts';
+import { median } from './stats.ts';
 
 /** The app's marks in the order they normally fall (`chaos:` prefix left off). */
-export const FIRST_FRAME_MARKS = [
+const FIRST_FRAME_MARKS = [
   'app-start',
   'document-open',
   'context-ready',
@@ -23,7 +25,7 @@ export const FIRST_FRAME_MARKS = [
   'panels-mounted',
 ] as const;
 
-export type FirstFrameMark = (typeof FIRST_FRAME_MARKS)[number];
+type FirstFrameMark = (typeof FIRST_FRAME_MARKS)[number];
 
 export interface FirstFrameLoad {
   /** ms from navigation start to each mark the load set */
@@ -40,23 +42,13 @@ export interface FirstFrameResult {
   readonly loadAverage: readonly [number, number];
 }
 
-export function median(values: readonly number[]): number {
-  const sorted = [...values].sort((a, b) => a - b);
-  const mid = sorted.length >> 1;
-  return sorted.length % 2 ? sorted[mid]! : (sorted[mid - 1]! + sorted[mid]!) / 2;
-}
-
 /** Builds the app into its own folder, serves it and loads it `loads` times. */
 export async function measureFirstFrame(loads = 7): Promise<FirstFrameResult> {
   const before = loadavg()[0]!;
   const outDir = 'dist-bench';
   await build({ logLevel: 'error', build: { outDir } });
-  const server = await preview({
-    preview: { host: '127.0.0.1', port: 5198, strictPort: false },
-    build: { outDir },
-    logLevel: 'error',
-  });
-  const url = server.resolvedUrls!.local[0]!;
+  const server = await serveApp(outDir);
+  const url = server.url;
   const browser = await chromium.launch(chromiumLaunchOptions());
   const out: FirstFrameLoad[] = [];
   try {
@@ -103,7 +95,7 @@ export async function measureFirstFrame(loads = 7): Promise<FirstFrameResult> {
     }
   } finally {
     await browser.close();
-    server.httpServer.close();
+    await server.close();
     rmSync(outDir, { recursive: true, force: true });
   }
   return { loads: out, loadAverage: [before, loadavg()[0]!] };

@@ -3,6 +3,7 @@ import { colorings, fractals } from '../src/plugins/registry.ts';
 import { GLRenderer } from '../src/renderers/webgl2/glRenderer.ts';
 import { keyframeScene } from '../src/scene/sceneSpec.ts';
 import { MinimalMandelbrot } from './minimalMandelbrot.ts';
+import { median } from './stats.ts';
 
 /** Runs in the benchmark page; `bench.ts` reads the results from `window.benchResults`. */
 export interface ViewCase {
@@ -12,11 +13,6 @@ export interface ViewCase {
   readonly width: number;
   readonly height: number;
   readonly iterations: number;
-}
-
-function median(values: number[]): number {
-  const sorted = [...values].sort((a, b) => a - b);
-  return sorted[Math.floor(sorted.length / 2)]!;
 }
 
 function sceneOf(view: ViewCase) {

@@ -6,14 +6,16 @@
  * checks that the engines give the same orbit. Writes `bench/orbit.md`.
  */
 import { readdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { cpus, loadavg } from 'node:os';
 import { gzipSync } from 'node:zlib';
 import { resolve } from 'node:path';
 import type { GMPFunctions } from 'gmp-wasm';
 import type { InlineConfig } from 'vite';
 import { pixelGeometry } from '../src/precision/deepView.ts';
 import type { OrbitRequest } from '../src/precision/referenceOrbit.ts';
-import { referenceCases } from '../tests/referenceCases.ts';
+import { referenceCase } from '../tests/referenceCases.ts';
 import { withDevPage } from './devPage.ts';
+import { loadGmpTimed } from './orbitGmp.ts';
 import type { LoadResult } from './orbitPage.ts';
 import {
   agreement,
@@ -44,13 +46,10 @@ interface Point {
   readonly request: OrbitRequest;
 }
 
-const cases = referenceCases();
-
 function points(): Point[] {
   const out: Point[] = [];
   for (const { name, caseId } of CENTERS) {
-    const c = cases.find((k) => k.id === caseId);
-    if (!c) throw new Error(`missing reference case ${caseId}`);
+    const c = referenceCase(caseId);
     for (const view of VIEWS) {
       // the bits the app would ask for at this view: 640×360 pixels
       const { bits } = pixelGeometry({ center: c.center, scale: view, rotation: 0, width: 640, height: 360 });
@@ -101,7 +100,7 @@ function warmupTasks(): OrbitTask[] {
   const request: OrbitRequest = {
     fractal: 'mandelbrot',
     power: 2,
-    center: ['-0.743643887037158704752191506114774', '0.131825904205311970493132056385139'],
+    center: referenceCase(CENTERS[0].caseId).center,
     maxiter: 3000,
     bailout: 2,
     bits: 500,
@@ -197,6 +196,42 @@ function gmpBundleKb(): { raw: number; gzip: number } {
   return { raw: Math.round(bytes.length / 1024), gzip: Math.round(gzipSync(bytes).length / 1024) };
 }
 
+/** The installed gmp-wasm's version. */
+function gmpVersion(): string {
+  const path = resolve(import.meta.dirname, '../node_modules/gmp-wasm/package.json');
+  return (JSON.parse(readFileSync(path, 'utf8')) as { version: string }).version;
+}
+
+/**
+ * What the measured m41 orbits show: the center lies just outside the set, so the orbit escapes after the same
+ * number of iterations at every maxiter (a shallow view's bits round the center to a different point).
+ */
+function m41Note(ps: readonly Point[], res: readonly Timing[]): string {
+  const rows = ps
+    .map((p, i) => ({ p, length: res[i * ENGINES.length + ENGINES.indexOf('bigint')]!.length }))
+    .filter(({ p }) => p.center === 'm41');
+  if (rows.some(({ p, length }) => length > p.maxiter)) {
+    return 'The m41 center did not escape at every precision in this run: its rows time the whole orbit.';
+  }
+  // escape length → the bits it was seen at, deepest precision first
+  const byLength = new Map<number, number[]>();
+  for (const { p, length } of [...rows].sort((a, b) => b.p.bits - a.p.bits)) {
+    const bits = byLength.get(length) ?? [];
+    if (!bits.includes(p.bits)) bits.push(p.bits);
+    byLength.set(length, bits);
+  }
+  const [[length, bits], ...others] = [...byLength] as [[number, number[]], ...[number, number[]][]];
+  const range = (b: number[]) => (b.length === 1 ? `${b[0]}` : `${Math.min(...b)}–${Math.max(...b)}`);
+  const elsewhere = others.length
+    ? ` (after ${others.map(([l, b]) => `${l - 1} at ${range(b)} bits`).join(', ')}, a different point)`
+    : '';
+  return (
+    'The m41 center lies just outside the set: its orbit escapes after ' +
+    `${length - 1} iterations at ${range(bits)} bits${elsewhere}, so its rows time ${length} points whatever` +
+    ' maxiter is; the app reaches deeper iterations there by rebasing, not by a longer orbit.'
+  );
+}
+
 const fmt = (ms: number) => (ms < 1 ? ms.toFixed(2) : ms < 10 ? ms.toFixed(1) : ms.toFixed(0));
 const ratio = (a: number, b: number) => `${(a / b).toFixed(2)}×`;
 
@@ -204,13 +239,10 @@ async function main() {
   const ps = points();
   const all = tasks(ps);
 
+  const loadBefore = loadavg()[0]!;
+
   // Node: gmp-wasm load (module import, wasm instantiate) once, cold
-  const t0 = performance.now();
-  const { init } = await import('gmp-wasm');
-  const t1 = performance.now();
-  const gmp = (await init()).binding;
-  const t2 = performance.now();
-  const nodeLoad: LoadResult = { importMs: t1 - t0, initMs: t2 - t1 };
+  const { binding: gmp, ...nodeLoad } = await loadGmpTimed();
 
   for (const t of warmupTasks()) runTask(gmp, t);
   console.log(`Node: ${ROUNDS} rounds of ${all.length} orbits…`);
@@ -234,6 +266,7 @@ async function main() {
   console.log('Chromium: module Worker…');
   const browser = await browserRun(warmupTasks(), rounds(all));
   const chrome = fastest(browser.results, all.length);
+  const loadAfter = loadavg()[0]!;
 
   const size = gmpBundleKb();
   const at = (res: Timing[], i: number, e: Engine) => res[i * ENGINES.length + ENGINES.indexOf(e)]!;
@@ -246,17 +279,16 @@ async function main() {
     'Generated by `npm run bench:orbit` (`bench/orbit.ts`). Mandelbrot reference orbits (power 2, bailout 2) at',
     'the centers of `pub-seahorse-1e-14` and `pub-m41-1e-50`, with the fixed-point bits the app asks for at a',
     '640×360 view of each height (`pixelGeometry`). Engines: `bigint` = `referenceOrbit` (native BigInt fixed',
-    'point, what the app runs); `mpz` = gmp-wasm 1.3.2 GMP integers in the same fixed point (the identical orbit);',
-    '`mpfr` = gmp-wasm MPFR floats with bits + 2 significant bits. Each time covers the whole orbit, conversion',
-    `to the extended-exponent arrays included, and is the fastest of ${ROUNDS} interleaved rounds.`,
+    `point, what the app runs); \`mpz\` = gmp-wasm ${gmpVersion()} GMP integers in the same fixed point (the`,
+    'identical orbit); `mpfr` = gmp-wasm MPFR floats with bits + 2 significant bits. Each time covers the whole',
+    `orbit, conversion to the extended-exponent arrays included, and is the fastest of ${ROUNDS} interleaved rounds.`,
     '',
-    'This machine is shared (2 cores, often at a load of 8), so wall-clock times swing by 2× between runs. The',
+    `This machine is shared (${cpus().length} cores, 1-minute load average ${loadBefore.toFixed(1)} at the start of`,
+    `this run, ${loadAfter.toFixed(1)} at the end), so wall-clock times swing by 2× between runs. The`,
     'tables therefore give CPU time: process.cpuUsage in Node; in Chromium, the CPU ticks of its process tree',
     'around each orbit run in the Worker (10 ms resolution). "cpu speedup" = BigInt CPU time / fastest gmp-wasm',
     'CPU time, "wall speedup" the same in wall time; both shown where BigInt takes ≥ 5 ms (Node) or ≥ 100 ms',
-    '(Chromium). The m41 center lies just outside the set: its orbit escapes after 407 iterations at every',
-    'precision that resolves its 400 digits (after 309 at 119 bits, a different point), so its rows time 408',
-    'points whatever maxiter is; the app reaches deeper iterations there by rebasing, not by a longer orbit.',
+    `(Chromium). ${m41Note(ps, node)}`,
   );
   lines.push('');
   lines.push('## gmp-wasm load and instantiate (wall time)');

@@ -1,5 +1,7 @@
 /// <reference lib="webworker" />
 import type { GMPFunctions } from 'gmp-wasm';
+import { loadGmpTimed } from './orbitGmp.ts';
+import type { LoadResult } from './orbitPage.ts';
 import { runTask, type OrbitTask } from './orbitTask.ts';
 
 /**
@@ -15,12 +17,9 @@ scope.onmessage = async (event: MessageEvent<BenchMessage>) => {
   const message = event.data;
   try {
     if (message.kind === 'load') {
-      const start = performance.now();
-      const { init } = await import('gmp-wasm');
-      const imported = performance.now();
-      gmp = (await init()).binding;
-      const done = performance.now();
-      scope.postMessage({ importMs: imported - start, initMs: done - imported });
+      const { binding, importMs, initMs } = await loadGmpTimed();
+      gmp = binding;
+      scope.postMessage({ importMs, initMs } satisfies LoadResult);
     } else scope.postMessage(runTask(gmp, message.task));
   } catch (error) {
     scope.postMessage({ error: error instanceof Error ? error.message : String(error) });

@@ -20,10 +20,25 @@ export type GmpArithmetic = 'mpz' | 'mpfr';
 /** MPFR_RNDN (round to nearest) is 0 in mpfr.h; a type-only import keeps gmp-wasm out of this module's load. */
 const RNDN: mpfr_rnd_t = 0;
 
-/** Loads and instantiates gmp-wasm (the wasm ships inside the module: nothing else is fetched). */
-export async function loadGmp(): Promise<GMPFunctions> {
+/** gmp-wasm loaded, with the wall time of the module import and of the wasm compile + instantiate. */
+export interface LoadedGmp {
+  readonly binding: GMPFunctions;
+  readonly importMs: number;
+  readonly initMs: number;
+}
+
+/** Loads and instantiates gmp-wasm (the wasm ships inside the module: nothing else is fetched), timed. */
+export async function loadGmpTimed(): Promise<LoadedGmp> {
+  const start = performance.now();
   const { init } = await import('gmp-wasm');
-  return (await init()).binding;
+  const imported = performance.now();
+  const binding = (await init()).binding;
+  return { binding, importMs: imported - start, initMs: performance.now() - imported };
+}
+
+/** Loads and instantiates gmp-wasm. */
+export async function loadGmp(): Promise<GMPFunctions> {
+  return (await loadGmpTimed()).binding;
 }
 
 /** Extended-exponent point from two `x = d · 2^ex` pairs (d in [0.5, 1), d = 0 for an exact zero). */
@@ -57,6 +72,50 @@ function finish(a: ReturnType<typeof newArrays>, length: number): OrbitArrays {
   return { length, mx: a.mx.subarray(0, length), my: a.my.subarray(0, length), e: a.e.subarray(0, length) };
 }
 
+/** One engine's variables and operations, for `gmpOrbit`. */
+interface OrbitEngine {
+  /** the variables holding Z = x + iy */
+  readonly x: number;
+  readonly y: number;
+  /** sets Z_0 and c */
+  init(): void;
+  /** d of `p = d · 2^k` (d in [0.5, 1), 0 for zero), leaving k + `exponentBias` at expPtr */
+  read(expPtr: number, p: number): number;
+  readonly exponentBias: number;
+  /** Z ← Z^power + c */
+  step(): void;
+  /** frees the variables */
+  clear(): void;
+}
+
+/** The orbit loop both engines share: store Z_n, stop past the bailout or at maxiter, step. */
+function gmpOrbit(g: GMPFunctions, engine: OrbitEngine, maxiter: number, bailout: number): OrbitArrays {
+  const { x, y, exponentBias } = engine;
+  const expPtr = g.malloc(4);
+  try {
+    engine.init();
+    const a = newArrays(maxiter);
+    const limit = bailout * bailout;
+    let n = 0;
+    for (;;) {
+      const dx = engine.read(expPtr, x);
+      const ex = g.memView.getInt32(expPtr, true) - exponentBias;
+      const dy = engine.read(expPtr, y);
+      const ey = g.memView.getInt32(expPtr, true) - exponentBias;
+      storePair(a, n, dx, ex, dy, ey);
+      const fx = dx * 2 ** ex;
+      const fy = dy * 2 ** ey;
+      if (fx * fx + fy * fy > limit || n === maxiter) break;
+      engine.step();
+      n++;
+    }
+    return finish(a, n + 1);
+  } finally {
+    g.free(expPtr);
+    engine.clear();
+  }
+}
+
 /** The fixed-point orbit of `referenceOrbit` on GMP integers (start and c as exact fixed-point values). */
 function mpzOrbit(
   g: GMPFunctions,
@@ -82,60 +141,57 @@ function mpzOrbit(
     number,
     number,
   ];
-  const expPtr = g.malloc(4);
-  try {
-    g.mpz_set_string(x, start[0].toString(16), 16);
-    g.mpz_set_string(y, start[1].toString(16), 16);
-    g.mpz_set_string(cx, c[0].toString(16), 16);
-    g.mpz_set_string(cy, c[1].toString(16), 16);
-    const a = newArrays(maxiter);
-    const limit = bailout * bailout;
-    let n = 0;
-    for (;;) {
+  return gmpOrbit(
+    g,
+    {
+      x,
+      y,
+      init() {
+        g.mpz_set_string(x, start[0].toString(16), 16);
+        g.mpz_set_string(y, start[1].toString(16), 16);
+        g.mpz_set_string(cx, c[0].toString(16), 16);
+        g.mpz_set_string(cy, c[1].toString(16), 16);
+      },
       // mpz_get_d_2exp: |x| = d · 2^bitlength, so the exponents are the BigInt store's bit lengths
-      const dx = g.mpz_get_d_2exp(expPtr, x);
-      const ex = g.memView.getInt32(expPtr, true) - F;
-      const dy = g.mpz_get_d_2exp(expPtr, y);
-      const ey = g.memView.getInt32(expPtr, true) - F;
-      storePair(a, n, dx, ex, dy, ey);
-      const fx = dx * 2 ** ex;
-      const fy = dy * 2 ** ey;
-      if (fx * fx + fy * fy > limit || n === maxiter) break;
-      if (power === 2) {
-        // the BigInt loop's operations one for one (mpz_mul of an operand by itself squares)
-        g.mpz_mul(t1, x, x);
-        g.mpz_mul(rx, y, y);
-        g.mpz_mul(t2, x, y);
-        g.mpz_sub(t1, t1, rx);
-        g.mpz_fdiv_q_2exp(t1, t1, F);
-        g.mpz_add(x, t1, cx);
-        g.mpz_fdiv_q_2exp(t2, t2, F - 1);
-        g.mpz_add(y, t2, cy);
-      } else {
-        g.mpz_set(rx, x);
-        g.mpz_set(ry, y);
-        for (let k = 1; k < power; k++) {
-          g.mpz_mul(t1, rx, x);
-          g.mpz_mul(t2, ry, y);
-          g.mpz_sub(t1, t1, t2);
-          g.mpz_mul(t2, rx, y);
-          g.mpz_addmul(t2, ry, x);
-          g.mpz_fdiv_q_2exp(rx, t1, F);
-          g.mpz_fdiv_q_2exp(ry, t2, F);
+      read: (expPtr, p) => g.mpz_get_d_2exp(expPtr, p),
+      exponentBias: F,
+      step() {
+        if (power === 2) {
+          // the BigInt loop's operations one for one (mpz_mul of an operand by itself squares)
+          g.mpz_mul(t1, x, x);
+          g.mpz_mul(rx, y, y);
+          g.mpz_mul(t2, x, y);
+          g.mpz_sub(t1, t1, rx);
+          g.mpz_fdiv_q_2exp(t1, t1, F);
+          g.mpz_add(x, t1, cx);
+          g.mpz_fdiv_q_2exp(t2, t2, F - 1);
+          g.mpz_add(y, t2, cy);
+        } else {
+          g.mpz_set(rx, x);
+          g.mpz_set(ry, y);
+          for (let k = 1; k < power; k++) {
+            g.mpz_mul(t1, rx, x);
+            g.mpz_mul(t2, ry, y);
+            g.mpz_sub(t1, t1, t2);
+            g.mpz_mul(t2, rx, y);
+            g.mpz_addmul(t2, ry, x);
+            g.mpz_fdiv_q_2exp(rx, t1, F);
+            g.mpz_fdiv_q_2exp(ry, t2, F);
+          }
+          g.mpz_add(x, rx, cx);
+          g.mpz_add(y, ry, cy);
         }
-        g.mpz_add(x, rx, cx);
-        g.mpz_add(y, ry, cy);
-      }
-      n++;
-    }
-    return finish(a, n + 1);
-  } finally {
-    g.free(expPtr);
-    for (const p of vars) {
-      g.mpz_clear(p);
-      g.mpz_t_free(p);
-    }
-  }
+      },
+      clear() {
+        for (const p of vars) {
+          g.mpz_clear(p);
+          g.mpz_t_free(p);
+        }
+      },
+    },
+    maxiter,
+    bailout,
+  );
 }
 
 /** The orbit on MPFR floats of `prec` bits; start and c are decimal strings or doubles, rounded once. */
@@ -166,54 +222,51 @@ function mpfrOrbit(
   ];
   const set = (p: number, v: string | number) =>
     typeof v === 'string' ? g.mpfr_set_string(p, v, 10, RNDN) : g.mpfr_set_d(p, v, RNDN);
-  const expPtr = g.malloc(4);
-  try {
-    set(x, start[0]);
-    set(y, start[1]);
-    set(cx, c[0]);
-    set(cy, c[1]);
-    const a = newArrays(maxiter);
-    const limit = bailout * bailout;
-    let n = 0;
-    for (;;) {
-      const dx = g.mpfr_get_d_2exp(expPtr, x, RNDN);
-      const ex = g.memView.getInt32(expPtr, true);
-      const dy = g.mpfr_get_d_2exp(expPtr, y, RNDN);
-      const ey = g.memView.getInt32(expPtr, true);
-      storePair(a, n, dx, ex, dy, ey);
-      const fx = dx * 2 ** ex;
-      const fy = dy * 2 ** ey;
-      if (fx * fx + fy * fy > limit || n === maxiter) break;
-      if (power === 2) {
-        g.mpfr_sqr(t1, x, RNDN);
-        g.mpfr_sqr(t2, y, RNDN);
-        g.mpfr_mul(tx, x, y, RNDN);
-        g.mpfr_sub(t1, t1, t2, RNDN);
-        g.mpfr_add(x, t1, cx, RNDN);
-        g.mpfr_mul_2ui(tx, tx, 1, RNDN);
-        g.mpfr_add(y, tx, cy, RNDN);
-      } else {
-        g.mpfr_set(rx, x, RNDN);
-        g.mpfr_set(ry, y, RNDN);
-        for (let k = 1; k < power; k++) {
-          // fmms/fmma round once: rx·x − ry·y and rx·y + ry·x
-          g.mpfr_fmms(tx, rx, x, ry, y, RNDN);
-          g.mpfr_fmma(ry, rx, y, ry, x, RNDN);
-          g.mpfr_set(rx, tx, RNDN);
+  return gmpOrbit(
+    g,
+    {
+      x,
+      y,
+      init() {
+        set(x, start[0]);
+        set(y, start[1]);
+        set(cx, c[0]);
+        set(cy, c[1]);
+      },
+      read: (expPtr, p) => g.mpfr_get_d_2exp(expPtr, p, RNDN),
+      exponentBias: 0,
+      step() {
+        if (power === 2) {
+          g.mpfr_sqr(t1, x, RNDN);
+          g.mpfr_sqr(t2, y, RNDN);
+          g.mpfr_mul(tx, x, y, RNDN);
+          g.mpfr_sub(t1, t1, t2, RNDN);
+          g.mpfr_add(x, t1, cx, RNDN);
+          g.mpfr_mul_2ui(tx, tx, 1, RNDN);
+          g.mpfr_add(y, tx, cy, RNDN);
+        } else {
+          g.mpfr_set(rx, x, RNDN);
+          g.mpfr_set(ry, y, RNDN);
+          for (let k = 1; k < power; k++) {
+            // fmms/fmma round once: rx·x − ry·y and rx·y + ry·x
+            g.mpfr_fmms(tx, rx, x, ry, y, RNDN);
+            g.mpfr_fmma(ry, rx, y, ry, x, RNDN);
+            g.mpfr_set(rx, tx, RNDN);
+          }
+          g.mpfr_add(x, rx, cx, RNDN);
+          g.mpfr_add(y, ry, cy, RNDN);
         }
-        g.mpfr_add(x, rx, cx, RNDN);
-        g.mpfr_add(y, ry, cy, RNDN);
-      }
-      n++;
-    }
-    return finish(a, n + 1);
-  } finally {
-    g.free(expPtr);
-    for (const p of vars) {
-      g.mpfr_clear(p);
-      g.mpfr_t_free(p);
-    }
-  }
+      },
+      clear() {
+        for (const p of vars) {
+          g.mpfr_clear(p);
+          g.mpfr_t_free(p);
+        }
+      },
+    },
+    maxiter,
+    bailout,
+  );
 }
 
 export function gmpReferenceOrbit(

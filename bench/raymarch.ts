@@ -13,6 +13,7 @@ import { build, preview } from 'vite';
 import { chromiumLaunchOptions } from '../e2e/browser.ts';
 import type { ChaosRenderApi } from '../src/export/renderApi.ts';
 import { writeSection } from './results.ts';
+import { median } from './stats.ts';
 
 declare global {
   interface Window {
@@ -50,8 +51,6 @@ const document = {
     },
   ],
 };
-
-const median = (xs: number[]): number => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)]!;
 
 async function app(): Promise<{ renderMs: number[]; renderer: string }> {
   const outDir = 'dist-bench-raymarch';

@@ -6,7 +6,7 @@
 import { join } from 'node:path';
 import { chromium } from '@playwright/test';
 import { chromiumLaunchOptions } from '../e2e/browser.ts';
-import { ensureBuilt, ROOT, serveApp } from '../cli/app.ts';
+import { ensureBuilt, renderApiReady, ROOT, serveApp } from '../cli/app.ts';
 import type { VideoResult } from '../src/export/video/videoRequest.ts';
 import { writeSection } from './results.ts';
 
@@ -38,7 +38,7 @@ async function main(): Promise<void> {
   try {
     const page = await browser.newPage();
     await page.goto(`${app.url}/render.html`);
-    await page.waitForFunction(() => window.chaosRender !== undefined, undefined, { timeout: 60_000 });
+    await renderApiReady(page);
     for (const encoder of ['webcodecs', 'ffmpeg'] as const) {
       const result = await page.evaluate(
         ([d, e]) => window.chaosRender!.video(d, { encoder: e, separateStages: true }),

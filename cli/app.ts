@@ -77,6 +77,11 @@ export class RenderPageError extends Error {
   override name = 'RenderPageError';
 }
 
+/** Waits until `render.html` in `page` has set up `window.chaosRender`. */
+export async function renderApiReady(page: Page): Promise<void> {
+  await page.waitForFunction(() => window.chaosRender !== undefined, undefined, { timeout: 60_000 });
+}
+
 /**
  * Builds the app if needed, serves it, opens `render.html` in headless Chromium and runs `task` on the page;
  * everything is closed afterwards, whatever happens.
@@ -97,7 +102,7 @@ export async function withRenderPage<T>(task: (page: Page) => Promise<T>): Promi
     page.on('pageerror', (error) => pageErrors.push(error.message));
     await page.goto(`${app.url}/render.html`);
     try {
-      await page.waitForFunction(() => window.chaosRender !== undefined, undefined, { timeout: 60_000 });
+      await renderApiReady(page);
     } catch {
       throw new RenderPageError(
         `the render page did not start${pageErrors.length ? `: ${pageErrors.join('; ')}` : ''}`,
