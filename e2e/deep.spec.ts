@@ -1,6 +1,14 @@
 import { expect, test, type Page } from '@playwright/test';
 import { waitRendered } from './appHelpers.ts';
-import { callRender, caseDocument, referenceCase, float32s, openRenderPage } from './renderPageClient.ts';
+import {
+  callRender,
+  caseDocument,
+  referenceCase,
+  float32s,
+  openRenderPage,
+  SEAHORSE,
+} from './renderPageClient.ts';
+import { compareCounts } from '../bench/accuracyCompare.ts';
 import { pixelGeometry, pixelOffset } from '../src/precision/deepView.ts';
 import { perturbPixel } from '../src/precision/perturb.ts';
 import { referenceOrbit } from '../src/precision/referenceOrbit.ts';
@@ -62,19 +70,9 @@ test('shallow views load no deep-zoom code; a 1e-300 view loads it and renders w
 
 /** Stable reference samples of a case against rendered channels: exact, within one count, in/out flips. */
 function compareWithReference(id: string, ch: Float32Array, width: number) {
-  let stable = 0;
-  let exact = 0;
-  let withinOne = 0;
-  let flips = 0;
-  for (const s of referenceCase(id).samples) {
-    if (!s.stable) continue;
-    stable++;
-    const got = ch[(s.j * width + s.i) * 4]!;
-    if (got === s.count) exact++;
-    if (got < 0 !== s.count < 0) flips++;
-    else if (Math.abs(got - s.count) <= 1) withinOne++;
-  }
-  return { stable, exact: exact / stable, withinOne: withinOne / stable, flips };
+  const e = compareCounts(referenceCase(id).samples, (s) => ch[(s.j * width + s.i) * 4]!);
+  if (e.stable === 0) throw new Error(`${id}: no stable samples`);
+  return { ...e, exact: 1 - e.mismatch };
 }
 
 test('GPU float32 deltas: pub-m41-1e-50 and a perturbed Julia match the MPFR reference, iterations split across draws', async ({
@@ -95,7 +93,7 @@ test('GPU float32 deltas: pub-m41-1e-50 and a perturbed Julia match the MPFR ref
   expect(m.stable).toBeGreaterThan(190);
   expect(m.flips).toBe(0);
   expect(m.exact).toBeGreaterThanOrEqual(0.95);
-  expect(m.withinOne).toBeGreaterThanOrEqual(0.99);
+  expect(m.within1).toBeGreaterThanOrEqual(0.99);
 
   // Julia perturbs around the view center and rebases to the critical orbit (a second orbit in the texture)
   const julia = referenceCase('pub-julia');
@@ -240,6 +238,17 @@ test('the Render tab forces either delta engine; a new view cancels a CPU render
   page,
 }) => {
   await page.setViewportSize({ width: 480, height: 320 });
+  // counts worker terminations (a cancelled render's row pool)
+  await page.addInitScript(() => {
+    const terminate = Worker.prototype.terminate;
+    const w = window as unknown as { terminated: number };
+    w.terminated = 0;
+    Worker.prototype.terminate = function (this: Worker) {
+      w.terminated++;
+      terminate.call(this);
+    };
+  });
+  const terminated = () => page.evaluate(() => (window as unknown as { terminated: number }).terminated);
   await page.goto('/');
   await waitRendered(page);
   const m41 = referenceCase('pub-m41-1e-50');
@@ -271,12 +280,18 @@ test('the Render tab forces either delta engine; a new view cancels a CPU render
   );
 
   // seconds of CPU work (every pixel needs ≥ 29,926 iterations), replaced by a light view a moment later
-  const seahorse = ['-0.743643887037158704752191506114774', '0.131825904205311970493132056385139'];
-  await page.evaluate((doc) => window.chaos!.setDocument(doc), deepDoc(seahorse, '1e-30', 200_000));
+  await page.evaluate((doc) => window.chaos!.setDocument(doc), deepDoc(SEAHORSE, '1e-30', 200_000));
   await expect(page.locator('.status-bar [data-field="state"]')).toHaveText(/render/);
-  await page.waitForTimeout(300);
+  // the row pool has returned pixels: the CPU render is under way in its workers
+  await page.waitForFunction(() => {
+    const bar = document.querySelector<HTMLProgressElement>('.status-bar .status-progress');
+    return bar !== null && !bar.hidden && bar.value > 0 && bar.value < 1;
+  });
+  const before = await terminated();
   await page.evaluate((doc) => window.chaos!.setDocument(doc), deepDoc(m41.center, m41.scale, m41.maxiter));
   // the cancelled render's workers are terminated and fresh ones draw the light view
+  await expect.poll(terminated).toBeGreaterThan(before);
+  expect(await terminated()).toBeGreaterThanOrEqual(1);
   await waitRendered(page);
   await expect(page.locator('.status-bar [data-field="state"]')).toHaveText('done');
   await expect(precision).toHaveText(/double deltas/);

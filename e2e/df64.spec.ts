@@ -1,6 +1,7 @@
 import { expect, test } from '@playwright/test';
 import { df64Offset, df64Pixel } from '../src/precision/df64.ts';
 import { callRender, caseDocument, float32s, openRenderPage, referenceCase } from './renderPageClient.ts';
+import { compareCounts } from '../bench/accuracyCompare.ts';
 
 /**
  * df64 on the browser's real GPU path (ANGLE and SwiftShader compile the program the app runs). A compiler
@@ -64,18 +65,14 @@ test('GPU df64 counts of pub-seahorse-1e-5 match the MPFR reference on ≥ 99 % 
   // the raw export: [count, class] per pixel, rows from the top
   const raw = float32s(out.base64);
   expect(raw.length).toBe(c.width * c.height * 2);
-  let stable = 0;
-  let exact = 0;
-  for (const s of c.samples) {
-    if (!s.stable) continue;
-    stable++;
-    if (raw[(s.j * c.width + s.i) * 2] === s.count) exact++;
-  }
+  const { stable, mismatch } = compareCounts(c.samples, (s) => raw[(s.j * c.width + s.i) * 2]!);
+  const exact = 1 - mismatch;
   expect(raw.some(Number.isNaN)).toBe(false);
   console.log(
-    `GPU df64 pub-seahorse-1e-5: ${exact}/${stable} stable samples exact, ${out.renderMs.toFixed(0)} ms`,
+    `GPU df64 pub-seahorse-1e-5: ${(exact * 100).toFixed(1)} % of ${stable} stable samples exact, ${out.renderMs.toFixed(0)} ms`,
   );
-  expect(exact / stable).toBeGreaterThanOrEqual(0.99);
+  expect(stable).toBeGreaterThan(0);
+  expect(exact).toBeGreaterThanOrEqual(0.99);
 });
 
 test('df64 on the GPU: extremes stay finite, and a Julia view matches the CPU mirror', async ({ page }) => {

@@ -22,10 +22,8 @@ test('the first frame is drawn before three.js loads and matches the three.js re
   await waitRendered(page);
   // three.js arrived after the picture and adopted the canvas's context (it tags the canvas it drives)
   await page.waitForFunction(() => performance.getEntriesByName('chaos:renderer-ready').length > 0);
-  const [frameAt, loadedAt] = await page.evaluate(
-    ([f, r]) => [f, r].map((name) => performance.getEntriesByName(name)[0]?.startTime ?? -1),
-    ['chaos:first-frame', 'chaos:renderer-loaded'],
-  );
+  const frameAt = await page.evaluate(markAt, 'chaos:first-frame');
+  const loadedAt = await page.evaluate(markAt, 'chaos:renderer-loaded');
   expect(frameAt).toBeGreaterThan(0);
   expect(loadedAt).toBeGreaterThan(frameAt);
   await expect(page.locator(MAIN)).toHaveAttribute('data-engine', /three\.js/);

@@ -1,8 +1,11 @@
 import { readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
+import { julia, juliaSchema } from '../src/fractals/escape/julia.ts';
+import { mandelbrot, mandelbrotSchema } from '../src/fractals/escape/mandelbrot.ts';
 import { pixelGeometry, type DeepView } from '../src/precision/deepView.ts';
 import type { PerturbParams } from '../src/precision/perturb.ts';
 import { referenceOrbit } from '../src/precision/referenceOrbit.ts';
+import { pixelToPoint } from '../src/scene/pixelContract.ts';
 
 /**
  * The ground-truth views of `shared/reference/escape-reference.json` (MPFR escape counts), read once for the
@@ -28,6 +31,12 @@ export interface ReferenceCase {
   bailout: number;
   samples: ReferenceSample[];
 }
+
+/** The issue's target point in the seahorse valley. */
+export const SEAHORSE = [
+  '-0.743643887037158704752191506114774',
+  '0.131825904205311970493132056385139',
+] as const;
 
 const PATH = resolve(import.meta.dirname, '../../shared/reference/escape-reference.json');
 let cached: ReferenceCase[] | undefined;
@@ -56,8 +65,11 @@ export interface CaseView {
   readonly bailout: number;
 }
 
-/** What perturbation needs for a view: its geometry, the reference orbit (`extraBits` finer) and parameters. */
-export function caseOrbit(c: CaseView, extraBits = 0) {
+/**
+ * What perturbation needs for a view: its geometry, the reference orbit (`extraBits` finer, of z^`power` + c)
+ * and parameters.
+ */
+export function caseOrbit(c: CaseView, extraBits = 0, power = 2) {
   const view: DeepView = {
     center: c.center,
     scale: c.scale,
@@ -69,7 +81,7 @@ export function caseOrbit(c: CaseView, extraBits = 0) {
   const start = performance.now();
   const orbit = referenceOrbit({
     fractal: c.fractal,
-    power: 2,
+    power,
     center: c.center,
     ...(c.c ? { c: [Number(c.c[0]), Number(c.c[1])] as const } : {}),
     maxiter: c.maxiter,
@@ -77,8 +89,35 @@ export function caseOrbit(c: CaseView, extraBits = 0) {
     bits: geometry.bits + extraBits,
   });
   const orbitMs = performance.now() - start;
-  const params: PerturbParams = { fractal: c.fractal, power: 2, maxiter: c.maxiter, bailout: c.bailout };
+  const params: PerturbParams = { fractal: c.fractal, power, maxiter: c.maxiter, bailout: c.bailout };
   return { view, geometry, orbit, orbitMs, params };
+}
+
+const NO_NEEDS = { needs: [] } as const;
+
+/**
+ * Direct double-precision counts of a view's pixels: the fractal's CPU reference (its plugin's `reference`)
+ * at the pixel contract's points.
+ */
+export function caseReference(c: CaseView): (i: number, j: number) => number {
+  const at =
+    c.fractal === 'julia'
+      ? julia.reference(
+          juliaSchema.parse({
+            type: 'julia',
+            c: [Number(c.c![0]), Number(c.c![1])],
+            iterations: c.maxiter,
+            bailout: c.bailout,
+          }),
+          NO_NEEDS,
+        )
+      : mandelbrot.reference(
+          mandelbrotSchema.parse({ type: 'mandelbrot', iterations: c.maxiter, bailout: c.bailout }),
+          NO_NEEDS,
+        );
+  const center = [Number(c.center[0]), Number(c.center[1])] as const;
+  return (i, j) =>
+    at(...pixelToPoint(i, j, c.width, c.height, center, Number(c.scale), c.rotation ?? 0)).count;
 }
 
 /** The Chaos document of a view (raw exports ignore its coloring); `fractal` overrides fractal fields. */

@@ -9,7 +9,7 @@ import {
   type OrbitArrays,
   type OrbitRequest,
 } from '../../src/precision/referenceOrbit.ts';
-import { referenceCase } from '../referenceCases.ts';
+import { referenceCase, SEAHORSE } from '../referenceCases.ts';
 
 /**
  * The gmp-wasm engines that `bench/orbit.ts` times against BigInt must compute the same orbit, or the
@@ -20,8 +20,6 @@ let gmp: GMPFunctions;
 beforeAll(async () => {
   gmp = await loadGmp();
 });
-
-const SEAHORSE = ['-0.743643887037158704752191506114774', '0.131825904205311970493132056385139'] as const;
 
 function bitsAt(center: readonly [string, string], scale: string): number {
   return pixelGeometry({ center, scale, rotation: 0, width: 640, height: 360 }).bits;

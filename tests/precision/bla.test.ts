@@ -1,22 +1,23 @@
 import { describe, expect, it } from 'vitest';
 import { buildBla, trailingZeros } from '../../src/precision/bla.ts';
 import { BLA_MIN_LEVEL } from '../../src/precision/deepLimits.ts';
-import { pixelGeometry, pixelOffset } from '../../src/precision/deepView.ts';
+import { pixelOffset } from '../../src/precision/deepView.ts';
 import { perturbPixel } from '../../src/precision/perturb.ts';
-import { referenceOrbit } from '../../src/precision/referenceOrbit.ts';
-
-const SEAHORSE = ['-0.743643887037158704752191506114774', '0.131825904205311970493132056385139'] as const;
+import { caseOrbit, SEAHORSE } from '../referenceCases.ts';
 
 function setup(scale: string, maxiter: number) {
-  const view = { center: SEAHORSE, scale, rotation: 0, width: 64, height: 36 };
-  const g = pixelGeometry(view);
-  const orbit = referenceOrbit({
+  const {
+    view,
+    geometry: g,
+    orbit,
+  } = caseOrbit({
     fractal: 'mandelbrot',
-    power: 2,
     center: SEAHORSE,
+    scale,
+    width: 64,
+    height: 36,
     maxiter,
     bailout: 2,
-    bits: g.bits,
   });
   const logMaxDc = Math.log2((Math.hypot(64, 36) / 2) * g.mant) + g.exp;
   const bla = buildBla(orbit.main, true, logMaxDc, 2);

@@ -5,6 +5,7 @@ import { chunkLibraries } from '../../src/shaders/library.ts';
 import { keyframeScene, type SceneSpec } from '../../src/scene/sceneSpec.ts';
 import { choosePrecision, decimalLog10, deepCapability } from '../../src/precision/choosePrecision.ts';
 import { glDeviceProfile, type DeviceProfile } from '../../src/scene/device.ts';
+import { SEAHORSE } from '../referenceCases.ts';
 import { nagaAvailable, sceneNagaErrors } from '../shaders/nagaGlsl.ts';
 
 function scene(
@@ -23,8 +24,6 @@ const SWIFTSHADER: DeviceProfile = {
   softwareGl: true,
   renderer: 'ANGLE (Google, Vulkan 1.3.0 (SwiftShader Device (Subzero)), SwiftShader driver)',
 };
-
-const SEAHORSE = ['-0.743643887037158704752191506114774', '0.131825904205311970493132056385139'];
 
 describe('auto precision', () => {
   it('keeps float32 for shallow views and loads no deep chunk', () => {
@@ -80,14 +79,13 @@ describe('auto precision', () => {
   });
   it('forced double deltas work on any GPU down to 1e-289 and fall back with a notice below', () => {
     const cap = deepCapability('mandelbrot', 2);
-    const at = (scale: string) =>
-      choosePrecision('perturbation-f64', cap, SEAHORSE as [string, string], scale, 360);
+    const at = (scale: string) => choosePrecision('perturbation-f64', cap, SEAHORSE, scale, 360);
     expect(at('1e-280').precision).toBe('perturbation-f64');
     expect(at('1e-280').notices).toEqual([]);
     const deep = at('1e-300');
     expect(deep.precision).toBe('perturbation');
     expect(deep.notices.join(' ')).toMatch(/double deltas reach pixels of about 1e-289/);
-    const auto = choosePrecision('auto', cap, SEAHORSE as [string, string], '1e-300', 360, {
+    const auto = choosePrecision('auto', cap, SEAHORSE, '1e-300', 360, {
       device: SWIFTSHADER,
     });
     expect(auto.precision).toBe('perturbation');
@@ -159,33 +157,32 @@ describe('decimal round trip at depth', () => {
 });
 
 describe.skipIf(!nagaAvailable)('deep programs validate (naga)', () => {
+  // extended-exponent deltas at 1e-300; plain float32 deltas where the pixels are inside float32's range
   const variants: Record<string, Record<string, unknown> & { scale?: string }> = {
     'mandelbrot p2': { fractal: { type: 'mandelbrot' } },
     'mandelbrot p3': { fractal: { type: 'mandelbrot', power: 3 } },
     'julia p2': { fractal: { type: 'julia' } },
     'julia p4 trap': { fractal: { type: 'julia', power: 4 }, shader: { type: 'orbitTrap' } },
-    // plain float32 deltas (pixels inside float32's range)
     'mandelbrot p2 plain deltas': { fractal: { type: 'mandelbrot' }, scale: '1e-20' },
     'julia p3 plain deltas': { fractal: { type: 'julia', power: 3 }, scale: '1e-20' },
   };
   for (const [name, { scale, ...kf }] of Object.entries(variants)) {
     it(name, () => {
-      const parsed = parseDocument({
-        keyframes: [
-          {
-            ...kf,
-            render: {
-              method: 'complexPlot',
-              center: ['0', '1'],
-              scale: scale ?? '1e-300',
-              precision: 'perturbation',
-            },
+      const spec = scene(
+        {
+          ...kf,
+          render: {
+            method: 'complexPlot',
+            center: ['0', '1'],
+            scale: scale ?? '1e-300',
+            precision: 'perturbation',
           },
-        ],
-      });
-      if (!parsed.ok) return; // a coloring another helper has not registered yet
-      const spec = keyframeScene(parsed.doc.keyframes[0]!, { width: 64, height: 36 });
+        },
+        64,
+        36,
+      );
       expect(spec.precision).toBe('perturbation');
+      expect(spec.deep?.deltas).toBe(scale ? 'plain' : 'extended');
       expect(sceneNagaErrors(spec, name)).toEqual([]);
     });
   }

@@ -13,6 +13,7 @@ import {
   type Df64,
   type Df64Params,
 } from '../../src/precision/df64.ts';
+import { compareCounts } from '../../bench/accuracyCompare.ts';
 import { referenceCase, type ReferenceCase } from '../referenceCases.ts';
 
 const f = Math.fround;
@@ -113,24 +114,18 @@ function paramsOf(c: ReferenceCase): Df64Params {
 function exactShare(id: string): { stable: number; exact: number } {
   const c = referenceCase(id);
   const params = paramsOf(c);
-  let stable = 0;
-  let exact = 0;
-  for (const s of c.samples) {
-    if (!s.stable) continue;
-    stable++;
-    const offset = df64Offset(s.i, s.j, c.width, c.height, c.scale, c.rotation ?? 0);
-    if (df64Pixel(params, c.center, offset).count === s.count) exact++;
-  }
-  return { stable, exact: exact / stable };
+  const { stable, mismatch } = compareCounts(
+    c.samples,
+    (s) =>
+      df64Pixel(params, c.center, df64Offset(s.i, s.j, c.width, c.height, c.scale, c.rotation ?? 0)).count,
+  );
+  if (stable === 0) throw new Error(`${id}: no stable samples`);
+  return { stable, exact: 1 - mismatch };
 }
 
 describe('df64 mirror against the MPFR reference', () => {
-  it('pub-full: every stable sample exact', () => {
-    expect(exactShare('pub-full').exact).toBe(1);
-  });
-
-  it('pub-julia: every stable sample exact', () => {
-    expect(exactShare('pub-julia').exact).toBe(1);
+  it.each(['pub-full', 'pub-julia'])('%s: every stable sample exact', (id) => {
+    expect(exactShare(id).exact).toBe(1);
   });
 
   it('pub-seahorse-1e-5 (float32 breaks here): ≥ 99 % of stable samples exact', () => {

@@ -1,11 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { parseDocument } from '../../src/document/document.ts';
-import {
-  choosePrecision,
-  deepCapability,
-  DF64_COST_PER_PERTURBATION,
-  df64MarginLog10,
-} from '../../src/precision/choosePrecision.ts';
+import { choosePrecision, deepCapability, df64MarginLog10 } from '../../src/precision/choosePrecision.ts';
 import { assemble } from '../../src/shaders/assemble.ts';
 import { chunkLibraries } from '../../src/shaders/library.ts';
 import { keyframeScene, type SceneSpec } from '../../src/scene/sceneSpec.ts';
@@ -49,33 +44,24 @@ describe('df64 precision choice', () => {
     expect(spec.notices.join(' ')).toMatch(/float32 is inadequate.*df64 needs/);
   });
 
-  it('auto picks df64 only where it resolves the view and costs less than perturbation', () => {
-    const cheaper = 0.5;
-    const dearer = 2;
+  // auto picks df64 only where it resolves the view and costs less than perturbation: shallow views stay
+  // float32 whatever df64 costs, views beyond df64's reach get perturbation however cheap df64 is
+  const cheaper = 0.5;
+  const dearer = 2;
+  it.each([
+    ['auto', SEAHORSE_1E5, '1e-5', cheaper, 'df64'],
+    ['auto', SEAHORSE_1E5, '1e-5', dearer, 'perturbation'],
+    ['auto', ['-0.5', '0'], '2.5', cheaper, 'f32'],
+    ['auto', SEAHORSE_1E5, '1e-14', cheaper, 'perturbation'],
+    ['perturbation', SEAHORSE_1E5, '1e-5', cheaper, 'perturbation'],
+  ] as const)('%s at %j, scale %s, df64 costing %s× perturbation: %s', (mode, center, scale, cost, want) => {
     expect(
-      choosePrecision('auto', mandel, SEAHORSE_1E5, '1e-5', 360, { df64CostPerPerturbation: cheaper })
-        .precision,
-    ).toBe('df64');
-    expect(
-      choosePrecision('auto', mandel, SEAHORSE_1E5, '1e-5', 360, { df64CostPerPerturbation: dearer })
-        .precision,
-    ).toBe('perturbation');
-    // shallow: float32 whatever df64 costs; beyond df64's reach: perturbation however cheap df64 is
-    expect(
-      choosePrecision('auto', mandel, ['-0.5', '0'], '2.5', 360, { df64CostPerPerturbation: cheaper })
-        .precision,
-    ).toBe('f32');
-    expect(
-      choosePrecision('auto', mandel, SEAHORSE_1E5, '1e-14', 360, { df64CostPerPerturbation: cheaper })
-        .precision,
-    ).toBe('perturbation');
-    expect(
-      choosePrecision('perturbation', mandel, SEAHORSE_1E5, '1e-5', 360, { df64CostPerPerturbation: cheaper })
-        .precision,
-    ).toBe('perturbation');
-    // the measured cost on this machine decides the default
-    const measured = choosePrecision('auto', mandel, SEAHORSE_1E5, '1e-5', 360).precision;
-    expect(measured).toBe(DF64_COST_PER_PERTURBATION < 1 ? 'df64' : 'perturbation');
+      choosePrecision(mode, mandel, center, scale, 360, { df64CostPerPerturbation: cost }).precision,
+    ).toBe(want);
+  });
+
+  it('auto picks df64 at pub-seahorse-1e-5 with the measured cost (this machine decides the default)', () => {
+    expect(choosePrecision('auto', mandel, SEAHORSE_1E5, '1e-5', 360).precision).toBe('df64');
   });
 });
 

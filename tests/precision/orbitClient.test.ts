@@ -1,24 +1,13 @@
 import { afterEach, beforeEach, describe, expect, it, vi } from 'vitest';
 import type { OrbitRequest } from '../../src/precision/referenceOrbit.ts';
 import { referenceOrbit } from '../../src/precision/referenceOrbit.ts';
+import { FakeWorker as BaseWorker } from './fakeWorker.ts';
 
 /** A Worker stand-in that answers orbit requests after a few milliseconds, and records terminations. */
-class FakeWorker {
-  static instances: FakeWorker[] = [];
-  onmessage: ((event: { data: unknown }) => void) | null = null;
-  onerror: ((event: { message: string }) => void) | null = null;
-  terminated = false;
-  constructor() {
-    FakeWorker.instances.push(this);
-  }
+class FakeWorker extends BaseWorker {
+  static override instances: FakeWorker[] = [];
   postMessage(message: { id: number; request: OrbitRequest }): void {
-    setTimeout(() => {
-      if (!this.terminated)
-        this.onmessage?.({ data: { id: message.id, orbit: referenceOrbit(message.request) } });
-    }, 20);
-  }
-  terminate(): void {
-    this.terminated = true;
+    this.replyLater(20, () => ({ id: message.id, orbit: referenceOrbit(message.request) }));
   }
 }
 

@@ -9,22 +9,17 @@ import {
   rowsOrbits,
   type RowsJob,
 } from '../../src/precision/perturbRows.ts';
+import { FakeWorker as BaseWorker } from './fakeWorker.ts';
 
 /**
  * A Worker stand-in that runs `perturbRange` as the real worker script does (`workers/perturbRows.worker.ts`),
  * a few milliseconds later, and records what it was sent and whether it was terminated.
  */
-class FakeWorker {
-  static instances: FakeWorker[] = [];
-  onmessage: ((event: { data: unknown }) => void) | null = null;
-  onerror: ((event: { message: string }) => void) | null = null;
-  terminated = false;
+class FakeWorker extends BaseWorker {
+  static override instances: FakeWorker[] = [];
   jobs = 0;
   batches = 0;
   #job: { id: number; job: RowsJob } | undefined;
-  constructor() {
-    FakeWorker.instances.push(this);
-  }
   postMessage(message: { type: string; id: number; job?: RowsJob; start?: number; end?: number }): void {
     if (message.type === 'job') {
       this.jobs++;
@@ -32,16 +27,13 @@ class FakeWorker {
       return;
     }
     this.batches++;
-    setTimeout(() => {
-      if (this.terminated || !this.#job) return;
+    this.replyLater(2, () => {
+      if (!this.#job) return undefined;
       const { start, end } = message as { start: number; end: number };
       const out = new Float32Array((end - start) * 4);
       const r = perturbRange(this.#job.job, start, end, out);
-      this.onmessage?.({ data: { id: message.id, start, end, out, ...r } });
-    }, 2);
-  }
-  terminate(): void {
-    this.terminated = true;
+      return { id: message.id, start, end, out, ...r };
+    });
   }
 }
 

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { caseOrbit, referenceCase, referenceCases, type CaseView } from '../referenceCases.ts';
+import { caseOrbit, referenceCase, referenceCases, SEAHORSE, type CaseView } from '../referenceCases.ts';
 import { decimalToFixed, fixedToNumber, numberToFixed } from '../../src/precision/bigFixed.ts';
 import { buildBla } from '../../src/precision/bla.ts';
 import { BACKWARD_LIMIT } from '../../src/precision/deepLimits.ts';
@@ -17,26 +17,10 @@ import {
   type BlaRadius,
   type RowsJob,
 } from '../../src/precision/perturbRows.ts';
-import { referenceOrbit } from '../../src/precision/referenceOrbit.ts';
-
-/** The issue's target point in the seahorse valley. */
-const SEAHORSE = ['-0.743643887037158704752191506114774', '0.131825904205311970493132056385139'] as const;
 
 /** A view's rows job and what `perturbPixel` needs to iterate the same pixels. */
 function setup(c: CaseView, radius: BlaRadius | 'none', power = 2, direct = true) {
-  const { view, geometry: g, orbit } = caseOrbit(c);
-  const powered =
-    power === 2
-      ? orbit
-      : referenceOrbit({
-          fractal: c.fractal,
-          power,
-          center: c.center,
-          ...(c.c ? { c: [Number(c.c[0]), Number(c.c[1])] as const } : {}),
-          maxiter: c.maxiter,
-          bailout: c.bailout,
-          bits: g.bits,
-        });
+  const { view, geometry: g, orbit: powered } = caseOrbit(c, 0, power);
   const logMaxDc = Math.log2((Math.hypot(c.width, c.height) / 2) * g.mant) + g.exp;
   const mandel = c.fractal === 'mandelbrot';
   const main = buildBla(powered.main, mandel, logMaxDc, power);
@@ -385,16 +369,16 @@ describe('doubleDeltaChannels', () => {
 
 describe('a multibrot (power 3) deep view', () => {
   it('gets no BLA table (its entries linearize z² + c), and renders without one', async () => {
-    const view = {
-      center: ['0.3', '0.69035550507008536'] as const,
+    const c: CaseView = {
+      fractal: 'mandelbrot',
+      center: ['0.3', '0.69035550507008536'],
       scale: '1e-10',
-      rotation: 0,
       width: 24,
       height: 14,
+      maxiter: 2000,
+      bailout: 2,
     };
-    const g = pixelGeometry(view);
-    const params = { fractal: 'mandelbrot' as const, power: 3, maxiter: 2000, bailout: 2 };
-    const orbit = referenceOrbit({ ...params, center: view.center, bits: g.bits });
+    const { view, geometry: g, orbit, params } = caseOrbit(c, 0, 3);
     expect(buildBla(orbit.main, true, -30, 3).levels).toBe(0);
     expect(buildBla(orbit.main, true, -30, 2).levels).toBeGreaterThan(0);
     const plan = deepPlan(

@@ -53,7 +53,7 @@ export function toNagaGlsl(source: string): string {
 }
 
 /** naga is a developer tool: machines without it skip the validation tests. */
-export const NAGA = process.env.NAGA ?? '/usr/local/bin/naga';
+const NAGA = process.env.NAGA ?? '/usr/local/bin/naga';
 export const nagaAvailable = existsSync(NAGA);
 
 /** naga's complaints about an assembled fragment program (rewritten by `toNagaGlsl`), or undefined. */

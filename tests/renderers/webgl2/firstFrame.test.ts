@@ -2,7 +2,8 @@ import { describe, expect, it } from 'vitest';
 import { parseDocument } from '../../../src/document/document.ts';
 import { drawsFirstFrame, uniformSetting } from '../../../src/renderers/webgl2/firstFrame.ts';
 import { sceneProgram } from '../../../src/renderers/webgl2/sceneProgram.ts';
-import { keyframeScene } from '../../../src/scene/sceneSpec.ts';
+import { awaitsDevice, keyframeScene } from '../../../src/scene/sceneSpec.ts';
+import { SEAHORSE } from '../../referenceCases.ts';
 
 // GL enums (WebGL2RenderingContext is a browser global)
 const FLOAT = 0x1406;
@@ -65,6 +66,17 @@ describe('drawsFirstFrame', () => {
     expect(program.chunks).toContain('fractal/mandelbrot');
     expect(program.source).toContain('void main()');
     for (const name of Object.keys(program.uniforms)) expect(program.source).toContain(name);
+  });
+
+  it('leaves a view past float32 to the renderer, which knows the device its precision depends on', () => {
+    // df64 on a hardware GPU, double deltas on SwiftShader: not the first frame's to guess
+    const df64Range = scene({
+      render: { method: 'complexPlot', center: [...SEAHORSE], scale: '1e-5' },
+    });
+    expect(df64Range.precision).toBe('df64');
+    expect(awaitsDevice(df64Range)).toBe(true);
+    expect(drawsFirstFrame(df64Range)).toBe(false);
+    expect(awaitsDevice(scene({}))).toBe(false);
   });
 
   it('leaves scenes without a single GPU pass to their renderers', () => {
