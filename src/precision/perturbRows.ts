@@ -333,6 +333,10 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
     let d2 = dx * dx + dy * dy;
     let trap2 = r2;
     let count = r2 > b2 ? it : -1;
+    // Z_m and |Z_m|², loaded by each test and kept for the next step (which reads the same m)
+    let Zx = zx[m]!;
+    let Zy = zy[m]!;
+    let zz = Zx * Zx + Zy * Zy;
     pixel: while (count < 0 && it < maxiter) {
       const s = m - 1;
       let level = (s & 3) === 0 && m > 0 ? longestSkip(levels, bCount, bOffset, bR2, s, it, maxiter, d2) : -1;
@@ -366,8 +370,8 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
         else {
           steps++;
           // 2Z·δ formed as (2Z)·δ, which rounds identically and shortens the chain
-          const Zx2 = 2 * zx[m]!;
-          const Zy2 = 2 * zy[m]!;
+          const Zx2 = 2 * Zx;
+          const Zy2 = 2 * Zy;
           // D ← 2zD + 1 (Julia: 2zD), z = w from the last test
           const nx = 2 * (wx * Dx - wy * Dy) + one;
           Dy = 2 * (wx * Dy + wy * Dx);
@@ -377,15 +381,17 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
           const y1 = Zx2 * dy + Zy2 * dx;
           const x2 = dx * dx - dy * dy;
           const y2 = 2 * dx * dy;
-          beta2 += (STEP_WEIGHT * (x1 * x1 + y1 * y1 + x2 * x2 + y2 * y2)) / (Dx * Dx + Dy * Dy);
+          // |2Zδ|² + |δ²|² = |δ|²(4|Z|² + |δ|²), from the last test's |Z|² and |δ|²
+          beta2 += (STEP_WEIGHT * d2 * (4 * zz + d2)) / (Dx * Dx + Dy * Dy);
           dx = x1 + x2 + ax0;
           dy = y1 + y2 + ay0;
           m++;
           it++;
         }
         // z = Z_m + δ: escape, then rebase (not after the last iteration: it would only add rounding)
-        const Zx = zx[m]!;
-        const Zy = zy[m]!;
+        Zx = zx[m]!;
+        Zy = zy[m]!;
+        zz = Zx * Zx + Zy * Zy;
         wx = Zx + dx;
         wy = Zy + dy;
         r2 = wx * wx + wy * wy;
@@ -398,9 +404,9 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
         if (it >= maxiter) break pixel;
         let rebase = m === last || r2 < d2;
         // δ becomes Z + δ: that sum rounds, and Z itself is stored rounded
-        if (rebase) beta2 += (REBASE_WEIGHT * (Zx * Zx + Zy * Zy + r2)) / (Dx * Dx + Dy * Dy);
+        if (rebase) beta2 += (REBASE_WEIGHT * (zz + r2)) / (Dx * Dx + Dy * Dy);
         else if (
-          d2 > DIRECT_DEPARTURE * (Zx * Zx + Zy * Zy) &&
+          d2 > DIRECT_DEPARTURE * zz &&
           DIRECT_WEIGHT * (r2 * r2 + r2) < perStep * (Dx * Dx + Dy * Dy)
         ) {
           // the direct phase, until escape, the cap, or a step whose roundings would weigh more than
@@ -448,6 +454,9 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
           bOffset = bla ? bla.offset : NO_LEVELS;
           bR2 = bla ? bla.r2 : EMPTY;
           m = 0;
+          Zx = zx[0]!;
+          Zy = zy[0]!;
+          zz = Zx * Zx + Zy * Zy;
         }
       } while (((m - 1) & 3) !== 0);
     }
