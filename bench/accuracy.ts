@@ -11,6 +11,7 @@
  *   npm run bench:accuracy                      all views
  *   npm run bench:accuracy -- pub-full ...      only these views; prints, writes nothing unless --write
  *   CHAOS_ACCURACY_CAP_S=600                    per-render cap (default 90 s): a render past it is abandoned
+ *   CHAOS_ACCURACY_MODES=auto,perturbation-f64  only these modes; prints, writes nothing
  *   CHAOS_OUT_DIR=dist-x                        the build to serve (built when stale)
  */
 import { writeFileSync } from 'node:fs';
@@ -26,7 +27,19 @@ import { writeSection } from './results.ts';
 
 /** the modes a document can force, then `auto` */
 const FORCED_MODES: readonly string[] = PRECISIONS.filter((p) => p !== 'auto');
-const GPU_MODES: readonly string[] = [...FORCED_MODES, 'auto'];
+const ALL_MODES: readonly string[] = [...FORCED_MODES, 'auto'];
+
+/** The modes to render: all, or those `CHAOS_ACCURACY_MODES` lists (a partial run, for a quick look). */
+function gpuModes(): readonly string[] {
+  const listed = process.env.CHAOS_ACCURACY_MODES?.split(',').filter(Boolean);
+  if (!listed) return ALL_MODES;
+  const unknown = listed.filter((m) => !ALL_MODES.includes(m));
+  if (unknown.length)
+    throw new Error(
+      `CHAOS_ACCURACY_MODES: unknown mode ${unknown.join(', ')}; modes: ${ALL_MODES.join(', ')}`,
+    );
+  return listed;
+}
 
 function log(line: string): void {
   console.log(line);
@@ -198,8 +211,9 @@ async function main(): Promise<void> {
     throw new Error(`unknown case ${unknown.join(', ')}; cases: ${all.map((c) => c.id).join(', ')}`);
   const cases = only.length ? all.filter((c) => only.includes(c.id)) : all;
 
-  log(`GPU modes: ${GPU_MODES.join(', ')}; cap ${capS} s per render`);
-  const { rows: gpu, device } = await runGpu(cases, GPU_MODES, { capMs: capS * 1000, log });
+  const modes = gpuModes();
+  log(`GPU modes: ${modes.join(', ')}; cap ${capS} s per render`);
+  const { rows: gpu, device } = await runGpu(cases, modes, { capMs: capS * 1000, log });
 
   const cpu: CpuRow[] = [];
   for (const c of cases) {
@@ -214,6 +228,10 @@ async function main(): Promise<void> {
     }
   }
 
+  if (modes !== ALL_MODES) {
+    log('partial run (CHAOS_ACCURACY_MODES): bench/accuracy.md not written');
+    return;
+  }
   if (only.length && !write) {
     log('partial run: bench/accuracy.md not written (add --write)');
     return;

@@ -248,7 +248,10 @@ export async function runGpu(
         });
         options.log(
           `${label} → ${info.precision.padEnd(12)} mismatch ${(100 * error.mismatch).toFixed(1).padStart(5)} %  ` +
-            `${seconds(info.renderMs)}${outcome.nanPixels ? `  ${outcome.nanPixels} NaN pixels` : ''}`,
+            `${seconds(info.renderMs)}` +
+            (info.corrected ? `  corrected ${info.corrected}` : '') +
+            (info.backwardMax === undefined ? '' : `  backward ${info.backwardMax.toExponential(1)} px`) +
+            (outcome.nanPixels ? `  ${outcome.nanPixels} NaN pixels` : ''),
         );
       }
     }

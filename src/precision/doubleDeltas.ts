@@ -11,6 +11,7 @@ import {
   type PlainOrbit,
   type RowsJob,
 } from './perturbRows.ts';
+import { buildQuadBla, type QuadBla } from './quadBla.ts';
 import type { ReferenceOrbit } from './referenceOrbit.ts';
 
 /**
@@ -33,6 +34,11 @@ interface Tables {
   readonly rebase: PlainBla | null;
 }
 
+interface QuadTables {
+  readonly main: QuadBla | null;
+  readonly rebase: QuadBla | null;
+}
+
 interface Prepared {
   readonly orbit: ReferenceOrbit;
   readonly tables: BlaPair;
@@ -41,6 +47,8 @@ interface Prepared {
   /** the GPU pass's correction needs only the strict ones; most views never need them */
   readonly loose: () => Tables;
   readonly strict: () => Tables;
+  /** the quadratic tables of the loose pass, for z² + c (they depend on the bailout too) */
+  readonly quad: (bailout: number) => QuadTables;
   readonly ms: number;
 }
 
@@ -74,9 +82,32 @@ function prepare(orbit: ReferenceOrbit, plan: DeepPlan, logMaxDc: number, built?
     plain,
     loose: lazy(() => plainTables('loose')),
     strict: lazy(() => plainTables('strict')),
+    quad: quadTables(plain, plan, logMaxDc),
     ms: (view?.ms ?? 0) + performance.now() - start,
   };
   return cache;
+}
+
+/** The quadratic tables of a view's orbits, built on first use for a bailout and kept for it. */
+function quadTables(
+  plain: Prepared['plain'],
+  plan: DeepPlan,
+  logMaxDc: number,
+): (bailout: number) => QuadTables {
+  let built: { bailout: number; tables: QuadTables } | undefined;
+  return (bailout) => {
+    if (built?.bailout !== bailout) {
+      const mandelbrot = plan.fractal === 'mandelbrot';
+      const none = Math.round(plan.power) !== 2;
+      const main = none ? null : buildQuadBla(plain.main, mandelbrot, logMaxDc, bailout);
+      const rebase =
+        none || plain.rebase === plain.main
+          ? main
+          : buildQuadBla(plain.rebase, mandelbrot, logMaxDc, bailout);
+      built = { bailout, tables: { main, rebase } };
+    }
+    return built.tables;
+  };
 }
 
 /** The view's rows job with the tables of `radius`, and its prepared tables. */
@@ -118,7 +149,18 @@ export async function doubleDeltaChannels(
   keepTrap: boolean,
   opts: RowsOptions = {},
 ): Promise<DoubleDeltaChannels> {
-  const { job, prepared } = viewJob(view, plan, orbit, keepTrap, 'loose');
+  const { job: linear, prepared } = viewJob(view, plan, orbit, keepTrap, 'loose');
+  const quadStart = performance.now();
+  const quad = prepared.quad(plan.bailout);
+  const quadMs = performance.now() - quadStart;
+  // where a quadratic table serves, the linear one is not read (nor copied to the workers)
+  const job: RowsJob = {
+    ...linear,
+    quadMain: quad.main,
+    quadRebase: quad.rebase,
+    blaMain: quad.main ? null : linear.blaMain,
+    blaRebase: quad.rebase ? null : linear.blaRebase,
+  };
   const rows = await renderRows(job, opts);
   const correctStart = performance.now();
   const correction =
@@ -130,7 +172,7 @@ export async function doubleDeltaChannels(
     corrected: correction.corrected,
     backwardMax: Math.max(rows.backwardMax, correction.backwardMax),
     blaLevels: prepared.levels,
-    blaMs: prepared.ms,
+    blaMs: prepared.ms + quadMs,
     correctMs: performance.now() - correctStart,
   };
 }
@@ -170,7 +212,15 @@ export async function correctFlagged(
   const only = Int32Array.from(flagged);
   const tables = strict();
   const redo = await renderRows(
-    { ...job, blaMain: tables.main, blaRebase: tables.rebase, direct: false, only },
+    {
+      ...job,
+      blaMain: tables.main,
+      blaRebase: tables.rebase,
+      quadMain: null,
+      quadRebase: null,
+      direct: false,
+      only,
+    },
     signal ? { signal } : {},
   );
   for (let q = 0; q < only.length; q++) {

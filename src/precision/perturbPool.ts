@@ -36,9 +36,12 @@ function jobBytes(job: RowsJob): number {
   const orbit = (o: RowsJob['main']) => o.x.byteLength + o.y.byteLength;
   const bla = (t: RowsJob['blaMain']) =>
     t ? t.ax.byteLength * 6 + t.count.byteLength * 2 + t.weight.byteLength : 0;
+  // a quadratic table: 12 doubles an entry, 4 more for its bound
+  const quad = (t: RowsJob['quadMain']) => (t ? t.ax.byteLength * 16 : 0);
   const rebase = job.rebase === job.main ? 0 : orbit(job.rebase);
   const blaRebase = job.blaRebase === job.blaMain ? 0 : bla(job.blaRebase);
-  return orbit(job.main) + rebase + bla(job.blaMain) + blaRebase;
+  const quadRebase = job.quadRebase === job.quadMain ? 0 : quad(job.quadRebase);
+  return orbit(job.main) + rebase + bla(job.blaMain) + blaRebase + quad(job.quadMain) + quadRebase;
 }
 
 let pool: Worker[] | undefined;

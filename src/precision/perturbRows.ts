@@ -8,6 +8,7 @@ import {
   STEP_ROUNDINGS,
 } from './deepLimits.ts';
 import { binomials } from './perturb.ts';
+import type { QuadBla } from './quadBla.ts';
 import type { OrbitArrays, ReferenceOrbit } from './referenceOrbit.ts';
 
 /**
@@ -28,6 +29,13 @@ import type { OrbitArrays, ReferenceOrbit } from './referenceOrbit.ts';
  * passes `BACKWARD_LIMIT` is flagged (class + 2) and the correction pass recomputes it with the strict table.
  * (Measured on the 1e-12 and 1e-30 targets: 2^-22 saves 13–17 % of the steps but quadruples the backward
  * error, to 1.3e-2 px at 1e-30; 2^-20 flags most pixels there.)
+ *
+ * Quadratic skips (z² + c, `quadBla.ts`): where the job has a quadratic table for the orbit, lookups read it
+ * instead of the linear one. Its skips keep δ², δ·δc and δc², reach |δ| ~ 2^-17·|Z| over four steps, and add
+ * their bounded truncation (a cubic in |δ|) to β with the model's roundings. D goes through the model's
+ * derivative (A + 2Cδ + E·δc)·D + B + E·δ + 2F·δc. (Measured on the 1e-12 target in one Chromium worker:
+ * 803 loop steps a pixel against 1277 with the linear table, 1.8 s against 2.9 s, and the same largest
+ * backward error, 9.5e-4 px.)
  *
  * Direct phase (z² + c): once δ is as large as z within a few bits (|δ| > |Z|/16), a delta buys no accuracy,
  * since its roundings are those of z itself, and the loop iterates z ← z² + c directly, with c = hi + (lo + δc)
@@ -80,6 +88,9 @@ export interface RowsJob {
   readonly rebase: PlainOrbit;
   readonly blaMain: PlainBla | null;
   readonly blaRebase: PlainBla | null;
+  /** z² + c only: the quadratic tables (`quadBla.ts`), used in place of the linear ones where present */
+  readonly quadMain?: QuadBla | null;
+  readonly quadRebase?: QuadBla | null;
   readonly keepTrap: boolean;
   /** c of the direct phase (Mandelbrot: the view center; Julia: the parameter), see `directConstant` */
   readonly constant: DirectConstant;
@@ -312,11 +323,17 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
     let last = job.main.length - 1;
     // the lookup's arrays in locals, swapped at a rebase: reading them through `bla.` made the 1e-30
     // target 2.6× slower (V8 reloads fields of an object a loop reassigns)
-    let bla = job.blaMain;
-    let levels = bla ? bla.levels : 0;
-    let bCount = bla ? bla.count : NO_LEVELS;
-    let bOffset = bla ? bla.offset : NO_LEVELS;
-    let bR2 = bla ? bla.r2 : EMPTY;
+    // the quadratic table where there is one, else the linear one: the lookup reads whichever is active
+    let quad = job.quadMain ?? null;
+    let bla = quad ? null : job.blaMain;
+    let active = quad ?? bla;
+    let levels = active ? active.levels : 0;
+    let bCount = active ? active.count : NO_LEVELS;
+    let bOffset = active ? active.offset : NO_LEVELS;
+    let bR2 = active ? active.r2 : EMPTY;
+    // δc², for the F·δc² term of a quadratic skip
+    const c2x = dcx * dcx - dcy * dcy;
+    const c2y = 2 * dcx * dcy;
     // Mandelbrot from z_1 = c (Z_1 + δc, D_1 = 1); Julia from z_0 = Z_0 + δc (D_0 = 1)
     let m = mandel ? 1 : 0;
     let it = m;
@@ -340,7 +357,57 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
     pixel: while (count < 0 && it < maxiter) {
       const s = m - 1;
       let level = (s & 3) === 0 && m > 0 ? longestSkip(levels, bCount, bOffset, bR2, s, it, maxiter, d2) : -1;
-      if (level >= 0 && bla !== null) {
+      if (level >= 0 && quad !== null) {
+        steps++;
+        // δ ← A·δ + B·δc + C·δ² + E·δ·δc + F·δc², D ← (A + 2Cδ + E·δc)·D + B + E·δ + 2F·δc
+        const e = bOffset[level]! + (s >> (BLA_MIN_LEVEL + level));
+        const ax = quad.ax[e]!;
+        const ay = quad.ay[e]!;
+        const bx = quad.bx[e]!;
+        const by = quad.by[e]!;
+        const cx = quad.cx[e]!;
+        const cy = quad.cy[e]!;
+        const ex = quad.ex[e]!;
+        const ey = quad.ey[e]!;
+        const fx = quad.fx[e]!;
+        const fy = quad.fy[e]!;
+        const sx = dx * dx - dy * dy;
+        const sy = 2 * dx * dy;
+        const px = dx * dcx - dy * dcy;
+        const py = dx * dcy + dy * dcx;
+        const lx = ax * dx - ay * dy;
+        const ly = ax * dy + ay * dx;
+        const mx = bx * dcx - by * dcy;
+        const my = bx * dcy + by * dcx;
+        const qx = cx * sx - cy * sy;
+        const qy = cx * sy + cy * sx;
+        const gx = ex * px - ey * py;
+        const gy = ex * py + ey * px;
+        const hx = fx * c2x - fy * c2y;
+        const hy = fx * c2y + fy * c2x;
+        const jx = ax + 2 * (cx * dx - cy * dy) + (ex * dcx - ey * dcy);
+        const jy = ay + 2 * (cx * dy + cy * dx) + (ex * dcy + ey * dcx);
+        const kx = bx + (ex * dx - ey * dy) + 2 * (fx * dcx - fy * dcy);
+        const ky = by + (ex * dy + ey * dx) + 2 * (fx * dcy + fy * dcx);
+        const nx = jx * Dx - jy * Dy + kx;
+        Dy = jx * Dy + jy * Dx + ky;
+        Dx = nx;
+        dx = lx + mx + qx + gx + hx;
+        dy = ly + my + qy + gy + hy;
+        // the model's roundings, and the truncation it drops (bounded, in units of u)
+        const r = Math.sqrt(d2);
+        const tq = quad.t;
+        const t = (tq[4 * e]! + r * (tq[4 * e + 1]! + r * (tq[4 * e + 2]! + r * tq[4 * e + 3]!))) / U64;
+        const parts = lx * lx + ly * ly + mx * mx + my * my + qx * qx + qy * qy;
+        beta2 +=
+          (quad.weight[level]! * (parts + gx * gx + gy * gy + hx * hx + hy * hy) + t * t) /
+          (Dx * Dx + Dy * Dy);
+        const tz = quad.minZ2[e]!;
+        if (tz < trap2) trap2 = tz;
+        const skip = 1 << (BLA_MIN_LEVEL + level);
+        m += skip;
+        it += skip;
+      } else if (level >= 0 && bla !== null) {
         steps++;
         // δ ← A·δ + B·δc, D ← A·D + B (Julia: B = 0)
         const e = bOffset[level]! + (s >> (BLA_MIN_LEVEL + level));
@@ -448,11 +515,13 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
           zx = rebaseOrbit.x;
           zy = rebaseOrbit.y;
           last = rebaseOrbit.length - 1;
-          bla = job.blaRebase;
-          levels = bla ? bla.levels : 0;
-          bCount = bla ? bla.count : NO_LEVELS;
-          bOffset = bla ? bla.offset : NO_LEVELS;
-          bR2 = bla ? bla.r2 : EMPTY;
+          quad = job.quadRebase ?? null;
+          bla = quad ? null : job.blaRebase;
+          active = quad ?? bla;
+          levels = active ? active.levels : 0;
+          bCount = active ? active.count : NO_LEVELS;
+          bOffset = active ? active.offset : NO_LEVELS;
+          bR2 = active ? active.r2 : EMPTY;
           m = 0;
           Zx = zx[0]!;
           Zy = zy[0]!;

@@ -6,6 +6,7 @@ import { BACKWARD_LIMIT } from '../../src/precision/deepLimits.ts';
 import { deepPlan } from '../../src/precision/deepScene.ts';
 import { correctFlagged, correctWithDoubles, doubleDeltaChannels } from '../../src/precision/doubleDeltas.ts';
 import { pixelGeometry, pixelOffset } from '../../src/precision/deepView.ts';
+import { buildQuadBla } from '../../src/precision/quadBla.ts';
 import { perturbPixel } from '../../src/precision/perturb.ts';
 import { renderRows } from '../../src/precision/perturbPool.ts';
 import {
@@ -19,7 +20,7 @@ import {
 } from '../../src/precision/perturbRows.ts';
 
 /** A view's rows job and what `perturbPixel` needs to iterate the same pixels. */
-function setup(c: CaseView, radius: BlaRadius | 'none', power = 2, direct = true) {
+function setup(c: CaseView, radius: BlaRadius | 'none', power = 2, direct = true, quadratic = false) {
   const { view, geometry: g, orbit: powered } = caseOrbit(c, 0, power);
   const logMaxDc = Math.log2((Math.hypot(c.width, c.height) / 2) * g.mant) + g.exp;
   const mandel = c.fractal === 'mandelbrot';
@@ -27,6 +28,10 @@ function setup(c: CaseView, radius: BlaRadius | 'none', power = 2, direct = true
   const rebase = powered.rebase === powered.main ? main : buildBla(powered.rebase, mandel, logMaxDc, power);
   const plain = rowsOrbits(powered);
   const blaOf = (t: typeof main) => (radius === 'none' || power !== 2 ? null : plainBla(t, radius));
+  // the whole pass's tables (doubleDeltas.ts): quadratic where built, the linear ones left out there
+  const quadOf = (o: typeof plain.main) => (quadratic ? buildQuadBla(o, mandel, logMaxDc, c.bailout) : null);
+  const quadMain = quadOf(plain.main);
+  const quadRebase = plain.rebase === plain.main ? quadMain : quadOf(plain.rebase);
   const job: RowsJob = {
     mandelbrot: mandel,
     power,
@@ -39,8 +44,10 @@ function setup(c: CaseView, radius: BlaRadius | 'none', power = 2, direct = true
     sin: g.sin,
     main: plain.main,
     rebase: plain.rebase,
-    blaMain: blaOf(main),
-    blaRebase: blaOf(rebase),
+    blaMain: quadMain ? null : blaOf(main),
+    blaRebase: quadRebase ? null : blaOf(rebase),
+    quadMain,
+    quadRebase,
     keepTrap: true,
     constant: directConstant(c.fractal, c.center, c.c ? [Number(c.c[0]), Number(c.c[1])] : undefined),
     direct,
@@ -174,7 +181,7 @@ describe('loose BLA radii', () => {
   for (const c of referenceCases()) {
     it(`${c.id}: every stable MPFR sample is exact through the whole perturbation-f64 pass`, async () => {
       // the sample pixels only: a 1-row image per sample would change |δc|max, so iterate rows of the view
-      const { job, orbit, tables, view } = setup(c, 'loose');
+      const { job, orbit, tables, view } = setup(c, 'loose', 2, true, true);
       const rows = [...new Set(c.samples.filter((s) => s.stable).map((s) => s.j))];
       const out = new Float32Array(c.width * 4);
       let exact = 0;
@@ -263,6 +270,46 @@ describe('the direct phase (z² + c once δ is as large as z)', () => {
     expect(r.direct).toBe(0);
     expect(r.backwardMax).toBeLessThan(BACKWARD_LIMIT);
   });
+});
+
+describe('quadratic skips (z² + c past the linear radius)', () => {
+  const target: CaseView = {
+    fractal: 'mandelbrot',
+    center: SEAHORSE,
+    scale: '1e-12',
+    width: 32,
+    height: 18,
+    maxiter: 5000,
+    bailout: 2,
+  };
+  // as for the direct phase: unstable pixels may differ between two counts each within β of the pixel
+  for (const [name, c, fewer, agree] of [
+    ['target 1e-12', target, 0.7, 0.9],
+    ['seahorse 1e-14', small('pub-seahorse-1e-14', 32, 18), 0.8, 0.8],
+    ['cusp 1e-14', small('pub-cusp-1e-14', 32, 18), 0.5, 0.9],
+    ['Julia', small('pub-julia', 32, 18), 1, 0.9],
+  ] as const) {
+    it(`${name}: fewer loop steps than the linear table, counts as perturbation to the end gives them up to β`, () => {
+      const run = (quadratic: boolean, direct = true) => {
+        const { job } = setup(c, 'loose', 2, direct, quadratic);
+        const out = new Float32Array(c.width * c.height * 4);
+        return { r: perturbRows(job, 0, c.height, out), out };
+      };
+      const quad = run(true);
+      const linear = run(false);
+      const plain = run(false, false);
+      expect(quad.r.steps).toBeLessThanOrEqual(linear.r.steps * fewer);
+      expect(quad.r.flagged).toBe(0);
+      // the bound counts in β, and stays within the linear table's error
+      expect(quad.r.backwardMax).toBeLessThan(Math.max(2 * linear.r.backwardMax, 1e-6));
+      let same = 0;
+      for (let p = 0; p < c.width * c.height; p++) {
+        if (quad.out[4 * p] === plain.out[4 * p]) same++;
+        expect(quad.out[4 * p + 1], `pixel ${p}`).toBe(plain.out[4 * p + 1]);
+      }
+      expect(same / (c.width * c.height)).toBeGreaterThan(agree);
+    });
+  }
 });
 
 describe('known exact counts through double-delta rows', () => {
