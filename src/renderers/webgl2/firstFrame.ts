@@ -38,6 +38,9 @@ const GL = {
   FLOAT_MAT4: 0x8b5c,
 } as const;
 
+/** Most tiles of a first frame drawn out of sight and shown whole (the default scene has 4). */
+const QUICK_TILES = 4;
+
 /** One `gl.uniform*v` call: which family, how many components per element, the data. */
 export type UniformSetting =
   | { readonly kind: 'float'; readonly size: 1 | 2 | 3 | 4; readonly data: Float32Array }
@@ -212,6 +215,10 @@ export async function drawFirstFrame(
 
     // The tiles and the pacing of GLRenderer.renderToCanvas: each tile one draw, two in flight at most.
     const tiles = planTiles(width, height, spec.pixelCost, { maxSide: 4096 });
+    // A quick frame is shown whole: while the canvas is on screen, each frame the compositor presents waits
+    // for the tiles in flight and, headless or in software, reads the page back (measured on SwiftShader:
+    // 40 ms less of a ~250 ms first frame). A long one shows its tiles as they finish.
+    if (tiles.length <= QUICK_TILES) setVisibility(gl, 'hidden');
     const start = performance.now();
     for (let k = 0; k < tiles.length; k++) {
       if (stopped()) return 'aborted';
@@ -230,6 +237,7 @@ export async function drawFirstFrame(
     opts.onProgress?.(tiles.length, tiles.length);
     return { ms: performance.now() - start, compileMs, tiles: tiles.length };
   } finally {
+    setVisibility(gl, '');
     // Back to the default state three.js assumes of a fresh context.
     gl.disable(gl.SCISSOR_TEST);
     gl.scissor(0, 0, width, height);
@@ -243,6 +251,12 @@ export async function drawFirstFrame(
     gl.deleteShader(vs);
     gl.deleteShader(fs);
   }
+}
+
+/** The canvas's CSS visibility (an OffscreenCanvas has none). */
+function setVisibility(gl: WebGL2RenderingContext, visibility: '' | 'hidden'): void {
+  const canvas = gl.canvas;
+  if ('style' in canvas) canvas.style.visibility = visibility;
 }
 
 /** Uploads every active uniform; false when one has a type `uniformSetting` does not handle. */

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { parseDocument } from '../../../src/document/document.ts';
-import { drawsFirstFrame, uniformSetting } from '../../../src/renderers/webgl2/firstFrame.ts';
+import { drawFirstFrame, drawsFirstFrame, uniformSetting } from '../../../src/renderers/webgl2/firstFrame.ts';
 import { sceneProgram } from '../../../src/renderers/webgl2/sceneProgram.ts';
 import { awaitsDevice, keyframeScene } from '../../../src/scene/sceneSpec.ts';
 import { SEAHORSE } from '../../referenceCases.ts';
@@ -15,11 +15,58 @@ const UNSIGNED_INT = 0x1405;
 const FLOAT_MAT2 = 0x8b5a;
 const SAMPLER_2D = 0x8b5e;
 
-function scene(keyframe: Record<string, unknown>) {
+function scene(keyframe: Record<string, unknown>, size = { width: 64, height: 36 }) {
   const parsed = parseDocument({ keyframes: [keyframe] });
   if (!parsed.ok) throw new Error(parsed.errors.join('; '));
-  return keyframeScene(parsed.doc.keyframes[0]!, { width: 64, height: 36 });
+  return keyframeScene(parsed.doc.keyframes[0]!, size);
 }
+
+/**
+ * Enough of a WebGL2 context for `drawFirstFrame` outside a browser: programs link, fences have passed, and
+ * each draw records the canvas's visibility at that moment.
+ */
+function fakeContext(canvas: { width: number; height: number; style: { visibility: string } }) {
+  const enums: Record<string, number> = {
+    LINK_STATUS: 0x8b82,
+    ACTIVE_UNIFORMS: 0x8b86,
+    TIMEOUT_EXPIRED: 0x911b,
+    ALREADY_SIGNALED: 0x911a,
+  };
+  const draws: string[] = [];
+  const methods: Record<string, (...args: unknown[]) => unknown> = {
+    getExtension: () => null,
+    isContextLost: () => false,
+    getProgramParameter: (_program, name) => (name === enums.LINK_STATUS ? true : 0),
+    clientWaitSync: () => enums.ALREADY_SIGNALED,
+    drawArrays: () => draws.push(canvas.style.visibility),
+  };
+  const member = (key: string | symbol): unknown => {
+    if (key === 'canvas') return canvas;
+    if (typeof key !== 'string') return undefined;
+    if (/^[A-Z0-9_]+$/.test(key)) return enums[key] ?? 0;
+    return methods[key] ?? (() => ({}));
+  };
+  const gl = new Proxy({}, { get: (_target, key) => member(key) }) as WebGL2RenderingContext;
+  return { gl, draws };
+}
+
+describe('drawFirstFrame', () => {
+  it('draws a quick frame out of sight and shows it whole; a long one tile by tile, in sight', async () => {
+    for (const [spec, hidden] of [
+      [scene({}), true],
+      [scene({ fractal: { type: 'mandelbrot', iterations: 1_000_000 } }, { width: 640, height: 360 }), false],
+    ] as const) {
+      const canvas = { width: 0, height: 0, style: { visibility: '' } };
+      const { gl, draws } = fakeContext(canvas);
+      const stats = await drawFirstFrame(gl, spec);
+      expect(stats).toMatchObject({ tiles: draws.length });
+      expect(draws.length > 4).toBe(!hidden);
+      expect(new Set(draws)).toEqual(new Set([hidden ? 'hidden' : '']));
+      expect(canvas.style.visibility).toBe('');
+      expect([canvas.width, canvas.height]).toEqual([spec.width, spec.height]);
+    }
+  });
+});
 
 describe('uniformSetting', () => {
   it('uploads numbers and vectors as floats', () => {
