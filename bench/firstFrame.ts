@@ -128,6 +128,11 @@ export function firstFrameLines(result: FirstFrameResult): string[] {
       result.loads.map((l) => l.loadEvent),
     ),
   );
+  // "after the page loads" read the other way: from the end of the load event to the picture
+  const after = result.loads.flatMap((l) =>
+    l.marks['first-frame'] === undefined ? [] : [l.marks['first-frame'] - l.loadEvent],
+  );
+  if (after.length) lines.push(row('chaos:first-frame, counted from the load event end', after));
   return lines;
 }
 
