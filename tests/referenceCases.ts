@@ -69,6 +69,19 @@ export interface CaseView {
  * What perturbation needs for a view: its geometry, the reference orbit (`extraBits` finer, of z^`power` + c)
  * and parameters.
  */
+/** The issue's 1e-12 target view (seahorse point, 5000 iterations) at a test's size. */
+export function seahorseTarget(width: number, height: number): CaseView {
+  return {
+    fractal: 'mandelbrot',
+    center: SEAHORSE,
+    scale: '1e-12',
+    width,
+    height,
+    maxiter: 5000,
+    bailout: 2,
+  };
+}
+
 export function caseOrbit(c: CaseView, extraBits = 0, power = 2) {
   const view: DeepView = {
     center: c.center,

@@ -144,8 +144,8 @@ function log2Minus(a: number, b: number): number {
 export function buildBla(orbit: OrbitArrays, mandelbrot: boolean, logMaxDc: number, power: number): BlaTable {
   const L = power === 2 ? orbit.length : 0;
   // level 0: one step from s = 1 + j to s + 1, for s + 1 ≤ L − 1
-  let n = Math.max(0, L - 2);
-  let cur = level(n);
+  const n = Math.max(0, L - 2);
+  const cur = level(n);
   for (let j = 0; j < n; j++) {
     const s = 1 + j;
     const zx = orbit.mx[s]!;
@@ -160,58 +160,42 @@ export function buildBla(orbit: OrbitArrays, mandelbrot: boolean, logMaxDc: numb
     const next = s + 1;
     cur.minZ[j] = Math.hypot(orbit.mx[next]!, orbit.my[next]!) * 2 ** orbit.e[next]!;
   }
-  const stored: Level[] = [];
-  const counts: number[] = [];
-  for (let k = 1; n >= 2; k++) {
-    const m = n >> 1;
-    const nxt = level(m);
-    let anyValid = false;
-    for (let j = 0; j < m; j++) {
-      const x = 2 * j;
-      const y = x + 1;
-      // A = A_y·A_x
-      const axx = cur.ax[x]!;
-      const axy = cur.ay[x]!;
-      const ayx = cur.ax[y]!;
-      const ayy = cur.ay[y]!;
-      put(nxt.ax, nxt.ay, nxt.ae, j, ayx * axx - ayy * axy, ayx * axy + ayy * axx, cur.ae[x]! + cur.ae[y]!);
-      // B = A_y·B_x + B_y, summed at the larger exponent
-      const e1 = cur.ae[y]! + cur.be[x]!;
-      const p1x = ayx * cur.bx[x]! - ayy * cur.by[x]!;
-      const p1y = ayx * cur.by[x]! + ayy * cur.bx[x]!;
-      const e2 = cur.be[y]!;
-      const em = Math.max(e1, e2);
-      const s1 = 2 ** Math.max(e1 - em, -1100);
-      const s2 = 2 ** Math.max(e2 - em, -1100);
-      put(nxt.bx, nxt.by, nxt.be, j, p1x * s1 + cur.bx[y]! * s2, p1y * s1 + cur.by[y]! * s2, em);
-      // R = min(R_x, (R_y − |B_x|·|δc|) / |A_x|)
-      const logAx = log2Abs(axx, axy, cur.ae[x]!);
-      const logBc = log2Abs(cur.bx[x]!, cur.by[x]!, cur.be[x]!) + logMaxDc;
-      nxt.r32[j] = Math.min(cur.r32[x]!, log2Minus(cur.r32[y]!, logBc) - logAx);
-      nxt.r64[j] = Math.min(cur.r64[x]!, log2Minus(cur.r64[y]!, logBc) - logAx);
-      if (Number.isNaN(nxt.r32[j]!)) nxt.r32[j] = -Infinity;
-      if (Number.isNaN(nxt.r64[j]!)) nxt.r64[j] = -Infinity;
-      nxt.minZ[j] = Math.min(cur.minZ[x]!, cur.minZ[y]!);
-      if (nxt.r32[j]! > -Infinity) anyValid = true;
-    }
-    cur = nxt;
-    n = m;
-    if (k >= BLA_MIN_LEVEL) {
-      if (!anyValid || stored.length === BLA_MAX_LEVELS) break;
-      stored.push(cur);
-      counts.push(m);
-    }
-  }
-  const total = counts.reduce((a, b) => a + b, 0);
+  const {
+    levels: stored,
+    counts,
+    offset,
+    total,
+  } = mergeTree(cur, n, level, (cur, x, y, nxt, j) => {
+    // A = A_y·A_x
+    const axx = cur.ax[x]!;
+    const axy = cur.ay[x]!;
+    const ayx = cur.ax[y]!;
+    const ayy = cur.ay[y]!;
+    put(nxt.ax, nxt.ay, nxt.ae, j, ayx * axx - ayy * axy, ayx * axy + ayy * axx, cur.ae[x]! + cur.ae[y]!);
+    // B = A_y·B_x + B_y, summed at the larger exponent
+    const e1 = cur.ae[y]! + cur.be[x]!;
+    const p1x = ayx * cur.bx[x]! - ayy * cur.by[x]!;
+    const p1y = ayx * cur.by[x]! + ayy * cur.bx[x]!;
+    const e2 = cur.be[y]!;
+    const em = Math.max(e1, e2);
+    const s1 = 2 ** Math.max(e1 - em, -1100);
+    const s2 = 2 ** Math.max(e2 - em, -1100);
+    put(nxt.bx, nxt.by, nxt.be, j, p1x * s1 + cur.bx[y]! * s2, p1y * s1 + cur.by[y]! * s2, em);
+    // R = min(R_x, (R_y − |B_x|·|δc|) / |A_x|)
+    const logAx = log2Abs(axx, axy, cur.ae[x]!);
+    const logBc = log2Abs(cur.bx[x]!, cur.by[x]!, cur.be[x]!) + logMaxDc;
+    nxt.r32[j] = Math.min(cur.r32[x]!, log2Minus(cur.r32[y]!, logBc) - logAx);
+    nxt.r64[j] = Math.min(cur.r64[x]!, log2Minus(cur.r64[y]!, logBc) - logAx);
+    if (Number.isNaN(nxt.r32[j]!)) nxt.r32[j] = -Infinity;
+    if (Number.isNaN(nxt.r64[j]!)) nxt.r64[j] = -Infinity;
+    nxt.minZ[j] = Math.min(cur.minZ[x]!, cur.minZ[y]!);
+    return nxt.r32[j]! > -Infinity;
+  });
   const t = level(total);
-  const offset = new Int32Array(stored.length);
-  let o = 0;
   stored.forEach((lv, k) => {
-    offset[k] = o;
-    for (const key of ['ax', 'ay', 'bx', 'by', 'r32', 'r64', 'minZ'] as const) t[key].set(lv[key], o);
-    t.ae.set(lv.ae, o);
-    t.be.set(lv.be, o);
-    o += counts[k]!;
+    const o = offset[k]!;
+    for (const key of ['ax', 'ay', 'bx', 'by', 'r32', 'r64', 'minZ', 'ae', 'be'] as const)
+      t[key].set(lv[key], o);
   });
   return {
     levels: stored.length,
@@ -227,6 +211,43 @@ export function buildBla(orbit: OrbitArrays, mandelbrot: boolean, logMaxDc: numb
     logR64: t.r64,
     minZ: t.minZ,
   };
+}
+
+/**
+ * The merge tree of a BLA table (this one's and `quadBla.ts`'s): level 0 holds `n` single steps, and each
+ * level above merges entries 2j and 2j + 1 of the one below (`merge` writes entry j and says whether it is
+ * valid). Levels from BLA_MIN_LEVEL are kept, at most BLA_MAX_LEVELS, until one has no valid entry; the
+ * offsets place them one after another.
+ */
+export function mergeTree<L>(
+  first: L,
+  n: number,
+  make: (count: number) => L,
+  merge: (cur: L, x: number, y: number, next: L, j: number) => boolean,
+): { levels: L[]; counts: number[]; offset: Int32Array; total: number } {
+  const levels: L[] = [];
+  const counts: number[] = [];
+  let cur = first;
+  for (let k = 1; n >= 2; k++) {
+    const m = n >> 1;
+    const next = make(m);
+    let anyValid = false;
+    for (let j = 0; j < m; j++) if (merge(cur, 2 * j, 2 * j + 1, next, j)) anyValid = true;
+    cur = next;
+    n = m;
+    if (k >= BLA_MIN_LEVEL) {
+      if (!anyValid || levels.length === BLA_MAX_LEVELS) break;
+      levels.push(cur);
+      counts.push(m);
+    }
+  }
+  const offset = new Int32Array(levels.length);
+  let total = 0;
+  counts.forEach((count, k) => {
+    offset[k] = total;
+    total += count;
+  });
+  return { levels, counts, offset, total };
 }
 
 /** Number of trailing zero bits of a positive integer below 2^31 (32 for zero). */

@@ -1,5 +1,6 @@
-import { BLA_MAX_LEVELS, BLA_MIN_LEVEL, BLA_ROUNDINGS } from './deepLimits.ts';
-import type { PlainOrbit } from './perturbRows.ts';
+import { mergeTree } from './bla.ts';
+import { BLA_MIN_LEVEL, BLA_ROUNDINGS } from './deepLimits.ts';
+import type { PlainBla, PlainOrbit } from './perturbRows.ts';
 
 /**
  * Bi-quadratic approximation of z² + c perturbation, for the CPU's double deltas (`perturbRows.ts`): l steps
@@ -26,29 +27,17 @@ import type { PlainOrbit } from './perturbRows.ts';
  * are above 2^QUAD_MIN_LOG_DC, and an entry whose coefficients or bound leave the double range is invalid
  * (R = 0). Deeper views keep the linear table.
  */
-export interface QuadBla {
-  /** stored levels are BLA_MIN_LEVEL .. BLA_MIN_LEVEL + levels − 1, as in `BlaTable` */
-  readonly levels: number;
-  readonly count: Int32Array;
-  readonly offset: Int32Array;
-  readonly ax: Float64Array;
-  readonly ay: Float64Array;
-  readonly bx: Float64Array;
-  readonly by: Float64Array;
+export interface QuadBla extends PlainBla {
+  // A and B (ax … by) as in the linear table; r2 is R², 0 where the entry is invalid; weight the model's
+  // roundings, 2·(units of u)², a stored level
   readonly cx: Float64Array;
   readonly cy: Float64Array;
   readonly ex: Float64Array;
   readonly ey: Float64Array;
   readonly fx: Float64Array;
   readonly fy: Float64Array;
-  /** R², 0 where the entry is invalid */
-  readonly r2: Float64Array;
   /** the truncation bound, a cubic in |δ| (4 coefficients an entry, r^0 first) */
   readonly t: Float64Array;
-  /** min |Z|² over the points the step lands on (the orbit trap of skipped iterations) */
-  readonly minZ2: Float64Array;
-  /** 2·(roundings of evaluating the model, in units of u)² at each stored level */
-  readonly weight: Float64Array;
 }
 
 /** Smallest log2 |δc|max the table is built for: below it C ~ A² leaves the double range too soon. */
@@ -137,8 +126,8 @@ export function buildQuadBla(
   const s = mandelbrot ? 2 ** logMaxDc : 0;
   const { x: zx, y: zy } = orbit;
   // level 0: one step from s = 1 + j to s + 1 (the indexing of `buildBla`)
-  let n = Math.max(0, orbit.length - 2);
-  let cur = level(n);
+  const n = Math.max(0, orbit.length - 2);
+  const cur = level(n);
   for (let j = 0; j < n; j++) {
     const at = 1 + j;
     cur.ax[j] = 2 * zx[at]!;
@@ -151,33 +140,17 @@ export function buildQuadBla(
     const next = at + 1;
     cur.minZ2[j] = zx[next]! * zx[next]! + zy[next]! * zy[next]!;
   }
-  const stored: Level[] = [];
-  const counts: number[] = [];
-  for (let k = 1; n >= 2; k++) {
-    const m = n >> 1;
-    const nxt = level(m);
-    let anyValid = false;
-    for (let j = 0; j < m; j++) {
-      if (merge(cur, 2 * j, 2 * j + 1, nxt, j, s)) anyValid = true;
-    }
-    cur = nxt;
-    n = m;
-    if (k >= BLA_MIN_LEVEL) {
-      if (!anyValid || stored.length === BLA_MAX_LEVELS) break;
-      stored.push(cur);
-      counts.push(m);
-    }
-  }
+  const {
+    levels: stored,
+    counts,
+    offset,
+    total,
+  } = mergeTree(cur, n, level, (c, x, y, next, j) => merge(c, x, y, next, j, s));
   if (stored.length === 0) return null;
-  const total = counts.reduce((a, b) => a + b, 0);
   const t = level(total);
-  const offset = new Int32Array(stored.length);
-  let o = 0;
   stored.forEach((lv, k) => {
-    offset[k] = o;
-    for (const key of KEYS) t[key].set(lv[key], o);
-    t.t.set(lv.t, o * TERMS);
-    o += counts[k]!;
+    for (const key of KEYS) t[key].set(lv[key], offset[k]!);
+    t.t.set(lv.t, offset[k]! * TERMS);
   });
   const r2 = t.r.map((r) => r * r);
   const weight = new Float64Array(stored.length);

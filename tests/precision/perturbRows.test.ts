@@ -1,5 +1,12 @@
 import { describe, expect, it } from 'vitest';
-import { caseOrbit, referenceCase, referenceCases, SEAHORSE, type CaseView } from '../referenceCases.ts';
+import {
+  caseOrbit,
+  referenceCase,
+  referenceCases,
+  SEAHORSE,
+  seahorseTarget,
+  type CaseView,
+} from '../referenceCases.ts';
 import { decimalToFixed, fixedToNumber, numberToFixed } from '../../src/precision/bigFixed.ts';
 import { buildBla } from '../../src/precision/bla.ts';
 import { BACKWARD_LIMIT } from '../../src/precision/deepLimits.ts';
@@ -224,15 +231,7 @@ describe('the direct phase (z² + c once δ is as large as z)', () => {
     expect(directConstant('julia', center, [-0.8, 0.156])).toEqual({ hx: -0.8, lx: 0, hy: 0.156, ly: 0 });
   });
 
-  const target: CaseView = {
-    fractal: 'mandelbrot',
-    center: SEAHORSE,
-    scale: '1e-12',
-    width: 32,
-    height: 18,
-    maxiter: 5000,
-    bailout: 2,
-  };
+  const target = seahorseTarget(32, 18);
   // the reference marks ~30 % of its seahorse samples unstable at 1/1000 px: two exact counts of points within
   // β (~1e-3 px) of the pixel may differ there
   for (const [name, c, agree] of [
@@ -273,15 +272,7 @@ describe('the direct phase (z² + c once δ is as large as z)', () => {
 });
 
 describe('quadratic skips (z² + c past the linear radius)', () => {
-  const target: CaseView = {
-    fractal: 'mandelbrot',
-    center: SEAHORSE,
-    scale: '1e-12',
-    width: 32,
-    height: 18,
-    maxiter: 5000,
-    bailout: 2,
-  };
+  const target = seahorseTarget(32, 18);
   // as for the direct phase: unstable pixels may differ between two counts each within β of the pixel
   for (const [name, c, fewer, agree] of [
     ['target 1e-12', target, 0.7, 0.9],

@@ -1,18 +1,10 @@
 import { describe, expect, it } from 'vitest';
-import { caseOrbit, referenceCase, SEAHORSE, type CaseView } from '../referenceCases.ts';
+import { caseOrbit, referenceCase, seahorseTarget, type CaseView } from '../referenceCases.ts';
 import { BLA_MIN_LEVEL } from '../../src/precision/deepLimits.ts';
 import { rowsOrbits, type PlainOrbit } from '../../src/precision/perturbRows.ts';
 import { buildQuadBla, QUAD_MIN_LOG_DC, type QuadBla } from '../../src/precision/quadBla.ts';
 
-const TARGET: CaseView = {
-  fractal: 'mandelbrot',
-  center: SEAHORSE,
-  scale: '1e-12',
-  width: 32,
-  height: 18,
-  maxiter: 5000,
-  bailout: 2,
-};
+const TARGET = seahorseTarget(32, 18);
 
 function table(c: CaseView): { quad: QuadBla; orbit: PlainOrbit; s: number; logMaxDc: number } {
   const { geometry: g, orbit } = caseOrbit(c);
