@@ -171,7 +171,8 @@ export async function doubleDeltaChannels(
     pixels: rows.pixels,
     corrected: correction.corrected,
     backwardMax: Math.max(rows.backwardMax, correction.backwardMax),
-    blaLevels: prepared.levels,
+    // the levels of the table the pass read: the quadratic one where built
+    blaLevels: quad.main?.levels ?? prepared.levels,
     blaMs: prepared.ms + quadMs,
     correctMs: performance.now() - correctStart,
   };

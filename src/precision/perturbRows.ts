@@ -398,10 +398,9 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
         const r = Math.sqrt(d2);
         const tq = quad.t;
         const t = (tq[4 * e]! + r * (tq[4 * e + 1]! + r * (tq[4 * e + 2]! + r * tq[4 * e + 3]!))) / U64;
-        const parts = lx * lx + ly * ly + mx * mx + my * my + qx * qx + qy * qy;
-        beta2 +=
-          (quad.weight[level]! * (parts + gx * gx + gy * gy + hx * hx + hy * hy) + t * t) /
-          (Dx * Dx + Dy * Dy);
+        const terms = lx * lx + ly * ly + mx * mx + my * my + qx * qx + qy * qy;
+        const cross = gx * gx + gy * gy + hx * hx + hy * hy;
+        beta2 += (quad.weight[level]! * (terms + cross) + t * t) / (Dx * Dx + Dy * Dy);
         const tz = quad.minZ2[e]!;
         if (tz < trap2) trap2 = tz;
         const skip = 1 << (BLA_MIN_LEVEL + level);
