@@ -33,12 +33,14 @@ function fakeContext(canvas: { width: number; height: number; style: { visibilit
     ALREADY_SIGNALED: 0x911a,
   };
   const draws: string[] = [];
+  // the order of draws and fence waits
+  const events: ('draw' | 'wait')[] = [];
   const methods: Record<string, (...args: unknown[]) => unknown> = {
     getExtension: () => null,
     isContextLost: () => false,
     getProgramParameter: (_program, name) => (name === enums.LINK_STATUS ? true : 0),
-    clientWaitSync: () => enums.ALREADY_SIGNALED,
-    drawArrays: () => draws.push(canvas.style.visibility),
+    clientWaitSync: () => (events.push('wait'), enums.ALREADY_SIGNALED),
+    drawArrays: () => (events.push('draw'), draws.push(canvas.style.visibility)),
   };
   const member = (key: string | symbol): unknown => {
     if (key === 'canvas') return canvas;
@@ -47,22 +49,27 @@ function fakeContext(canvas: { width: number; height: number; style: { visibilit
     return methods[key] ?? (() => ({}));
   };
   const gl = new Proxy({}, { get: (_target, key) => member(key) }) as WebGL2RenderingContext;
-  return { gl, draws };
+  return { gl, draws, events };
 }
 
 describe('drawFirstFrame', () => {
-  it('draws a quick frame out of sight and shows it whole; a long one tile by tile, in sight', async () => {
+  it('draws a quick frame out of sight in one batch and shows it whole; a long one tile by tile, in sight', async () => {
     for (const [spec, hidden] of [
-      [scene({}), true],
+      // the default scene in a 1280×720 window: four tiles
+      [scene({}, { width: 1280, height: 720 }), true],
       [scene({ fractal: { type: 'mandelbrot', iterations: 1_000_000 } }, { width: 640, height: 360 }), false],
     ] as const) {
       const canvas = { width: 0, height: 0, style: { visibility: '' } };
-      const { gl, draws } = fakeContext(canvas);
+      const { gl, draws, events } = fakeContext(canvas);
       const stats = await drawFirstFrame(gl, spec);
       expect(stats).toMatchObject({ tiles: draws.length });
       expect(draws.length > 4).toBe(!hidden);
+      if (hidden) expect(draws.length).toBe(4);
       expect(new Set(draws)).toEqual(new Set([hidden ? 'hidden' : '']));
       expect(canvas.style.visibility).toBe('');
+      // out of sight, every tile is submitted before the first wait; in sight, two are in flight at most
+      const firstWait = events.indexOf('wait');
+      expect(firstWait).toBe(hidden ? draws.length : 2);
       expect([canvas.width, canvas.height]).toEqual([spec.width, spec.height]);
     }
   });
