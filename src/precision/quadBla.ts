@@ -11,16 +11,16 @@ import type { PlainBla, PlainOrbit } from './perturbRows.ts';
  * (measured at 1e-12: 430 of 530 a pixel with 2^-24 < |δ|/|Z| < 2^-12). Keeping the quadratic terms moves
  * the limit to where the dropped cubic terms reach QUAD_EPS: |δ| ~ 2^-17·|Z| for a four-step skip.
  *
- * The error is bounded, not estimated. For |δ| ≤ r and |δc| ≤ s (the image's largest offset), an entry's
- * model differs from the exact l steps by at most T(r) ≤ τ0 + τ1·r. Merging x then y: with w = model_x + e_x
- * the point between them,
+ * The error is bounded, not estimated. For |δ| ≤ r ≤ R and |δc| ≤ s (the image's largest offset), an entry's
+ * model differs from the exact l steps by at most T(r), a cubic in r it stores. Merging x then y: with
+ * w = model_x + e_x the point between them,
  *   exact − model = e_y(w) + A_y·e_x + C_y·[2P(Q + e_x) + (Q + e_x)²] + E_y·(Q + e_x)·δc,
  * where P = A_x·δ + B_x·δc and Q = C_x·δ² + E_x·δ·δc + F_x·δc² are x's linear and quadratic parts. Bounding
  * each factor by its magnitude gives a polynomial in r with non-negative coefficients, T(r), and
- * |w| ≤ r_w(r) = |P| + |Q| + T_x(r) must stay inside y's radius. T is convex, so its chord over [0, R]
- * bounds it there (τ0, τ1 of the merged entry), and so does the convex condition T(r) ≤ ε·(|A|·r + |B|·s),
- * which holds on [0, R] once it holds at both ends: R is the largest such r (bisection), below x's radius
- * and r_w's limit. A single step is exact (T = 0); its radius keeps z inside the bailout where a skip does
+ * |w| ≤ r_w(r) = |P| + |Q| + T_x(r) must stay inside y's radius. T_y(r_w(r)) makes it of degree 9; on [0, R]
+ * its powers above the third fold into r³ (r^k ≤ R^(k−3)·r³), so the merged entry keeps a cubic. The
+ * condition T(r) ≤ ε·(|A|·r + |B|·s) is convex in r, so it holds on [0, R] once it holds at both ends: R is
+ * about the largest such r (halvings, then bisection), below x's radius and r_w's limit. A single step is exact (T = 0); its radius keeps z inside the bailout where a skip does
  * not test it: R ≤ bailout − |Z_s| at every entry's start, and each point inside a skip starts an entry.
  *
  * Magnitudes stay plain doubles: C grows as A², so the table is built only for views whose pixel offsets
