@@ -165,32 +165,34 @@ export function buildBla(orbit: OrbitArrays, mandelbrot: boolean, logMaxDc: numb
     counts,
     offset,
     total,
-  } = mergeTree(cur, n, level, (cur, x, y, nxt, j) => {
-    // A = A_y·A_x
-    const axx = cur.ax[x]!;
-    const axy = cur.ay[x]!;
-    const ayx = cur.ax[y]!;
-    const ayy = cur.ay[y]!;
-    put(nxt.ax, nxt.ay, nxt.ae, j, ayx * axx - ayy * axy, ayx * axy + ayy * axx, cur.ae[x]! + cur.ae[y]!);
-    // B = A_y·B_x + B_y, summed at the larger exponent
-    const e1 = cur.ae[y]! + cur.be[x]!;
-    const p1x = ayx * cur.bx[x]! - ayy * cur.by[x]!;
-    const p1y = ayx * cur.by[x]! + ayy * cur.bx[x]!;
-    const e2 = cur.be[y]!;
-    const em = Math.max(e1, e2);
-    const s1 = 2 ** Math.max(e1 - em, -1100);
-    const s2 = 2 ** Math.max(e2 - em, -1100);
-    put(nxt.bx, nxt.by, nxt.be, j, p1x * s1 + cur.bx[y]! * s2, p1y * s1 + cur.by[y]! * s2, em);
-    // R = min(R_x, (R_y − |B_x|·|δc|) / |A_x|)
-    const logAx = log2Abs(axx, axy, cur.ae[x]!);
-    const logBc = log2Abs(cur.bx[x]!, cur.by[x]!, cur.be[x]!) + logMaxDc;
-    nxt.r32[j] = Math.min(cur.r32[x]!, log2Minus(cur.r32[y]!, logBc) - logAx);
-    nxt.r64[j] = Math.min(cur.r64[x]!, log2Minus(cur.r64[y]!, logBc) - logAx);
-    if (Number.isNaN(nxt.r32[j]!)) nxt.r32[j] = -Infinity;
-    if (Number.isNaN(nxt.r64[j]!)) nxt.r64[j] = -Infinity;
-    nxt.minZ[j] = Math.min(cur.minZ[x]!, cur.minZ[y]!);
-    return nxt.r32[j]! > -Infinity;
-  });
+  } = drain(
+    mergeSlices(cur, n, level, (cur, x, y, nxt, j) => {
+      // A = A_y·A_x
+      const axx = cur.ax[x]!;
+      const axy = cur.ay[x]!;
+      const ayx = cur.ax[y]!;
+      const ayy = cur.ay[y]!;
+      put(nxt.ax, nxt.ay, nxt.ae, j, ayx * axx - ayy * axy, ayx * axy + ayy * axx, cur.ae[x]! + cur.ae[y]!);
+      // B = A_y·B_x + B_y, summed at the larger exponent
+      const e1 = cur.ae[y]! + cur.be[x]!;
+      const p1x = ayx * cur.bx[x]! - ayy * cur.by[x]!;
+      const p1y = ayx * cur.by[x]! + ayy * cur.bx[x]!;
+      const e2 = cur.be[y]!;
+      const em = Math.max(e1, e2);
+      const s1 = 2 ** Math.max(e1 - em, -1100);
+      const s2 = 2 ** Math.max(e2 - em, -1100);
+      put(nxt.bx, nxt.by, nxt.be, j, p1x * s1 + cur.bx[y]! * s2, p1y * s1 + cur.by[y]! * s2, em);
+      // R = min(R_x, (R_y − |B_x|·|δc|) / |A_x|)
+      const logAx = log2Abs(axx, axy, cur.ae[x]!);
+      const logBc = log2Abs(cur.bx[x]!, cur.by[x]!, cur.be[x]!) + logMaxDc;
+      nxt.r32[j] = Math.min(cur.r32[x]!, log2Minus(cur.r32[y]!, logBc) - logAx);
+      nxt.r64[j] = Math.min(cur.r64[x]!, log2Minus(cur.r64[y]!, logBc) - logAx);
+      if (Number.isNaN(nxt.r32[j]!)) nxt.r32[j] = -Infinity;
+      if (Number.isNaN(nxt.r64[j]!)) nxt.r64[j] = -Infinity;
+      nxt.minZ[j] = Math.min(cur.minZ[x]!, cur.minZ[y]!);
+      return nxt.r32[j]! > -Infinity;
+    }),
+  );
   const t = level(total);
   stored.forEach((lv, k) => {
     const o = offset[k]!;
@@ -213,18 +215,29 @@ export function buildBla(orbit: OrbitArrays, mandelbrot: boolean, logMaxDc: numb
   };
 }
 
+/** The kept levels of a merge tree and where each starts once they are placed one after another. */
+export interface MergedTree<L> {
+  readonly levels: L[];
+  readonly counts: number[];
+  readonly offset: Int32Array;
+  readonly total: number;
+}
+
+/** Merges a slice holds between two points where the caller may pause (`mergeSlices`). */
+const MERGE_SLICE = 4096;
+
 /**
  * The merge tree of a BLA table (this one's and `quadBla.ts`'s): level 0 holds `n` single steps, and each
  * level above merges entries 2j and 2j + 1 of the one below (`merge` writes entry j and says whether it is
- * valid). Levels from BLA_MIN_LEVEL are kept, at most BLA_MAX_LEVELS, until one has no valid entry; the
- * offsets place them one after another.
+ * valid). Levels from BLA_MIN_LEVEL are kept, at most BLA_MAX_LEVELS, until one has no valid entry.
+ * A generator, so a long orbit's tree can be built in slices (it yields after each MERGE_SLICE merges).
  */
-export function mergeTree<L>(
+export function* mergeSlices<L>(
   first: L,
   n: number,
   make: (count: number) => L,
   merge: (cur: L, x: number, y: number, next: L, j: number) => boolean,
-): { levels: L[]; counts: number[]; offset: Int32Array; total: number } {
+): Generator<void, MergedTree<L>> {
   const levels: L[] = [];
   const counts: number[] = [];
   let cur = first;
@@ -232,7 +245,10 @@ export function mergeTree<L>(
     const m = n >> 1;
     const next = make(m);
     let anyValid = false;
-    for (let j = 0; j < m; j++) if (merge(cur, 2 * j, 2 * j + 1, next, j)) anyValid = true;
+    for (let j = 0; j < m; j++) {
+      if (merge(cur, 2 * j, 2 * j + 1, next, j)) anyValid = true;
+      if (j % MERGE_SLICE === MERGE_SLICE - 1) yield;
+    }
     cur = next;
     n = m;
     if (k >= BLA_MIN_LEVEL) {
@@ -248,6 +264,14 @@ export function mergeTree<L>(
     total += count;
   });
   return { levels, counts, offset, total };
+}
+
+/** Runs a generator to its end, without pausing; its result. */
+export function drain<T>(work: Generator<void, T>): T {
+  for (;;) {
+    const step = work.next();
+    if (step.done) return step.value;
+  }
 }
 
 /** Number of trailing zero bits of a positive integer below 2^31 (32 for zero). */

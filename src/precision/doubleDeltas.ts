@@ -11,7 +11,7 @@ import {
   type PlainOrbit,
   type RowsJob,
 } from './perturbRows.ts';
-import { buildQuadBla, type QuadBla } from './quadBla.ts';
+import { buildQuadBlaSliced, type QuadBla } from './quadBla.ts';
 import type { ReferenceOrbit } from './referenceOrbit.ts';
 
 /**
@@ -47,8 +47,8 @@ interface Prepared {
   /** the GPU pass's correction needs only the strict ones; most views never need them */
   readonly loose: () => Tables;
   readonly strict: () => Tables;
-  /** the quadratic tables of the loose pass, for z² + c (they depend on the bailout too) */
-  readonly quad: (bailout: number) => QuadTables;
+  /** the quadratic tables of the loose pass, for z² + c (they depend on the bailout too), built in slices */
+  readonly quad: (bailout: number, signal?: AbortSignal) => Promise<QuadTables>;
   readonly ms: number;
 }
 
@@ -88,23 +88,32 @@ function prepare(orbit: ReferenceOrbit, plan: DeepPlan, logMaxDc: number, built?
   return cache;
 }
 
-/** The quadratic tables of a view's orbits, built on first use for a bailout and kept for it. */
-function quadTables(
-  plain: Prepared['plain'],
-  plan: DeepPlan,
-  logMaxDc: number,
-): (bailout: number) => QuadTables {
-  let built: { bailout: number; tables: QuadTables } | undefined;
-  return (bailout) => {
-    if (built?.bailout !== bailout) {
-      const mandelbrot = plan.fractal === 'mandelbrot';
-      const none = Math.round(plan.power) !== 2;
-      const main = none ? null : buildQuadBla(plain.main, mandelbrot, logMaxDc, bailout);
-      const rebase =
-        none || plain.rebase === plain.main
-          ? main
-          : buildQuadBla(plain.rebase, mandelbrot, logMaxDc, bailout);
-      built = { bailout, tables: { main, rebase } };
+/**
+ * The quadratic tables of a view's orbits, built on first use for a bailout and kept for it (a build a
+ * cancelled render left unfinished is not).
+ */
+function quadTables(plain: Prepared['plain'], plan: DeepPlan, logMaxDc: number): Prepared['quad'] {
+  // `pending`: the signal of the render building them, until they are built
+  let built: { bailout: number; pending: AbortSignal | undefined; tables: Promise<QuadTables> } | undefined;
+  const build = async (bailout: number, signal?: AbortSignal): Promise<QuadTables> => {
+    if (Math.round(plan.power) !== 2) return { main: null, rebase: null };
+    const mandelbrot = plan.fractal === 'mandelbrot';
+    const table = (o: PlainOrbit) => buildQuadBlaSliced(o, mandelbrot, logMaxDc, bailout, signal);
+    const main = await table(plain.main);
+    return { main, rebase: plain.rebase === plain.main ? main : await table(plain.rebase) };
+  };
+  return (bailout, signal) => {
+    // a build whose render was cancelled stops at its next slice: a later render starts its own
+    if (built?.bailout !== bailout || built.pending?.aborted) {
+      const tables = build(bailout, signal);
+      const entry = { bailout, tables, pending: signal };
+      built = entry;
+      tables.then(
+        () => (entry.pending = undefined),
+        () => {
+          if (built === entry) built = undefined;
+        },
+      );
     }
     return built.tables;
   };
@@ -151,7 +160,7 @@ export async function doubleDeltaChannels(
 ): Promise<DoubleDeltaChannels> {
   const { job: linear, prepared } = viewJob(view, plan, orbit, keepTrap, 'loose');
   const quadStart = performance.now();
-  const quad = prepared.quad(plan.bailout);
+  const quad = await prepared.quad(plan.bailout, opts.signal);
   const quadMs = performance.now() - quadStart;
   // where a quadratic table serves, the linear one is not read (nor copied to the workers)
   const job: RowsJob = {

@@ -1,4 +1,4 @@
-import { mergeTree } from './bla.ts';
+import { drain, mergeSlices } from './bla.ts';
 import { BLA_MIN_LEVEL, BLA_ROUNDINGS } from './deepLimits.ts';
 import type { PlainBla, PlainOrbit } from './perturbRows.ts';
 
@@ -122,6 +122,41 @@ export function buildQuadBla(
   logMaxDc: number,
   bailout: number,
 ): QuadBla | null {
+  return drain(quadSlices(orbit, mandelbrot, logMaxDc, bailout));
+}
+
+/** Time on the main thread between two turns for the browser while a table builds. */
+const SLICE_MS = 8;
+
+/**
+ * `buildQuadBla` in slices, giving the browser a turn every SLICE_MS: a 10⁶-step orbit's table takes over a
+ * second here, which in one piece would freeze the page. Rejects with an AbortError once `signal` fires.
+ */
+export async function buildQuadBlaSliced(
+  orbit: PlainOrbit,
+  mandelbrot: boolean,
+  logMaxDc: number,
+  bailout: number,
+  signal?: AbortSignal,
+): Promise<QuadBla | null> {
+  const work = quadSlices(orbit, mandelbrot, logMaxDc, bailout);
+  let since = performance.now();
+  for (;;) {
+    const step = work.next();
+    if (step.done) return step.value;
+    if (performance.now() - since < SLICE_MS) continue;
+    await new Promise((resolve) => setTimeout(resolve, 0));
+    if (signal?.aborted) throw new DOMException('render cancelled', 'AbortError');
+    since = performance.now();
+  }
+}
+
+function* quadSlices(
+  orbit: PlainOrbit,
+  mandelbrot: boolean,
+  logMaxDc: number,
+  bailout: number,
+): Generator<void, QuadBla | null> {
   if (!(logMaxDc >= QUAD_MIN_LOG_DC)) return null;
   const s = mandelbrot ? 2 ** logMaxDc : 0;
   const { x: zx, y: zy } = orbit;
@@ -145,7 +180,7 @@ export function buildQuadBla(
     counts,
     offset,
     total,
-  } = mergeTree(cur, n, level, (c, x, y, next, j) => merge(c, x, y, next, j, s));
+  } = yield* mergeSlices(cur, n, level, (c, x, y, next, j) => merge(c, x, y, next, j, s));
   if (stored.length === 0) return null;
   const t = level(total);
   stored.forEach((lv, k) => {

@@ -2,7 +2,12 @@ import { describe, expect, it } from 'vitest';
 import { caseOrbit, referenceCase, seahorseTarget, type CaseView } from '../referenceCases.ts';
 import { BLA_MIN_LEVEL } from '../../src/precision/deepLimits.ts';
 import { rowsOrbits, type PlainOrbit } from '../../src/precision/perturbRows.ts';
-import { buildQuadBla, QUAD_MIN_LOG_DC, type QuadBla } from '../../src/precision/quadBla.ts';
+import {
+  buildQuadBla,
+  buildQuadBlaSliced,
+  QUAD_MIN_LOG_DC,
+  type QuadBla,
+} from '../../src/precision/quadBla.ts';
 
 const TARGET = seahorseTarget(32, 18);
 
@@ -122,6 +127,31 @@ describe('the quadratic BLA table', () => {
     const { quad } = table({ ...referenceCase('pub-julia'), width: 32, height: 18 });
     for (const key of ['bx', 'by', 'ex', 'ey', 'fx', 'fy'] as const)
       expect(quad[key].every((v) => v === 0)).toBe(true);
+  });
+
+  describe('in slices (a long orbit on the main thread)', () => {
+    // 50,000 steps: some 60 ms of merges here, several slices
+    const long: CaseView = { ...TARGET, scale: '1e-30', maxiter: 50_000 };
+    const { geometry: g, orbit } = caseOrbit(long);
+    const logMaxDc = Math.log2((Math.hypot(long.width, long.height) / 2) * g.mant) + g.exp;
+    const { main } = rowsOrbits(orbit);
+
+    it('gives the browser turns while it builds, and the same table as one piece', async () => {
+      let turns = 0;
+      const timer = setInterval(() => turns++, 0);
+      const sliced = await buildQuadBlaSliced(main, true, logMaxDc, 2);
+      clearInterval(timer);
+      expect(turns).toBeGreaterThan(0);
+      expect(sliced).toEqual(buildQuadBla(main, true, logMaxDc, 2));
+    });
+
+    it('stops with an AbortError once its render is cancelled', async () => {
+      const controller = new AbortController();
+      controller.abort();
+      await expect(buildQuadBlaSliced(main, true, logMaxDc, 2, controller.signal)).rejects.toMatchObject({
+        name: 'AbortError',
+      });
+    });
   });
 
   it('is not built for views too deep for its magnitudes, nor for an orbit too short for a level', () => {
