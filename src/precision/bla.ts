@@ -64,10 +64,41 @@ export function viewBla(
   power: number,
   logMaxDc: number,
 ): ViewBla {
-  if (last?.orbit === orbit && last.logMaxDc >= logMaxDc && last.logMaxDc - 1 <= logMaxDc) return last;
+  return cachedBla(orbit, logMaxDc) ?? drain(viewBlaSlices(orbit, mandelbrot, power, logMaxDc));
+}
+
+/**
+ * `viewBla` built in slices, a turn for the browser between them (`runSliced`): a 10⁶-step orbit's tables
+ * take about half a second. A render awaits it first, and its `viewBla` calls then find the tables built.
+ */
+export function viewBlaSliced(
+  orbit: ReferenceOrbit,
+  mandelbrot: boolean,
+  power: number,
+  logMaxDc: number,
+  signal?: AbortSignal,
+): Promise<ViewBla> {
+  const hit = cachedBla(orbit, logMaxDc);
+  return hit ? Promise.resolve(hit) : runSliced(viewBlaSlices(orbit, mandelbrot, power, logMaxDc), signal);
+}
+
+function cachedBla(orbit: ReferenceOrbit, logMaxDc: number): ViewBla | undefined {
+  return last?.orbit === orbit && last.logMaxDc >= logMaxDc && last.logMaxDc - 1 <= logMaxDc
+    ? last
+    : undefined;
+}
+
+function* viewBlaSlices(
+  orbit: ReferenceOrbit,
+  mandelbrot: boolean,
+  power: number,
+  logMaxDc: number,
+): Generator<void, ViewBla> {
   const start = performance.now();
-  const main = buildBla(orbit.main, mandelbrot, logMaxDc, power);
-  const rebase = orbit.rebase === orbit.main ? main : buildBla(orbit.rebase, mandelbrot, logMaxDc, power);
+  const main = yield* blaSlices(orbit.main, mandelbrot, logMaxDc, power);
+  const rebase =
+    orbit.rebase === orbit.main ? main : yield* blaSlices(orbit.rebase, mandelbrot, logMaxDc, power);
+  // from the first slice to the last (with the pauses, when built in slices)
   last = { orbit, logMaxDc, tables: { main, rebase }, ms: performance.now() - start };
   return last;
 }
@@ -142,6 +173,15 @@ function log2Minus(a: number, b: number): number {
  * power the table is empty and no step skips (z³'s would need A = 3Z² and its own radius).
  */
 export function buildBla(orbit: OrbitArrays, mandelbrot: boolean, logMaxDc: number, power: number): BlaTable {
+  return drain(blaSlices(orbit, mandelbrot, logMaxDc, power));
+}
+
+function* blaSlices(
+  orbit: OrbitArrays,
+  mandelbrot: boolean,
+  logMaxDc: number,
+  power: number,
+): Generator<void, BlaTable> {
   const L = power === 2 ? orbit.length : 0;
   // level 0: one step from s = 1 + j to s + 1, for s + 1 ≤ L − 1
   const n = Math.max(0, L - 2);
@@ -165,34 +205,32 @@ export function buildBla(orbit: OrbitArrays, mandelbrot: boolean, logMaxDc: numb
     counts,
     offset,
     total,
-  } = drain(
-    mergeSlices(cur, n, level, (cur, x, y, nxt, j) => {
-      // A = A_y·A_x
-      const axx = cur.ax[x]!;
-      const axy = cur.ay[x]!;
-      const ayx = cur.ax[y]!;
-      const ayy = cur.ay[y]!;
-      put(nxt.ax, nxt.ay, nxt.ae, j, ayx * axx - ayy * axy, ayx * axy + ayy * axx, cur.ae[x]! + cur.ae[y]!);
-      // B = A_y·B_x + B_y, summed at the larger exponent
-      const e1 = cur.ae[y]! + cur.be[x]!;
-      const p1x = ayx * cur.bx[x]! - ayy * cur.by[x]!;
-      const p1y = ayx * cur.by[x]! + ayy * cur.bx[x]!;
-      const e2 = cur.be[y]!;
-      const em = Math.max(e1, e2);
-      const s1 = 2 ** Math.max(e1 - em, -1100);
-      const s2 = 2 ** Math.max(e2 - em, -1100);
-      put(nxt.bx, nxt.by, nxt.be, j, p1x * s1 + cur.bx[y]! * s2, p1y * s1 + cur.by[y]! * s2, em);
-      // R = min(R_x, (R_y − |B_x|·|δc|) / |A_x|)
-      const logAx = log2Abs(axx, axy, cur.ae[x]!);
-      const logBc = log2Abs(cur.bx[x]!, cur.by[x]!, cur.be[x]!) + logMaxDc;
-      nxt.r32[j] = Math.min(cur.r32[x]!, log2Minus(cur.r32[y]!, logBc) - logAx);
-      nxt.r64[j] = Math.min(cur.r64[x]!, log2Minus(cur.r64[y]!, logBc) - logAx);
-      if (Number.isNaN(nxt.r32[j]!)) nxt.r32[j] = -Infinity;
-      if (Number.isNaN(nxt.r64[j]!)) nxt.r64[j] = -Infinity;
-      nxt.minZ[j] = Math.min(cur.minZ[x]!, cur.minZ[y]!);
-      return nxt.r32[j]! > -Infinity;
-    }),
-  );
+  } = yield* mergeSlices(cur, n, level, (cur, x, y, nxt, j) => {
+    // A = A_y·A_x
+    const axx = cur.ax[x]!;
+    const axy = cur.ay[x]!;
+    const ayx = cur.ax[y]!;
+    const ayy = cur.ay[y]!;
+    put(nxt.ax, nxt.ay, nxt.ae, j, ayx * axx - ayy * axy, ayx * axy + ayy * axx, cur.ae[x]! + cur.ae[y]!);
+    // B = A_y·B_x + B_y, summed at the larger exponent
+    const e1 = cur.ae[y]! + cur.be[x]!;
+    const p1x = ayx * cur.bx[x]! - ayy * cur.by[x]!;
+    const p1y = ayx * cur.by[x]! + ayy * cur.bx[x]!;
+    const e2 = cur.be[y]!;
+    const em = Math.max(e1, e2);
+    const s1 = 2 ** Math.max(e1 - em, -1100);
+    const s2 = 2 ** Math.max(e2 - em, -1100);
+    put(nxt.bx, nxt.by, nxt.be, j, p1x * s1 + cur.bx[y]! * s2, p1y * s1 + cur.by[y]! * s2, em);
+    // R = min(R_x, (R_y − |B_x|·|δc|) / |A_x|)
+    const logAx = log2Abs(axx, axy, cur.ae[x]!);
+    const logBc = log2Abs(cur.bx[x]!, cur.by[x]!, cur.be[x]!) + logMaxDc;
+    nxt.r32[j] = Math.min(cur.r32[x]!, log2Minus(cur.r32[y]!, logBc) - logAx);
+    nxt.r64[j] = Math.min(cur.r64[x]!, log2Minus(cur.r64[y]!, logBc) - logAx);
+    if (Number.isNaN(nxt.r32[j]!)) nxt.r32[j] = -Infinity;
+    if (Number.isNaN(nxt.r64[j]!)) nxt.r64[j] = -Infinity;
+    nxt.minZ[j] = Math.min(cur.minZ[x]!, cur.minZ[y]!);
+    return nxt.r32[j]! > -Infinity;
+  });
   const t = level(total);
   stored.forEach((lv, k) => {
     const o = offset[k]!;
@@ -264,6 +302,25 @@ export function* mergeSlices<L>(
     total += count;
   });
   return { levels, counts, offset, total };
+}
+
+/** Time on the main thread between two turns for the browser while a table builds in slices. */
+const SLICE_MS = 8;
+
+/**
+ * Runs a generator to its end, giving the browser a turn whenever SLICE_MS have passed at one of its yields.
+ * Rejects with an AbortError once `signal` fires.
+ */
+export async function runSliced<T>(work: Generator<void, T>, signal?: AbortSignal): Promise<T> {
+  let since = performance.now();
+  for (;;) {
+    const step = work.next();
+    if (step.done) return step.value;
+    if (performance.now() - since < SLICE_MS) continue;
+    await new Promise((resolve) => setTimeout(resolve, 0));
+    if (signal?.aborted) throw new DOMException('render cancelled', 'AbortError');
+    since = performance.now();
+  }
 }
 
 /** Runs a generator to its end, without pausing; its result. */

@@ -167,7 +167,7 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
       const range: RowsMessage = { type: 'range', id, start: next[0], end: next[1] };
       worker.postMessage(range);
     };
-    for (const worker of workers) {
+    workers.forEach((worker, k) => {
       worker.onmessage = (event: MessageEvent<RowsReply>) => {
         const reply = event.data;
         if (reply.id !== id) return;
@@ -181,11 +181,17 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
         feed(worker);
       };
       worker.onerror = (event) => finish(new Error(`perturbation worker failed: ${event.message}`));
-      // the job is copied to each worker once; its batches then cost a few numbers each
-      const message: RowsMessage = { type: 'job', id, job };
-      worker.postMessage(message);
-      feed(worker);
-    }
+      // The job is copied to each worker once; its batches then cost a few numbers each. Each copy is a task
+      // of its own (at 10⁶ iterations one takes ~140 ms), so the page gets turns between them.
+      const start = (): void => {
+        if (settled || queue.length === 0) return;
+        const message: RowsMessage = { type: 'job', id, job };
+        worker.postMessage(message);
+        feed(worker);
+      };
+      if (k === 0) start();
+      else setTimeout(start, 0);
+    });
   });
 }
 

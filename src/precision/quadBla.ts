@@ -1,4 +1,4 @@
-import { drain, mergeSlices } from './bla.ts';
+import { drain, mergeSlices, runSliced } from './bla.ts';
 import { BLA_MIN_LEVEL, BLA_ROUNDINGS } from './deepLimits.ts';
 import type { PlainBla, PlainOrbit } from './perturbRows.ts';
 
@@ -125,30 +125,18 @@ export function buildQuadBla(
   return drain(quadSlices(orbit, mandelbrot, logMaxDc, bailout));
 }
 
-/** Time on the main thread between two turns for the browser while a table builds. */
-const SLICE_MS = 8;
-
 /**
- * `buildQuadBla` in slices, giving the browser a turn every SLICE_MS: a 10⁶-step orbit's table takes over a
- * second here, which in one piece would freeze the page. Rejects with an AbortError once `signal` fires.
+ * `buildQuadBla` in slices, a turn for the browser between them (`runSliced`): a 10⁶-step orbit's table takes
+ * over a second here, which in one piece would freeze the page. Rejects with an AbortError once `signal` fires.
  */
-export async function buildQuadBlaSliced(
+export function buildQuadBlaSliced(
   orbit: PlainOrbit,
   mandelbrot: boolean,
   logMaxDc: number,
   bailout: number,
   signal?: AbortSignal,
 ): Promise<QuadBla | null> {
-  const work = quadSlices(orbit, mandelbrot, logMaxDc, bailout);
-  let since = performance.now();
-  for (;;) {
-    const step = work.next();
-    if (step.done) return step.value;
-    if (performance.now() - since < SLICE_MS) continue;
-    await new Promise((resolve) => setTimeout(resolve, 0));
-    if (signal?.aborted) throw new DOMException('render cancelled', 'AbortError');
-    since = performance.now();
-  }
+  return runSliced(quadSlices(orbit, mandelbrot, logMaxDc, bailout), signal);
 }
 
 function* quadSlices(

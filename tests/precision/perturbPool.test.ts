@@ -94,6 +94,17 @@ describe('the row pool with workers', () => {
     );
   });
 
+  it('copies the job to one worker per task, so the page gets turns between the copies', async () => {
+    const { renderRows } = await import('../../src/precision/perturbPool.ts');
+    const pending = renderRows(job(64, 200));
+    // the render starts in a microtask: the first copy goes out then, the others in tasks of their own
+    for (let k = 0; k < 5; k++) await Promise.resolve();
+    expect(FakeWorker.instances.map((w) => w.jobs)).toEqual([1, 0, 0]);
+    await new Promise((resolve) => setTimeout(resolve, 0));
+    expect(FakeWorker.instances.map((w) => w.jobs)).toEqual([1, 1, 1]);
+    await pending;
+  });
+
   it('a cancelled render terminates its workers; the next one gets fresh ones', async () => {
     const { renderRows } = await import('../../src/precision/perturbPool.ts');
     const j = job(64, 300);

@@ -1,5 +1,5 @@
 import * as THREE from 'three';
-import { viewBla, type BlaPair, type BlaTable, type ViewBla } from '../../precision/bla.ts';
+import { viewBla, viewBlaSliced, type BlaPair, type BlaTable, type ViewBla } from '../../precision/bla.ts';
 import { correctUnreliable } from '../../precision/correct.ts';
 import { BLA_MAX_LEVELS } from '../../precision/deepLimits.ts';
 import { publishDeepFrame } from '../../precision/deepFrame.ts';
@@ -262,6 +262,17 @@ export async function renderDeepRaw(
   );
   const referenceMs = performance.now() - start;
   if (opts.signal?.aborted) throw new RenderAborted();
+  // The BLA tables in slices, so a long orbit's do not freeze the page; both paths below find them built.
+  await viewBlaSliced(
+    orbit,
+    plan.fractal === 'mandelbrot',
+    plan.power,
+    maxOffsetLog2(spec.width, spec.height, geometry),
+    opts.signal,
+  ).catch((error: unknown) => {
+    if (opts.signal?.aborted) throw new RenderAborted();
+    throw error;
+  });
   if (plan.deltas === 'double')
     return { ...(await cpuChannels(spec, plan, orbit, opts, { start, referenceMs })), orbit };
 
