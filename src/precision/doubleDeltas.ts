@@ -47,8 +47,8 @@ interface Prepared {
   /** the GPU pass's correction needs only the strict ones; most views never need them */
   readonly loose: () => Tables;
   readonly strict: () => Tables;
-  /** the quadratic tables of the loose pass, for z² + c (they depend on the bailout too), built in slices */
-  readonly quad: (bailout: number, signal?: AbortSignal) => Promise<QuadTables>;
+  /** the quadratic tables of the loose pass, for z² + c, built in slices on first use */
+  readonly quad: (signal?: AbortSignal) => Promise<QuadTables>;
   readonly ms: number;
 }
 
@@ -89,24 +89,24 @@ function prepare(orbit: ReferenceOrbit, plan: DeepPlan, logMaxDc: number, built?
 }
 
 /**
- * The quadratic tables of a view's orbits, built on first use for a bailout and kept for it (a build a
- * cancelled render left unfinished is not).
+ * The quadratic tables of a view's orbits (whose bailout is the plan's: an orbit is computed for one), built
+ * on first use and kept; a build a cancelled render left unfinished is not.
  */
 function quadTables(plain: Prepared['plain'], plan: DeepPlan, logMaxDc: number): Prepared['quad'] {
   // `pending`: the signal of the render building them, until they are built
-  let built: { bailout: number; pending: AbortSignal | undefined; tables: Promise<QuadTables> } | undefined;
-  const build = async (bailout: number, signal?: AbortSignal): Promise<QuadTables> => {
+  let built: { pending: AbortSignal | undefined; tables: Promise<QuadTables> } | undefined;
+  const build = async (signal?: AbortSignal): Promise<QuadTables> => {
     if (Math.round(plan.power) !== 2) return { main: null, rebase: null };
     const mandelbrot = plan.fractal === 'mandelbrot';
-    const table = (o: PlainOrbit) => buildQuadBlaSliced(o, mandelbrot, logMaxDc, bailout, signal);
+    const table = (o: PlainOrbit) => buildQuadBlaSliced(o, mandelbrot, logMaxDc, plan.bailout, signal);
     const main = await table(plain.main);
     return { main, rebase: plain.rebase === plain.main ? main : await table(plain.rebase) };
   };
-  return (bailout, signal) => {
+  return (signal) => {
     // a build whose render was cancelled stops at its next slice: a later render starts its own
-    if (built?.bailout !== bailout || built.pending?.aborted) {
-      const tables = build(bailout, signal);
-      const entry = { bailout, tables, pending: signal };
+    if (!built || built.pending?.aborted) {
+      const tables = build(signal);
+      const entry = { tables, pending: signal };
       built = entry;
       tables.then(
         () => (entry.pending = undefined),
@@ -119,18 +119,16 @@ function quadTables(plain: Prepared['plain'], plan: DeepPlan, logMaxDc: number):
   };
 }
 
-/** The view's rows job with the tables of `radius`, and its prepared tables. */
+/** The view's rows job, its tables left for the pass to choose (none yet), and its prepared tables. */
 function viewJob(
   view: DeepView,
   plan: DeepPlan,
   orbit: ReferenceOrbit,
   keepTrap: boolean,
-  radius: BlaRadius,
   built?: BlaPair,
 ): { job: RowsJob; prepared: Prepared } {
   const g = pixelGeometry(view);
   const prepared = prepare(orbit, plan, maxOffsetLog2(view.width, view.height, g), built);
-  const tables = prepared[radius]();
   const job: RowsJob = {
     mandelbrot: plan.fractal === 'mandelbrot',
     power: plan.power,
@@ -143,8 +141,8 @@ function viewJob(
     sin: g.sin,
     main: prepared.plain.main,
     rebase: prepared.plain.rebase,
-    blaMain: tables.main,
-    blaRebase: tables.rebase,
+    blaMain: null,
+    blaRebase: null,
     keepTrap,
     constant: directConstant(plan.fractal, view.center, plan.c),
   };
@@ -158,17 +156,18 @@ export async function doubleDeltaChannels(
   keepTrap: boolean,
   opts: RowsOptions = {},
 ): Promise<DoubleDeltaChannels> {
-  const { job: linear, prepared } = viewJob(view, plan, orbit, keepTrap, 'loose');
+  const { job: base, prepared } = viewJob(view, plan, orbit, keepTrap);
   const quadStart = performance.now();
-  const quad = await prepared.quad(plan.bailout, opts.signal);
+  const quad = await prepared.quad(opts.signal);
   const quadMs = performance.now() - quadStart;
-  // where a quadratic table serves, the linear one is not read (nor copied to the workers)
+  // the loose linear tables only where no quadratic one serves (they are not read there, nor copied)
+  const loose = quad.main && quad.rebase ? undefined : prepared.loose();
   const job: RowsJob = {
-    ...linear,
+    ...base,
     quadMain: quad.main,
     quadRebase: quad.rebase,
-    blaMain: quad.main ? null : linear.blaMain,
-    blaRebase: quad.rebase ? null : linear.blaRebase,
+    blaMain: quad.main ? null : (loose?.main ?? null),
+    blaRebase: quad.rebase ? null : (loose?.rebase ?? null),
   };
   const rows = await renderRows(job, opts);
   const correctStart = performance.now();
@@ -201,7 +200,7 @@ export function correctWithDoubles(
   built: BlaPair,
   signal?: AbortSignal,
 ): Promise<{ corrected: number; backwardMax: number }> {
-  const { job, prepared } = viewJob(view, plan, orbit, keepTrap, 'strict', built);
+  const { job, prepared } = viewJob(view, plan, orbit, keepTrap, built);
   return correctFlagged(raw, job, prepared.strict, signal);
 }
 

@@ -269,10 +269,7 @@ export async function renderDeepRaw(
     plan.power,
     maxOffsetLog2(spec.width, spec.height, geometry),
     opts.signal,
-  ).catch((error: unknown) => {
-    if (opts.signal?.aborted) throw new RenderAborted();
-    throw error;
-  });
+  ).catch(abortedAs(opts.signal));
   if (plan.deltas === 'double')
     return { ...(await cpuChannels(spec, plan, orbit, opts, { start, referenceMs })), orbit };
 
@@ -444,12 +441,17 @@ async function correct(
   };
   if (plan.correction === 'pool') {
     const { correctWithDoubles } = await import('../../precision/doubleDeltas.ts');
-    return correctWithDoubles(raw, view, plan, orbit, keepTrap, tables, signal).catch((error: unknown) => {
-      aborted();
-      throw error;
-    });
+    return correctWithDoubles(raw, view, plan, orbit, keepTrap, tables, signal).catch(abortedAs(signal));
   }
   return correctUnreliable(raw, view, plan, orbit, keepTrap, tables, aborted);
+}
+
+/** A rejection handler: the precision modules' own AbortError of a cancelled render becomes the renderer's. */
+function abortedAs(signal: AbortSignal | undefined): (error: unknown) => never {
+  return (error) => {
+    if (signal?.aborted) throw new RenderAborted();
+    throw error;
+  };
 }
 
 /** The channels of a double-delta plan, iterated by the CPU's worker pool (`precision/doubleDeltas.ts`). */
@@ -467,11 +469,7 @@ async function cpuChannels(
     ...(opts.signal ? { signal: opts.signal } : {}),
     // the last step (correction, coloring) shows as the final sliver of progress
     onProgress: (done) => opts.onProgress?.(done, total + 1),
-  }).catch((error: unknown) => {
-    // the pool's own AbortError becomes the renderer's
-    if (opts.signal?.aborted) throw new RenderAborted();
-    throw error;
-  });
+  }).catch(abortedAs(opts.signal));
   opts.onProgress?.(total + 1, total + 1);
   return {
     pixels: result.pixels,
