@@ -30,15 +30,15 @@ const FORCED_MODES: readonly string[] = PRECISIONS.filter((p) => p !== 'auto');
 const ALL_MODES: readonly string[] = [...FORCED_MODES, 'auto'];
 
 /** The modes to render: all, or those `CHAOS_ACCURACY_MODES` lists (a partial run, for a quick look). */
-function gpuModes(): readonly string[] {
-  const listed = process.env.CHAOS_ACCURACY_MODES?.split(',').filter(Boolean);
-  if (!listed) return ALL_MODES;
+function gpuModes(): { modes: readonly string[]; partial: boolean } {
+  const listed = process.env.CHAOS_ACCURACY_MODES?.split(',').filter(Boolean) ?? [];
+  if (listed.length === 0) return { modes: ALL_MODES, partial: false };
   const unknown = listed.filter((m) => !ALL_MODES.includes(m));
   if (unknown.length)
     throw new Error(
       `CHAOS_ACCURACY_MODES: unknown mode ${unknown.join(', ')}; modes: ${ALL_MODES.join(', ')}`,
     );
-  return listed;
+  return { modes: listed, partial: ALL_MODES.some((m) => !listed.includes(m)) };
 }
 
 function log(line: string): void {
@@ -211,7 +211,7 @@ async function main(): Promise<void> {
     throw new Error(`unknown case ${unknown.join(', ')}; cases: ${all.map((c) => c.id).join(', ')}`);
   const cases = only.length ? all.filter((c) => only.includes(c.id)) : all;
 
-  const modes = gpuModes();
+  const { modes, partial } = gpuModes();
   log(`GPU modes: ${modes.join(', ')}; cap ${capS} s per render`);
   const { rows: gpu, device } = await runGpu(cases, modes, { capMs: capS * 1000, log });
 
@@ -228,7 +228,7 @@ async function main(): Promise<void> {
     }
   }
 
-  if (modes !== ALL_MODES) {
+  if (partial) {
     log('partial run (CHAOS_ACCURACY_MODES): bench/accuracy.md not written');
     return;
   }

@@ -4,8 +4,8 @@ import { pixelOffset } from '../src/precision/deepView.ts';
 import { perturbPixel } from '../src/precision/perturb.ts';
 import {
   caseOrbit,
-  referenceCase,
   referenceCases,
+  SEAHORSE,
   type ReferenceCase,
   type ReferenceSample,
 } from '../tests/referenceCases.ts';
@@ -32,16 +32,13 @@ export interface BenchCase extends ReferenceCase {
 
 const CACHE = resolve(import.meta.dirname, 'accuracy-reference.json');
 
-/** The seahorse-valley point of the issue's targets: the center of the shared view `pub-seahorse-1e-14`. */
-const SEAHORSE = referenceCase('pub-seahorse-1e-14').center;
-
 type View = Omit<ReferenceCase, 'samples'>;
 
 const OWN: readonly (View & { target: Target })[] = [
   {
     id: 'target-seahorse-1e-12',
     fractal: 'mandelbrot',
-    center: SEAHORSE,
+    center: [...SEAHORSE],
     scale: '1e-12',
     width: 640,
     height: 360,
@@ -52,7 +49,7 @@ const OWN: readonly (View & { target: Target })[] = [
   {
     id: 'target-seahorse-1e-30',
     fractal: 'mandelbrot',
-    center: SEAHORSE,
+    center: [...SEAHORSE],
     scale: '1e-30',
     width: 640,
     height: 360,

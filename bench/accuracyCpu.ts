@@ -1,4 +1,3 @@
-import { mandelbrot, mandelbrotSchema } from '../src/fractals/escape/mandelbrot.ts';
 import { pixelOffset } from '../src/precision/deepView.ts';
 import { perturbPixel } from '../src/precision/perturb.ts';
 import { caseOrbit, caseReference } from '../tests/referenceCases.ts';
@@ -21,17 +20,6 @@ export interface CpuRow {
   /** samples only, reference orbit included */
   readonly ms: number;
   readonly referenceMs?: number;
-}
-
-const NO_NEEDS = { needs: [] } as const;
-
-/** Direct double-precision iteration of Mandelbrot at a point: the plugin's own CPU reference. */
-export function directMandelbrot(maxiter: number): (cx: number, cy: number) => number {
-  const at = mandelbrot.reference(
-    mandelbrotSchema.parse({ type: 'mandelbrot', iterations: maxiter, bailout: 2 }),
-    NO_NEEDS,
-  );
-  return (cx, cy) => at(cx, cy).count;
 }
 
 export function runCpu(c: BenchCase, mode: CpuMode): CpuRow {

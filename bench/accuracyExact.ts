@@ -1,7 +1,7 @@
 import { decimalToFloatExp } from '../src/precision/bigFixed.ts';
 import { offsetOf, perturbPixel, type PixelOffset, type PixelResult } from '../src/precision/perturb.ts';
 import { referenceOrbit, type ReferenceOrbit } from '../src/precision/referenceOrbit.ts';
-import { directMandelbrot } from './accuracyCpu.ts';
+import { pointReference } from '../tests/referenceCases.ts';
 
 /**
  * "Exact counts of our own" (CPU, Node): OEIS A097486 at c = −0.75 + 10^−k i, the cusp c = 1/4 + 1e-12, and
@@ -19,7 +19,7 @@ export function exactChecks(): string[] {
     const d = decimalToFloatExp(text);
     return offsetOf(d.mant, 0, d.exp);
   };
-  const doubleCount = directMandelbrot(3_200_000);
+  const doubleCount = pointReference({ fractal: 'mandelbrot', maxiter: 3_200_000, bailout: 2 });
   // exact reference orbits of Mandelbrot (bailout 2) at decimal centers
   const orbitAt = (center: readonly [string, string], maxiter: number, bits: number) =>
     referenceOrbit({ fractal: 'mandelbrot', power: 2, center, maxiter, bailout: 2, bits });

@@ -65,10 +65,6 @@ export interface CaseView {
   readonly bailout: number;
 }
 
-/**
- * What perturbation needs for a view: its geometry, the reference orbit (`extraBits` finer, of z^`power` + c)
- * and parameters.
- */
 /** The issue's 1e-12 target view (seahorse point, 5000 iterations) at a test's size. */
 export function seahorseTarget(width: number, height: number): CaseView {
   return {
@@ -82,6 +78,10 @@ export function seahorseTarget(width: number, height: number): CaseView {
   };
 }
 
+/**
+ * What perturbation needs for a view: its geometry, the reference orbit (`extraBits` finer, of z^`power` + c)
+ * and parameters.
+ */
 export function caseOrbit(c: CaseView, extraBits = 0, power = 2) {
   const view: DeepView = {
     center: c.center,
@@ -113,6 +113,15 @@ const NO_NEEDS = { needs: [] } as const;
  * at the pixel contract's points.
  */
 export function caseReference(c: CaseView): (i: number, j: number) => number {
+  const at = pointReference(c);
+  const center = [Number(c.center[0]), Number(c.center[1])] as const;
+  return (i, j) => at(...pixelToPoint(i, j, c.width, c.height, center, Number(c.scale), c.rotation ?? 0));
+}
+
+/** Direct double-precision counts at points of the plane: the fractal's CPU reference. */
+export function pointReference(
+  c: Pick<CaseView, 'fractal' | 'c' | 'maxiter' | 'bailout'>,
+): (x: number, y: number) => number {
   const at =
     c.fractal === 'julia'
       ? julia.reference(
@@ -128,9 +137,7 @@ export function caseReference(c: CaseView): (i: number, j: number) => number {
           mandelbrotSchema.parse({ type: 'mandelbrot', iterations: c.maxiter, bailout: c.bailout }),
           NO_NEEDS,
         );
-  const center = [Number(c.center[0]), Number(c.center[1])] as const;
-  return (i, j) =>
-    at(...pixelToPoint(i, j, c.width, c.height, center, Number(c.scale), c.rotation ?? 0)).count;
+  return (x, y) => at(x, y).count;
 }
 
 /** The Chaos document of a view (raw exports ignore its coloring); `fractal` overrides fractal fields. */

@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { buildBla, trailingZeros } from '../../src/precision/bla.ts';
 import { BLA_MIN_LEVEL } from '../../src/precision/deepLimits.ts';
-import { pixelOffset } from '../../src/precision/deepView.ts';
+import { maxOffsetLog2, pixelOffset } from '../../src/precision/deepView.ts';
 import { perturbPixel } from '../../src/precision/perturb.ts';
 import { caseOrbit, SEAHORSE } from '../referenceCases.ts';
 
@@ -19,7 +19,7 @@ function setup(scale: string, maxiter: number) {
     maxiter,
     bailout: 2,
   });
-  const logMaxDc = Math.log2((Math.hypot(64, 36) / 2) * g.mant) + g.exp;
+  const logMaxDc = maxOffsetLog2(64, 36, g);
   const bla = buildBla(orbit.main, true, logMaxDc, 2);
   return { view, g, orbit, bla };
 }

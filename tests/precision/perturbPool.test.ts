@@ -1,5 +1,6 @@
 import { afterEach, beforeEach, describe, expect, it, vi } from 'vitest';
 import { caseOrbit, referenceCase } from '../referenceCases.ts';
+import { maxOffsetLog2 } from '../../src/precision/deepView.ts';
 import { buildBla } from '../../src/precision/bla.ts';
 import {
   directConstant,
@@ -40,7 +41,7 @@ class FakeWorker extends BaseWorker {
 function job(width: number, height: number): RowsJob {
   const c = referenceCase('pub-m41-1e-50');
   const { geometry: g, orbit } = caseOrbit({ ...c, width, height });
-  const logMaxDc = Math.log2((Math.hypot(width, height) / 2) * g.mant) + g.exp;
+  const logMaxDc = maxOffsetLog2(width, height, g);
   const bla = plainBla(buildBla(orbit.main, true, logMaxDc, 2), 'loose');
   const plain = rowsOrbits(orbit);
   return {

@@ -12,7 +12,7 @@ import { buildBla } from '../../src/precision/bla.ts';
 import { BACKWARD_LIMIT } from '../../src/precision/deepLimits.ts';
 import { deepPlan } from '../../src/precision/deepScene.ts';
 import { correctFlagged, correctWithDoubles, doubleDeltaChannels } from '../../src/precision/doubleDeltas.ts';
-import { pixelGeometry, pixelOffset } from '../../src/precision/deepView.ts';
+import { maxOffsetLog2, pixelGeometry, pixelOffset } from '../../src/precision/deepView.ts';
 import { buildQuadBla } from '../../src/precision/quadBla.ts';
 import { perturbPixel } from '../../src/precision/perturb.ts';
 import { renderRows } from '../../src/precision/perturbPool.ts';
@@ -29,7 +29,7 @@ import {
 /** A view's rows job and what `perturbPixel` needs to iterate the same pixels. */
 function setup(c: CaseView, radius: BlaRadius | 'none', power = 2, direct = true, quadratic = false) {
   const { view, geometry: g, orbit: powered } = caseOrbit(c, 0, power);
-  const logMaxDc = Math.log2((Math.hypot(c.width, c.height) / 2) * g.mant) + g.exp;
+  const logMaxDc = maxOffsetLog2(c.width, c.height, g);
   const mandel = c.fractal === 'mandelbrot';
   const main = buildBla(powered.main, mandel, logMaxDc, power);
   const rebase = powered.rebase === powered.main ? main : buildBla(powered.rebase, mandel, logMaxDc, power);
@@ -67,6 +67,23 @@ function setup(c: CaseView, radius: BlaRadius | 'none', power = 2, direct = true
   const mirror = (i: number, j: number) =>
     perturbPixel(powered, params, pixelOffset(view, g, i, j), 'f64', options);
   return { job, mirror, view, orbit: powered, tables: { main, rebase } };
+}
+
+/** The whole image through the loose pass: direct phase on or off, quadratic table or the linear one. */
+function render(c: CaseView, direct: boolean, quadratic = false) {
+  const { job } = setup(c, 'loose', 2, direct, quadratic);
+  const out = new Float32Array(c.width * c.height * 4);
+  return { r: perturbRows(job, 0, c.height, out), out };
+}
+
+/** No pixel flips in or out between two renders, and more than `agree` of the counts are equal. */
+function expectAgrees(c: CaseView, a: Float32Array, b: Float32Array, agree: number): void {
+  let same = 0;
+  for (let p = 0; p < c.width * c.height; p++) {
+    if (a[4 * p] === b[4 * p]) same++;
+    expect(a[4 * p + 1], `pixel ${p}`).toBe(b[4 * p + 1]);
+  }
+  expect(same / (c.width * c.height)).toBeGreaterThan(agree);
 }
 
 function small(id: string, width = 24, height = 14, maxiter?: number): CaseView {
@@ -241,24 +258,13 @@ describe('the direct phase (z² + c once δ is as large as z)', () => {
     ['Julia', small('pub-julia', 32, 18), 0.9],
   ] as const) {
     it(`${name}: many steps direct, counts as perturbation to the end gives them up to β`, () => {
-      const run = (direct: boolean) => {
-        const { job } = setup(c, 'loose', 2, direct);
-        const out = new Float32Array(c.width * c.height * 4);
-        return { r: perturbRows(job, 0, c.height, out), out };
-      };
-      const on = run(true);
-      const off = run(false);
+      const on = render(c, true);
+      const off = render(c, false);
       expect(off.r.direct).toBe(0);
       expect(on.r.direct / on.r.steps).toBeGreaterThan(0.2);
       expect(on.r.flagged).toBe(0);
       expect(on.r.backwardMax).toBeLessThan(BACKWARD_LIMIT);
-      let same = 0;
-      for (let p = 0; p < c.width * c.height; p++) {
-        if (on.out[4 * p] === off.out[4 * p]) same++;
-        // never in for out
-        expect(on.out[4 * p + 1], `pixel ${p}`).toBe(off.out[4 * p + 1]);
-      }
-      expect(same / (c.width * c.height)).toBeGreaterThan(agree);
+      expectAgrees(c, on.out, off.out, agree);
     });
   }
 
@@ -281,24 +287,14 @@ describe('quadratic skips (z² + c past the linear radius)', () => {
     ['Julia', small('pub-julia', 32, 18), 1, 0.9],
   ] as const) {
     it(`${name}: fewer loop steps than the linear table, counts as perturbation to the end gives them up to β`, () => {
-      const run = (quadratic: boolean, direct = true) => {
-        const { job } = setup(c, 'loose', 2, direct, quadratic);
-        const out = new Float32Array(c.width * c.height * 4);
-        return { r: perturbRows(job, 0, c.height, out), out };
-      };
-      const quad = run(true);
-      const linear = run(false);
-      const plain = run(false, false);
+      const quad = render(c, true, true);
+      const linear = render(c, true);
+      const plain = render(c, false);
       expect(quad.r.steps).toBeLessThanOrEqual(linear.r.steps * fewer);
       expect(quad.r.flagged).toBe(0);
       // the bound counts in β, and stays within the linear table's error
       expect(quad.r.backwardMax).toBeLessThan(Math.max(2 * linear.r.backwardMax, 1e-6));
-      let same = 0;
-      for (let p = 0; p < c.width * c.height; p++) {
-        if (quad.out[4 * p] === plain.out[4 * p]) same++;
-        expect(quad.out[4 * p + 1], `pixel ${p}`).toBe(plain.out[4 * p + 1]);
-      }
-      expect(same / (c.width * c.height)).toBeGreaterThan(agree);
+      expectAgrees(c, quad.out, plain.out, agree);
     });
   }
 });
@@ -368,7 +364,7 @@ describe('correctWithDoubles (the GPU pass’s correction)', () => {
   it('recomputes the pixels a float32 pass flagged with double deltas and clears their marks', async () => {
     const { view, orbit, g, params, plan } = resizedCase('pub-m41-1e-50', 24, 14, 'gpu');
     // the GPU pass's tables of the view, which the correction reuses
-    const main = buildBla(orbit.main, true, Math.log2((Math.hypot(24, 14) / 2) * g.mant) + g.exp, 2);
+    const main = buildBla(orbit.main, true, maxOffsetLog2(24, 14, g), 2);
     // a stand-in for the GPU's channels: garbage counts on the flagged pixels
     const raw = new Float32Array(24 * 14 * 4);
     const flagged = [0, 25, 200, 335];

@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { caseOrbit, referenceCase, seahorseTarget, type CaseView } from '../referenceCases.ts';
+import { maxOffsetLog2 } from '../../src/precision/deepView.ts';
 import { BLA_MIN_LEVEL } from '../../src/precision/deepLimits.ts';
 import { rowsOrbits, type PlainOrbit } from '../../src/precision/perturbRows.ts';
 import {
@@ -11,13 +12,13 @@ import {
 
 const TARGET = seahorseTarget(32, 18);
 
-function table(c: CaseView): { quad: QuadBla; orbit: PlainOrbit; s: number; logMaxDc: number } {
+function table(c: CaseView): { quad: QuadBla; orbit: PlainOrbit; s: number } {
   const { geometry: g, orbit } = caseOrbit(c);
-  const logMaxDc = Math.log2((Math.hypot(c.width, c.height) / 2) * g.mant) + g.exp;
+  const logMaxDc = maxOffsetLog2(c.width, c.height, g);
   const { main } = rowsOrbits(orbit);
   const quad = buildQuadBla(main, c.fractal === 'mandelbrot', logMaxDc, c.bailout);
   expect(quad).not.toBeNull();
-  return { quad: quad!, orbit: main, s: c.fractal === 'mandelbrot' ? 2 ** logMaxDc : 0, logMaxDc };
+  return { quad: quad!, orbit: main, s: c.fractal === 'mandelbrot' ? 2 ** logMaxDc : 0 };
 }
 
 type C = readonly [number, number];
@@ -133,7 +134,7 @@ describe('the quadratic BLA table', () => {
     // 50,000 steps: some 60 ms of merges here, several slices
     const long: CaseView = { ...TARGET, scale: '1e-30', maxiter: 50_000 };
     const { geometry: g, orbit } = caseOrbit(long);
-    const logMaxDc = Math.log2((Math.hypot(long.width, long.height) / 2) * g.mant) + g.exp;
+    const logMaxDc = maxOffsetLog2(long.width, long.height, g);
     const { main } = rowsOrbits(orbit);
 
     it('gives the browser turns while it builds, and the same table as one piece', async () => {
@@ -155,7 +156,7 @@ describe('the quadratic BLA table', () => {
   });
 
   it('is not built for views too deep for its magnitudes, nor for an orbit too short for a level', () => {
-    const { orbit } = table(TARGET);
+    const orbit = rowsOrbits(caseOrbit(TARGET).orbit).main;
     expect(buildQuadBla(orbit, true, QUAD_MIN_LOG_DC - 1, 2)).toBeNull();
     const short: PlainOrbit = { length: 5, x: orbit.x.subarray(0, 5), y: orbit.y.subarray(0, 5) };
     expect(buildQuadBla(short, true, -40, 2)).toBeNull();
