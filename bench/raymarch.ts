@@ -9,17 +9,11 @@ import { execFileSync, spawnSync } from 'node:child_process';
 import { mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { build, preview } from 'vite';
+import { build } from 'vite';
+import { renderApiReady, serveApp } from '../cli/app.ts';
 import { chromiumLaunchOptions } from '../e2e/browser.ts';
-import type { ChaosRenderApi } from '../src/export/renderApi.ts';
 import { writeSection } from './results.ts';
 import { median } from './stats.ts';
-
-declare global {
-  interface Window {
-    chaosRender?: ChaosRenderApi;
-  }
-}
 
 const WIDTH = 640;
 const HEIGHT = 480;
@@ -55,16 +49,12 @@ const document = {
 async function app(): Promise<{ renderMs: number[]; renderer: string }> {
   const outDir = 'dist-bench-raymarch';
   await build({ logLevel: 'error', build: { outDir } });
-  const server = await preview({
-    preview: { host: '127.0.0.1', port: 5199, strictPort: false },
-    build: { outDir },
-    logLevel: 'error',
-  });
+  const server = await serveApp(outDir);
   const browser = await chromium.launch(chromiumLaunchOptions());
   try {
     const page = await browser.newPage();
-    await page.goto(`${server.resolvedUrls!.local[0]!}render.html`);
-    await page.waitForFunction(() => window.chaosRender !== undefined);
+    await page.goto(`${server.url}/render.html`);
+    await renderApiReady(page);
     const renderer = await page.evaluate(() => {
       const gl = new OffscreenCanvas(1, 1).getContext('webgl2');
       const ext = gl?.getExtension('WEBGL_debug_renderer_info');

@@ -171,7 +171,7 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
   const flush = () => void autosaver.flush();
   window.addEventListener('pagehide', flush);
   document.addEventListener('visibilitychange', () => document.visibilityState === 'hidden' && flush());
-  syncShareHash(store, messages, { keepHash: opening.badLink });
+  syncShareHash(store, messages, { keepHash: opening.badLink, firstWriteAfter: firstFrame });
 
   const picker = filePicker(store, messages);
   const save = () => saveDocumentFile(store);

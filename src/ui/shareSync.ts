@@ -11,7 +11,7 @@ const WRITE_INTERVAL_MS = 150;
 export function syncShareHash(
   store: DocumentStore,
   messages: Messages,
-  opts: { keepHash: boolean },
+  opts: { keepHash: boolean; firstWriteAfter?: Promise<unknown> },
 ): () => void {
   let written = location.hash;
   let scheduled = false;
@@ -20,8 +20,13 @@ export function syncShareHash(
     written = encodeShareHash(store.document);
     if (location.hash !== written) history.replaceState(history.state, '', written);
   };
-  // A link that failed to open stays in the address bar until the first edit, so it can be inspected.
-  if (!opts.keepHash) write();
+  // A link that failed to open stays in the address bar until the first edit, so it can be inspected. The
+  // address bar changes once the first frame is up: encoding the document and the browser's redraw of its
+  // toolbar are work the first frame does not need (on a software GPU that redraw shares the GPU process).
+  if (!opts.keepHash) {
+    if (opts.firstWriteAfter) void opts.firstWriteAfter.then(() => scheduled || write());
+    else write();
+  }
   const unsubscribe = store.subscribe(() => {
     if (scheduled) return;
     scheduled = true;
