@@ -31,8 +31,8 @@ type FirstFrameMark = (typeof FIRST_FRAME_MARKS)[number];
 /**
  * How a load opens the page: a new tab in a browser window that is already open (a link opened in a running
  * browser), or a new browser context — a new window with storage of its own, like a new private window. On
- * a software GPU the browser's drawing of a new window holds the GPU process for a while; the minimal page
- * shows how much that costs any page.
+ * a software GPU the browser's drawing of a new window shares the GPU process with the page; the minimal
+ * page, loaded the same way, shows what that costs a page with no start-up of its own.
  */
 export type Opening = 'tab' | 'context';
 

@@ -1,7 +1,7 @@
 /**
  * The first-frame baseline (`bench/firstFrame.ts`): the minimal hand-written Mandelbrot drawing the default
- * view once at the window's size with the default scene's 1000 iterations, as a one-file page would. Its
- * time to a picture is what the browser and the software GPU cost any WebGL2 page, without the app.
+ * view once at the window's size with the default scene's 1000 iterations, as a one-file page would: the
+ * time a WebGL2 page with no start-up of its own takes to a picture here, browser and software GPU included.
  */
 import { MinimalMandelbrot } from './minimalMandelbrot.ts';
 
