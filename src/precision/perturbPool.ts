@@ -1,5 +1,12 @@
 import type { RowsMessage, RowsReply } from '../workers/perturbRows.worker.ts';
-import { perturbRange, type RowsJob, type RowsResult } from './perturbRows.ts';
+import {
+  ORBIT_PARTS,
+  perturbRange,
+  type JobUpdate,
+  type OrbitPart,
+  type RowsJob,
+  type RowsResult,
+} from './perturbRows.ts';
 
 /**
  * Runs `perturbRange` over a job's pixels (the whole image, or the listed ones) in a pool of workers, one per
@@ -61,6 +68,30 @@ function getPool(): Worker[] {
     () => new Worker(new URL('../workers/perturbRows.worker.ts', import.meta.url), { type: 'module' }),
   );
   return pool;
+}
+
+/**
+ * Per worker, the orbit parts its last job had, held weakly: the parts of a view left behind may be
+ * collected here while the worker still holds its copies.
+ */
+const held = new WeakMap<Worker, Map<OrbitPart, WeakRef<object> | null | undefined>>();
+
+function weakly<T extends object>(value: T | null | undefined): WeakRef<T> | null | undefined {
+  return value ? new WeakRef(value) : value;
+}
+
+/** The job as `worker` is to be sent it, leaving out the orbit parts it already holds; notes what it holds. */
+function jobUpdate(worker: Worker, job: RowsJob): JobUpdate {
+  const before = held.get(worker);
+  const kept = ORBIT_PARTS.filter((part) => {
+    const had = before?.get(part);
+    return before?.has(part) && (had instanceof WeakRef ? had.deref() : had) === job[part];
+  });
+  held.set(worker, new Map(ORBIT_PARTS.map((part) => [part, weakly(job[part])])));
+  const sent = Object.fromEntries(
+    Object.entries(job).filter(([key]) => !(kept as readonly string[]).includes(key)),
+  );
+  return { job: sent as JobUpdate['job'], kept };
 }
 
 function dropPool(): void {
@@ -182,10 +213,11 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
       };
       worker.onerror = (event) => finish(new Error(`perturbation worker failed: ${event.message}`));
       // The job is copied to each worker once; its batches then cost a few numbers each. Each copy is a task
-      // of its own (at 10⁶ iterations one takes ~140 ms), so the page gets turns between them.
+      // of its own (at 10⁶ iterations one takes ~140 ms), so the page gets turns between them; orbits and
+      // tables a worker holds from its last job are not copied again.
       const start = (): void => {
         if (settled || queue.length === 0) return;
-        const message: RowsMessage = { type: 'job', id, job };
+        const message: RowsMessage = { type: 'job', id, ...jobUpdate(worker, job) };
         worker.postMessage(message);
         feed(worker);
       };

@@ -100,6 +100,29 @@ export interface RowsJob {
   readonly only?: Int32Array;
 }
 
+/**
+ * The parts of a job that come with its reference orbit: large (about 80 MB at 10⁶ iterations) and often
+ * the same from one render to the next (a recoloring, a resize; the correction of flagged pixels keeps the
+ * orbits). A worker keeps the last ones it was sent, so these are sent again only when they change.
+ */
+export const ORBIT_PARTS = ['main', 'rebase', 'blaMain', 'blaRebase', 'quadMain', 'quadRebase'] as const;
+export type OrbitPart = (typeof ORBIT_PARTS)[number];
+
+/** A job as a worker is sent it: the parts listed in `kept` are those of its previous job, left out. */
+export interface JobUpdate {
+  readonly job: Omit<RowsJob, OrbitPart> & Partial<Pick<RowsJob, OrbitPart>>;
+  readonly kept: readonly OrbitPart[];
+}
+
+/** The job an update stands for, given the one the worker held before. */
+export function applyJobUpdate(update: JobUpdate, previous: RowsJob | undefined): RowsJob {
+  if (update.kept.length > 0 && !previous) {
+    throw new Error(`the job keeps ${update.kept.join(', ')} of a job this worker never had`);
+  }
+  const kept = Object.fromEntries(update.kept.map((part) => [part, previous![part]]));
+  return { ...update.job, ...kept } as RowsJob;
+}
+
 /** A constant as hi + lo doubles: x = hx + lx, y = hy + ly to ~2^-106. */
 export interface DirectConstant {
   readonly hx: number;

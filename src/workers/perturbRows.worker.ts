@@ -1,12 +1,19 @@
 /// <reference lib="webworker" />
-import { perturbRange, type RowsJob, type RowsResult } from '../precision/perturbRows.ts';
+import {
+  applyJobUpdate,
+  perturbRange,
+  type JobUpdate,
+  type RowsJob,
+  type RowsResult,
+} from '../precision/perturbRows.ts';
 
 /**
  * Double-delta perturbation of image pixels off the main thread, one worker per core (`perturbPool.ts`). A
- * render sends its job (orbits and BLA tables) once, then ranges of pixels; each comes back transferred.
+ * render sends its job once — the orbits and BLA tables only where they differ from the worker's last job —
+ * then ranges of pixels; each comes back transferred.
  */
 export type RowsMessage =
-  | { readonly type: 'job'; readonly id: number; readonly job: RowsJob }
+  | ({ readonly type: 'job'; readonly id: number } & JobUpdate)
   | { readonly type: 'range'; readonly id: number; readonly start: number; readonly end: number };
 
 export type RowsReply =
@@ -19,17 +26,26 @@ export type RowsReply =
   | { readonly id: number; readonly start: number; readonly error: string };
 
 const scope = self as unknown as DedicatedWorkerGlobalScope;
-let current: { id: number; job: RowsJob } | undefined;
+let current: { id: number; job: RowsJob } | { id: number; error: string } | undefined;
 
 scope.onmessage = (event: MessageEvent<RowsMessage>) => {
   const message = event.data;
   if (message.type === 'job') {
-    current = { id: message.id, job: message.job };
+    try {
+      current = {
+        id: message.id,
+        job: applyJobUpdate(message, current && 'job' in current ? current.job : undefined),
+      };
+    } catch (error) {
+      // said in reply to the job's first range: a job message has no reply of its own
+      current = { id: message.id, error: error instanceof Error ? error.message : String(error) };
+    }
     return;
   }
   const { id, start, end } = message;
   try {
     if (current?.id !== id) throw new Error(`pixels for job ${id} arrived before the job`);
+    if ('error' in current) throw new Error(current.error);
     const out = new Float32Array((end - start) * 4);
     const result = perturbRange(current.job, start, end, out);
     const reply: RowsReply = { id, start, end, out, ...result };

@@ -3,11 +3,15 @@ import { caseOrbit, referenceCase } from '../referenceCases.ts';
 import { maxOffsetLog2 } from '../../src/precision/deepView.ts';
 import { buildBla } from '../../src/precision/bla.ts';
 import {
+  applyJobUpdate,
   directConstant,
+  ORBIT_PARTS,
   perturbRange,
   perturbRows,
   plainBla,
   rowsOrbits,
+  type JobUpdate,
+  type OrbitPart,
   type RowsJob,
 } from '../../src/precision/perturbRows.ts';
 import { FakeWorker as BaseWorker } from './fakeWorker.ts';
@@ -20,11 +24,17 @@ class FakeWorker extends BaseWorker {
   static override instances: FakeWorker[] = [];
   jobs = 0;
   batches = 0;
+  /** the orbit parts each job message carried */
+  sentParts: OrbitPart[][] = [];
   #job: { id: number; job: RowsJob } | undefined;
-  postMessage(message: { type: string; id: number; job?: RowsJob; start?: number; end?: number }): void {
+  postMessage(
+    message: { type: string; id: number; start?: number; end?: number } & Partial<JobUpdate>,
+  ): void {
     if (message.type === 'job') {
       this.jobs++;
-      this.#job = { id: message.id, job: message.job! };
+      const update = { job: message.job!, kept: message.kept! };
+      this.sentParts.push(ORBIT_PARTS.filter((part) => part in update.job));
+      this.#job = { id: message.id, job: applyJobUpdate(update, this.#job?.job) };
       return;
     }
     this.batches++;
@@ -95,6 +105,39 @@ describe('the row pool with workers', () => {
     );
   });
 
+  it('sends a worker the orbits and tables of a job only where they differ from its last one', async () => {
+    const { renderRows } = await import('../../src/precision/perturbPool.ts');
+    const j = job(64, 200);
+    const whole = new Float32Array(64 * 200 * 4);
+    perturbRows(j, 0, 200, whole);
+    await renderRows(j);
+    expect(FakeWorker.instances.map((w) => w.sentParts[0])).toEqual(
+      FakeWorker.instances.map(() => ['main', 'rebase', 'blaMain', 'blaRebase']),
+    );
+    // the same view again (a recoloring): nothing large is copied, and the pixels are the same
+    const again = await renderRows({ ...j, keepTrap: true });
+    expect(FakeWorker.instances.map((w) => w.sentParts[1])).toEqual(FakeWorker.instances.map(() => []));
+    for (let p = 0; p < 64 * 200; p++) expect(again.pixels[4 * p]).toBe(whole[4 * p]);
+    // the correction of listed pixels with other tables: the orbits stay, the tables go
+    const { geometry, orbit } = caseOrbit({ ...referenceCase('pub-m41-1e-50'), width: 64, height: 200 });
+    const logMaxDc = maxOffsetLog2(64, 200, geometry);
+    const strict = plainBla(buildBla(orbit.main, true, logMaxDc, 2), 'strict');
+    const only = Int32Array.from([3, 64 * 60 + 9]);
+    const listed = await renderRows({ ...j, blaMain: strict, blaRebase: strict, only });
+    // one batch: the first worker free takes it
+    const correcting = FakeWorker.instances.filter((w) => w.sentParts.length === 3);
+    expect(correcting.map((w) => w.sentParts[2])).toEqual([['blaMain', 'blaRebase']]);
+    const direct = new Float32Array(only.length * 4);
+    perturbRange({ ...j, blaMain: strict, blaRebase: strict, only }, 0, only.length, direct);
+    expect(listed.pixels).toEqual(direct);
+  });
+
+  it('a worker asked to keep parts of a job it never had says so', () => {
+    expect(() => applyJobUpdate({ job: job(8, 8), kept: ['main'] }, undefined)).toThrow(
+      'the job keeps main of a job this worker never had',
+    );
+  });
+
   it('copies the job to one worker per task, so the page gets turns between the copies', async () => {
     const { renderRows } = await import('../../src/precision/perturbPool.ts');
     const pending = renderRows(job(64, 200));
@@ -116,6 +159,8 @@ describe('the row pool with workers', () => {
     const next = await renderRows(j);
     expect(next.workers).toBe(3);
     expect(FakeWorker.instances).toHaveLength(6);
+    // fresh workers hold nothing: each gets the whole job
+    expect(FakeWorker.instances.slice(3).map((w) => w.sentParts[0]!.length)).toEqual([4, 4, 4]);
   });
 
   it('a long orbit gets fewer workers rather than hundreds of megabytes of copies', async () => {
