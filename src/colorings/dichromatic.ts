@@ -1,4 +1,4 @@
-import { z } from 'zod';
+import { z } from '../document/zod.ts';
 import { color } from '../document/fields.ts';
 import type { ColoringPlugin } from '../plugins/types.ts';
 import { mixRgb } from './color.ts';

@@ -1,4 +1,4 @@
-import { z } from 'zod';
+import { z } from './zod.ts';
 
 /**
  * Deep views need more digits than a double holds, so coordinates travel as decimal strings and are only

@@ -1,4 +1,4 @@
-import { z } from 'zod';
+import { z } from './zod.ts';
 
 /** Field builders with the messages the document contract promises (`expected an integer ≥ 1`). */
 export function int(min: number, max?: number) {

@@ -1,4 +1,4 @@
-import { z } from 'zod';
+import { z } from './zod.ts';
 import { colorings, fractals, renderMethods } from '../plugins/registry.ts';
 import { int, oneOf } from './fields.ts';
 import { EASINGS, type Easing } from './interpolate.ts';

@@ -1,4 +1,4 @@
-import { z } from 'zod';
+import { z } from '../document/zod.ts';
 import { complexDecimalSchema, positiveDecimalSchema } from '../document/decimal.ts';
 import { num } from '../document/fields.ts';
 import type { RenderMethodPlugin } from '../plugins/types.ts';

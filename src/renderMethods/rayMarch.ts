@@ -1,4 +1,4 @@
-import { z } from 'zod';
+import { z } from '../document/zod.ts';
 import { int, num } from '../document/fields.ts';
 import { cross, dot, normalize, sub, vec3Schema, type Vec3 } from '../fractals/distance/vector.ts';
 import type { RenderMethodPlugin, ViewSize } from '../plugins/types.ts';

@@ -1,4 +1,4 @@
-import { z } from 'zod';
+import { z } from '../../document/zod.ts';
 import { num } from '../../document/fields.ts';
 import type { ColoringPlugin } from '../../plugins/types.ts';
 import { paletteName } from '../palettes.ts';

@@ -1,4 +1,4 @@
-import { z } from 'zod';
+import { z } from '../../document/zod.ts';
 import { color, num, oneOf } from '../../document/fields.ts';
 import { vec3Schema } from '../../fractals/distance/vector.ts';
 import type { ColoringPlugin, ShaderPart } from '../../plugins/types.ts';

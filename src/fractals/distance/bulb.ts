@@ -1,4 +1,4 @@
-import { z } from 'zod';
+import { z } from '../../document/zod.ts';
 import { int, num, oneOf } from '../../document/fields.ts';
 import type { DistanceFractalPlugin } from '../../plugins/types.ts';
 import { vec3Schema } from './vector.ts';

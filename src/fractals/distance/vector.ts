@@ -1,4 +1,4 @@
-import { z } from 'zod';
+import { z } from '../../document/zod.ts';
 import { num } from '../../document/fields.ts';
 
 /** A point or direction in 3D space, `[x, y, z]`. */

@@ -1,4 +1,4 @@
-import { z } from 'zod';
+import { z } from '../../document/zod.ts';
 import { complexNumber, int, num, oneOf } from '../../document/fields.ts';
 import type { EscapeChannels, EscapeFractalPlugin, Uniforms } from '../../plugins/types.ts';
 import { cmul, cpowi, type Complex } from './complex.ts';

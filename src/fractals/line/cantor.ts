@@ -1,4 +1,4 @@
-import { z } from 'zod';
+import { z } from '../../document/zod.ts';
 import { color, num } from '../../document/fields.ts';
 import type { LineFractalPlugin } from '../../plugins/types.ts';
 import { hexToRgb } from '../../colorings/palettes.ts';

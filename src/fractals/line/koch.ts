@@ -1,4 +1,4 @@
-import { z } from 'zod';
+import { z } from '../../document/zod.ts';
 import { oneOf } from '../../document/fields.ts';
 import type { LineFractalPlugin } from '../../plugins/types.ts';
 import type { LineSink, LineView } from './primitives.ts';

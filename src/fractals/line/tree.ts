@@ -1,4 +1,4 @@
-import { z } from 'zod';
+import { z } from '../../document/zod.ts';
 import { complexNumber, int, num } from '../../document/fields.ts';
 import type { LineFractalPlugin } from '../../plugins/types.ts';
 import { depthField } from './fields.ts';

@@ -1,4 +1,4 @@
-import { z } from 'zod';
+import { z } from '../../document/zod.ts';
 
 /**
  * The editor a parameter gets, read from its plugin's zod schema through `z.toJSONSchema` (input side, so
