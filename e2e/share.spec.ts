@@ -1,6 +1,6 @@
 import { expect, test } from '@playwright/test';
 import { deflateSync, strToU8 } from 'fflate';
-import { toBase64Url } from '../src/document/shareUrl.ts';
+import { encodeShareHash, toBase64Url } from '../src/document/shareUrl.ts';
 import { canvasPixels, differingFraction, waitRendered } from './appHelpers.ts';
 
 test.use({ viewport: { width: 640, height: 400 } });
@@ -26,8 +26,10 @@ test('a share URL opened in a new page reproduces the same pixels', async ({ pag
   await customDocument(page);
   await waitRendered(page);
   const doc = await page.evaluate(() => window.chaos!.getDocument());
-  await expect.poll(() => page.evaluate(() => location.hash.length)).toBeGreaterThan(20);
-  const url = page.url();
+  // the address bar follows the document (writes are throttled); the page's own location is read, as the
+  // address Playwright reports can lag a replaceState made a moment ago
+  await expect.poll(() => page.evaluate(() => location.hash)).toBe(encodeShareHash(doc));
+  const url = await page.evaluate(() => location.href);
   const pixels = await canvasPixels(page);
 
   const other = await context.newPage();
@@ -56,7 +58,9 @@ test('a corrupted URL shows the problem and leaves the autosave intact', async (
   const doc = await page.evaluate(() => window.chaos!.getDocument());
   await page.evaluate(() => window.chaos!.flushAutosave());
 
-  const hash = new URL(page.url()).hash;
+  // the page's own hash: the address Playwright reports can lag a replaceState made a moment ago
+  await expect.poll(() => page.evaluate(() => location.hash)).toMatch(/^#doc=/);
+  const hash = await page.evaluate(() => location.hash);
   const tampered = hash.slice(0, 12) + (hash[12] === 'A' ? 'B' : 'A') + hash.slice(13, -6);
   await page.goto('/' + tampered);
   await page.reload(); // a hash-only navigation does not reload the page
