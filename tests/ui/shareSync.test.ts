@@ -22,6 +22,21 @@ function addressBar() {
 
 const messages = { show: () => undefined } as unknown as Messages;
 
+/** The default document opened with its hash synced; `show` stands for its first frame coming up. */
+function openDefault() {
+  const bar = addressBar();
+  const store = new DocumentStore(defaultDocument());
+  let shown!: () => void;
+  const firstFrame = new Promise<void>((resolve) => (shown = resolve));
+  syncShareHash(store, messages, { keepHash: false, firstWriteAfter: firstFrame });
+  const show = async () => {
+    shown();
+    await firstFrame;
+    await Promise.resolve();
+  };
+  return { bar, store, show };
+}
+
 describe('the share hash', () => {
   beforeEach(() => vi.useFakeTimers());
   afterEach(() => {
@@ -30,33 +45,21 @@ describe('the share hash', () => {
   });
 
   it('is written once the first frame is up, then follows the document', async () => {
-    const bar = addressBar();
-    const store = new DocumentStore(defaultDocument());
-    let shown!: () => void;
-    const firstFrame = new Promise<void>((resolve) => (shown = resolve));
-    syncShareHash(store, messages, { keepHash: false, firstWriteAfter: firstFrame });
+    const { bar, store, show } = openDefault();
     await Promise.resolve();
     expect(bar.writes).toBe(0);
-    shown();
-    await firstFrame;
-    await Promise.resolve();
+    await show();
     expect(bar.writes).toBe(1);
     const opened = decodeShareHash(bar.hash);
     expect(opened.ok && opened.doc).toEqual(store.document);
   });
 
   it('an edit before the first frame is written by its own write, not twice', async () => {
-    const bar = addressBar();
-    const store = new DocumentStore(defaultDocument());
-    let shown!: () => void;
-    const firstFrame = new Promise<void>((resolve) => (shown = resolve));
-    syncShareHash(store, messages, { keepHash: false, firstWriteAfter: firstFrame });
+    const { bar, store, show } = openDefault();
     const edited = structuredClone(store.document);
     Object.assign(edited.keyframes[0]!.fractal, { iterations: 77 });
     store.load(edited, 'script');
-    shown();
-    await firstFrame;
-    await Promise.resolve();
+    await show();
     expect(bar.writes).toBe(0);
     vi.advanceTimersByTime(200);
     expect(bar.writes).toBe(1);
