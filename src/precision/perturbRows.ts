@@ -319,6 +319,21 @@ function longestSkip(
 const EMPTY = new Float64Array(0);
 const NO_LEVELS = new Int32Array(0);
 
+/** What a skip lookup reads for one orbit: its quadratic table where there is one, else its linear one. */
+function lookup(quadTable: QuadBla | null | undefined, linear: PlainBla | null) {
+  const quad = quadTable ?? null;
+  const bla = quad ? null : linear;
+  const active = quad ?? bla;
+  return {
+    quad,
+    bla,
+    levels: active?.levels ?? 0,
+    count: active?.count ?? NO_LEVELS,
+    offset: active?.offset ?? NO_LEVELS,
+    r2: active?.r2 ?? EMPTY,
+  };
+}
+
 /**
  * z² + c (Mandelbrot, Julia): skips at the lookup points (reference index ≡ 1 mod 4), single steps between
  * them, and the direct phase. Its own loop, apart from the general power's: V8 keeps this one's state in
@@ -330,14 +345,15 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
   const b2 = job.bailout * job.bailout;
   // the β² a direct step may add: a quarter of the budget over maxiter steps (negative: no direct phase)
   const perStep = job.direct === false ? -1 : totals.limit2 / (4 * maxiter);
-  const { hx, hy, lx, ly } = job.constant;
+  // c = hi + lo of the direct phase (`directConstant`)
+  const { hx: chx, hy: chy, lx: clx, ly: cly } = job.constant;
   const one = mandel ? 1 : 0;
   const rebaseOrbit = job.rebase;
   for (let q = start; q < end; q++) {
     const [dcx, dcy] = plainOffset(job, q);
     // the direct phase's c less its high part: lo + δc (Mandelbrot), lo (Julia)
-    const cx0 = mandel ? lx + dcx : lx;
-    const cy0 = mandel ? ly + dcy : ly;
+    const cx0 = mandel ? clx + dcx : clx;
+    const cy0 = mandel ? cly + dcy : cly;
     // the constant of a step's δ: δc (Mandelbrot), none (Julia)
     const ax0 = mandel ? dcx : 0;
     const ay0 = mandel ? dcy : 0;
@@ -346,14 +362,7 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
     let last = job.main.length - 1;
     // the lookup's arrays in locals, swapped at a rebase: reading them through `bla.` made the 1e-30
     // target 2.6× slower (V8 reloads fields of an object a loop reassigns)
-    // the quadratic table where there is one, else the linear one: the lookup reads whichever is active
-    let quad = job.quadMain ?? null;
-    let bla = quad ? null : job.blaMain;
-    let active = quad ?? bla;
-    let levels = active ? active.levels : 0;
-    let bCount = active ? active.count : NO_LEVELS;
-    let bOffset = active ? active.offset : NO_LEVELS;
-    let bR2 = active ? active.r2 : EMPTY;
+    let { quad, bla, levels, count: bCount, offset: bOffset, r2: bR2 } = lookup(job.quadMain, job.blaMain);
     // δc², for the F·δc² term of a quadratic skip
     const c2x = dcx * dcx - dcy * dcy;
     const c2y = 2 * dcx * dcy;
@@ -504,8 +513,8 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
           while (it < maxiter) {
             const nx = 2 * (wx * Dx - wy * Dy) + one;
             const ny = 2 * (wx * Dy + wy * Dx);
-            const x = wx * wx - wy * wy + cx0 + hx;
-            const y = 2 * wx * wy + cy0 + hy;
+            const x = wx * wx - wy * wy + cx0 + chx;
+            const y = 2 * wx * wy + cy0 + chy;
             const next = x * x + y * y;
             const e2 = DIRECT_WEIGHT * (r2 * r2 + next);
             const dd = nx * nx + ny * ny;
@@ -537,13 +546,14 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
           zx = rebaseOrbit.x;
           zy = rebaseOrbit.y;
           last = rebaseOrbit.length - 1;
-          quad = job.quadRebase ?? null;
-          bla = quad ? null : job.blaRebase;
-          active = quad ?? bla;
-          levels = active ? active.levels : 0;
-          bCount = active ? active.count : NO_LEVELS;
-          bOffset = active ? active.offset : NO_LEVELS;
-          bR2 = active ? active.r2 : EMPTY;
+          ({
+            quad,
+            bla,
+            levels,
+            count: bCount,
+            offset: bOffset,
+            r2: bR2,
+          } = lookup(job.quadRebase, job.blaRebase));
           m = 0;
           Zx = zx[0]!;
           Zy = zy[0]!;
