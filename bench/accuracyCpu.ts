@@ -29,7 +29,8 @@ export function runCpu(c: BenchCase, mode: CpuMode): CpuRow {
     const error = compareCounts(c.samples, (s) => count(s.i, s.j));
     return { case: c.id, mode, error, ms: performance.now() - start };
   }
-  const { view, geometry: g, orbit, orbitMs: referenceMs, params } = caseOrbit(c);
+  const { view, geometry: g, orbit, params } = caseOrbit(c);
+  const referenceMs = orbit.ms;
   const error = compareCounts(
     c.samples,
     (s) => perturbPixel(orbit, params, pixelOffset(view, g, s.i, s.j), 'f64').count,

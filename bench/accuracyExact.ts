@@ -30,9 +30,7 @@ export function exactChecks(): string[] {
   );
   lines.push('| --- | ---: | ---: | ---: | ---: | ---: |');
   const A097486 = [3, 33, 315, 3143, 31417, 314160, 3141593];
-  const t0 = performance.now();
   const ref = orbitAt(['-0.75', '0'], 3_200_000, 96);
-  const refMs = performance.now() - t0;
   // one table row: the exact count, the direct double one, and `at` perturbed from `orbit` with float32 and
   // with double deltas, each timed
   const row = (check: string, exact: number, direct: number, orbit: ReferenceOrbit, at: PixelOffset) => {
@@ -48,13 +46,11 @@ export function exactChecks(): string[] {
   A097486.forEach((exact, k) =>
     row(`A097486 −0.75 + 1e-${k} i`, exact, doubleCount(-0.75, 10 ** -k), ref, im(`1e-${k}`)),
   );
-  const t1 = performance.now();
   const cusp = orbitAt(['0.25', '0'], 3_200_000, 96);
-  const cuspMs = performance.now() - t1;
   row('c = 1/4 + 1e-12', 3141591, doubleCount(0.25 + 1e-12, 0), cusp, re('1e-12'));
   lines.push('');
   lines.push(
-    `Reference orbits (BigInt, 96 bits, 3.2e6 iterations): −0.75 in ${refMs.toFixed(0)} ms, 1/4 in ${cuspMs.toFixed(0)} ms.`,
+    `Reference orbits (BigInt, 96 bits, 3.2e6 iterations): −0.75 in ${ref.ms.toFixed(0)} ms, 1/4 in ${cusp.ms.toFixed(0)} ms.`,
   );
   // Misiurewicz c = i: ρ = 4(1 + i), ρ⁸ = 2^20, so n(i + δ·2^-20j) = n(i + δ) + 16j at every depth
   const mis = orbitAt(['0', '1'], 10000, 64);

@@ -11,6 +11,7 @@ import { withDevPage } from './devPage.ts';
 import { firstFrameLines, measureFirstFrame } from './firstFrame.ts';
 import type { ViewCase } from './gpuBench.ts';
 import { writeSection } from './results.ts';
+import { median } from './stats.ts';
 
 const REPEATS = 5;
 const FULL: Omit<ViewCase, 'iterations' | 'name'> = {
@@ -86,7 +87,7 @@ function xaos(): { ms: number; startupMs: number } | undefined {
       );
       times.push(performance.now() - start);
     }
-    return times.sort((a, b) => a - b)[Math.floor(times.length / 2)]!;
+    return median(times);
   };
   const ms = run(1000);
   const startupMs = run(1);

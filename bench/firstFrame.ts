@@ -40,6 +40,7 @@ const OPENINGS: Readonly<Record<Opening, string>> = {
   tab: 'a new tab',
   context: 'a new browser context',
 };
+const OPENING_LIST = Object.keys(OPENINGS) as Opening[];
 
 const VIEWPORT = { width: 1280, height: 720 };
 
@@ -53,7 +54,6 @@ export interface FirstFrameLoad {
 }
 
 export interface FirstFrameResult {
-  readonly loads: number;
   readonly app: Readonly<Record<Opening, readonly FirstFrameLoad[]>>;
   /** ms from navigation start to the minimal page's picture */
   readonly minimal: Readonly<Record<Opening, readonly number[]>>;
@@ -61,29 +61,33 @@ export interface FirstFrameResult {
   readonly loadAverage: readonly [number, number];
 }
 
-/** A new page the way `opening` opens one, with the HTTP cache off: every load is a first visit. */
-async function openPage(
+/**
+ * Runs `load` in a new page opened the way `opening` opens one, with the HTTP cache off (every load is a
+ * first visit), and closes it.
+ */
+async function inNewPage<T>(
   browser: Browser,
   window: BrowserContext,
   opening: Opening,
-): Promise<{ page: Page; close: () => Promise<void> }> {
+  load: (page: Page) => Promise<T>,
+): Promise<T> {
   const context = opening === 'tab' ? window : await browser.newContext({ viewport: VIEWPORT });
   const page = await context.newPage();
   const cdp = await context.newCDPSession(page);
   await cdp.send('Network.enable');
   await cdp.send('Network.setCacheDisabled', { cacheDisabled: true });
-  return {
-    page,
-    close: async () => {
-      if (opening === 'context') return context.close();
-      // the tabs share the window's storage: leave nothing autosaved for the next load
-      await page.evaluate(async () => {
-        localStorage.clear();
-        for (const db of await indexedDB.databases()) if (db.name) indexedDB.deleteDatabase(db.name);
-      });
-      await page.close();
-    },
-  };
+  const result = await load(page);
+  if (opening === 'context') {
+    await context.close();
+    return result;
+  }
+  // the tabs share the window's storage: leave nothing autosaved for the next load
+  await page.evaluate(async () => {
+    localStorage.clear();
+    for (const db of await indexedDB.databases()) if (db.name) indexedDB.deleteDatabase(db.name);
+  });
+  await page.close();
+  return result;
 }
 
 async function loadApp(page: Page, url: string): Promise<FirstFrameLoad> {
@@ -138,8 +142,9 @@ async function loadMinimal(page: Page, url: string): Promise<number> {
  */
 export async function measureFirstFrame(loads = 7): Promise<FirstFrameResult> {
   const before = loadavg()[0]!;
-  const outDir = 'dist-bench';
+  const outDir = resolve(ROOT, 'dist-bench');
   await build({
+    root: ROOT,
     logLevel: 'error',
     build: {
       outDir,
@@ -156,13 +161,9 @@ export async function measureFirstFrame(loads = 7): Promise<FirstFrameResult> {
     const window = await browser.newContext({ viewport: VIEWPORT });
     await window.newPage();
     for (let k = 0; k <= loads; k++) {
-      for (const opening of ['tab', 'context'] as const) {
-        const forApp = await openPage(browser, window, opening);
-        const load = await loadApp(forApp.page, server.url);
-        await forApp.close();
-        const forMinimal = await openPage(browser, window, opening);
-        const ms = await loadMinimal(forMinimal.page, minimalUrl);
-        await forMinimal.close();
+      for (const opening of OPENING_LIST) {
+        const load = await inNewPage(browser, window, opening, (page) => loadApp(page, server.url));
+        const ms = await inNewPage(browser, window, opening, (page) => loadMinimal(page, minimalUrl));
         if (k === 0) continue;
         app[opening].push(load);
         minimal[opening].push(ms);
@@ -173,26 +174,31 @@ export async function measureFirstFrame(loads = 7): Promise<FirstFrameResult> {
     await server.close();
     rmSync(outDir, { recursive: true, force: true });
   }
-  return { loads, app, minimal, loadAverage: [before, loadavg()[0]!] };
+  return { app, minimal, loadAverage: [before, loadavg()[0]!] };
 }
 
 /** Markdown lines: the first frame both ways against the minimal page, then the median of every mark. */
 export function firstFrameLines(result: FirstFrameResult): string[] {
   const fmt = (ms: number) => `${ms.toFixed(0)} ms`;
-  const openings = Object.keys(OPENINGS) as Opening[];
-  const firstFrames = (opening: Opening) =>
-    result.app[opening].flatMap((l) =>
-      l.marks['first-frame'] === undefined ? [] : [l.marks['first-frame']],
-    );
+  const openings = OPENING_LIST;
+  // the loads' values of one measure, leaving out the loads that did not set it
+  const values = (opening: Opening, pick: (load: FirstFrameLoad) => number | undefined) =>
+    result.app[opening].flatMap((load) => {
+      const v = pick(load);
+      return v === undefined ? [] : [v];
+    });
+  const firstFrames = Object.fromEntries(
+    openings.map((o) => [o, values(o, (l) => l.marks['first-frame'])]),
+  ) as Record<Opening, number[]>;
   const lines = [
-    `First frame of the default scene: the built app in a 1280×720 window, ms from navigation start, every load a first visit (HTTP cache off, storage empty); ${result.loads} loads each way after a warm-up round, interleaved with the minimal page (\`bench/firstFrameMinimal.html\`: the minimal shader above drawing the same view once at 1000 iterations, with no interior check — a one-file WebGL2 page, without the app); load average ${result.loadAverage.map((l) => l.toFixed(1)).join(' → ')}. Target: ≤ 500 ms.`,
+    `First frame of the default scene: the built app in a 1280×720 window, ms from navigation start, every load a first visit (HTTP cache off, storage empty); ${result.app.tab.length} loads each way after a warm-up round, interleaved with the minimal page (\`bench/firstFrameMinimal.html\`: the minimal shader above drawing the same view once at 1000 iterations, with no interior check — a one-file WebGL2 page, without the app); load average ${result.loadAverage.map((l) => l.toFixed(1)).join(' → ')}. Target: ≤ 500 ms.`,
     '',
     '| opened in | app | minimal page | app − minimal |',
     '|---|---|---|---|',
   ];
   for (const opening of openings) {
-    const app = median(firstFrames(opening));
-    const minimal = median([...result.minimal[opening]]);
+    const app = median(firstFrames[opening]);
+    const minimal = median(result.minimal[opening]);
     lines.push(`| ${OPENINGS[opening]} | ${fmt(app)} | ${fmt(minimal)} | ${fmt(app - minimal)} |`);
   }
   lines.push(
@@ -200,12 +206,9 @@ export function firstFrameLines(result: FirstFrameResult): string[] {
     `| app: from navigation start to | ${openings.map((o) => OPENINGS[o]).join(' | ')} |`,
     `|---|${openings.map(() => '---|').join('')}`,
   );
-  const row = (name: string, values: (load: FirstFrameLoad) => number | undefined) => {
+  const row = (name: string, pick: (load: FirstFrameLoad) => number | undefined) => {
     const cells = openings.map((opening) => {
-      const all = result.app[opening].flatMap((l) => {
-        const v = values(l);
-        return v === undefined ? [] : [v];
-      });
+      const all = values(opening, pick);
       if (!all.length) return '–';
       // a mark after the panels may fall after the load was read (three.js loads once the picture is up)
       const total = result.app[opening].length;
@@ -225,7 +228,7 @@ export function firstFrameLines(result: FirstFrameResult): string[] {
   for (const opening of openings) {
     lines.push(
       '',
-      `First frame in ${OPENINGS[opening]}, every load: app ${firstFrames(opening)
+      `First frame in ${OPENINGS[opening]}, every load: app ${firstFrames[opening]
         .map((v) => v.toFixed(0))
         .join(', ')}; minimal page ${result.minimal[opening].map((v) => v.toFixed(0)).join(', ')}.`,
     );

@@ -202,13 +202,18 @@ function gmpVersion(): string {
   return (JSON.parse(readFileSync(path, 'utf8')) as { version: string }).version;
 }
 
+/** The timing of point `i` on engine `e` (results are point-major, engines in ENGINES order). */
+function at(res: readonly Timing[], i: number, e: Engine): Timing {
+  return res[i * ENGINES.length + ENGINES.indexOf(e)]!;
+}
+
 /**
  * What the measured m41 orbits show: the center lies just outside the set, so the orbit escapes after the same
  * number of iterations at every maxiter (a shallow view's bits round the center to a different point).
  */
 function m41Note(ps: readonly Point[], res: readonly Timing[]): string {
   const rows = ps
-    .map((p, i) => ({ p, length: res[i * ENGINES.length + ENGINES.indexOf('bigint')]!.length }))
+    .map((p, i) => ({ p, length: at(res, i, 'bigint').length }))
     .filter(({ p }) => p.center === 'm41');
   if (rows.some(({ p, length }) => length > p.maxiter)) {
     return 'The m41 center did not escape at every precision in this run: its rows time the whole orbit.';
@@ -269,7 +274,6 @@ async function main() {
   const loadAfter = loadavg()[0]!;
 
   const size = gmpBundleKb();
-  const at = (res: Timing[], i: number, e: Engine) => res[i * ENGINES.length + ENGINES.indexOf(e)]!;
   const gmpBest = (res: Timing[], i: number, key: 'ms' | 'cpuMs') =>
     Math.min(at(res, i, 'mpz')[key], at(res, i, 'mpfr')[key]);
   const lines: string[] = [];

@@ -17,9 +17,9 @@ scope.onmessage = async (event: MessageEvent<BenchMessage>) => {
   const message = event.data;
   try {
     if (message.kind === 'load') {
-      const { binding, importMs, initMs } = await loadGmpTimed();
+      const { binding, ...load } = await loadGmpTimed();
       gmp = binding;
-      scope.postMessage({ importMs, initMs } satisfies LoadResult);
+      scope.postMessage(load satisfies LoadResult);
     } else scope.postMessage(runTask(gmp, message.task));
   } catch (error) {
     scope.postMessage({ error: error instanceof Error ? error.message : String(error) });

@@ -4,14 +4,11 @@
  * the same resolution, iterations, bailout, camera and detail, in one run. Writes bench/results.md's
  * `raymarch` section. Needs `mandelbulber2` on the PATH (Debian package).
  */
-import { chromium } from '@playwright/test';
 import { execFileSync, spawnSync } from 'node:child_process';
 import { mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { build } from 'vite';
-import { renderApiReady, serveApp } from '../cli/app.ts';
-import { chromiumLaunchOptions } from '../e2e/browser.ts';
+import { ROOT, withRenderPage } from '../cli/app.ts';
 import { writeSection } from './results.ts';
 import { median } from './stats.ts';
 
@@ -47,35 +44,31 @@ const document = {
 };
 
 async function app(): Promise<{ renderMs: number[]; renderer: string }> {
-  const outDir = 'dist-bench-raymarch';
-  await build({ logLevel: 'error', build: { outDir } });
-  const server = await serveApp(outDir);
-  const browser = await chromium.launch(chromiumLaunchOptions());
-  try {
-    const page = await browser.newPage();
-    await page.goto(`${server.url}/render.html`);
-    await renderApiReady(page);
-    const renderer = await page.evaluate(() => {
-      const gl = new OffscreenCanvas(1, 1).getContext('webgl2');
-      const ext = gl?.getExtension('WEBGL_debug_renderer_info');
-      return ext ? String(gl!.getParameter(ext.UNMASKED_RENDERER_WEBGL)) : 'unknown';
-    });
-    const renderMs: number[] = [];
-    // The first render compiles the program; it is the warm-up.
-    for (let k = 0; k <= REPEATS; k++) {
-      const result = await page.evaluate((text) => window.chaosRender!.rgba(text), JSON.stringify(document));
-      if (!result.ok) throw new Error(result.error);
-      if (k > 0) renderMs.push(result.renderMs);
-      else {
-        const png = await page.evaluate((text) => window.chaosRender!.png(text), JSON.stringify(document));
-        if (png.ok) writeFileSync(join(workDir, 'app.png'), Buffer.from(png.base64, 'base64'));
+  return withRenderPage(
+    async (page) => {
+      const renderer = await page.evaluate(() => {
+        const gl = new OffscreenCanvas(1, 1).getContext('webgl2');
+        const ext = gl?.getExtension('WEBGL_debug_renderer_info');
+        return ext ? String(gl!.getParameter(ext.UNMASKED_RENDERER_WEBGL)) : 'unknown';
+      });
+      const renderMs: number[] = [];
+      // The first render compiles the program; it is the warm-up.
+      for (let k = 0; k <= REPEATS; k++) {
+        const result = await page.evaluate(
+          (text) => window.chaosRender!.rgba(text),
+          JSON.stringify(document),
+        );
+        if (!result.ok) throw new Error(result.error);
+        if (k > 0) renderMs.push(result.renderMs);
+        else {
+          const png = await page.evaluate((text) => window.chaosRender!.png(text), JSON.stringify(document));
+          if (png.ok) writeFileSync(join(workDir, 'app.png'), Buffer.from(png.base64, 'base64'));
+        }
       }
-    }
-    return { renderMs, renderer };
-  } finally {
-    await browser.close();
-    await server.close();
-  }
+      return { renderMs, renderer };
+    },
+    join(ROOT, 'dist-bench-raymarch'),
+  );
 }
 
 const workDir = mkdtempSync(join(tmpdir(), 'chaos-raymarch-'));

@@ -4,9 +4,7 @@
  * so encode time is the encoder's alone; the section in `bench/results.md` sits between `<!-- video -->`.
  */
 import { join } from 'node:path';
-import { chromium } from '@playwright/test';
-import { chromiumLaunchOptions } from '../e2e/browser.ts';
-import { ensureBuilt, renderApiReady, ROOT, serveApp } from '../cli/app.ts';
+import { ROOT, withRenderPage } from '../cli/app.ts';
 import type { VideoResult } from '../src/export/video/videoRequest.ts';
 import { writeSection } from './results.ts';
 
@@ -31,14 +29,8 @@ const DOC = {
 type Ok = Extract<VideoResult, { ok: true }>;
 
 async function main(): Promise<void> {
-  await ensureBuilt();
-  const app = await serveApp();
-  const browser = await chromium.launch({ ...chromiumLaunchOptions(), headless: true });
-  const results: Ok[] = [];
-  try {
-    const page = await browser.newPage();
-    await page.goto(`${app.url}/render.html`);
-    await renderApiReady(page);
+  const results = await withRenderPage(async (page) => {
+    const out: Ok[] = [];
     for (const encoder of ['webcodecs', 'ffmpeg'] as const) {
       const result = await page.evaluate(
         ([d, e]) => window.chaosRender!.video(d, { encoder: e, separateStages: true }),
@@ -48,12 +40,10 @@ async function main(): Promise<void> {
       console.log(
         `${encoder}: render ${result.renderMs.toFixed(0)} ms, encode ${result.encodeMs.toFixed(0)} ms`,
       );
-      results.push(result);
+      out.push(result);
     }
-  } finally {
-    await browser.close();
-    await app.close();
-  }
+    return out;
+  });
   const [web, ff] = results as [Ok, Ok];
   const row = (r: Ok, name: string) =>
     `| ${name} | ${r.frames} | ${r.renderMs.toFixed(0)} ms | ${r.encodeMs.toFixed(0)} ms | ` +

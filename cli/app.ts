@@ -83,19 +83,19 @@ export async function renderApiReady(page: Page): Promise<void> {
 }
 
 /**
- * Builds the app if needed, serves it, opens `render.html` in headless Chromium and runs `task` on the page;
- * everything is closed afterwards, whatever happens.
+ * Builds the app into `dir` if needed, serves it, opens `render.html` in headless Chromium and runs `task` on
+ * the page; everything is closed afterwards, whatever happens.
  */
-export async function withRenderPage<T>(task: (page: Page) => Promise<T>): Promise<T> {
+export async function withRenderPage<T>(task: (page: Page) => Promise<T>, dir = outDir()): Promise<T> {
   try {
-    await ensureBuilt();
+    await ensureBuilt(dir);
   } catch (error) {
     throw new RenderPageError(`could not build the app: ${(error as Error).message}`);
   }
   let app: ServedApp | undefined;
   let browser: Browser | undefined;
   try {
-    app = await serveApp();
+    app = await serveApp(dir);
     browser = await chromium.launch({ ...chromiumLaunchOptions(), headless: true });
     const page = await browser.newPage();
     const pageErrors: string[] = [];

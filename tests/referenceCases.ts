@@ -91,7 +91,6 @@ export function caseOrbit(c: CaseView, extraBits = 0, power = 2) {
     height: c.height,
   };
   const geometry = pixelGeometry(view);
-  const start = performance.now();
   const orbit = referenceOrbit({
     fractal: c.fractal,
     power,
@@ -101,9 +100,8 @@ export function caseOrbit(c: CaseView, extraBits = 0, power = 2) {
     bailout: c.bailout,
     bits: geometry.bits + extraBits,
   });
-  const orbitMs = performance.now() - start;
   const params: PerturbParams = { fractal: c.fractal, power, maxiter: c.maxiter, bailout: c.bailout };
-  return { view, geometry, orbit, orbitMs, params };
+  return { view, geometry, orbit, params };
 }
 
 const NO_NEEDS = { needs: [] } as const;
