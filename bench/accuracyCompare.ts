@@ -5,6 +5,8 @@ export interface ErrorStats {
   readonly stable: number;
   /** share of stable samples whose count differs at all */
   readonly mismatch: number;
+  /** 1 − mismatch: the share exact */
+  readonly exact: number;
   /** share within ±1 count, in/out agreeing */
   readonly within1: number;
   /** samples one side calls bounded (−1) and the other escaped */
@@ -40,9 +42,11 @@ export function compareCounts(
       escapedBoth++;
     }
   });
+  const rate = stable ? mismatch / stable : 0;
   return {
     stable,
-    mismatch: stable ? mismatch / stable : 0,
+    mismatch: rate,
+    exact: 1 - rate,
     within1: stable ? within1 / stable : 0,
     flips,
     escapedBoth,
@@ -52,18 +56,16 @@ export function compareCounts(
 
 /** The issue's criteria for `auto` on a reference case. */
 export function autoCriteria(e: ErrorStats): { pass: boolean; text: string } {
-  const exact = 1 - e.mismatch;
-  const pass = e.flips === 0 && exact >= 0.95 && e.within1 >= 0.99;
+  const pass = e.flips === 0 && e.exact >= 0.95 && e.within1 >= 0.99;
   return {
     pass,
-    text: `${e.flips} flips (0), ${pct(exact)} exact (≥ 95 %), ${pct(e.within1)} within one (≥ 99 %)`,
+    text: `${e.flips} flips (0), ${pct(e.exact)} exact (≥ 95 %), ${pct(e.within1)} within one (≥ 99 %)`,
   };
 }
 
 /** A forced accurate mode: ≥ 99.5 % of stable samples exact. */
 export function accurateCriterion(e: ErrorStats): { pass: boolean; text: string } {
-  const exact = 1 - e.mismatch;
-  return { pass: exact >= 0.995, text: `${pct(exact)} exact (≥ 99.5 %)` };
+  return { pass: e.exact >= 0.995, text: `${pct(e.exact)} exact (≥ 99.5 %)` };
 }
 
 export function pct(x: number): string {

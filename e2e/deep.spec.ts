@@ -72,7 +72,7 @@ test('shallow views load no deep-zoom code; a 1e-300 view loads it and renders w
 function compareWithReference(id: string, ch: Float32Array, width: number) {
   const e = compareCounts(referenceCase(id).samples, (s) => ch[(s.j * width + s.i) * 4]!);
   if (e.stable === 0) throw new Error(`${id}: no stable samples`);
-  return { ...e, exact: 1 - e.mismatch };
+  return e;
 }
 
 test('GPU float32 deltas: pub-m41-1e-50 and a perturbed Julia match the MPFR reference, iterations split across draws', async ({

@@ -65,8 +65,7 @@ test('GPU df64 counts of pub-seahorse-1e-5 match the MPFR reference on ≥ 99 % 
   // the raw export: [count, class] per pixel, rows from the top
   const raw = float32s(out.base64);
   expect(raw.length).toBe(c.width * c.height * 2);
-  const { stable, mismatch } = compareCounts(c.samples, (s) => raw[(s.j * c.width + s.i) * 2]!);
-  const exact = 1 - mismatch;
+  const { stable, exact } = compareCounts(c.samples, (s) => raw[(s.j * c.width + s.i) * 2]!);
   expect(raw.some(Number.isNaN)).toBe(false);
   console.log(
     `GPU df64 pub-seahorse-1e-5: ${(exact * 100).toFixed(1)} % of ${stable} stable samples exact, ${out.renderMs.toFixed(0)} ms`,

@@ -5,7 +5,8 @@ import { maxOffsetLog2, pixelOffset } from '../../src/precision/deepView.ts';
 import { perturbPixel } from '../../src/precision/perturb.ts';
 import { caseOrbit, SEAHORSE } from '../referenceCases.ts';
 
-function setup(scale: string, maxiter: number) {
+/** Seahorse 1e-30 at 64×36, 20,000 iterations: its orbit and BLA table, built once (the tests only read them). */
+function build() {
   const {
     view,
     geometry: g,
@@ -13,20 +14,21 @@ function setup(scale: string, maxiter: number) {
   } = caseOrbit({
     fractal: 'mandelbrot',
     center: SEAHORSE,
-    scale,
+    scale: '1e-30',
     width: 64,
     height: 36,
-    maxiter,
+    maxiter: 20000,
     bailout: 2,
   });
-  const logMaxDc = maxOffsetLog2(64, 36, g);
-  const bla = buildBla(orbit.main, true, logMaxDc, 2);
+  const bla = buildBla(orbit.main, true, maxOffsetLog2(view.width, view.height, g), 2);
   return { view, g, orbit, bla };
 }
+let shared: ReturnType<typeof build> | undefined;
+const setup = () => (shared ??= build());
 
 describe('bilinear approximation', () => {
   it('level k holds the steps of 2^k iterations from 1 + j·2^k, inside the orbit', () => {
-    const { orbit, bla } = setup('1e-30', 20000);
+    const { orbit, bla } = setup();
     expect(bla.levels).toBeGreaterThan(5);
     for (let k = 0; k < bla.levels; k++) {
       const len = 2 ** (BLA_MIN_LEVEL + k);
@@ -37,7 +39,7 @@ describe('bilinear approximation', () => {
   });
 
   it('the validity radius never grows with the step length, and is smaller for double deltas', () => {
-    const { bla } = setup('1e-30', 20000);
+    const { bla } = setup();
     for (let k = 1; k < bla.levels; k++) {
       for (let j = 0; j < bla.count[k]!; j++) {
         const parent = bla.offset[k]! + j;
@@ -50,7 +52,7 @@ describe('bilinear approximation', () => {
   });
 
   it('skips most iterations at depth and gives the counts of step-by-step iteration', () => {
-    const { view, g, orbit, bla } = setup('1e-30', 20000);
+    const { view, g, orbit, bla } = setup();
     const params = { fractal: 'mandelbrot', power: 2, maxiter: 20000, bailout: 2 } as const;
     let steps = 0;
     let iterations = 0;

@@ -114,13 +114,13 @@ function paramsOf(c: ReferenceCase): Df64Params {
 function exactShare(id: string): { stable: number; exact: number } {
   const c = referenceCase(id);
   const params = paramsOf(c);
-  const { stable, mismatch } = compareCounts(
+  const { stable, exact } = compareCounts(
     c.samples,
     (s) =>
       df64Pixel(params, c.center, df64Offset(s.i, s.j, c.width, c.height, c.scale, c.rotation ?? 0)).count,
   );
   if (stable === 0) throw new Error(`${id}: no stable samples`);
-  return { stable, exact: 1 - mismatch };
+  return { stable, exact };
 }
 
 describe('df64 mirror against the MPFR reference', () => {

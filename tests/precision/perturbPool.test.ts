@@ -26,7 +26,7 @@ class FakeWorker extends BaseWorker {
   batches = 0;
   /** the orbit parts each job message carried */
   sentParts: OrbitPart[][] = [];
-  #job: { id: number; job: RowsJob } | undefined;
+  #job: RowsJob | undefined;
   postMessage(
     message: { type: string; id: number; start?: number; end?: number } & Partial<JobUpdate>,
   ): void {
@@ -34,7 +34,7 @@ class FakeWorker extends BaseWorker {
       this.jobs++;
       const update = { job: message.job!, kept: message.kept! };
       this.sentParts.push(ORBIT_PARTS.filter((part) => part in update.job));
-      this.#job = { id: message.id, job: applyJobUpdate(update, this.#job?.job) };
+      this.#job = applyJobUpdate(update, this.#job);
       return;
     }
     this.batches++;
@@ -42,22 +42,35 @@ class FakeWorker extends BaseWorker {
       if (!this.#job) return undefined;
       const { start, end } = message as { start: number; end: number };
       const out = new Float32Array((end - start) * 4);
-      const r = perturbRange(this.#job.job, start, end, out);
+      const r = perturbRange(this.#job, start, end, out);
       return { id: message.id, start, end, out, ...r };
     });
   }
 }
 
+const M41 = referenceCase('pub-m41-1e-50');
+
+/** pub-m41-1e-50 at a size: its orbit and BLA table, built once a size (the tests only read them). */
+const builds = new Map<string, ReturnType<typeof build>>();
+function build(width: number, height: number) {
+  const { geometry: g, orbit } = caseOrbit({ ...M41, width, height });
+  return { g, orbit, table: buildBla(orbit.main, true, maxOffsetLog2(width, height, g), 2) };
+}
+function built(width: number, height: number): ReturnType<typeof build> {
+  const key = `${width}×${height}`;
+  let b = builds.get(key);
+  if (!b) builds.set(key, (b = build(width, height)));
+  return b;
+}
+
 function job(width: number, height: number): RowsJob {
-  const c = referenceCase('pub-m41-1e-50');
-  const { geometry: g, orbit } = caseOrbit({ ...c, width, height });
-  const logMaxDc = maxOffsetLog2(width, height, g);
-  const bla = plainBla(buildBla(orbit.main, true, logMaxDc, 2), 'loose');
+  const { g, orbit, table } = built(width, height);
+  const bla = plainBla(table, 'loose');
   const plain = rowsOrbits(orbit);
   return {
     mandelbrot: true,
     power: 2,
-    maxiter: c.maxiter,
+    maxiter: M41.maxiter,
     bailout: 2,
     width,
     height,
@@ -69,7 +82,7 @@ function job(width: number, height: number): RowsJob {
     blaMain: bla,
     blaRebase: bla,
     keepTrap: false,
-    constant: directConstant('mandelbrot', c.center),
+    constant: directConstant('mandelbrot', M41.center),
   };
 }
 
@@ -119,9 +132,7 @@ describe('the row pool with workers', () => {
     expect(FakeWorker.instances.map((w) => w.sentParts[1])).toEqual(FakeWorker.instances.map(() => []));
     for (let p = 0; p < 64 * 200; p++) expect(again.pixels[4 * p]).toBe(whole[4 * p]);
     // the correction of listed pixels with other tables: the orbits stay, the tables go
-    const { geometry, orbit } = caseOrbit({ ...referenceCase('pub-m41-1e-50'), width: 64, height: 200 });
-    const logMaxDc = maxOffsetLog2(64, 200, geometry);
-    const strict = plainBla(buildBla(orbit.main, true, logMaxDc, 2), 'strict');
+    const strict = plainBla(built(64, 200).table, 'strict');
     const only = Int32Array.from([3, 64 * 60 + 9]);
     const listed = await renderRows({ ...j, blaMain: strict, blaRebase: strict, only });
     // one batch: the first worker free takes it

@@ -13,7 +13,7 @@ import { BACKWARD_LIMIT } from '../../src/precision/deepLimits.ts';
 import { deepPlan } from '../../src/precision/deepScene.ts';
 import { correctFlagged, correctWithDoubles, doubleDeltaChannels } from '../../src/precision/doubleDeltas.ts';
 import { maxOffsetLog2, pixelGeometry, pixelOffset } from '../../src/precision/deepView.ts';
-import { buildQuadBla } from '../../src/precision/quadBla.ts';
+import { buildQuadBla, type QuadBla } from '../../src/precision/quadBla.ts';
 import { perturbPixel } from '../../src/precision/perturb.ts';
 import { renderRows } from '../../src/precision/perturbPool.ts';
 import {
@@ -26,19 +26,40 @@ import {
   type RowsJob,
 } from '../../src/precision/perturbRows.ts';
 
-/** A view's rows job and what `perturbPixel` needs to iterate the same pixels. */
-function setup(c: CaseView, radius: BlaRadius | 'none', power = 2, direct = true, quadratic = false) {
-  const { view, geometry: g, orbit: powered } = caseOrbit(c, 0, power);
+/** A view's orbit and tables (linear; quadratic on first use), built once per view and power: tests only read them. */
+function buildView(c: CaseView, power: number) {
+  const { view, geometry: g, orbit } = caseOrbit(c, 0, power);
   const logMaxDc = maxOffsetLog2(c.width, c.height, g);
   const mandel = c.fractal === 'mandelbrot';
-  const main = buildBla(powered.main, mandel, logMaxDc, power);
-  const rebase = powered.rebase === powered.main ? main : buildBla(powered.rebase, mandel, logMaxDc, power);
-  const plain = rowsOrbits(powered);
+  const main = buildBla(orbit.main, mandel, logMaxDc, power);
+  const rebase = orbit.rebase === orbit.main ? main : buildBla(orbit.rebase, mandel, logMaxDc, power);
+  const plain = rowsOrbits(orbit);
+  let quad: { main: QuadBla | null; rebase: QuadBla | null } | undefined;
+  const quadTables = () => {
+    const of = (o: typeof plain.main) => buildQuadBla(o, mandel, logMaxDc, c.bailout);
+    if (!quad) {
+      const m = of(plain.main);
+      quad = { main: m, rebase: plain.rebase === plain.main ? m : of(plain.rebase) };
+    }
+    return quad;
+  };
+  return { view, g, orbit, mandel, main, rebase, plain, quadTables };
+}
+
+const views = new Map<string, ReturnType<typeof buildView>>();
+function builtView(c: CaseView, power: number): ReturnType<typeof buildView> {
+  const key = JSON.stringify([c, power]);
+  let v = views.get(key);
+  if (!v) views.set(key, (v = buildView(c, power)));
+  return v;
+}
+
+/** A view's rows job and what `perturbPixel` needs to iterate the same pixels. */
+function setup(c: CaseView, radius: BlaRadius | 'none', power = 2, direct = true, quadratic = false) {
+  const { view, g, orbit: powered, mandel, main, rebase, plain, quadTables } = builtView(c, power);
   const blaOf = (t: typeof main) => (radius === 'none' || power !== 2 ? null : plainBla(t, radius));
   // the whole pass's tables (doubleDeltas.ts): quadratic where built, the linear ones left out there
-  const quadOf = (o: typeof plain.main) => (quadratic ? buildQuadBla(o, mandel, logMaxDc, c.bailout) : null);
-  const quadMain = quadOf(plain.main);
-  const quadRebase = plain.rebase === plain.main ? quadMain : quadOf(plain.rebase);
+  const { main: quadMain, rebase: quadRebase } = quadratic ? quadTables() : { main: null, rebase: null };
   const job: RowsJob = {
     mandelbrot: mandel,
     power,
@@ -346,18 +367,20 @@ describe('the row pool', () => {
   });
 });
 
-/** A Mandelbrot reference view at another size: its orbit, pixel geometry, parameters and deep plan. */
-function resizedCase(id: string, width: number, height: number, engine: 'gpu' | 'cpu') {
-  const c = referenceCase(id);
-  const view = { center: c.center, scale: c.scale, rotation: 0, width, height };
-  const { orbit } = caseOrbit({ ...c, width, height });
+/** A Mandelbrot view: its orbit, pixel geometry, parameters and deep plan. */
+function deepCase(c: CaseView, engine: 'gpu' | 'cpu', power = 2) {
+  const { view, geometry: g, orbit, params } = caseOrbit(c, 0, power);
   const plan = deepPlan(
-    { fractal: 'mandelbrot', power: 2 },
-    { ...view, iterations: c.maxiter, bailout: c.bailout, height },
+    { fractal: 'mandelbrot', power },
+    { ...view, iterations: c.maxiter, bailout: c.bailout },
     engine,
   );
-  const params = { fractal: 'mandelbrot' as const, power: 2, maxiter: c.maxiter, bailout: c.bailout };
-  return { view, orbit, g: pixelGeometry(view), params, plan };
+  return { view, orbit, g, params, plan };
+}
+
+/** A Mandelbrot reference view at another size (`deepCase`). */
+function resizedCase(id: string, width: number, height: number, engine: 'gpu' | 'cpu') {
+  return deepCase({ ...referenceCase(id), width, height }, engine);
 }
 
 describe('correctWithDoubles (the GPU pass’s correction)', () => {
@@ -412,14 +435,9 @@ describe('a multibrot (power 3) deep view', () => {
       maxiter: 2000,
       bailout: 2,
     };
-    const { view, geometry: g, orbit, params } = caseOrbit(c, 0, 3);
+    const { view, g, orbit, params, plan } = deepCase(c, 'cpu', 3);
     expect(buildBla(orbit.main, true, -30, 3).levels).toBe(0);
     expect(buildBla(orbit.main, true, -30, 2).levels).toBeGreaterThan(0);
-    const plan = deepPlan(
-      { fractal: 'mandelbrot', power: 3 },
-      { ...view, iterations: params.maxiter, bailout: 2, height: view.height },
-      'cpu',
-    );
     const result = await doubleDeltaChannels(view, plan, orbit, false);
     expect(result.blaLevels).toBe(0);
     expect(result.pixels.some((v) => Number.isNaN(v))).toBe(false);

@@ -12,13 +12,21 @@ import {
 
 const TARGET = seahorseTarget(32, 18);
 
+const JULIA: CaseView = { ...referenceCase('pub-julia'), width: 32, height: 18 };
+
+/** A view's orbit and quadratic table, built once a view (the tests only read them). */
+const tables = new Map<CaseView, { quad: QuadBla | null; orbit: PlainOrbit; s: number }>();
 function table(c: CaseView): { quad: QuadBla; orbit: PlainOrbit; s: number } {
-  const { geometry: g, orbit } = caseOrbit(c);
-  const logMaxDc = maxOffsetLog2(c.width, c.height, g);
-  const { main } = rowsOrbits(orbit);
-  const quad = buildQuadBla(main, c.fractal === 'mandelbrot', logMaxDc, c.bailout);
-  expect(quad).not.toBeNull();
-  return { quad: quad!, orbit: main, s: c.fractal === 'mandelbrot' ? 2 ** logMaxDc : 0 };
+  let t = tables.get(c);
+  if (!t) {
+    const { geometry: g, orbit } = caseOrbit(c);
+    const logMaxDc = maxOffsetLog2(c.width, c.height, g);
+    const { main } = rowsOrbits(orbit);
+    const quad = buildQuadBla(main, c.fractal === 'mandelbrot', logMaxDc, c.bailout);
+    tables.set(c, (t = { quad, orbit: main, s: c.fractal === 'mandelbrot' ? 2 ** logMaxDc : 0 }));
+  }
+  expect(t.quad).not.toBeNull();
+  return { ...t, quad: t.quad! };
 }
 
 type C = readonly [number, number];
@@ -60,7 +68,7 @@ describe('the quadratic BLA table', () => {
   for (const [name, c] of [
     ['seahorse 1e-12', TARGET],
     ['seahorse 1e-14', { ...referenceCase('pub-seahorse-1e-14'), width: 32, height: 18 }],
-    ['Julia', { ...referenceCase('pub-julia'), width: 32, height: 18 }],
+    ['Julia', JULIA],
   ] as const) {
     it(`${name}: every sampled skip lands within its bound of the steps it replaces`, () => {
       const { quad, orbit, s } = table(c);
@@ -125,7 +133,7 @@ describe('the quadratic BLA table', () => {
   });
 
   it('Julia (no δc term): B, E and F vanish', () => {
-    const { quad } = table({ ...referenceCase('pub-julia'), width: 32, height: 18 });
+    const { quad } = table(JULIA);
     for (const key of ['bx', 'by', 'ex', 'ey', 'fx', 'fy'] as const)
       expect(quad[key].every((v) => v === 0)).toBe(true);
   });
@@ -156,7 +164,7 @@ describe('the quadratic BLA table', () => {
   });
 
   it('is not built for views too deep for its magnitudes, nor for an orbit too short for a level', () => {
-    const orbit = rowsOrbits(caseOrbit(TARGET).orbit).main;
+    const { orbit } = table(TARGET);
     expect(buildQuadBla(orbit, true, QUAD_MIN_LOG_DC - 1, 2)).toBeNull();
     const short: PlainOrbit = { length: 5, x: orbit.x.subarray(0, 5), y: orbit.y.subarray(0, 5) };
     expect(buildQuadBla(short, true, -40, 2)).toBeNull();

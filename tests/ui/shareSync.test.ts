@@ -22,13 +22,17 @@ function addressBar() {
 
 const messages = { show: () => undefined } as unknown as Messages;
 
-/** The default document opened with its hash synced; `show` stands for its first frame coming up. */
-function openDefault() {
+/**
+ * The default document opened with its hash synced, the address bar holding `hash` (`keepHash`: a link that
+ * failed to open); `show` stands for its first frame coming up.
+ */
+function openDefault({ keepHash = false, hash = '' } = {}) {
   const bar = addressBar();
+  bar.hash = hash;
   const store = new DocumentStore(defaultDocument());
   let shown!: () => void;
   const firstFrame = new Promise<void>((resolve) => (shown = resolve));
-  syncShareHash(store, messages, { keepHash: false, firstWriteAfter: firstFrame });
+  syncShareHash(store, messages, { keepHash, firstWriteAfter: firstFrame });
   const show = async () => {
     shown();
     await firstFrame;
@@ -68,11 +72,8 @@ describe('the share hash', () => {
   });
 
   it('a link that failed to open stays until the first edit', async () => {
-    const bar = addressBar();
-    bar.hash = '#doc=broken';
-    const store = new DocumentStore(defaultDocument());
-    syncShareHash(store, messages, { keepHash: true, firstWriteAfter: Promise.resolve() });
-    await Promise.resolve();
+    const { bar, show } = openDefault({ keepHash: true, hash: '#doc=broken' });
+    await show();
     vi.advanceTimersByTime(200);
     expect(bar.hash).toBe('#doc=broken');
   });
