@@ -1,5 +1,6 @@
+import type { Rgb } from '../core/color.ts';
+
 /** Small color math shared by the CPU references; each function mirrors a GLSL chunk line for line. */
-export type Rgb = [number, number, number];
 
 /** GLSL `mix(a, b, t)` on colors. */
 export function mixRgb(a: readonly number[], b: readonly number[], t: number): Rgb {

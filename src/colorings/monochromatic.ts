@@ -1,9 +1,9 @@
+import { hexToRgb } from '../core/color.ts';
 import { z } from '../document/zod.ts';
 import { color } from '../document/fields.ts';
 import type { ColoringPlugin } from '../plugins/types.ts';
 import { mixRgb } from './color.ts';
 import { curve, fractionUniforms, iterationFraction } from './fraction.ts';
-import { hexToRgb } from './palettes.ts';
 
 export const monochromaticSchema = z.strictObject({
   type: z.literal('monochromatic'),

@@ -1,3 +1,4 @@
+import { hexToRgb } from '../core/color.ts';
 import { oneOf } from '../document/fields.ts';
 
 /** Named cyclic gradients (sRGB stops); the palette chunk blends between neighbours and wraps. */
@@ -11,11 +12,6 @@ export const PALETTES = {
 
 export type PaletteName = keyof typeof PALETTES;
 export const paletteName = oneOf(Object.keys(PALETTES) as [PaletteName, ...PaletteName[]]);
-
-export function hexToRgb(hex: string): [number, number, number] {
-  const v = parseInt(hex.slice(1), 16);
-  return [((v >> 16) & 255) / 255, ((v >> 8) & 255) / 255, (v & 255) / 255];
-}
 
 export function paletteStops(name: PaletteName): [number, number, number][] {
   return PALETTES[name].map(hexToRgb);

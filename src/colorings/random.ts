@@ -1,9 +1,8 @@
 import { z } from '../document/zod.ts';
 import { color, flag, int, oneOf } from '../document/fields.ts';
 import type { ColoringPlugin } from '../plugins/types.ts';
-import type { Rgb } from './color.ts';
+import { hexToRgb, type Rgb } from '../core/color.ts';
 import { pcg, pixelHash } from './hash.ts';
-import { hexToRgb } from './palettes.ts';
 
 export const randomSchema = z.strictObject({
   type: z.literal('random'),

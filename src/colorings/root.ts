@@ -1,8 +1,8 @@
+import { hexToRgb } from '../core/color.ts';
 import { z } from '../document/zod.ts';
 import { color, flag, num } from '../document/fields.ts';
 import type { ColoringPlugin } from '../plugins/types.ts';
 import { fract, hsvToRgb } from './color.ts';
-import { hexToRgb } from './palettes.ts';
 
 export const rootSchema = z.strictObject({
   type: z.literal('root'),

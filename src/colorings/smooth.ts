@@ -1,7 +1,8 @@
 import { z } from '../document/zod.ts';
 import { color, num } from '../document/fields.ts';
 import type { ColoringPlugin } from '../plugins/types.ts';
-import { hexToRgb, paletteName, paletteStops, paletteUniforms, samplePalette } from './palettes.ts';
+import { hexToRgb } from '../core/color.ts';
+import { paletteName, paletteStops, paletteUniforms, samplePalette } from './palettes.ts';
 
 export const smoothSchema = z.strictObject({
   type: z.literal('smooth'),

@@ -1,14 +1,10 @@
+import { isDecimal, parseDec } from '../core/decimal.ts';
 import { z } from './zod.ts';
 
 /**
  * Deep views need more digits than a double holds, so coordinates travel as decimal strings and are only
  * rounded where a renderer consumes them. Numbers are accepted and converted with their shortest exact form.
  */
-const DECIMAL = /^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/;
-
-export function isDecimal(text: string): boolean {
-  return DECIMAL.test(text);
-}
 
 export const decimalSchema = z
   .union([z.string(), z.number()], { error: 'expected a decimal number or string' })
@@ -29,12 +25,9 @@ export const decimalSchema = z
   });
 
 /** A decimal that must be strictly positive (a view height, say). */
-export const positiveDecimalSchema = decimalSchema.refine(
-  (text) => !/^-/.test(text) && /[1-9]/.test(text.split(/[eE]/)[0]!),
-  {
-    message: 'expected a positive decimal number',
-  },
-);
+export const positiveDecimalSchema = decimalSchema.refine((text) => parseDec(text).m > 0n, {
+  message: 'expected a positive decimal number',
+});
 
 export const complexDecimalSchema = z.tuple([decimalSchema, decimalSchema], {
   error: 'expected a pair [re, im] of decimal numbers',

@@ -1,3 +1,4 @@
+import { HEX_COLOR } from '../core/color.ts';
 import { z } from './zod.ts';
 
 /** Field builders with the messages the document contract promises (`expected an integer ≥ 1`). */
@@ -27,10 +28,18 @@ export const complexNumber = z.tuple([num(), num()], { error: 'expected a pair [
 
 export const color = z
   .string({ error: 'expected a color like "#ff8800"' })
-  .regex(/^#[0-9a-fA-F]{6}$/, { error: 'expected a color like "#ff8800"' });
+  .regex(HEX_COLOR, { error: 'expected a color like "#ff8800"' });
 
 export const flag = z.boolean({ error: 'expected true or false' });
 
 export function oneOf<const T extends readonly [string, ...string[]]>(values: T) {
   return z.enum(values, { error: `expected one of ${values.map((v) => `"${v}"`).join(', ')}` });
+}
+
+export function vec3Schema(what = 'a point') {
+  return z.tuple([num(), num(), num()], { error: `expected ${what} [x, y, z] of numbers` });
+}
+
+export function vec4Schema(what = 'a quaternion') {
+  return z.tuple([num(), num(), num(), num()], { error: `expected ${what} [x, y, z, w] of numbers` });
 }

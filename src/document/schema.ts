@@ -1,7 +1,7 @@
 import { z } from './zod.ts';
 import { colorings, fractals, renderMethods } from '../plugins/registry.ts';
 import { int, oneOf } from './fields.ts';
-import { EASINGS, type Easing } from './interpolate.ts';
+import { EASINGS, type Easing } from './animation/easing.ts';
 import { pluginUnion } from './pluginUnion.ts';
 
 export const FORMAT = 'chaos';

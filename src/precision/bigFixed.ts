@@ -1,9 +1,10 @@
+import { parseDec } from '../core/decimal.ts';
+
 /**
  * Arbitrary precision on native BigInt: fixed point with `bits` fractional bits (value = raw / 2^bits), and
  * exact conversions from the document's decimal strings. Native BigInt needs no wasm download; its orbit
  * times are in `bench/accuracy.md` (gmp-wasm was not measured against it).
  */
-const DECIMAL = /^([+-]?)(\d*)(?:\.(\d*))?(?:[eE]([+-]?\d+))?$/;
 
 interface DecimalParts {
   readonly negative: boolean;
@@ -14,15 +15,8 @@ interface DecimalParts {
 }
 
 export function decimalParts(text: string): DecimalParts {
-  const match = DECIMAL.exec(text.trim());
-  if (!match || (match[2] === '' && (match[3] ?? '') === ''))
-    throw new Error(`expected a decimal number, got "${text}"`);
-  const frac = match[3] ?? '';
-  return {
-    negative: match[1] === '-',
-    digits: BigInt((match[2] || '0') + frac),
-    exponent10: Number(match[4] ?? 0) - frac.length,
-  };
+  const { m, e } = parseDec(text);
+  return { negative: m < 0n, digits: m < 0n ? -m : m, exponent10: e };
 }
 
 export function bitLength(n: bigint): number {

@@ -1,3 +1,4 @@
+import { decimalLog10 } from '../core/decimal.ts';
 import type { DeviceProfile } from '../scene/device.ts';
 
 /**
@@ -28,20 +29,6 @@ const F32_EPSILON = 2 ** -23;
  * 73–82 % exact counts, margin 16 gives 73–93 %; below 16 float32 is outside the 95 % budget, so it stays.
  */
 export const AUTO_F32_MARGIN = 16;
-
-/** log10 of a positive decimal string without parsing it to a double (which underflows below 1e-308). */
-export function decimalLog10(text: string): number {
-  const match = /^[+-]?(\d*)(?:\.(\d*))?(?:[eE]([+-]?\d+))?$/.exec(text.trim());
-  if (!match) return NaN;
-  const int = (match[1] ?? '').replace(/^0+/, '');
-  const frac = match[2] ?? '';
-  const exp = Number(match[3] ?? 0);
-  const digits = (int + frac).replace(/^0+/, '');
-  if (digits.length === 0) return -Infinity;
-  // position of the leading digit relative to the decimal point
-  const lead = int.length > 0 ? int.length - 1 : -(frac.length - digits.length) - 1;
-  return exp + lead + Math.log10(Number(`${digits[0]}.${digits.slice(1, 17)}0`));
-}
 
 /**
  * How many float32 steps a pixel spans at this view, in log10 (so 1e-1000 views stay finite). Steps are

@@ -1,6 +1,6 @@
 import { z } from '../document/zod.ts';
-import { int, num } from '../document/fields.ts';
-import { cross, dot, normalize, sub, vec3Schema, type Vec3 } from '../fractals/distance/vector.ts';
+import { cross, dot, normalize, sub, type Vec3 } from '../core/vector.ts';
+import { int, num, vec3Schema } from '../document/fields.ts';
 import type { RenderMethodPlugin, ViewSize } from '../plugins/types.ts';
 
 /**

@@ -1,5 +1,5 @@
-import { PlaybackClock } from '../animation/clock.ts';
-import { sample, timeline } from '../animation/timeline.ts';
+import { sample, timeline } from '../document/animation/timeline.ts';
+import { PlaybackClock } from './playbackClock.ts';
 import type { ChaosDocument, Keyframe } from '../document/schema.ts';
 import type { ViewSize } from '../plugins/types.ts';
 

@@ -1,4 +1,4 @@
-import { timeline } from '../animation/timeline.ts';
+import { timeline } from '../document/animation/timeline.ts';
 import type { ChaosDocument } from '../document/schema.ts';
 import type { VideoProgress } from '../export/video/exportVideo.ts';
 import { el } from './dom.ts';

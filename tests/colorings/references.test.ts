@@ -3,7 +3,8 @@ import { escapeColorings } from '../../src/colorings/index.ts';
 import { hsvToRgb } from '../../src/colorings/color.ts';
 import { iterationFraction } from '../../src/colorings/fraction.ts';
 import { pcg, pixelHash } from '../../src/colorings/hash.ts';
-import { hexToRgb, paletteStops } from '../../src/colorings/palettes.ts';
+import { hexToRgb } from '../../src/core/color.ts';
+import { paletteStops } from '../../src/colorings/palettes.ts';
 import type { ColoringPlugin, EscapeChannels } from '../../src/plugins/types.ts';
 
 const ITER = 100;

@@ -3,7 +3,8 @@ import { parseDocument, serializeDocument, parseDocumentJson } from '../../src/d
 import { assemble } from '../../src/shaders/assemble.ts';
 import { chunkLibraries } from '../../src/shaders/library.ts';
 import { keyframeScene, type SceneSpec } from '../../src/scene/sceneSpec.ts';
-import { choosePrecision, decimalLog10, deepCapability } from '../../src/precision/choosePrecision.ts';
+import { decimalLog10 } from '../../src/core/decimal.ts';
+import { choosePrecision, deepCapability } from '../../src/precision/choosePrecision.ts';
 import { glDeviceProfile, type DeviceProfile } from '../../src/scene/device.ts';
 import { SEAHORSE } from '../referenceCases.ts';
 import { nagaAvailable, sceneNagaErrors } from '../shaders/nagaGlsl.ts';

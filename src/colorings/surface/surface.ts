@@ -1,8 +1,8 @@
+import { hexToRgb } from '../../core/color.ts';
 import { z } from '../../document/zod.ts';
-import { color, num, oneOf } from '../../document/fields.ts';
-import { vec3Schema } from '../../fractals/distance/vector.ts';
+import { color, num, oneOf, vec3Schema } from '../../document/fields.ts';
 import type { ColoringPlugin, ShaderPart } from '../../plugins/types.ts';
-import { hexToRgb, paletteName, paletteUniforms } from '../palettes.ts';
+import { paletteName, paletteUniforms } from '../palettes.ts';
 
 /**
  * Lit surfaces of ray-marched fractals: albedo from the orbit trap, the escape iteration or one color

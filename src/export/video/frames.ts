@@ -1,4 +1,4 @@
-import { sampleFrame } from '../../animation/timeline.ts';
+import { sampleFrame } from '../../document/animation/timeline.ts';
 import type { ChaosDocument } from '../../document/schema.ts';
 import type { GLRenderer } from '../../renderers/webgl2/glRenderer.ts';
 import { keyframeScene, type SceneSpec } from '../../scene/sceneSpec.ts';

@@ -1,5 +1,5 @@
 import type { ChaosDocument, VideoCodecId } from '../../document/schema.ts';
-import { timeline } from '../../animation/timeline.ts';
+import { timeline } from '../../document/animation/timeline.ts';
 
 /** What a video export produces: the document's video settings with their defaults filled in. */
 export const VIDEO_FORMATS = ['mp4', 'webm', 'gif'] as const;

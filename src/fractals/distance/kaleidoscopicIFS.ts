@@ -1,7 +1,6 @@
 import { z } from '../../document/zod.ts';
-import { int, num, oneOf } from '../../document/fields.ts';
+import { int, num, oneOf, vec3Schema } from '../../document/fields.ts';
 import type { DistanceFractalPlugin } from '../../plugins/types.ts';
-import { vec3Schema } from './vector.ts';
 
 /**
  * Kaleidoscopic IFS (Knighty): fold space by the mirror planes of a regular solid, scale about a vertex

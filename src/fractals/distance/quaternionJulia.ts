@@ -1,7 +1,6 @@
 import { z } from '../../document/zod.ts';
-import { int, num } from '../../document/fields.ts';
+import { int, num, vec4Schema } from '../../document/fields.ts';
 import type { DistanceFractalPlugin } from '../../plugins/types.ts';
-import { vec4Schema } from './vector.ts';
 
 /**
  * Quaternion Julia set q ← q² + c (Norton's 4D Julia sets), shown as the 3D slice where the fourth

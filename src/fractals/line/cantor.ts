@@ -1,7 +1,7 @@
 import { z } from '../../document/zod.ts';
 import { color, num } from '../../document/fields.ts';
 import type { LineFractalPlugin } from '../../plugins/types.ts';
-import { hexToRgb } from '../../colorings/palettes.ts';
+import { hexToRgb } from '../../core/color.ts';
 import { cantorRule, checkKeep, depthField, keptParts } from './fields.ts';
 import { parallelogramVisible, type LineSink, type LineView } from './primitives.ts';
 

@@ -1,14 +1,12 @@
+import { isDecimal, parseDec } from '../../core/decimal.ts';
 import type { LineView } from './primitives.ts';
 
 /** A decimal string as a double-double: hi = the nearest double, lo = the exact remainder, rounded. */
 export function decimalToDoubleDouble(text: string): [number, number] {
   const hi = Number(text);
   if (!Number.isFinite(hi) || hi === 0) return [hi, 0];
-  const match = /^([+-]?)(\d*)\.?(\d*)(?:[eE]([+-]?\d+))?$/.exec(text.trim());
-  if (!match) return [hi, 0];
-  const [, sign, whole = '', frac = '', exp = '0'] = match;
-  const digits = BigInt((sign === '-' ? '-' : '') + (whole + frac || '0'));
-  const k = Number(exp) - frac.length;
+  if (!isDecimal(text)) return [hi, 0];
+  const { m: digits, e: k } = parseDec(text);
   const [mantissa, e2] = exactDouble(hi);
   // hi = mantissa · 2^e2 exactly; as a decimal, mantissa · 5^(−e2) · 10^e2 when e2 < 0.
   const hiDigits = e2 >= 0 ? mantissa * 2n ** BigInt(e2) : mantissa * 5n ** BigInt(-e2);

@@ -7,7 +7,7 @@ import {
   parseDec,
   roundDec,
   roundSignificant,
-} from '../../document/decimalMath.ts';
+} from '../../core/decimal.ts';
 
 /** The 2D view of a complex plot or a drawing: decimal-string center and height, rotation in radians. */
 export interface PlaneView {

@@ -1,3 +1,4 @@
+import { HEX_COLOR } from '../../core/color.ts';
 import { z } from '../../document/zod.ts';
 
 /**
@@ -59,7 +60,7 @@ type JsonNode = {
   anyOf?: JsonNode[];
 };
 
-const COLOR_PATTERN = '^#[0-9a-fA-F]{6}$';
+const COLOR_PATTERN = HEX_COLOR.source;
 const TUPLE_LABELS = ['x', 'y', 'z', 'w'];
 
 export function labelOf(key: string): string {

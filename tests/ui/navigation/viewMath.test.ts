@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { addDec, formatDec, parseDec } from '../../../src/document/decimalMath.ts';
+import { addDec, formatDec, parseDec } from '../../../src/core/decimal.ts';
 import {
   applyGesture,
   screenAngle,

@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
-import { parseDocument } from '../../src/document/document.ts';
-import type { ChaosDocument } from '../../src/document/schema.ts';
-import { keyframePosition, sample, sampleFrame, timeline } from '../../src/animation/timeline.ts';
+import { parseDocument } from '../../../src/document/document.ts';
+import type { ChaosDocument } from '../../../src/document/schema.ts';
+import { keyframePosition, sample, sampleFrame, timeline } from '../../../src/document/animation/timeline.ts';
 
 function doc(value: unknown): ChaosDocument {
   const parsed = parseDocument(value);

@@ -1,16 +1,5 @@
-import { z } from '../../document/zod.ts';
-import { num } from '../../document/fields.ts';
-
 /** A point or direction in 3D space, `[x, y, z]`. */
 export type Vec3 = readonly [number, number, number];
-
-export function vec3Schema(what = 'a point') {
-  return z.tuple([num(), num(), num()], { error: `expected ${what} [x, y, z] of numbers` });
-}
-
-export function vec4Schema(what = 'a quaternion') {
-  return z.tuple([num(), num(), num(), num()], { error: `expected ${what} [x, y, z, w] of numbers` });
-}
 
 export const add = (a: Vec3, b: Vec3): Vec3 => [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
 export const sub = (a: Vec3, b: Vec3): Vec3 => [a[0] - b[0], a[1] - b[1], a[2] - b[2]];

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { PlaybackClock } from '../../src/animation/clock.ts';
+import { PlaybackClock } from '../../src/ui/playbackClock.ts';
 import { parseDocument } from '../../src/document/document.ts';
 import { previewSize } from '../../src/ui/playback.ts';
 

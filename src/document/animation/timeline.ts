@@ -1,5 +1,5 @@
-import { interpolateKeyframes } from '../document/interpolate.ts';
-import type { ChaosDocument, Keyframe } from '../document/schema.ts';
+import type { ChaosDocument, Keyframe } from '../schema.ts';
+import { interpolateKeyframes } from './keyframes.ts';
 
 /**
  * The animation's clock (the paper's video settings): keyframes are `framesPerKeyframe` frames apart at

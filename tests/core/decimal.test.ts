@@ -3,18 +3,21 @@ import {
   addDec,
   compareDec,
   decFromNumber,
+  decimalLog10,
   decToNumber,
   formatDec,
+  formatLog10,
+  isDecimal,
   magnitude,
   mulDec,
   parseDec,
   roundDec,
   roundSignificant,
-} from '../../src/document/decimalMath.ts';
+} from '../../src/core/decimal.ts';
 
 const f = (text: string) => formatDec(parseDec(text));
 
-describe('decimalMath', () => {
+describe('decimal', () => {
   it('parses and formats plain and scientific decimals canonically', () => {
     expect(f('-0.500')).toBe('-0.5');
     expect(f('+12')).toBe('12');
@@ -55,5 +58,26 @@ describe('decimalMath', () => {
     expect(compareDec(parseDec('1e-300'), parseDec('0'))).toBe(1);
     expect(compareDec(parseDec('-2'), parseDec('-1.999999999999999999999'))).toBe(-1);
     expect(compareDec(parseDec('0.10'), parseDec('0.1'))).toBe(0);
+  });
+
+  it('accepts the one decimal notation everywhere: digits, point, exponent, at least one digit', () => {
+    for (const text of ['1', '-0.5', '+.25', '3.', ' 1e-300 ', '2E+5']) expect(isDecimal(text)).toBe(true);
+    for (const text of ['', '.', '-', 'e5', '1e', '0x10', '1.2.3', 'NaN'])
+      expect(isDecimal(text)).toBe(false);
+  });
+
+  it('writes plain notation on request, however small or large', () => {
+    expect(formatDec(parseDec('5e-13'))).toBe('5e-13');
+    expect(formatDec(parseDec('5e-13'), 'plain')).toBe('0.0000000000005');
+    expect(formatDec(parseDec('-1.5e9'), 'plain')).toBe('-1500000000');
+  });
+
+  it('takes log10 beyond the double range, of |value|, and formats powers of ten back', () => {
+    expect(decimalLog10('1e-1000')).toBe(-1000);
+    expect(decimalLog10('-2.5e-400')).toBeCloseTo(Math.log10(2.5) - 400, 12);
+    expect(decimalLog10('0')).toBe(-Infinity);
+    expect(() => decimalLog10('abc')).toThrow(/not a decimal number: "abc"/);
+    expect(formatLog10(-300)).toBe('1e-300');
+    expect(Number(formatLog10(Math.log10(2.5) + 12))).toBeCloseTo(2.5e12, 0);
   });
 });
