@@ -1,7 +1,7 @@
 import { mkdir, writeFile } from 'node:fs/promises';
 import { dirname, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
-import { timeline } from '../src/animation/timeline.ts';
+import { timeline } from '../src/document/animation/timeline.ts';
 import type { EncoderChoice } from '../src/export/video/exportVideo.ts';
 import type { VideoFormat } from '../src/export/video/videoConfig.ts';
 import type { VideoRequestOptions } from '../src/export/video/videoRequest.ts';

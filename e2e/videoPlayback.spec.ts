@@ -1,6 +1,6 @@
 import { expect, test, type Page } from '@playwright/test';
 import { readFile } from 'node:fs/promises';
-import { sample } from '../src/animation/timeline.ts';
+import { sample } from '../src/document/animation/timeline.ts';
 import { parseDocument } from '../src/document/document.ts';
 import type { ChaosDocument } from '../src/document/schema.ts';
 import { previewSize } from '../src/ui/playback.ts';
