@@ -1,5 +1,5 @@
 import { defineConfig } from '@playwright/test';
-import { chromiumLaunchOptions } from './e2e/browser.ts';
+import { chromiumLaunchOptions } from './cli/browser.ts';
 
 // CHAOS_PORT / CHAOS_OUT_DIR let several checkouts test side by side; CI uses the defaults.
 const port = Number(process.env.CHAOS_PORT ?? 4173);

@@ -16,7 +16,7 @@ export default defineConfig({
   },
   worker: { format: 'es' },
   test: {
-    include: ['tests/**/*.test.ts'],
+    include: ['tests/**/*.test.ts', 'bench/**/*.test.ts'],
     environment: 'node',
     testTimeout: 30000,
     reporters: ['default', ['json', { outputFile: 'test-results/vitest.json' }]],

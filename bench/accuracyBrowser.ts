@@ -1,9 +1,9 @@
 import type { Page } from '@playwright/test';
 import { renderApiReady, withRenderPage } from '../cli/app.ts';
 import type { RenderRequestOptions } from '../src/export/renderApi.ts';
-import { caseDocument } from '../tests/referenceCases.ts';
+import { caseDocument } from '../tests/support/referenceCases.ts';
 import type { BenchCase } from './accuracyCases.ts';
-import { compareCounts, type ErrorStats } from './accuracyCompare.ts';
+import { compareCounts, type ErrorStats } from '../tests/support/compareCounts.ts';
 
 /**
  * GPU rows of the accuracy benchmark: each view rendered whole (W×H raw export) through the built

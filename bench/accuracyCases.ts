@@ -8,7 +8,7 @@ import {
   SEAHORSE,
   type ReferenceCase,
   type ReferenceSample,
-} from '../tests/referenceCases.ts';
+} from '../tests/support/referenceCases.ts';
 
 /**
  * The views of the accuracy benchmark: every case of `shared/reference/escape-reference.json` with its MPFR

@@ -1,8 +1,8 @@
 import { pixelOffset } from '../src/precision/deepView.ts';
 import { perturbPixel } from '../src/precision/perturb.ts';
-import { caseOrbit, caseReference } from '../tests/referenceCases.ts';
+import { caseOrbit, caseReference } from '../tests/support/referenceCases.ts';
 import type { BenchCase } from './accuracyCases.ts';
-import { compareCounts, type ErrorStats } from './accuracyCompare.ts';
+import { compareCounts, type ErrorStats } from '../tests/support/compareCounts.ts';
 
 /**
  * CPU rows of the accuracy benchmark, for comparison with the app's modes: direct double iteration (`f64`, no

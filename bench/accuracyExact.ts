@@ -1,7 +1,7 @@
 import { decimalToFloatExp } from '../src/precision/bigFixed.ts';
 import { offsetOf, perturbPixel, type PixelOffset, type PixelResult } from '../src/precision/perturb.ts';
 import { referenceOrbit, type ReferenceOrbit } from '../src/precision/referenceOrbit.ts';
-import { pointReference } from '../tests/referenceCases.ts';
+import { pointReference } from '../tests/support/referenceCases.ts';
 
 /**
  * "Exact counts of our own" (CPU, Node): OEIS A097486 at c = −0.75 + 10^−k i, the cusp c = 1/4 + 1e-12, and

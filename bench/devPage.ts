@@ -1,6 +1,6 @@
 import { chromium, type Browser, type Page } from '@playwright/test';
 import { createServer, type InlineConfig } from 'vite';
-import { chromiumLaunchOptions } from '../e2e/browser.ts';
+import { chromiumLaunchOptions } from '../cli/browser.ts';
 
 export interface DevPageOptions {
   /** the bench page, relative to the repository root (`bench/gpu.html`) */

@@ -5,7 +5,7 @@
  */
 import { chromium } from '@playwright/test';
 import { createServer } from 'vite';
-import { chromiumLaunchOptions } from '../e2e/browser.ts';
+import { chromiumLaunchOptions } from '../cli/browser.ts';
 import { writeSection } from './results.ts';
 import { median } from './stats.ts';
 

@@ -11,7 +11,7 @@ import { pathToFileURL } from 'node:url';
 import { chromium, type Browser, type BrowserContext, type Page } from '@playwright/test';
 import { build } from 'vite';
 import { ROOT, serveApp } from '../cli/app.ts';
-import { chromiumLaunchOptions } from '../e2e/browser.ts';
+import { chromiumLaunchOptions } from '../cli/browser.ts';
 import { median } from './stats.ts';
 
 /** The app's marks in the order they normally fall (`chaos:` prefix left off). */

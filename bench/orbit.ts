@@ -13,16 +13,16 @@ import type { GMPFunctions } from 'gmp-wasm';
 import type { InlineConfig } from 'vite';
 import { pixelGeometry } from '../src/precision/deepView.ts';
 import type { OrbitRequest } from '../src/precision/referenceOrbit.ts';
-import { referenceCase } from '../tests/referenceCases.ts';
+import { referenceCase } from '../tests/support/referenceCases.ts';
 import { withDevPage } from './devPage.ts';
 import { loadGmpTimed } from './orbitGmp.ts';
-import type { LoadResult } from './orbitPage.ts';
 import {
   agreement,
   computeOrbit,
   runTask,
   type Agreement,
   type Engine,
+  type LoadResult,
   type OrbitTask,
   type TaskResult,
 } from './orbitTask.ts';

@@ -1,15 +1,12 @@
 /// <reference lib="webworker" />
 import type { GMPFunctions } from 'gmp-wasm';
 import { loadGmpTimed } from './orbitGmp.ts';
-import type { LoadResult } from './orbitPage.ts';
-import { runTask, type OrbitTask } from './orbitTask.ts';
+import { runTask, type BenchMessage, type LoadResult } from './orbitTask.ts';
 
 /**
  * The browser half of `bench/orbit.ts`: orbits timed inside a module Worker, where the app computes them.
  * gmp-wasm is imported dynamically, as the app would, so its load and instantiate time is measured too.
  */
-export type BenchMessage = { kind: 'load' } | { kind: 'task'; task: OrbitTask };
-
 const scope = self as unknown as DedicatedWorkerGlobalScope;
 let gmp: GMPFunctions | undefined;
 

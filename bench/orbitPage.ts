@@ -1,13 +1,9 @@
-import type { BenchMessage } from './orbitBrowserWorker.ts';
-import type { LoadedGmp } from './orbitGmp.ts';
-import type { OrbitTask, TaskResult } from './orbitTask.ts';
+import type { BenchMessage, LoadResult, OrbitTask, TaskResult } from './orbitTask.ts';
 
 /**
  * Page of the browser half of `bench/orbit.ts`: forwards one message at a time to one module Worker, so
  * the Node side can read the browser's CPU time around each orbit.
  */
-export type LoadResult = Omit<LoadedGmp, 'binding'>;
-
 declare global {
   interface Window {
     loadOrbitGmp: () => Promise<LoadResult>;

@@ -5,7 +5,7 @@ import {
   type OrbitRequest,
   type ReferenceOrbit,
 } from '../src/precision/referenceOrbit.ts';
-import { gmpReferenceOrbit } from './orbitGmp.ts';
+import { gmpReferenceOrbit, type LoadedGmp } from './orbitGmp.ts';
 
 /** One timed reference orbit of `bench/orbit.ts`, run the same way in Node and in a browser Worker. */
 export type Engine = 'bigint' | 'mpz' | 'mpfr';
@@ -20,6 +20,12 @@ export interface TaskResult {
   readonly ms: number;
   readonly length: number;
 }
+
+/** What the browser page asks its Worker (`orbitPage.ts` → `orbitBrowserWorker.ts`). */
+export type BenchMessage = { kind: 'load' } | { kind: 'task'; task: OrbitTask };
+
+/** The Worker's answer to `load`: gmp-wasm's load timings, without the binding (which cannot be posted). */
+export type LoadResult = Omit<LoadedGmp, 'binding'>;
 
 export function computeOrbit(
   gmp: GMPFunctions | undefined,

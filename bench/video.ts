@@ -5,7 +5,7 @@
  */
 import { join } from 'node:path';
 import { ROOT, withRenderPage } from '../cli/app.ts';
-import type { VideoResult } from '../src/export/video/videoRequest.ts';
+import type { VideoResult } from '../src/export/renderApi.ts';
 import { writeSection } from './results.ts';
 
 const FPS = 30;

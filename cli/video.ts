@@ -4,7 +4,7 @@ import { parseArgs } from 'node:util';
 import { timeline } from '../src/document/animation/timeline.ts';
 import type { EncoderChoice } from '../src/export/video/exportVideo.ts';
 import type { VideoFormat } from '../src/export/video/videoConfig.ts';
-import type { VideoRequestOptions } from '../src/export/video/videoRequest.ts';
+import type { VideoRequestOptions } from '../src/export/renderApi.ts';
 import { RenderPageError, withRenderPage } from './app.ts';
 import { loadDocument } from './source.ts';
 

@@ -8,7 +8,7 @@ import {
   openRenderPage,
   SEAHORSE,
 } from './renderPageClient.ts';
-import { compareCounts } from '../bench/accuracyCompare.ts';
+import { compareCounts } from '../tests/support/compareCounts.ts';
 import { pixelGeometry, pixelOffset } from '../src/precision/deepView.ts';
 import { perturbPixel } from '../src/precision/perturb.ts';
 import { referenceOrbit } from '../src/precision/referenceOrbit.ts';

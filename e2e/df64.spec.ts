@@ -1,7 +1,7 @@
 import { expect, test } from '@playwright/test';
 import { df64Offset, df64Pixel } from '../src/precision/df64.ts';
 import { callRender, caseDocument, float32s, openRenderPage, referenceCase } from './renderPageClient.ts';
-import { compareCounts } from '../bench/accuracyCompare.ts';
+import { compareCounts } from '../tests/support/compareCounts.ts';
 
 /**
  * df64 on the browser's real GPU path (ANGLE and SwiftShader compile the program the app runs). A compiler

@@ -1,7 +1,6 @@
 import { expect, test } from '@playwright/test';
-import { julia } from '../src/fractals/escape/julia.ts';
-import { mandelbrot } from '../src/fractals/escape/mandelbrot.ts';
 import { pixelToPoint } from '../src/scene/pixelContract.ts';
+import { fractalReference } from '../tests/support/fractalReference.ts';
 import { callRender, float32s, openRenderPage } from './renderPageClient.ts';
 
 /**
@@ -60,10 +59,7 @@ test.describe('escape-time program variants', () => {
       const result = await callRender(page, 'channels', doc);
       if (!result.ok) throw new Error(result.error);
       const gpu = float32s(result.base64);
-      const at =
-        view.fractal.type === 'mandelbrot'
-          ? mandelbrot.reference(mandelbrot.schema.parse(view.fractal), { needs: [] })
-          : julia.reference(julia.schema.parse(view.fractal), { needs: [] });
+      const at = fractalReference(view.fractal);
       const center: [number, number] = [Number(view.center[0]), Number(view.center[1])];
       const step = Number(view.scale) / height / 1000;
       let stable = 0;

@@ -1,7 +1,6 @@
 import { expect, test } from '@playwright/test';
-import { julia } from '../src/fractals/escape/julia.ts';
-import { mandelbrot } from '../src/fractals/escape/mandelbrot.ts';
 import { pixelToPoint } from '../src/scene/pixelContract.ts';
+import { fractalReference } from '../tests/support/fractalReference.ts';
 import { callRender, float32s, openRenderPage } from './renderPageClient.ts';
 
 /**
@@ -52,10 +51,7 @@ const views: View[] = [
 
 function cpuCounts(view: View, rotation = view.rotation): Float32Array {
   const center: [number, number] = [Number(view.center[0]), Number(view.center[1])];
-  const at =
-    view.fractal.type === 'mandelbrot'
-      ? mandelbrot.reference(mandelbrot.schema.parse(view.fractal), { needs: [] })
-      : julia.reference(julia.schema.parse(view.fractal), { needs: [] });
+  const at = fractalReference(view.fractal);
   const out = new Float32Array(view.width * view.height);
   for (let j = 0; j < view.height; j++) {
     for (let i = 0; i < view.width; i++) {

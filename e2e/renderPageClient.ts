@@ -35,7 +35,7 @@ export function float32s(base64: string): Float32Array {
   return out;
 }
 
-export { caseDocument, referenceCase, SEAHORSE } from '../tests/referenceCases.ts';
+export { caseDocument, referenceCase, SEAHORSE } from '../tests/support/referenceCases.ts';
 
 /** Width and height from a PNG's IHDR chunk, after checking the 8-byte signature. */
 export function pngSize(bytes: Buffer): { width: number; height: number } {

@@ -1,5 +1,5 @@
 import { expect, test, type Page } from '@playwright/test';
-import type { VideoRequestOptions, VideoResult } from '../src/export/video/videoRequest.ts';
+import type { VideoRequestOptions, VideoResult } from '../src/export/renderApi.ts';
 import { callRender, openRenderPage } from './renderPageClient.ts';
 import { decodeEnds, demux, meanDifference, spread, exportVideo as requestVideo } from './videoClient.ts';
 

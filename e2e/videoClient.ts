@@ -1,6 +1,6 @@
 import type { Page } from '@playwright/test';
 import { ALL_FORMATS, BufferSource, EncodedPacketSink, Input } from 'mediabunny';
-import type { VideoRequestOptions, VideoResult } from '../src/export/video/videoRequest.ts';
+import type { VideoRequestOptions, VideoResult } from '../src/export/renderApi.ts';
 
 /**
  * Helpers for the video specs: export through `render.html`, read the file back with mediabunny's demuxer

@@ -1,5 +1,5 @@
 import { expect, test, type Page } from '@playwright/test';
-import type { VideoResult } from '../src/export/video/videoRequest.ts';
+import type { VideoResult } from '../src/export/renderApi.ts';
 import { callRender, openRenderPage } from './renderPageClient.ts';
 import { decodeEnds, demux, exportVideo, meanDifference, spread, videoBytes } from './videoClient.ts';
 

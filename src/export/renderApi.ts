@@ -1,5 +1,6 @@
 import type { RendererId } from '../plugins/types.ts';
-import type { VideoRequestOptions, VideoResult, VideoStatus } from './video/videoRequest.ts';
+import type { EncoderChoice, EncoderName, VideoProgress } from './video/exportVideo.ts';
+import type { VideoFormat } from './video/videoConfig.ts';
 
 /**
  * The contract of `render.html`: `window.chaosRender`, driven by the command line, the browser tests and
@@ -65,6 +66,45 @@ export interface Base64Payload {
   readonly base64: string;
 }
 
+/** Options of `video`: the command line and browser tests export whole animations through it. */
+export interface VideoRequestOptions {
+  readonly format?: VideoFormat;
+  readonly encoder?: EncoderChoice;
+  /** video size (default: the document's resolution, or its width × height) */
+  readonly width?: number;
+  readonly height?: number;
+  /** render all frames before encoding, so `encodeMs` is the encoder's alone */
+  readonly separateStages?: boolean;
+  /** names the export, so `videoStatus(id)` can follow it and `cancelVideo(id)` stop it */
+  readonly id?: string;
+}
+
+/** Where an export named by `id` stands: its last progress and how it ended. */
+export interface VideoStatus {
+  readonly state: 'running' | 'done' | 'cancelled' | 'failed';
+  /** frames rendered so far */
+  readonly frame: number;
+  readonly frames: number;
+  readonly stage: VideoProgress['stage'] | 'starting';
+}
+
+export type VideoResult =
+  | {
+      readonly ok: true;
+      readonly base64: string;
+      readonly mimeType: string;
+      readonly format: VideoFormat;
+      readonly encoder: EncoderName;
+      readonly frames: number;
+      readonly width: number;
+      readonly height: number;
+      readonly fps: number;
+      readonly ms: number;
+      readonly renderMs: number;
+      readonly encodeMs: number;
+    }
+  | RenderFailure;
+
 export interface ChaosRenderApi {
   readonly version: 1;
   /** PNG file bytes at the document's resolution (or the overrides'). */
@@ -77,7 +117,7 @@ export interface ChaosRenderApi {
   channels(doc: unknown, opts?: RenderRequestOptions): Promise<RenderResult<Base64Payload>>;
   /** SVG text of a line drawing (render method `draw`). */
   svg(doc: unknown, opts?: RenderRequestOptions): Promise<RenderResult<{ readonly svg: string }>>;
-  /** The whole animation as a video file (see `video/videoRequest.ts`). */
+  /** The whole animation as a video file (`video/videoRequest.ts` serves it). */
   video(doc: unknown, opts?: VideoRequestOptions): Promise<VideoResult>;
   /** Progress and outcome of the export started with `{ id }` (undefined for an unknown id). */
   videoStatus(id: string): VideoStatus | undefined;

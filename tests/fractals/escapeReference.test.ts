@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { caseReference, referenceCase } from '../referenceCases.ts';
+import { caseReference, referenceCase } from '../support/referenceCases.ts';
 
 describe.each(['pub-full', 'pub-julia'])('CPU reference against %s', (id) => {
   const ref = referenceCase(id);

@@ -3,7 +3,7 @@ import { buildBla, trailingZeros } from '../../src/precision/bla.ts';
 import { BLA_MIN_LEVEL } from '../../src/precision/deepLimits.ts';
 import { maxOffsetLog2, pixelOffset } from '../../src/precision/deepView.ts';
 import { perturbPixel } from '../../src/precision/perturb.ts';
-import { caseOrbit, SEAHORSE } from '../referenceCases.ts';
+import { caseOrbit, SEAHORSE } from '../support/referenceCases.ts';
 
 /** Seahorse 1e-30 at 64×36, 20,000 iterations: its orbit and BLA table, built once (the tests only read them). */
 function build() {

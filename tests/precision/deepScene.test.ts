@@ -6,7 +6,7 @@ import { keyframeScene, type SceneSpec } from '../../src/scene/sceneSpec.ts';
 import { decimalLog10 } from '../../src/core/decimal.ts';
 import { choosePrecision, deepCapability } from '../../src/precision/choosePrecision.ts';
 import { glDeviceProfile, type DeviceProfile } from '../../src/scene/device.ts';
-import { SEAHORSE } from '../referenceCases.ts';
+import { SEAHORSE } from '../support/referenceCases.ts';
 import { nagaAvailable, sceneNagaErrors } from '../shaders/nagaGlsl.ts';
 
 function scene(

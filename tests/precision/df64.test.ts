@@ -13,8 +13,8 @@ import {
   type Df64,
   type Df64Params,
 } from '../../src/precision/df64.ts';
-import { compareCounts } from '../../bench/accuracyCompare.ts';
-import { referenceCase, type ReferenceCase } from '../referenceCases.ts';
+import { compareCounts } from '../support/compareCounts.ts';
+import { referenceCase, type ReferenceCase } from '../support/referenceCases.ts';
 
 const f = Math.fround;
 

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { caseOrbit, referenceCases, type ReferenceCase as Case } from '../referenceCases.ts';
+import { caseOrbit, referenceCases, type ReferenceCase as Case } from '../support/referenceCases.ts';
 import { decimalToFloatExp } from '../../src/precision/bigFixed.ts';
 import { pixelGeometry, pixelOffset, type DeepView } from '../../src/precision/deepView.ts';
 import {

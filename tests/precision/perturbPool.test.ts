@@ -1,5 +1,5 @@
 import { afterEach, beforeEach, describe, expect, it, vi } from 'vitest';
-import { caseOrbit, referenceCase } from '../referenceCases.ts';
+import { caseOrbit, referenceCase } from '../support/referenceCases.ts';
 import { maxOffsetLog2 } from '../../src/precision/deepView.ts';
 import { buildBla } from '../../src/precision/bla.ts';
 import {

@@ -6,7 +6,7 @@ import {
   SEAHORSE,
   seahorseTarget,
   type CaseView,
-} from '../referenceCases.ts';
+} from '../support/referenceCases.ts';
 import { decimalToFixed, fixedToNumber, numberToFixed } from '../../src/precision/bigFixed.ts';
 import { buildBla } from '../../src/precision/bla.ts';
 import { BACKWARD_LIMIT } from '../../src/precision/deepLimits.ts';

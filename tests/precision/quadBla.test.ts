@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { caseOrbit, referenceCase, seahorseTarget, type CaseView } from '../referenceCases.ts';
+import { caseOrbit, referenceCase, seahorseTarget, type CaseView } from '../support/referenceCases.ts';
 import { maxOffsetLog2 } from '../../src/precision/deepView.ts';
 import { BLA_MIN_LEVEL } from '../../src/precision/deepLimits.ts';
 import { rowsOrbits, type PlainOrbit } from '../../src/precision/perturbRows.ts';

@@ -1,47 +1,10 @@
 import { parseDocument } from '../../document/document.ts';
 import { blobToBase64 } from '../base64.ts';
-import type { RenderFailure } from '../renderApi.ts';
-import type { EncoderChoice, EncoderName, VideoProgress } from './exportVideo.ts';
-import { VIDEO_FORMATS, type VideoFormat } from './videoConfig.ts';
+import type { VideoRequestOptions, VideoResult, VideoStatus } from '../renderApi.ts';
+import type { EncoderChoice } from './exportVideo.ts';
+import { VIDEO_FORMATS } from './videoConfig.ts';
 
 /** `window.chaosRender.video`: the command line and browser tests export whole animations through it. */
-export interface VideoRequestOptions {
-  readonly format?: VideoFormat;
-  readonly encoder?: EncoderChoice;
-  /** video size (default: the document's resolution, or its width × height) */
-  readonly width?: number;
-  readonly height?: number;
-  /** render all frames before encoding, so `encodeMs` is the encoder's alone */
-  readonly separateStages?: boolean;
-  /** names the export, so `videoStatus(id)` can follow it and `cancelVideo(id)` stop it */
-  readonly id?: string;
-}
-
-/** Where an export named by `id` stands: its last progress and how it ended. */
-export interface VideoStatus {
-  readonly state: 'running' | 'done' | 'cancelled' | 'failed';
-  /** frames rendered so far */
-  readonly frame: number;
-  readonly frames: number;
-  readonly stage: VideoProgress['stage'] | 'starting';
-}
-
-export type VideoResult =
-  | {
-      readonly ok: true;
-      readonly base64: string;
-      readonly mimeType: string;
-      readonly format: VideoFormat;
-      readonly encoder: EncoderName;
-      readonly frames: number;
-      readonly width: number;
-      readonly height: number;
-      readonly fps: number;
-      readonly ms: number;
-      readonly renderMs: number;
-      readonly encodeMs: number;
-    }
-  | RenderFailure;
 
 const ENCODERS: readonly EncoderChoice[] = ['auto', 'webcodecs', 'ffmpeg'];
 

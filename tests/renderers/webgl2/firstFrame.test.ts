@@ -3,7 +3,7 @@ import { parseDocument } from '../../../src/document/document.ts';
 import { drawFirstFrame, drawsFirstFrame, uniformSetting } from '../../../src/renderers/webgl2/firstFrame.ts';
 import { sceneProgram } from '../../../src/renderers/webgl2/sceneProgram.ts';
 import { awaitsDevice, keyframeScene } from '../../../src/scene/sceneSpec.ts';
-import { SEAHORSE } from '../../referenceCases.ts';
+import { SEAHORSE } from '../../support/referenceCases.ts';
 
 // GL enums (WebGL2RenderingContext is a browser global)
 const FLOAT = 0x1406;

@@ -1,15 +1,15 @@
 import type { GMPFunctions } from 'gmp-wasm';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { gmpReferenceOrbit, loadGmp, type GmpArithmetic } from '../../bench/orbitGmp.ts';
-import { agreement } from '../../bench/orbitTask.ts';
-import { pixelGeometry } from '../../src/precision/deepView.ts';
+import { gmpReferenceOrbit, loadGmp, type GmpArithmetic } from './orbitGmp.ts';
+import { agreement } from './orbitTask.ts';
+import { pixelGeometry } from '../src/precision/deepView.ts';
 import {
   referenceOrbit,
   ZERO_EXP,
   type OrbitArrays,
   type OrbitRequest,
-} from '../../src/precision/referenceOrbit.ts';
-import { referenceCase, SEAHORSE } from '../referenceCases.ts';
+} from '../src/precision/referenceOrbit.ts';
+import { referenceCase, SEAHORSE } from '../tests/support/referenceCases.ts';
 
 /**
  * The gmp-wasm engines that `bench/orbit.ts` times against BigInt must compute the same orbit, or the

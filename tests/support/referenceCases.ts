@@ -1,11 +1,10 @@
 import { readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
-import { julia, juliaSchema } from '../src/fractals/escape/julia.ts';
-import { mandelbrot, mandelbrotSchema } from '../src/fractals/escape/mandelbrot.ts';
-import { pixelGeometry, type DeepView } from '../src/precision/deepView.ts';
-import type { PerturbParams } from '../src/precision/perturb.ts';
-import { referenceOrbit } from '../src/precision/referenceOrbit.ts';
-import { pixelToPoint } from '../src/scene/pixelContract.ts';
+import { pixelGeometry, type DeepView } from '../../src/precision/deepView.ts';
+import type { PerturbParams } from '../../src/precision/perturb.ts';
+import { referenceOrbit } from '../../src/precision/referenceOrbit.ts';
+import { pixelToPoint } from '../../src/scene/pixelContract.ts';
+import { fractalReference } from './fractalReference.ts';
 
 /**
  * The ground-truth views of `shared/reference/escape-reference.json` (MPFR escape counts), read once for the
@@ -38,7 +37,7 @@ export const SEAHORSE = [
   '0.131825904205311970493132056385139',
 ] as const;
 
-const PATH = resolve(import.meta.dirname, '../../shared/reference/escape-reference.json');
+const PATH = resolve(import.meta.dirname, '../../../shared/reference/escape-reference.json');
 let cached: ReferenceCase[] | undefined;
 
 export function referenceCases(): ReferenceCase[] {
@@ -104,8 +103,6 @@ export function caseOrbit(c: CaseView, extraBits = 0, power = 2) {
   return { view, geometry, orbit, params };
 }
 
-const NO_NEEDS = { needs: [] } as const;
-
 /**
  * Direct double-precision counts of a view's pixels: the fractal's CPU reference (its plugin's `reference`)
  * at the pixel contract's points.
@@ -120,22 +117,21 @@ export function caseReference(c: CaseView): (i: number, j: number) => number {
 export function pointReference(
   c: Pick<CaseView, 'fractal' | 'c' | 'maxiter' | 'bailout'>,
 ): (x: number, y: number) => number {
-  const at =
-    c.fractal === 'julia'
-      ? julia.reference(
-          juliaSchema.parse({
-            type: 'julia',
-            c: [Number(c.c![0]), Number(c.c![1])],
-            iterations: c.maxiter,
-            bailout: c.bailout,
-          }),
-          NO_NEEDS,
-        )
-      : mandelbrot.reference(
-          mandelbrotSchema.parse({ type: 'mandelbrot', iterations: c.maxiter, bailout: c.bailout }),
-          NO_NEEDS,
-        );
+  const at = fractalReference(caseFractal(c));
   return (x, y) => at(x, y).count;
+}
+
+/** The fractal parameters of a view, as its document holds them. */
+function caseFractal(c: Pick<CaseView, 'fractal' | 'c' | 'maxiter' | 'bailout'>): {
+  type: string;
+  [field: string]: unknown;
+} {
+  return {
+    type: c.fractal,
+    ...(c.c ? { c: [Number(c.c[0]), Number(c.c[1])] } : {}),
+    iterations: c.maxiter,
+    bailout: c.bailout,
+  };
 }
 
 /** The Chaos document of a view (raw exports ignore its coloring); `fractal` overrides fractal fields. */
@@ -146,13 +142,7 @@ export function caseDocument(c: CaseView, fractal: Record<string, unknown> = {})
     settings: { width: c.width, height: c.height },
     keyframes: [
       {
-        fractal: {
-          type: c.fractal,
-          ...(c.c ? { c: [Number(c.c[0]), Number(c.c[1])] } : {}),
-          iterations: c.maxiter,
-          bailout: c.bailout,
-          ...fractal,
-        },
+        fractal: { ...caseFractal(c), ...fractal },
         render: { method: 'complexPlot', center: c.center, scale: c.scale, rotation: c.rotation ?? 0 },
         shader: { type: 'smooth' },
       },
