@@ -79,15 +79,15 @@ export function importGraph(root = ROOT): ImportGraph {
 }
 
 /**
- * Every strongly connected component with more than one node (or a node importing itself), each given as one
- * cycle through it, `a → b → … → a`, so a failure names the files to untangle.
+ * Every cycle's component: each strongly connected set of more than one node (or a node importing itself),
+ * sorted. Breaking every cycle means splitting every component.
  */
-export function cycles(graph: ImportGraph): string[][] {
+export function components(graph: ImportGraph): string[][] {
   const index = new Map<string, number>();
   const low = new Map<string, number>();
   const stack: string[] = [];
   const onStack = new Set<string>();
-  const components: string[][] = [];
+  const found: string[][] = [];
   let next = 0;
   const connect = (node: string): void => {
     index.set(node, next);
@@ -109,15 +109,21 @@ export function cycles(graph: ImportGraph): string[][] {
         onStack.delete(member);
         component.push(member);
       } while (member !== node);
-      if (component.length > 1 || (graph.get(node) ?? []).includes(node)) components.push(component);
+      if (component.length > 1 || (graph.get(node) ?? []).includes(node)) found.push(component);
     }
   };
   for (const node of [...graph.keys()].sort()) if (!index.has(node)) connect(node);
-  return components.map((component) => cycleThrough(graph, new Set(component)));
+  return found.map((component) => component.sort());
+}
+
+/** One cycle through each component, `a → b → … → a`, so a failure names the files to untangle. */
+export function cycles(graph: ImportGraph): string[][] {
+  return components(graph).map((component) => cycleThrough(graph, new Set(component)));
 }
 
 /** A shortest cycle from the component's first node (in sorted order) back to itself, inside the component. */
-function cycleThrough(graph: ImportGraph, component: ReadonlySet<string>): string[] {
+export function cycleThrough(graph: ImportGraph, members: Iterable<string>): string[] {
+  const component = new Set(members);
   const start = [...component].sort()[0]!;
   const previous = new Map<string, string>();
   const queue = [start];
