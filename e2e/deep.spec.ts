@@ -86,7 +86,8 @@ test('GPU float32 deltas: pub-m41-1e-50 and a perturbed Julia match the MPFR ref
   expect(out.precision).toBe('perturbation');
   // 5000 iterations of 640×360 pixels do not fit one draw's budget: the passes carry the state
   expect(out.tiles).toBeGreaterThan(1);
-  expect(out.corrected).toBeGreaterThanOrEqual(0);
+  // every pixel's counted backward error stays under the 1/64-pixel threshold here: nothing goes to the CPU
+  expect(out.corrected).toBe(0);
   expect(out.deep!.blaLevels).toBeGreaterThan(0);
   expect(out.deep!.backwardMax).toBeLessThan(1 / 64);
   const m = compareWithReference(m41.id, float32s(out.base64), m41.width);

@@ -7,7 +7,7 @@ import type { LineSink, LineView } from '../fractals/line/primitives.ts';
  * interpolates between keyframes, the shader chunks it contributes and a CPU reference the tests compare with.
  */
 
-/** How one parameter moves between keyframes (see `document/interpolate.ts`). */
+/** How one parameter moves between keyframes (see `document/animation/keyframes.ts`). */
 export type InterpolationKind = 'linear' | 'log' | 'angle' | 'color' | 'step' | 'decimal' | 'logDecimal';
 
 export type Interpolation<P> = { readonly [K in keyof P]?: InterpolationKind };
