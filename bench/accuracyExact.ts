@@ -10,7 +10,7 @@ import { pointReference } from '../tests/referenceCases.ts';
  */
 export function exactChecks(): string[] {
   const lines: string[] = [];
-  const mandel = (maxiter: number) => ({ fractal: 'mandelbrot' as const, power: 2, maxiter, bailout: 2 });
+  const mandel = (maxiter: number) => ({ plane: 'parameter' as const, power: 2, maxiter, bailout: 2 });
   const im = (text: string): PixelOffset => {
     const d = decimalToFloatExp(text);
     return offsetOf(0, d.mant, d.exp);
@@ -22,7 +22,7 @@ export function exactChecks(): string[] {
   const doubleCount = pointReference({ fractal: 'mandelbrot', maxiter: 3_200_000, bailout: 2 });
   // exact reference orbits of Mandelbrot (bailout 2) at decimal centers
   const orbitAt = (center: readonly [string, string], maxiter: number, bits: number) =>
-    referenceOrbit({ fractal: 'mandelbrot', power: 2, center, maxiter, bailout: 2, bits });
+    referenceOrbit({ plane: 'parameter', power: 2, center, maxiter, bailout: 2, bits });
   // a count the backward error flags is one the renderer would recompute: say so next to it
   const shown = (r: PixelResult): string => `${r.count}${r.unreliable ? ' (flagged)' : ''}`;
   lines.push(

@@ -55,7 +55,7 @@ function points(): Point[] {
       const { bits } = pixelGeometry({ center: c.center, scale: view, rotation: 0, width: 640, height: 360 });
       for (const maxiter of ITERATIONS) {
         const request: OrbitRequest = {
-          fractal: 'mandelbrot',
+          plane: 'parameter',
           power: 2,
           center: c.center,
           maxiter,
@@ -98,7 +98,7 @@ function fastest(results: readonly Timing[], count: number): Timing[] {
 /** A few short orbits per engine first, so no timing includes the JIT compiling the loops. */
 function warmupTasks(): OrbitTask[] {
   const request: OrbitRequest = {
-    fractal: 'mandelbrot',
+    plane: 'parameter',
     power: 2,
     center: referenceCase(CENTERS[0].caseId).center,
     maxiter: 3000,

@@ -294,7 +294,7 @@ export function gmpReferenceOrbit(
     const cc = param === 'center' ? req.center : c;
     return mpfrOrbit(g, z0, cc, power, req.maxiter, req.bailout, F + 2);
   };
-  if (req.fractal === 'mandelbrot') {
+  if (req.plane === 'parameter') {
     const main = orbit('zero', 'center');
     return { main, rebase: main, ms: performance.now() - begin };
   }

@@ -133,14 +133,14 @@ test('an exact count of 314160 iterations (A097486) survives GPU perturbation wi
   const view = { center: ['-0.75', '0.00001'] as const, scale: '1e-12', rotation: 0, width: 2, height: 1 };
   const g = pixelGeometry(view);
   const orbit = referenceOrbit({
-    fractal: 'mandelbrot',
+    plane: 'parameter',
     power: 2,
     center: view.center,
     maxiter: 400000,
     bailout: 2,
     bits: g.bits,
   });
-  const params = { fractal: 'mandelbrot', power: 2, maxiter: 400000, bailout: 2 } as const;
+  const params = { plane: 'parameter', power: 2, maxiter: 400000, bailout: 2 } as const;
   for (let i = 0; i < 2; i++) {
     const cpu = perturbPixel(orbit, params, pixelOffset(view, g, i, 0), 'f64');
     expect(Math.abs(cpu.count - 314160)).toBeLessThanOrEqual(2);

@@ -37,7 +37,7 @@ test('twoSum(0.25, 1e-9) keeps its low part on the GPU: the count reveals ε ≈
   expect(ch[0]).toBe(-1);
   const count = ch[4]!;
   const params = {
-    fractal: 'mandelbrot',
+    plane: 'parameter',
     power: 2,
     maxiter: 200000,
     bailout: 2,
@@ -116,7 +116,7 @@ test('df64 on the GPU: extremes stay finite, and a Julia view matches the CPU mi
   if (!out.ok) throw new Error(out.error);
   const gpu = float32s(out.base64);
   const params = {
-    fractal: 'julia',
+    plane: 'dynamical',
     power: 2,
     maxiter: c.maxiter,
     bailout: c.bailout,

@@ -1,3 +1,4 @@
+import type { DeepPlane } from '../src/plugins/types.ts';
 import { readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 import { julia, juliaSchema } from '../src/fractals/escape/julia.ts';
@@ -78,6 +79,11 @@ export function seahorseTarget(width: number, height: number): CaseView {
   };
 }
 
+/** The plane the deep pipeline iterates a case's fractal on. */
+export function casePlane(c: Pick<CaseView, 'fractal'>): DeepPlane {
+  return c.fractal === 'julia' ? 'dynamical' : 'parameter';
+}
+
 /**
  * What perturbation needs for a view: its geometry, the reference orbit (`extraBits` finer, of z^`power` + c)
  * and parameters.
@@ -91,8 +97,9 @@ export function caseOrbit(c: CaseView, extraBits = 0, power = 2) {
     height: c.height,
   };
   const geometry = pixelGeometry(view);
+  const plane = casePlane(c);
   const orbit = referenceOrbit({
-    fractal: c.fractal,
+    plane,
     power,
     center: c.center,
     ...(c.c ? { c: [Number(c.c[0]), Number(c.c[1])] as const } : {}),
@@ -100,7 +107,7 @@ export function caseOrbit(c: CaseView, extraBits = 0, power = 2) {
     bailout: c.bailout,
     bits: geometry.bits + extraBits,
   });
-  const params: PerturbParams = { fractal: c.fractal, power, maxiter: c.maxiter, bailout: c.bailout };
+  const params: PerturbParams = { plane, power, maxiter: c.maxiter, bailout: c.bailout };
   return { view, geometry, orbit, params };
 }
 

@@ -60,6 +60,35 @@ export interface FractalContext {
   readonly needs: readonly ChannelNeed[];
 }
 
+/** The plane a deep view's map iterates on (see `DeepMap`). */
+export type DeepPlane = 'parameter' | 'dynamical';
+
+/**
+ * An escape-time fractal's map as the deep-zoom pipeline iterates it. Plain data, because the workers that
+ * compute reference orbits and delta rows receive it in messages: z ← z^power + c on the parameter plane
+ * (z₀ = 0 and c the pixel's point, so a delta step adds δc) or on the dynamical plane (z₀ the point, c fixed).
+ * The pipeline derives the reference-orbit step, the delta step and the BLA coefficients from it.
+ */
+export interface DeepMap {
+  readonly plane: DeepPlane;
+  /** integer ≥ 2 */
+  readonly power: number;
+  /** the fixed c of the dynamical plane */
+  readonly c?: readonly [number, number];
+  readonly iterations: number;
+  readonly bailout: number;
+}
+
+/** What an escape-time fractal offers past float32. */
+export interface DeepSupport {
+  readonly map: DeepMap;
+  /**
+   * The fractal's df64 (float-float) program part for the coloring's needs, interior tests included; the
+   * pixel mapping is the pipeline's. Absent: no df64, so `auto` goes from float32 to perturbation.
+   */
+  df64?(ctx: FractalContext): ShaderPart;
+}
+
 export interface EscapeFractalPlugin<S extends z.ZodType = z.ZodType> extends PluginBase<S> {
   readonly kind: 'escape';
   readonly methods: readonly RenderMethodId[];
@@ -69,6 +98,8 @@ export interface EscapeFractalPlugin<S extends z.ZodType = z.ZodType> extends Pl
   shader(params: z.output<S>, ctx: FractalContext): ShaderPart;
   /** CPU reference in double precision, following the same conventions as the GPU chunk. */
   reference(params: z.output<S>, ctx: FractalContext): (x: number, y: number) => EscapeChannels;
+  /** Deep-zoom support at these parameters, or why there is none (shown as a notice). Absent: none. */
+  deep?(params: z.output<S>): DeepSupport | string;
 }
 
 export interface DistanceFractalPlugin<S extends z.ZodType = z.ZodType> extends PluginBase<S> {

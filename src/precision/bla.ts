@@ -60,11 +60,11 @@ let last: ViewBla | undefined;
  */
 export function viewBla(
   orbit: ReferenceOrbit,
-  mandelbrot: boolean,
+  parameterPlane: boolean,
   power: number,
   logMaxDc: number,
 ): ViewBla {
-  return cachedBla(orbit, logMaxDc) ?? drain(viewBlaSlices(orbit, mandelbrot, power, logMaxDc));
+  return cachedBla(orbit, logMaxDc) ?? drain(viewBlaSlices(orbit, parameterPlane, power, logMaxDc));
 }
 
 /**
@@ -73,13 +73,15 @@ export function viewBla(
  */
 export function viewBlaSliced(
   orbit: ReferenceOrbit,
-  mandelbrot: boolean,
+  parameterPlane: boolean,
   power: number,
   logMaxDc: number,
   signal?: AbortSignal,
 ): Promise<ViewBla> {
   const hit = cachedBla(orbit, logMaxDc);
-  return hit ? Promise.resolve(hit) : runSliced(viewBlaSlices(orbit, mandelbrot, power, logMaxDc), signal);
+  return hit
+    ? Promise.resolve(hit)
+    : runSliced(viewBlaSlices(orbit, parameterPlane, power, logMaxDc), signal);
 }
 
 function cachedBla(orbit: ReferenceOrbit, logMaxDc: number): ViewBla | undefined {
@@ -90,14 +92,14 @@ function cachedBla(orbit: ReferenceOrbit, logMaxDc: number): ViewBla | undefined
 
 function* viewBlaSlices(
   orbit: ReferenceOrbit,
-  mandelbrot: boolean,
+  parameterPlane: boolean,
   power: number,
   logMaxDc: number,
 ): Generator<void, ViewBla> {
   const start = performance.now();
-  const main = yield* blaSlices(orbit.main, mandelbrot, logMaxDc, power);
+  const main = yield* blaSlices(orbit.main, parameterPlane, logMaxDc, power);
   const rebase =
-    orbit.rebase === orbit.main ? main : yield* blaSlices(orbit.rebase, mandelbrot, logMaxDc, power);
+    orbit.rebase === orbit.main ? main : yield* blaSlices(orbit.rebase, parameterPlane, logMaxDc, power);
   // from the first slice to the last (with the pauses, when built in slices)
   last = { orbit, logMaxDc, tables: { main, rebase }, ms: performance.now() - start };
   return last;
@@ -172,13 +174,18 @@ function log2Minus(a: number, b: number): number {
  * `logMaxDc`: log2 of the largest |δc| of the image. The entries linearize z² + c (A = 2Z): for another
  * power the table is empty and no step skips (z³'s would need A = 3Z² and its own radius).
  */
-export function buildBla(orbit: OrbitArrays, mandelbrot: boolean, logMaxDc: number, power: number): BlaTable {
-  return drain(blaSlices(orbit, mandelbrot, logMaxDc, power));
+export function buildBla(
+  orbit: OrbitArrays,
+  parameterPlane: boolean,
+  logMaxDc: number,
+  power: number,
+): BlaTable {
+  return drain(blaSlices(orbit, parameterPlane, logMaxDc, power));
 }
 
 function* blaSlices(
   orbit: OrbitArrays,
-  mandelbrot: boolean,
+  parameterPlane: boolean,
   logMaxDc: number,
   power: number,
 ): Generator<void, BlaTable> {
@@ -192,7 +199,7 @@ function* blaSlices(
     const zy = orbit.my[s]!;
     const ze = orbit.e[s]!;
     put(cur.ax, cur.ay, cur.ae, j, 2 * zx, 2 * zy, ze);
-    if (mandelbrot) put(cur.bx, cur.by, cur.be, j, 1, 0, 0);
+    if (parameterPlane) put(cur.bx, cur.by, cur.be, j, 1, 0, 0);
     else put(cur.bx, cur.by, cur.be, j, 0, 0, ZERO_EXP);
     const logZ = log2Abs(zx, zy, ze);
     cur.r32[j] = LOG_EPS32 + logZ;

@@ -1,3 +1,4 @@
+import type { DeepSupport } from '../plugins/types.ts';
 import type { DeviceProfile } from '../scene/device.ts';
 
 /**
@@ -106,18 +107,6 @@ function absText(text: string): string {
   return text.trim().replace(/^[+-]/, '');
 }
 
-export interface DeepCapability {
-  readonly fractal: 'mandelbrot' | 'julia';
-  readonly power: number;
-}
-
-/** Whether perturbation can render this fractal (integer powers of z^p + c); else why not. */
-export function deepCapability(type: string, power: number): DeepCapability | string {
-  if (type !== 'mandelbrot' && type !== 'julia') return `perturbation does not support the ${type} fractal`;
-  if (!Number.isInteger(power) || power < 2) return `perturbation needs an integer power ≥ 2 (got ${power})`;
-  return { fractal: type, power };
-}
-
 export interface PrecisionChoice {
   readonly precision: ResolvedPrecision;
   readonly notices: readonly string[];
@@ -133,7 +122,8 @@ export interface ChoiceContext {
 
 export function choosePrecision(
   requested: string,
-  capability: DeepCapability | string,
+  /** the fractal's deep-zoom support, or why it has none */
+  capability: Pick<DeepSupport, 'df64'> | string,
   center: readonly [string, string],
   scale: string,
   height: number,
@@ -155,8 +145,8 @@ export function choosePrecision(
     return { precision: 'f32', notices, marginLog10 };
   }
   if (requested === 'df64') {
-    if (typeof capability === 'string') {
-      const unsupported = 'df64 needs Mandelbrot, multibrot or Julia with an integer power ≥ 2';
+    if (typeof capability === 'string' || !capability.df64) {
+      const unsupported = `df64 does not support this fractal${typeof capability === 'string' ? ` (${capability})` : ''}`;
       notices.push(f32Adequate ? `${unsupported}; using float32` : `${inadequate()}; ${unsupported}`);
       return { precision: 'f32', notices, marginLog10 };
     }
@@ -178,7 +168,7 @@ export function choosePrecision(
     // auto on a software GL: double deltas on the CPU beat df64 too (pub-seahorse-1e-5: 0.43 s against 1.1 s)
     const cpuFirst = plainDoubles && device.softwareGl;
     // auto: df64 where it resolves the view and costs less than perturbation would
-    if (!forced && !cpuFirst && df64Adequate && df64CostPerPerturbation < 1)
+    if (!forced && !cpuFirst && capability.df64 && df64Adequate && df64CostPerPerturbation < 1)
       return { precision: 'df64', notices, marginLog10 };
     if (requested === 'perturbation-f64' && !plainDoubles) {
       notices.push(

@@ -24,7 +24,7 @@ export async function correctUnreliable(
   checkpoint?: () => void,
 ): Promise<{ corrected: number; backwardMax: number }> {
   const g = pixelGeometry(view);
-  const params = { fractal: plan.fractal, power: plan.power, maxiter: plan.maxiter, bailout: plan.bailout };
+  const params = { plane: plan.plane, power: plan.power, maxiter: plan.maxiter, bailout: plan.bailout };
   const options = { ...(bla ? { bla } : {}), pixel: { mant: g.mant, exp: g.exp } };
   let corrected = 0;
   let backwardMax = 0;

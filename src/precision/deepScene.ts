@@ -1,5 +1,5 @@
-import type { ShaderPart } from '../plugins/types.ts';
-import { pixelLog2, PLAIN_F64_MIN_LOG2, type DeepCapability } from './choosePrecision.ts';
+import type { DeepMap, DeepPlane, ShaderPart } from '../plugins/types.ts';
+import { pixelLog2, PLAIN_F64_MIN_LOG2 } from './choosePrecision.ts';
 import {
   BACKWARD_LIMIT,
   BLA_MAX_LEVELS,
@@ -14,12 +14,12 @@ import {
  * so building it loads no arbitrary-precision code) and the shader parts of its two passes.
  */
 export interface DeepPlan {
-  readonly fractal: 'mandelbrot' | 'julia';
+  readonly plane: DeepPlane;
   readonly power: number;
   readonly center: readonly [string, string];
   readonly scale: string;
   readonly rotation: number;
-  /** Julia parameter */
+  /** the fixed c of the dynamical plane */
   readonly c?: readonly [number, number];
   readonly maxiter: number;
   readonly bailout: number;
@@ -45,24 +45,23 @@ const PLAIN_DELTA_MIN_LOG2 = -112;
 export const ORBIT_TEXTURE_SHIFT = 12;
 export const ORBIT_TEXTURE_WIDTH = 1 << ORBIT_TEXTURE_SHIFT;
 
-/** The view and fractal fields a plan is made from (the plan's own, with the document's names). */
-export interface DeepParams extends Pick<DeepPlan, 'center' | 'scale' | 'rotation' | 'c' | 'bailout'> {
-  readonly iterations: number;
+/** The view fields a plan is made from (the plan's own, with the document's names). */
+export interface DeepViewParams extends Pick<DeepPlan, 'center' | 'scale' | 'rotation'> {
   /** image height in pixels (the pixel size decides the delta type) */
   readonly height: number;
 }
 
-export function deepPlan(cap: DeepCapability, p: DeepParams, engine: 'gpu' | 'cpu' = 'gpu'): DeepPlan {
+export function deepPlan(map: DeepMap, p: DeepViewParams, engine: 'gpu' | 'cpu' = 'gpu'): DeepPlan {
   const pixel = pixelLog2(p.scale, p.height);
   return {
-    fractal: cap.fractal,
-    power: cap.power,
+    plane: map.plane,
+    power: map.power,
     center: p.center,
     scale: p.scale,
     rotation: p.rotation,
-    ...(cap.fractal === 'julia' && p.c ? { c: p.c } : {}),
-    maxiter: p.iterations,
-    bailout: p.bailout,
+    ...(map.plane === 'dynamical' && map.c ? { c: map.c } : {}),
+    maxiter: map.iterations,
+    bailout: map.bailout,
     deltas: engine === 'cpu' ? 'double' : pixel >= PLAIN_DELTA_MIN_LOG2 ? 'plain' : 'extended',
     correction: pixel >= PLAIN_F64_MIN_LOG2 ? 'pool' : 'mirror',
   };
@@ -78,7 +77,7 @@ export function deepRawPart(
       chunks: ['deep/perturbation', 'deep/complexPlotDeep'],
       defines: {
         F_POWER: plan.power,
-        D_JULIA: plan.fractal === 'julia',
+        D_DYNAMICAL: plan.plane === 'dynamical',
         D_ORBIT_WIDTH: ORBIT_TEXTURE_WIDTH,
         D_ORBIT_SHIFT: ORBIT_TEXTURE_SHIFT,
         D_BLA_MAX_LEVELS: BLA_MAX_LEVELS,

@@ -1,3 +1,4 @@
+import type { DeepPlane } from '../plugins/types.ts';
 import { splitDouble } from './df64Scene.ts';
 
 /**
@@ -108,7 +109,7 @@ export function cdfPowi(z: ComplexDf64, n: number): ComplexDf64 {
 }
 
 export interface Df64Params {
-  readonly fractal: 'mandelbrot' | 'julia';
+  readonly plane: DeepPlane;
   /** integer ≥ 2 */
   readonly power: number;
   readonly maxiter: number;
@@ -167,11 +168,13 @@ export function df64Pixel(
   const b2 = f(params.bailout * params.bailout);
   const logBailout = f(Math.log(params.bailout));
   const logPower = f(Math.log(p));
-  const mandel = params.fractal === 'mandelbrot';
-  const c: ComplexDf64 = mandel ? point : [splitDouble(params.c?.[0] ?? 0), splitDouble(params.c?.[1] ?? 0)];
+  const paramPlane = params.plane === 'parameter';
+  const c: ComplexDf64 = paramPlane
+    ? point
+    : [splitDouble(params.c?.[0] ?? 0), splitDouble(params.c?.[1] ?? 0)];
   const bounded: Df64Channels = { count: -1, cls: 1, nu: -1, trap: 0 };
 
-  if (mandel && params.interiorCheck && p === 2) {
+  if (paramPlane && params.interiorCheck && p === 2) {
     const xq = df64Add(c[0], [-0.25, 0]);
     const y2 = df64Sqr(c[1]);
     const q = df64Add(df64Sqr(xq), y2);
@@ -179,7 +182,7 @@ export function df64Pixel(
     if (df64Less(df64Add(df64Sqr(df64Add(c[0], [1, 0])), y2), [0.0625, 0])) return bounded;
   }
 
-  let z: ComplexDf64 = mandel
+  let z: ComplexDf64 = paramPlane
     ? [
         [0, 0],
         [0, 0],
@@ -187,7 +190,7 @@ export function df64Pixel(
     : point;
   let trap = 1e30;
   const trapOf = (): number => (params.trap ? f(trap) : 0);
-  if (!mandel) {
+  if (!paramPlane) {
     const r2 = f(f(z[0][0] * z[0][0]) + f(z[1][0] * z[1][0]));
     trap = Math.min(trap, f(Math.sqrt(r2)));
     if (!(r2 <= b2)) {

@@ -62,7 +62,7 @@ function lazy<T>(make: () => T): () => T {
 
 /** `built`: the view's BLA tables when the GPU pass has them already (else `viewBla`'s). */
 function prepare(orbit: ReferenceOrbit, plan: DeepPlan, logMaxDc: number, built?: BlaPair): Prepared {
-  const view = built ? undefined : viewBla(orbit, plan.fractal === 'mandelbrot', plan.power, logMaxDc);
+  const view = built ? undefined : viewBla(orbit, plan.plane === 'parameter', plan.power, logMaxDc);
   const tables = built ?? view!.tables;
   if (cache?.tables === tables) return cache;
   const start = performance.now();
@@ -97,8 +97,8 @@ function quadTables(plain: Prepared['plain'], plan: DeepPlan, logMaxDc: number):
   let built: { pending: AbortSignal | undefined; tables: Promise<QuadTables> } | undefined;
   const build = async (signal?: AbortSignal): Promise<QuadTables> => {
     if (Math.round(plan.power) !== 2) return { main: null, rebase: null };
-    const mandelbrot = plan.fractal === 'mandelbrot';
-    const table = (o: PlainOrbit) => buildQuadBlaSliced(o, mandelbrot, logMaxDc, plan.bailout, signal);
+    const parameterPlane = plan.plane === 'parameter';
+    const table = (o: PlainOrbit) => buildQuadBlaSliced(o, parameterPlane, logMaxDc, plan.bailout, signal);
     const main = await table(plain.main);
     return { main, rebase: plain.rebase === plain.main ? main : await table(plain.rebase) };
   };
@@ -130,7 +130,7 @@ function viewJob(
   const g = pixelGeometry(view);
   const prepared = prepare(orbit, plan, maxOffsetLog2(view.width, view.height, g), built);
   const job: RowsJob = {
-    mandelbrot: plan.fractal === 'mandelbrot',
+    parameterPlane: plan.plane === 'parameter',
     power: plan.power,
     maxiter: plan.maxiter,
     bailout: plan.bailout,
@@ -144,7 +144,7 @@ function viewJob(
     blaMain: null,
     blaRebase: null,
     keepTrap,
-    constant: directConstant(plan.fractal, view.center, plan.c),
+    constant: directConstant(plan.plane, view.center, plan.c),
   };
   return { job, prepared };
 }

@@ -1,3 +1,4 @@
+import type { DeepPlane } from '../plugins/types.ts';
 import { trailingZeros, type BlaPair } from './bla.ts';
 import {
   BACKWARD_LIMIT,
@@ -32,7 +33,7 @@ import { ZERO_EXP, type OrbitArrays, type ReferenceOrbit } from './referenceOrbi
 export type DeltaPrecision = 'f32' | 'f64';
 
 export interface PerturbParams {
-  readonly fractal: 'mandelbrot' | 'julia';
+  readonly plane: DeepPlane;
   readonly power: number;
   readonly maxiter: number;
   readonly bailout: number;
@@ -164,7 +165,7 @@ export function perturbPixel(
   const u = f32 ? U32 : U64;
   const r = A.r;
   const p = Math.round(params.power);
-  const mandel = params.fractal === 'mandelbrot';
+  const paramPlane = params.plane === 'parameter';
   const maxiter = params.maxiter;
   const b2 = r(params.bailout * params.bailout);
   const logBailout = Math.log(params.bailout);
@@ -181,10 +182,10 @@ export function perturbPixel(
   let table = options.bla?.main;
   let m = 0;
   const d = new FE();
-  if (!mandel) d.set(cx, cy, ce);
+  if (!paramPlane) d.set(cx, cy, ce);
   // D = dz/dc (Mandelbrot, D_0 = 0) or dz/dz_0 (Julia, D_0 = 1)
   const D = new FE();
-  if (!mandel) D.set(1, 0, 0);
+  if (!paramPlane) D.set(1, 0, 0);
   const w = new FE();
   const acc = new FE();
   const zp = new FE();
@@ -263,7 +264,7 @@ export function perturbPixel(
     return { count, cls: 0, nu, trap, unreliable, backward, steps };
   };
 
-  if (!mandel && test()) return result(0);
+  if (!paramPlane && test()) return result(0);
   const bA = new FE();
   const bB = new FE();
   while (it < maxiter) {
@@ -298,7 +299,7 @@ export function perturbPixel(
       // δ ← A·δ + B·δc and D ← A·D + B
       mul(bA, d, t);
       mul(bA, D, zp);
-      if (mandel) {
+      if (paramPlane) {
         add(zp, bB, D);
         zp.set(cx, cy, ce);
         mul(bB, zp, acc);
@@ -309,19 +310,19 @@ export function perturbPixel(
       }
       // the skip's own roundings, and the terms its radius let it drop: at most u of each constituent
       // step's linear term, which the rest of the skip carries to u·|A·δ|, √l of them in quadrature
-      commit(BLA_ROUNDINGS + Math.sqrt(skipLen), t, mandel ? acc : null);
+      commit(BLA_ROUNDINGS + Math.sqrt(skipLen), t, paramPlane ? acc : null);
       trap = Math.min(trap, table.minZ[q]!);
       m += skipLen;
       it += skipLen;
     } else {
       zAt(ref, m, Z);
       // D ← p z^(p−1) D (+ 1), z = w from the last test (z_0 = 0 for Mandelbrot: D_1 = 1)
-      if (it === 0 && mandel) D.copy(one);
+      if (it === 0 && paramPlane) D.copy(one);
       else {
         zp.set(p, 0, 0);
         for (let k = 1; k < p; k++) mul(zp, w, zp);
         mul(zp, D, t);
-        if (mandel) add(t, one, D);
+        if (paramPlane) add(t, one, D);
         else D.copy(t);
       }
       if (p === 2) {
@@ -333,12 +334,12 @@ export function perturbPixel(
         const x2 = r(r(d.x * d.x) - r(d.y * d.y));
         const y2 = r(2 * r(d.x * d.y));
         let emax = Math.max(e1, e2);
-        if (mandel) emax = Math.max(emax, ce);
+        if (paramPlane) emax = Math.max(emax, ce);
         const s1 = A.pow2(e1 - emax);
         const s2 = A.pow2(e2 - emax);
         let sx = r(r(x1 * s1) + r(x2 * s2));
         let sy = r(r(y1 * s1) + r(y2 * s2));
-        if (mandel) {
+        if (paramPlane) {
           const s3 = A.pow2(ce - emax);
           sx = r(sx + r(cx * s3));
           sy = r(sy + r(cy * s3));
@@ -355,7 +356,7 @@ export function perturbPixel(
           add(zp, t, acc);
         }
         mul(d, acc, t);
-        if (mandel) {
+        if (paramPlane) {
           zp.set(cx, cy, ce);
           add(t, zp, d);
         } else d.copy(t);

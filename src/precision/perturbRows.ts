@@ -1,3 +1,4 @@
+import type { DeepPlane } from '../plugins/types.ts';
 import { decimalToDoubles } from './bigFixed.ts';
 import { trailingZeros, type BlaTable } from './bla.ts';
 import {
@@ -74,7 +75,7 @@ export interface PlainBla {
 }
 
 export interface RowsJob {
-  readonly mandelbrot: boolean;
+  readonly parameterPlane: boolean;
   readonly power: number;
   readonly maxiter: number;
   readonly bailout: number;
@@ -133,11 +134,11 @@ export interface DirectConstant {
 
 /** The c of z² + c for the direct phase: the center's decimal strings (Mandelbrot) or the Julia parameter. */
 export function directConstant(
-  fractal: 'mandelbrot' | 'julia',
+  plane: DeepPlane,
   center: readonly [string, string],
   c?: readonly [number, number],
 ): DirectConstant {
-  if (fractal === 'julia') return { hx: c?.[0] ?? 0, lx: 0, hy: c?.[1] ?? 0, ly: 0 };
+  if (plane === 'dynamical') return { hx: c?.[0] ?? 0, lx: 0, hy: c?.[1] ?? 0, ly: 0 };
   const [hx, lx] = decimalToDoubles(center[0]);
   const [hy, ly] = decimalToDoubles(center[1]);
   return { hx, lx, hy, ly };
@@ -341,22 +342,22 @@ function lookup(quadTable: QuadBla | null | undefined, linear: PlainBla | null) 
  */
 function quadratic(job: RowsJob, start: number, end: number, totals: Totals): void {
   const { maxiter } = job;
-  const mandel = job.mandelbrot;
+  const paramPlane = job.parameterPlane;
   const b2 = job.bailout * job.bailout;
   // the β² a direct step may add: a quarter of the budget over maxiter steps (negative: no direct phase)
   const perStep = job.direct === false ? -1 : totals.limit2 / (4 * maxiter);
   // c = hi + lo of the direct phase (`directConstant`)
   const { hx: chx, hy: chy, lx: clx, ly: cly } = job.constant;
-  const one = mandel ? 1 : 0;
+  const one = paramPlane ? 1 : 0;
   const rebaseOrbit = job.rebase;
   for (let q = start; q < end; q++) {
     const [dcx, dcy] = plainOffset(job, q);
     // the direct phase's c less its high part: lo + δc (Mandelbrot), lo (Julia)
-    const cx0 = mandel ? clx + dcx : clx;
-    const cy0 = mandel ? cly + dcy : cly;
+    const cx0 = paramPlane ? clx + dcx : clx;
+    const cy0 = paramPlane ? cly + dcy : cly;
     // the constant of a step's δ: δc (Mandelbrot), none (Julia)
-    const ax0 = mandel ? dcx : 0;
-    const ay0 = mandel ? dcy : 0;
+    const ax0 = paramPlane ? dcx : 0;
+    const ay0 = paramPlane ? dcy : 0;
     let zx = job.main.x;
     let zy = job.main.y;
     let last = job.main.length - 1;
@@ -367,7 +368,7 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
     const c2x = dcx * dcx - dcy * dcy;
     const c2y = 2 * dcx * dcy;
     // Mandelbrot from z_1 = c (Z_1 + δc, D_1 = 1); Julia from z_0 = Z_0 + δc (D_0 = 1)
-    let m = mandel ? 1 : 0;
+    let m = paramPlane ? 1 : 0;
     let it = m;
     let dx = dcx;
     let dy = dcy;
@@ -568,7 +569,7 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
 /** z^p + c for p ≥ 3: the perturbation step by Horner in δ; no BLA (`buildBla`) and no direct phase. */
 function higherPower(job: RowsJob, start: number, end: number, totals: Totals): void {
   const { maxiter } = job;
-  const mandel = job.mandelbrot;
+  const paramPlane = job.parameterPlane;
   const p = Math.round(job.power);
   const coef = binomials(p);
   const b2 = job.bailout * job.bailout;
@@ -579,24 +580,24 @@ function higherPower(job: RowsJob, start: number, end: number, totals: Totals): 
     let last = job.main.length - 1;
     let m = 0;
     let it = 0;
-    let dx = mandel ? 0 : dcx;
-    let dy = mandel ? 0 : dcy;
+    let dx = paramPlane ? 0 : dcx;
+    let dy = paramPlane ? 0 : dcy;
     // D = dz/dc (Mandelbrot, D_0 = 0) or dz/dz_0 (Julia, D_0 = 1)
-    let Dx = mandel ? 0 : 1;
+    let Dx = paramPlane ? 0 : 1;
     let Dy = 0;
     let beta2 = 0;
     let steps = 0;
     let wx = zx[0]! + dx;
     let wy = zy[0]! + dy;
     let r2 = wx * wx + wy * wy;
-    let trap2 = mandel ? Infinity : r2;
-    let count = !mandel && r2 > b2 ? 0 : -1;
+    let trap2 = paramPlane ? Infinity : r2;
+    let count = !paramPlane && r2 > b2 ? 0 : -1;
     while (count < 0 && it < maxiter) {
       steps++;
       const Zx = zx[m]!;
       const Zy = zy[m]!;
       // D ← p z^(p−1) D (+ 1)
-      if (it === 0 && mandel) {
+      if (it === 0 && paramPlane) {
         Dx = 1;
         Dy = 0;
       } else {
@@ -609,7 +610,7 @@ function higherPower(job: RowsJob, start: number, end: number, totals: Totals): 
         }
         const nx = px * Dx - py * Dy;
         Dy = px * Dy + py * Dx;
-        Dx = mandel ? nx + 1 : nx;
+        Dx = paramPlane ? nx + 1 : nx;
       }
       // z^p − Z^p = δ·Σ_k binom(p, k) Z^(p−k) δ^(k−1), by Horner in δ
       let accx = 1;
@@ -629,8 +630,8 @@ function higherPower(job: RowsJob, start: number, end: number, totals: Totals): 
       const sx = dx * accx - dy * accy;
       const sy = dx * accy + dy * accx;
       beta2 += (STEP_WEIGHT * p * p * (sx * sx + sy * sy)) / (Dx * Dx + Dy * Dy);
-      dx = mandel ? sx + dcx : sx;
-      dy = mandel ? sy + dcy : sy;
+      dx = paramPlane ? sx + dcx : sx;
+      dy = paramPlane ? sy + dcy : sy;
       m++;
       it++;
       // z = Z_m + δ: escape, then rebase (not after the last iteration: it would only add rounding)

@@ -118,11 +118,11 @@ function level(n: number): Level {
  */
 export function buildQuadBla(
   orbit: PlainOrbit,
-  mandelbrot: boolean,
+  parameterPlane: boolean,
   logMaxDc: number,
   bailout: number,
 ): QuadBla | null {
-  return drain(quadSlices(orbit, mandelbrot, logMaxDc, bailout));
+  return drain(quadSlices(orbit, parameterPlane, logMaxDc, bailout));
 }
 
 /**
@@ -131,22 +131,22 @@ export function buildQuadBla(
  */
 export function buildQuadBlaSliced(
   orbit: PlainOrbit,
-  mandelbrot: boolean,
+  parameterPlane: boolean,
   logMaxDc: number,
   bailout: number,
   signal?: AbortSignal,
 ): Promise<QuadBla | null> {
-  return runSliced(quadSlices(orbit, mandelbrot, logMaxDc, bailout), signal);
+  return runSliced(quadSlices(orbit, parameterPlane, logMaxDc, bailout), signal);
 }
 
 function* quadSlices(
   orbit: PlainOrbit,
-  mandelbrot: boolean,
+  parameterPlane: boolean,
   logMaxDc: number,
   bailout: number,
 ): Generator<void, QuadBla | null> {
   if (!(logMaxDc >= QUAD_MIN_LOG_DC)) return null;
-  const s = mandelbrot ? 2 ** logMaxDc : 0;
+  const s = parameterPlane ? 2 ** logMaxDc : 0;
   const { x: zx, y: zy } = orbit;
   // level 0: one step from s = 1 + j to s + 1 (the indexing of `buildBla`)
   const n = Math.max(0, orbit.length - 2);
@@ -155,7 +155,7 @@ function* quadSlices(
     const at = 1 + j;
     cur.ax[j] = 2 * zx[at]!;
     cur.ay[j] = 2 * zy[at]!;
-    cur.bx[j] = mandelbrot ? 1 : 0;
+    cur.bx[j] = parameterPlane ? 1 : 0;
     cur.cx[j] = 1;
     // exact, so the radius only keeps z inside the bailout (and deltas below |Z|, where a skip pays)
     const z = Math.hypot(zx[at]!, zy[at]!);

@@ -1,3 +1,4 @@
+import type { DeepPlane } from '../plugins/types.ts';
 import { bitLength, decimalToFixed, numberToFixed } from './bigFixed.ts';
 
 /**
@@ -10,7 +11,7 @@ import { bitLength, decimalToFixed, numberToFixed } from './bigFixed.ts';
  * a rebased delta is the whole value z, which is only small relative to an orbit that starts at 0.
  */
 export interface OrbitRequest {
-  readonly fractal: 'mandelbrot' | 'julia';
+  readonly plane: DeepPlane;
   readonly power: number;
   /** decimal strings, never rounded to doubles on the way */
   readonly center: readonly [string, string];
@@ -127,7 +128,7 @@ export function referenceOrbit(req: OrbitRequest): ReferenceOrbit {
   const px = decimalToFixed(req.center[0], F);
   const py = decimalToFixed(req.center[1], F);
   const power = Math.round(req.power);
-  if (req.fractal === 'mandelbrot') {
+  if (req.plane === 'parameter') {
     const main = computeOrbit(0n, 0n, px, py, power, req.maxiter, req.bailout, F);
     return { main, rebase: main, ms: performance.now() - start };
   }

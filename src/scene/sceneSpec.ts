@@ -1,18 +1,14 @@
 import type { ChaosDocument, Keyframe } from '../document/schema.ts';
 import { complexPlotSchema } from '../renderMethods/complexPlot.ts';
 import { orbitShaderSlots } from '../fractals/escape/orbit.ts';
-import {
-  choosePrecision,
-  DF64_ITERATION_COST,
-  deepCapability,
-  type DeepCapability,
-} from '../precision/choosePrecision.ts';
+import { choosePrecision, DF64_ITERATION_COST } from '../precision/choosePrecision.ts';
 import { deepColorParts, deepPlan, deepRawPart, type DeepPlan } from '../precision/deepScene.ts';
-import { df64Parts, type Df64View } from '../precision/df64Scene.ts';
+import { df64MethodPart } from '../precision/df64Scene.ts';
 import { colorings, fractals, renderMethods } from '../plugins/registry.ts';
 import { deviceProfile, deviceRecorded, type DeviceProfile } from './device.ts';
 import type {
   ColoringPlugin,
+  DeepSupport,
   FractalPlugin,
   RendererId,
   RenderMethodPlugin,
@@ -61,6 +57,13 @@ export function float32Margin(center: readonly [string, string], scale: string, 
   return pixel / (magnitude * F32_EPSILON);
 }
 
+/** What a fractal offers past float32 at these (parsed) parameters, or why it offers nothing. */
+export function deepSupport(fractal: FractalPlugin, params: unknown): DeepSupport | string {
+  if (fractal.kind !== 'escape' || !fractal.deep)
+    return `perturbation does not support the ${fractal.id} fractal`;
+  return fractal.deep(params);
+}
+
 /** The color and raw programs of one full-screen pass: fractal, coloring, pixel mapping, output. */
 function passProgram(
   parts: { readonly fractal: ShaderPart; readonly method: ShaderPart },
@@ -86,7 +89,7 @@ export function keyframeScene(
   const notices: string[] = [];
   let precision = 'f32';
   let deep: DeepPlan | undefined;
-  let df64: { readonly cap: DeepCapability; readonly view: Df64View } | undefined;
+  let df64: ShaderPart | undefined;
 
   // Plugins parse their own parameter types: the keyframe was validated with these very schemas.
   const fractalParams = fractal.schema.parse(keyframe.fractal);
@@ -95,38 +98,25 @@ export function keyframeScene(
   const iterations = fractal.kind === 'line' ? 0 : fractal.iterations(fractalParams);
   if (fractal.kind === 'line' && fractal.notices) notices.push(...fractal.notices(fractalParams));
 
-  if (method.id === 'complexPlot') {
+  if (method.id === 'complexPlot' && fractal.kind === 'escape') {
     const render = complexPlotSchema.parse(keyframe.render);
-    const fp = fractalParams as { power?: number; bailout?: number; c?: readonly [number, number] };
-    const capability = deepCapability(fractal.id, fp.power ?? 2);
-    const choice = choosePrecision(render.precision, capability, render.center, render.scale, size.height, {
+    const support =
+      fractal.deep?.(fractalParams) ?? `perturbation does not support the ${fractal.id} fractal`;
+    const choice = choosePrecision(render.precision, support, render.center, render.scale, size.height, {
       device,
     });
     precision = choice.precision;
     notices.push(...choice.notices);
     const perturbation = choice.precision === 'perturbation' || choice.precision === 'perturbation-f64';
-    if (perturbation && typeof capability !== 'string') {
+    if (perturbation && typeof support !== 'string') {
       deep = deepPlan(
-        capability,
-        { ...render, c: fp.c, iterations, bailout: fp.bailout ?? 2, height: size.height },
+        support.map,
+        { ...render, height: size.height },
         choice.precision === 'perturbation-f64' ? 'cpu' : 'gpu',
       );
     }
-    if (choice.precision === 'df64' && typeof capability !== 'string') {
-      const flags = fractalParams as { interiorCheck?: boolean; periodicity?: boolean };
-      df64 = {
-        cap: capability,
-        view: {
-          ...render,
-          height: size.height,
-          ...(fp.c ? { c: fp.c } : {}),
-          iterations,
-          bailout: fp.bailout ?? 2,
-          interiorCheck: flags.interiorCheck ?? false,
-          periodicity: flags.periodicity ?? false,
-        },
-      };
-    }
+    if (choice.precision === 'df64' && typeof support !== 'string' && support.df64)
+      df64 = support.df64({ needs: coloring.needs });
     const margin = float32Margin(render.center, render.scale, size.height);
     // choosePrecision already reported an inadequate float32; this older notice covers the rest
     if (margin < 2 && choice.precision === 'f32' && choice.notices.length === 0) {
@@ -155,7 +145,7 @@ export function keyframeScene(
     } else {
       // df64 replaces the float32 fractal and pixel mapping; colorings and outputs stay the same
       const parts = df64
-        ? df64Parts(df64.cap, df64.view, orbitShaderSlots(needs), needs.includes('trap'))
+        ? { fractal: df64, method: df64MethodPart({ ...complexPlotSchema.parse(keyframe.render), ...size }) }
         : { fractal: fractal.shader(fractalParams, { needs }), method: method.shader(methodParams, size) };
       program = passProgram(parts, coloringPart, outputs);
     }

@@ -38,7 +38,7 @@ describe('gmp-wasm reference orbits equal the BigInt ones', () => {
   const m41 = referenceCase('pub-m41-1e-50');
   const requests: Record<string, OrbitRequest> = {
     'pub-m41-1e-50 (escapes at 407)': {
-      fractal: 'mandelbrot',
+      plane: 'parameter',
       power: 2,
       center: m41.center,
       maxiter: m41.maxiter,
@@ -46,7 +46,7 @@ describe('gmp-wasm reference orbits equal the BigInt ones', () => {
       bits: bitsAt(m41.center, m41.scale),
     },
     'seahorse at a 1e-300 view, 3000 iterations': {
-      fractal: 'mandelbrot',
+      plane: 'parameter',
       power: 2,
       center: SEAHORSE,
       maxiter: 3000,
@@ -54,7 +54,7 @@ describe('gmp-wasm reference orbits equal the BigInt ones', () => {
       bits: bitsAt(SEAHORSE, '1e-300'),
     },
     'multibrot power 3': {
-      fractal: 'mandelbrot',
+      plane: 'parameter',
       power: 3,
       center: ['-0.1', '0.8'],
       maxiter: 500,
@@ -76,7 +76,7 @@ describe('gmp-wasm reference orbits equal the BigInt ones', () => {
   it('a Julia orbit and its rebasing (critical) orbit, both arithmetics', () => {
     const julia = referenceCase('pub-julia');
     const request: OrbitRequest = {
-      fractal: 'julia',
+      plane: 'dynamical',
       power: 2,
       center: ['0.1', '-0.2'],
       c: [Number(julia.c![0]), Number(julia.c![1])],
@@ -95,7 +95,7 @@ describe('gmp-wasm reference orbits equal the BigInt ones', () => {
   it('the MPFR orbit parts from the fixed-point one where 119 bits run out, not before', () => {
     // seahorse at 1e-14 (119 bits): the two roundings part after ~8000 iterations (bench/orbit.md)
     const request: OrbitRequest = {
-      fractal: 'mandelbrot',
+      plane: 'parameter',
       power: 2,
       center: SEAHORSE,
       maxiter: 10_000,

@@ -53,7 +53,7 @@ describe('bilinear approximation', () => {
 
   it('skips most iterations at depth and gives the counts of step-by-step iteration', () => {
     const { view, g, orbit, bla } = setup();
-    const params = { fractal: 'mandelbrot', power: 2, maxiter: 20000, bailout: 2 } as const;
+    const params = { plane: 'parameter', power: 2, maxiter: 20000, bailout: 2 } as const;
     let steps = 0;
     let iterations = 0;
     for (const [i, j] of [

@@ -1,9 +1,10 @@
+import { supportOf as support } from '../support/deepSupport.ts';
 import { describe, expect, it } from 'vitest';
 import { parseDocument, serializeDocument, parseDocumentJson } from '../../src/document/document.ts';
 import { assemble } from '../../src/shaders/assemble.ts';
 import { chunkLibraries } from '../../src/shaders/library.ts';
 import { keyframeScene, type SceneSpec } from '../../src/scene/sceneSpec.ts';
-import { choosePrecision, decimalLog10, deepCapability } from '../../src/precision/choosePrecision.ts';
+import { choosePrecision, decimalLog10 } from '../../src/precision/choosePrecision.ts';
 import { glDeviceProfile, type DeviceProfile } from '../../src/scene/device.ts';
 import { SEAHORSE } from '../referenceCases.ts';
 import { nagaAvailable, sceneNagaErrors } from '../shaders/nagaGlsl.ts';
@@ -78,7 +79,7 @@ describe('auto precision', () => {
     expect(scene({ render: { method: 'complexPlot' } }, 640, 360, SWIFTSHADER).precision).toBe('f32');
   });
   it('forced double deltas work on any GPU down to 1e-289 and fall back with a notice below', () => {
-    const cap = deepCapability('mandelbrot', 2);
+    const cap = support({ type: 'mandelbrot' });
     const at = (scale: string) => choosePrecision('perturbation-f64', cap, SEAHORSE, scale, 360);
     expect(at('1e-280').precision).toBe('perturbation-f64');
     expect(at('1e-280').notices).toEqual([]);
@@ -107,7 +108,7 @@ describe('auto precision', () => {
     ).toMatch(/4090/);
   });
   it('reports float32 as inadequate for pub-cusp-1e-14 and never picks it', () => {
-    const cap = deepCapability('mandelbrot', 2);
+    const cap = support({ type: 'mandelbrot' });
     expect(choosePrecision('auto', cap, ['0.25000001', '0'], '1e-14', 360).precision).toBe('perturbation');
     const forced = choosePrecision('f32', cap, ['0.25000001', '0'], '1e-14', 360);
     expect(forced.precision).toBe('f32');

@@ -14,7 +14,7 @@ import {
   type Df64Params,
 } from '../../src/precision/df64.ts';
 import { compareCounts } from '../../bench/accuracyCompare.ts';
-import { referenceCase, type ReferenceCase } from '../referenceCases.ts';
+import { casePlane, referenceCase, type ReferenceCase } from '../referenceCases.ts';
 
 const f = Math.fround;
 
@@ -100,7 +100,7 @@ describe('df64 error-free transforms (CPU mirror)', () => {
 
 function paramsOf(c: ReferenceCase): Df64Params {
   return {
-    fractal: c.fractal,
+    plane: casePlane(c),
     power: 2,
     maxiter: c.maxiter,
     bailout: c.bailout,
@@ -137,7 +137,7 @@ describe('df64 mirror against the MPFR reference', () => {
   });
 
   it('c = −0.75 + 10^−k·i needs 3, 33, 315, 3143 iterations (OEIS A097486)', () => {
-    const params: Df64Params = { fractal: 'mandelbrot', power: 2, maxiter: 100000, bailout: 2 };
+    const params: Df64Params = { plane: 'parameter', power: 2, maxiter: 100000, bailout: 2 };
     const counts = [0, 1, 2, 3].map((k) => df64Pixel(params, ['-0.75', `${10 ** -k}`], [0, 0]).count);
     expect(counts).toEqual([3, 33, 315, 3143]);
   });
@@ -149,7 +149,7 @@ describe('df64 at the extremes: finite channels, no NaN', () => {
   };
 
   it('|c| = 1e6, bailout 1e10, maxiter 1, and a power-32 overflow past float32', () => {
-    const base = { fractal: 'mandelbrot', power: 2, maxiter: 1000, bailout: 2, trap: true } as const;
+    const base = { plane: 'parameter', power: 2, maxiter: 1000, bailout: 2, trap: true } as const;
     const far = df64Pixel(base, ['1e6', '-1e6'], [0, 0]);
     expect(far.count).toBe(1);
     finite(far);
@@ -164,7 +164,7 @@ describe('df64 at the extremes: finite channels, no NaN', () => {
     expect(overflow.count).toBe(2);
     finite(overflow);
     const julia = df64Pixel(
-      { fractal: 'julia', power: 3, maxiter: 50, bailout: 1e10, c: [1e6, 1e6], trap: true },
+      { plane: 'dynamical', power: 3, maxiter: 50, bailout: 1e10, c: [1e6, 1e6], trap: true },
       ['0', '0'],
       [0, 0],
     );

@@ -1,6 +1,7 @@
+import { supportOf as support } from '../support/deepSupport.ts';
 import { describe, expect, it } from 'vitest';
 import { parseDocument } from '../../src/document/document.ts';
-import { choosePrecision, deepCapability, df64MarginLog10 } from '../../src/precision/choosePrecision.ts';
+import { choosePrecision, df64MarginLog10 } from '../../src/precision/choosePrecision.ts';
 import { assemble } from '../../src/shaders/assemble.ts';
 import { chunkLibraries } from '../../src/shaders/library.ts';
 import { keyframeScene, type SceneSpec } from '../../src/scene/sceneSpec.ts';
@@ -13,15 +14,15 @@ function scene(keyframe: Record<string, unknown>, width = 640, height = 360): Sc
 }
 
 const SEAHORSE_1E5 = ['-0.7436438870371587', '0.1318259042053120'] as const;
-const mandel = deepCapability('mandelbrot', 2);
+const mandel = support({ type: 'mandelbrot' });
 
 describe('df64 precision choice', () => {
   it('a forced df64 is used where the fractal supports it, silently while it resolves the view', () => {
     const choice = choosePrecision('df64', mandel, SEAHORSE_1E5, '1e-5', 360);
     expect(choice).toMatchObject({ precision: 'df64', notices: [] });
-    expect(choosePrecision('df64', deepCapability('julia', 3), ['0', '0'], '1e-9', 360).precision).toBe(
-      'df64',
-    );
+    expect(
+      choosePrecision('df64', support({ type: 'julia', power: 3 }), ['0', '0'], '1e-9', 360).precision,
+    ).toBe('df64');
   });
 
   it('says when a forced df64 is too coarse for the view, with the margin', () => {
@@ -33,15 +34,17 @@ describe('df64 precision choice', () => {
   });
 
   it('falls back to float32 with a notice where df64 cannot go (Newton, non-integer Julia power)', () => {
-    const newton = choosePrecision('df64', deepCapability('newton', 3), ['0', '0'], '2', 360);
+    const newton = choosePrecision('df64', support({ type: 'newton' }), ['0', '0'], '2', 360);
     expect(newton.precision).toBe('f32');
-    expect(newton.notices.join(' ')).toMatch(/df64 needs Mandelbrot, multibrot or Julia.*; using float32/);
+    expect(newton.notices.join(' ')).toMatch(/df64 does not support this fractal.*newton.*; using float32/);
     const spec = scene({
       fractal: { type: 'julia', power: 2.5 },
       render: { method: 'complexPlot', center: ['0', '0'], scale: '1e-9', precision: 'df64' },
     });
     expect(spec.precision).toBe('f32');
-    expect(spec.notices.join(' ')).toMatch(/float32 is inadequate.*df64 needs/);
+    expect(spec.notices.join(' ')).toMatch(
+      /float32 is inadequate.*df64 does not support this fractal \(perturbation needs an integer power/,
+    );
   });
 
   // auto picks df64 only where it resolves the view and costs less than perturbation: shallow views stay

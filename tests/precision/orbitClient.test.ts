@@ -12,7 +12,7 @@ class FakeWorker extends BaseWorker {
 }
 
 const request: OrbitRequest = {
-  fractal: 'mandelbrot',
+  plane: 'parameter',
   power: 2,
   center: ['-0.75', '0.1'],
   maxiter: 100,

@@ -45,7 +45,7 @@ describe('perturbation against the MPFR reference counts', () => {
 });
 
 const mandel = (maxiter: number, bailout = 2): PerturbParams => ({
-  fractal: 'mandelbrot',
+  plane: 'parameter',
   power: 2,
   maxiter,
   bailout,
@@ -62,7 +62,7 @@ describe('known exact counts', () => {
   // OEIS A097486: c = −0.75 + 10^−k i escapes (radius 2) after these many iterations
   const A097486 = [3, 33, 315, 3143, 31417, 314160];
   const orbit = referenceOrbit({
-    fractal: 'mandelbrot',
+    plane: 'parameter',
     power: 2,
     center: ['-0.75', '0'],
     maxiter: 400000,
@@ -93,7 +93,7 @@ describe('known exact counts', () => {
   it('Misiurewicz c = i: n(i + δ/ρ⁸ʲ) = n(i + δ) + 16j down to 1e-1020', () => {
     // ρ = 4(1 + i) is the multiplier of the 2-cycle {−1 + i, −i}; ρ⁸ = 2^20 exactly
     const ref = referenceOrbit({
-      fractal: 'mandelbrot',
+      plane: 'parameter',
       power: 2,
       center: ['0', '1'],
       maxiter: 5000,
@@ -116,7 +116,7 @@ describe('stiff and extreme views', () => {
   function image(view: DeepView, params: PerturbParams, precision: DeltaPrecision = 'f32') {
     const g = pixelGeometry(view);
     const orbit = referenceOrbit({
-      fractal: params.fractal,
+      plane: params.plane,
       power: params.power,
       center: view.center,
       maxiter: params.maxiter,
@@ -180,10 +180,10 @@ describe('stiff and extreme views', () => {
   });
   it('a Julia set zoomed to 1e-40 matches double deltas', () => {
     const view: DeepView = { center: ['0.1', '0.6'], scale: '1e-40', rotation: 0, width: 6, height: 4 };
-    const params: PerturbParams = { fractal: 'julia', power: 2, maxiter: 2000, bailout: 2 };
+    const params: PerturbParams = { plane: 'dynamical', power: 2, maxiter: 2000, bailout: 2 };
     const g = pixelGeometry(view);
     const orbit = referenceOrbit({
-      fractal: 'julia',
+      plane: 'dynamical',
       power: 2,
       center: view.center,
       c: [-0.8, 0.156],
@@ -201,10 +201,10 @@ describe('stiff and extreme views', () => {
   });
   it('multibrot power 3 perturbation agrees with direct double iteration', () => {
     const view: DeepView = { center: ['-0.2', '0.7'], scale: '0.4', rotation: 0, width: 8, height: 6 };
-    const params: PerturbParams = { fractal: 'mandelbrot', power: 3, maxiter: 200, bailout: 2 };
+    const params: PerturbParams = { plane: 'parameter', power: 3, maxiter: 200, bailout: 2 };
     const g = pixelGeometry(view);
     const orbit = referenceOrbit({
-      fractal: 'mandelbrot',
+      plane: 'parameter',
       power: 3,
       center: view.center,
       maxiter: 200,

@@ -68,7 +68,7 @@ function job(width: number, height: number): RowsJob {
   const bla = plainBla(table, 'loose');
   const plain = rowsOrbits(orbit);
   return {
-    mandelbrot: true,
+    parameterPlane: true,
     power: 2,
     maxiter: M41.maxiter,
     bailout: 2,
@@ -82,7 +82,7 @@ function job(width: number, height: number): RowsJob {
     blaMain: bla,
     blaRebase: bla,
     keepTrap: false,
-    constant: directConstant('mandelbrot', M41.center),
+    constant: directConstant('parameter', M41.center),
   };
 }
 

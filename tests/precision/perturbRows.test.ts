@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import {
+  casePlane,
   caseOrbit,
   referenceCase,
   referenceCases,
@@ -61,7 +62,7 @@ function setup(c: CaseView, radius: BlaRadius | 'none', power = 2, direct = true
   // the whole pass's tables (doubleDeltas.ts): quadratic where built, the linear ones left out there
   const { main: quadMain, rebase: quadRebase } = quadratic ? quadTables() : { main: null, rebase: null };
   const job: RowsJob = {
-    mandelbrot: mandel,
+    parameterPlane: mandel,
     power,
     maxiter: c.maxiter,
     bailout: c.bailout,
@@ -77,10 +78,10 @@ function setup(c: CaseView, radius: BlaRadius | 'none', power = 2, direct = true
     quadMain,
     quadRebase,
     keepTrap: true,
-    constant: directConstant(c.fractal, c.center, c.c ? [Number(c.c[0]), Number(c.c[1])] : undefined),
+    constant: directConstant(casePlane(c), c.center, c.c ? [Number(c.c[0]), Number(c.c[1])] : undefined),
     direct,
   };
-  const params = { fractal: c.fractal, power, maxiter: c.maxiter, bailout: c.bailout };
+  const params = { plane: casePlane(c), power, maxiter: c.maxiter, bailout: c.bailout };
   const options = {
     ...(radius === 'strict' && power === 2 ? { bla: { main, rebase } } : {}),
     pixel: { mant: g.mant, exp: g.exp },
@@ -239,7 +240,7 @@ describe('loose BLA radii', () => {
           if (out[s.i * 4 + 1]! >= 2) {
             // flagged: what the correction pass would compute
             const g = pixelGeometry(view);
-            const params = { fractal: c.fractal, power: 2, maxiter: c.maxiter, bailout: c.bailout };
+            const params = { plane: casePlane(c), power: 2, maxiter: c.maxiter, bailout: c.bailout };
             count = perturbPixel(orbit, params, pixelOffset(view, g, s.i, s.j), 'f64', {
               bla: tables,
               pixel: { mant: g.mant, exp: g.exp },
@@ -256,7 +257,7 @@ describe('loose BLA radii', () => {
 describe('the direct phase (z² + c once δ is as large as z)', () => {
   it('splits the center into hi + lo doubles exact to 2^-106', () => {
     const center = SEAHORSE;
-    const k = directConstant('mandelbrot', center);
+    const k = directConstant('parameter', center);
     const bits = 200;
     for (const [hi, lo, text] of [
       [k.hx, k.lx, center[0]],
@@ -266,7 +267,7 @@ describe('the direct phase (z² + c once δ is as large as z)', () => {
       const error = decimalToFixed(text, bits) - numberToFixed(hi, bits) - numberToFixed(lo, bits);
       expect(Math.abs(fixedToNumber(error, bits))).toBeLessThan(2 ** -106);
     }
-    expect(directConstant('julia', center, [-0.8, 0.156])).toEqual({ hx: -0.8, lx: 0, hy: 0.156, ly: 0 });
+    expect(directConstant('dynamical', center, [-0.8, 0.156])).toEqual({ hx: -0.8, lx: 0, hy: 0.156, ly: 0 });
   });
 
   const target = seahorseTarget(32, 18);
@@ -371,8 +372,8 @@ describe('the row pool', () => {
 function deepCase(c: CaseView, engine: 'gpu' | 'cpu', power = 2) {
   const { view, geometry: g, orbit, params } = caseOrbit(c, 0, power);
   const plan = deepPlan(
-    { fractal: 'mandelbrot', power },
-    { ...view, iterations: c.maxiter, bailout: c.bailout },
+    { plane: 'parameter', power, iterations: c.maxiter, bailout: c.bailout },
+    { ...view },
     engine,
   );
   return { view, orbit, g, params, plan };

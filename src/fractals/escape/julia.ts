@@ -1,6 +1,7 @@
 import { z } from '../../document/zod.ts';
 import { complexNumber, int, num } from '../../document/fields.ts';
-import type { EscapeChannels, EscapeFractalPlugin } from '../../plugins/types.ts';
+import { complexDf64Uniform } from '../../precision/df64Scene.ts';
+import type { EscapeChannels, EscapeFractalPlugin, FractalContext, ShaderPart } from '../../plugins/types.ts';
 import { cpow, smoothCount } from './complex.ts';
 import { escapeLoop, iterateEscape } from './escapeLoop.ts';
 import { orbitShaderSlots } from './orbit.ts';
@@ -15,6 +16,22 @@ export const juliaSchema = z.strictObject({
   periodicity: z.boolean().default(true),
 });
 export type JuliaParams = z.output<typeof juliaSchema>;
+
+/** The df64 program part (integer powers): the same loop in float-float arithmetic, c split in hi/lo floats. */
+function df64Part(p: JuliaParams, ctx: FractalContext): ShaderPart {
+  return {
+    chunks: ['fractal/julia_df64'],
+    defines: { F_POWER: p.power, F_PERIODICITY: p.periodicity },
+    slots: orbitShaderSlots(ctx.needs),
+    uniforms: {
+      d_one: 1,
+      f_iterations: p.iterations,
+      f_bailout2: p.bailout * p.bailout,
+      f_logBailout: Math.log(p.bailout),
+      f_cDf: complexDf64Uniform(p.c[0], p.c[1]),
+    },
+  };
+}
 
 export const julia: EscapeFractalPlugin<typeof juliaSchema> = {
   id: 'julia',
@@ -46,6 +63,13 @@ export const julia: EscapeFractalPlugin<typeof juliaSchema> = {
       },
     };
   },
+  deep: (p) =>
+    Number.isInteger(p.power) && p.power >= 2
+      ? {
+          map: { plane: 'dynamical', power: p.power, c: p.c, iterations: p.iterations, bailout: p.bailout },
+          df64: (ctx) => df64Part(p, ctx),
+        }
+      : `perturbation needs an integer power ≥ 2 (got ${p.power})`,
   reference: (p, ctx) => {
     const trap = ctx.needs.includes('trap');
     const [cx, cy] = p.c;

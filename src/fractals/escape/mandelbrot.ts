@@ -1,6 +1,6 @@
 import { z } from '../../document/zod.ts';
 import { int, num } from '../../document/fields.ts';
-import type { EscapeChannels, EscapeFractalPlugin } from '../../plugins/types.ts';
+import type { EscapeChannels, EscapeFractalPlugin, FractalContext, ShaderPart } from '../../plugins/types.ts';
 import { cpowi } from './complex.ts';
 import { escapeLoop, iterateEscape } from './escapeLoop.ts';
 import { orbitShaderSlots } from './orbit.ts';
@@ -24,6 +24,25 @@ export function inMainComponents(x: number, y: number): boolean {
   if (q * (q + xq) < 0.25 * y * y) return true;
   const xb = x + 1;
   return xb * xb + y * y < 0.0625;
+}
+
+/** The df64 program part: the same loop in float-float arithmetic, with the same interior shortcut. */
+function df64Part(p: MandelbrotParams, ctx: FractalContext): ShaderPart {
+  return {
+    chunks: ['fractal/mandelbrot_df64'],
+    defines: {
+      F_POWER: p.power,
+      F_PERIODICITY: p.periodicity,
+      F_INTERIOR_CHECK: p.interiorCheck && p.power === 2 && !ctx.needs.includes('trap'),
+    },
+    slots: orbitShaderSlots(ctx.needs),
+    uniforms: {
+      d_one: 1,
+      f_iterations: p.iterations,
+      f_bailout2: p.bailout * p.bailout,
+      f_logBailout: Math.log(p.bailout),
+    },
+  };
 }
 
 export const mandelbrot: EscapeFractalPlugin<typeof mandelbrotSchema> = {
@@ -58,6 +77,10 @@ export const mandelbrot: EscapeFractalPlugin<typeof mandelbrotSchema> = {
       f_bailout2: p.bailout * p.bailout,
       f_logBailout: Math.log(p.bailout),
     },
+  }),
+  deep: (p) => ({
+    map: { plane: 'parameter', power: p.power, iterations: p.iterations, bailout: p.bailout },
+    df64: (ctx) => df64Part(p, ctx),
   }),
   reference: (p, ctx) => {
     const trap = ctx.needs.includes('trap');

@@ -134,7 +134,7 @@ function orbitTexture(
  * entry, (A.m, B.m) and (A.e, B.e, log2 R for float32 deltas, min |Z|).
  */
 function blaTables(res: Resources, orbit: ReferenceOrbit, plan: DeepPlan, logMaxDc: number): BlaEntry {
-  const view = viewBla(orbit, plan.fractal === 'mandelbrot', plan.power, logMaxDc);
+  const view = viewBla(orbit, plan.plane === 'parameter', plan.power, logMaxDc);
   if (res.bla?.view === view) return res.bla;
   res.bla?.texture.dispose();
   const { main, rebase } = view.tables;
@@ -250,7 +250,7 @@ export async function renderDeepRaw(
   const start = performance.now();
   const orbit = await computeReferenceOrbit(
     {
-      fractal: plan.fractal,
+      plane: plan.plane,
       power: plan.power,
       center: plan.center,
       ...(plan.c ? { c: plan.c } : {}),
@@ -265,7 +265,7 @@ export async function renderDeepRaw(
   // The BLA tables in slices, so a long orbit's do not freeze the page; both paths below find them built.
   await viewBlaSliced(
     orbit,
-    plan.fractal === 'mandelbrot',
+    plan.plane === 'parameter',
     plan.power,
     maxOffsetLog2(spec.width, spec.height, geometry),
     opts.signal,

@@ -1,6 +1,6 @@
 // Perturbation: z = Z_m + δ, Z from the reference orbit texture, δ a Delta: plain float32 pairs
 // (`deep/delta_plain`) or extended-exponent ones (`deep/delta_fe`), whichever the scene includes first.
-// δ ← (Z + δ)^p − Z^p (+ δc for Mandelbrot), or a bilinear-approximation step δ ← A·δ + B·δc where the BLA
+// δ ← (Z + δ)^p − Z^p (+ δc on the parameter plane), or a bilinear-approximation step δ ← A·δ + B·δc where the BLA
 // table says it is valid (see `precision/bla.ts`). Rebasing (Zhuoran): when |z| < |δ| or the reference ends,
 // continue from the rebase orbit's start with δ = z. Mirrored by `precision/perturb.ts`.
 // Reliability: D = dz/dc is iterated alongside, and every rounding η adds (η / |D|)² to β², the squared
@@ -22,8 +22,8 @@ uniform int d_mainLength;   // points of the main orbit, Z_0..Z_{len-1}
 uniform int d_rebaseStart;  // first texel of the rebase orbit
 uniform int d_rebaseLength;
 // BLA levels of the main orbit, and per level the entries and the first entry, four levels an ivec4
-// (std140 packs int arrays one per 16 bytes); the same for the rebase orbit (Julia; the main one for
-// Mandelbrot)
+// (std140 packs int arrays one per 16 bytes); the same for the rebase orbit (dynamical plane; the main one on the
+// parameter plane)
 uniform int d_blaLevels;
 uniform ivec4 d_blaCount[D_BLA_MAX_LEVELS / 4];
 uniform ivec4 d_blaOffset[D_BLA_MAX_LEVELS / 4];
@@ -67,7 +67,7 @@ Delta perturbStep(Delta Z, Delta d, Delta dc, Deriv D, inout float beta2) {
 #if F_POWER == 2
   Delta t1;
   Delta t2;
-  Delta r = dl_step2(Z, d, dc, !bool(D_JULIA), t1, t2);
+  Delta r = dl_step2(Z, d, dc, !bool(D_DYNAMICAL), t1, t2);
   beta2 = d_commit(beta2, float(D_STEP_ROUNDINGS), t1, t2, D);
   return r;
 #else
@@ -82,7 +82,7 @@ Delta perturbStep(Delta Z, Delta d, Delta dc, Deriv D, inout float beta2) {
   }
   Delta r = dl_mul(d, acc);
   beta2 = d_commit(beta2, float(D_STEP_ROUNDINGS * F_POWER), r, dl_zero(), D);
-#if D_JULIA
+#if D_DYNAMICAL
   return r;
 #else
   return dl_add(r, dc);
@@ -90,11 +90,11 @@ Delta perturbStep(Delta Z, Delta d, Delta dc, Deriv D, inout float beta2) {
 #endif
 }
 
-// D ← p z^(p−1) D (+ 1 for Mandelbrot).
+// D ← p z^(p−1) D (+ 1 on the parameter plane).
 Deriv derivativeStep(vec2 z, Deriv D) {
   Deriv t = dv_mulz(D, z * float(F_POWER));
   for (int k = 2; k < F_POWER; k++) t = dv_mulz(t, z);
-#if D_JULIA
+#if D_DYNAMICAL
   return t;
 #else
   return dv_add1(t);
@@ -136,7 +136,7 @@ void fractalPass(Delta dc, out vec4 state0, out vec4 state1, out vec4 state2) {
   float beta2 = 0.0;
   if (d_firstPass != 0) {
 #slot orbit_init
-#if D_JULIA
+#if D_DYNAMICAL
     d = dc;
     D = dv_const(1.0);
 #endif
@@ -160,7 +160,7 @@ void fractalPass(Delta dc, out vec4 state0, out vec4 state1, out vec4 state2) {
   Delta w = dl_add(Z, d);
   bool escaped = false;
   float r2 = 0.0;
-#if D_JULIA
+#if D_DYNAMICAL
   if (d_firstPass != 0) {
     vec2 z = dl_vec(w);
     r2 = dot(z, z);
@@ -178,7 +178,7 @@ void fractalPass(Delta dc, out vec4 state0, out vec4 state1, out vec4 state2) {
       // β: the skip's roundings (3) and its dropped terms, u of each of its `skip` steps, in quadrature
       Delta Ad = dl_entryMul(t0.xy, t1.x, d);
       D = dv_entryMul(t0.xy, t1.x, D);
-#if D_JULIA
+#if D_DYNAMICAL
       d = Ad;
       beta2 = d_commit(beta2, float(D_BLA_ROUNDINGS) + sqrt(float(skip)), Ad, dl_zero(), D);
 #else
@@ -191,8 +191,8 @@ void fractalPass(Delta dc, out vec4 state0, out vec4 state1, out vec4 state2) {
       m += skip;
       it += skip;
     } else {
-      // z_0 = 0 for Mandelbrot: D_1 = 1
-      if (it == 0 && !bool(D_JULIA)) D = dv_const(1.0);
+      // z_0 = 0 on the parameter plane: D_1 = 1
+      if (it == 0 && !bool(D_DYNAMICAL)) D = dv_const(1.0);
       else D = derivativeStep(dl_vec(w), D);
       d = perturbStep(Z, d, dc, D, beta2);
       m++;
