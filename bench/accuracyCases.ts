@@ -1,7 +1,7 @@
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { resolve } from 'node:path';
-import { pixelOffset } from '../src/precision/deepView.ts';
-import { perturbPixel } from '../src/precision/perturb.ts';
+import { pixelOffset } from '../src/precision/pipeline/view.ts';
+import { perturbPixel } from '../src/precision/kernels/pixelMirror.ts';
 import {
   caseOrbit,
   referenceCases,

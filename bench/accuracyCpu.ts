@@ -1,5 +1,5 @@
-import { pixelOffset } from '../src/precision/deepView.ts';
-import { perturbPixel } from '../src/precision/perturb.ts';
+import { pixelOffset } from '../src/precision/pipeline/view.ts';
+import { perturbPixel } from '../src/precision/kernels/pixelMirror.ts';
 import { caseOrbit, caseReference } from '../tests/referenceCases.ts';
 import type { BenchCase } from './accuracyCases.ts';
 import { compareCounts, type ErrorStats } from './accuracyCompare.ts';

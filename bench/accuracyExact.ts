@@ -1,6 +1,6 @@
-import { decimalToFloatExp } from '../src/precision/bigFixed.ts';
-import { offsetOf, perturbPixel, type PixelOffset, type PixelResult } from '../src/precision/perturb.ts';
-import { referenceOrbit, type ReferenceOrbit } from '../src/precision/referenceOrbit.ts';
+import { decimalToFloatExp } from '../src/precision/numbers/bigFixed.ts';
+import { offsetOf, perturbPixel, type PixelOffset, type PixelResult } from '../src/precision/kernels/pixelMirror.ts';
+import { referenceOrbit, type ReferenceOrbit } from '../src/precision/orbit/referenceOrbit.ts';
 import { pointReference } from '../tests/referenceCases.ts';
 
 /**

@@ -11,8 +11,8 @@ import { gzipSync } from 'node:zlib';
 import { resolve } from 'node:path';
 import type { GMPFunctions } from 'gmp-wasm';
 import type { InlineConfig } from 'vite';
-import { pixelGeometry } from '../src/precision/deepView.ts';
-import type { OrbitRequest } from '../src/precision/referenceOrbit.ts';
+import { pixelGeometry } from '../src/precision/pipeline/view.ts';
+import type { OrbitRequest } from '../src/precision/orbit/referenceOrbit.ts';
 import { referenceCase } from '../tests/referenceCases.ts';
 import { withDevPage } from './devPage.ts';
 import { loadGmpTimed } from './orbitGmp.ts';
@@ -376,7 +376,7 @@ async function main() {
     `${SWITCH_SPEEDUP}× in the browser: ${meets ? 'this run meets it, so the choice below should be revisited' : 'missed'}.`,
     `gmp-wasm would also cost a ${size.gzip} KB (gzipped) download and ${fmt(browser.load.initMs)} ms of wasm`,
     'instantiation per worker start. The app therefore keeps native BigInt fixed point',
-    '(`src/precision/referenceOrbit.ts`): no wasm, no extra chunk, about the same speed. The gmp-wasm engines',
+    '(`precision/orbit/referenceOrbit.ts`): no wasm, no extra chunk, about the same speed. The gmp-wasm engines',
     'stay in the benchmark (`bench/orbitGmp.ts`, tested to give the same orbit in',
     '`tests/bench/orbitGmp.test.ts`) so the comparison can be rerun as engines change.',
   );

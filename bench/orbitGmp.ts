@@ -1,11 +1,11 @@
 import type { GMPFunctions, mpfr_rnd_t } from 'gmp-wasm';
-import { decimalToFixed, numberToFixed } from '../src/precision/bigFixed.ts';
+import { decimalToFixed, numberToFixed } from '../src/precision/numbers/bigFixed.ts';
 import {
   ZERO_EXP,
   type OrbitArrays,
   type OrbitRequest,
   type ReferenceOrbit,
-} from '../src/precision/referenceOrbit.ts';
+} from '../src/precision/orbit/referenceOrbit.ts';
 
 /**
  * The reference orbit of `referenceOrbit` computed with gmp-wasm instead of native BigInt, in the same

@@ -4,7 +4,7 @@ import {
   type OrbitArrays,
   type OrbitRequest,
   type ReferenceOrbit,
-} from '../src/precision/referenceOrbit.ts';
+} from '../src/precision/orbit/referenceOrbit.ts';
 import { gmpReferenceOrbit } from './orbitGmp.ts';
 
 /** One timed reference orbit of `bench/orbit.ts`, run the same way in Node and in a browser Worker. */

@@ -9,9 +9,9 @@ import {
   SEAHORSE,
 } from './renderPageClient.ts';
 import { compareCounts } from '../bench/accuracyCompare.ts';
-import { pixelGeometry, pixelOffset } from '../src/precision/deepView.ts';
-import { perturbPixel } from '../src/precision/perturb.ts';
-import { referenceOrbit } from '../src/precision/referenceOrbit.ts';
+import { pixelGeometry, pixelOffset } from '../src/precision/pipeline/view.ts';
+import { perturbPixel } from '../src/precision/kernels/pixelMirror.ts';
+import { referenceOrbit } from '../src/precision/orbit/referenceOrbit.ts';
 
 /**
  * Deep zoom in a real browser (WebGL2 in SwiftShader): a shallow view loads no worker and no

@@ -1,5 +1,5 @@
 import { expect, test } from '@playwright/test';
-import { df64Offset, df64Pixel } from '../src/precision/df64.ts';
+import { df64Offset, df64Pixel } from '../src/precision/df64/arithmetic.ts';
 import { callRender, caseDocument, float32s, openRenderPage, referenceCase } from './renderPageClient.ts';
 import { compareCounts } from '../bench/accuracyCompare.ts';
 

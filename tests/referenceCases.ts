@@ -3,9 +3,9 @@ import { readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 import { julia, juliaSchema } from '../src/fractals/escape/julia.ts';
 import { mandelbrot, mandelbrotSchema } from '../src/fractals/escape/mandelbrot.ts';
-import { pixelGeometry, type DeepView } from '../src/precision/deepView.ts';
-import type { PerturbParams } from '../src/precision/perturb.ts';
-import { referenceOrbit } from '../src/precision/referenceOrbit.ts';
+import { pixelGeometry, type DeepView } from '../src/precision/pipeline/view.ts';
+import type { PerturbParams } from '../src/precision/kernels/pixelMirror.ts';
+import { referenceOrbit } from '../src/precision/orbit/referenceOrbit.ts';
 import { pixelToPoint } from '../src/scene/pixelContract.ts';
 
 /**

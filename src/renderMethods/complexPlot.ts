@@ -3,7 +3,7 @@ import { complexDecimalSchema, positiveDecimalSchema } from '../document/decimal
 import { num, oneOf } from '../document/fields.ts';
 import type { RenderMethodPlugin } from '../plugins/types.ts';
 
-/** `auto` picks per view (see `precision/choosePrecision.ts`); the others force a mode. */
+/** `auto` picks per view (see `precision/choose.ts`); the others force a mode. */
 export const PRECISIONS = ['auto', 'f32', 'df64', 'perturbation', 'perturbation-f64'] as const;
 export type Precision = (typeof PRECISIONS)[number];
 

@@ -1,9 +1,9 @@
 import type { ChaosDocument, Keyframe } from '../document/schema.ts';
 import { complexPlotSchema } from '../renderMethods/complexPlot.ts';
 import { orbitShaderSlots } from '../fractals/escape/orbit.ts';
-import { choosePrecision, DF64_ITERATION_COST } from '../precision/choosePrecision.ts';
-import { deepColorParts, deepPlan, deepRawPart, type DeepPlan } from '../precision/deepScene.ts';
-import { df64MethodPart } from '../precision/df64Scene.ts';
+import { choosePrecision, DF64_ITERATION_COST } from '../precision/choose.ts';
+import { deepColorParts, deepPlan, deepRawPart, type DeepPlan } from '../precision/pipeline/plan.ts';
+import { df64MethodPart } from '../precision/df64/scene.ts';
 import { colorings, fractals, renderMethods } from '../plugins/registry.ts';
 import { deviceProfile, deviceRecorded, type DeviceProfile } from './device.ts';
 import type {

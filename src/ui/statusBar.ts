@@ -3,7 +3,7 @@ import {
   describeCorrected,
   onDeepFrame,
   type DeepFrameStats,
-} from '../precision/deepFrame.ts';
+} from './deepStats.ts';
 import { el } from './dom.ts';
 import type { RenderStatus, RenderView } from './renderView.ts';
 

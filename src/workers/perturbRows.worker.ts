@@ -1,14 +1,14 @@
 /// <reference lib="webworker" />
 import {
   applyJobUpdate,
-  perturbRange,
   type JobUpdate,
   type RowsJob,
   type RowsResult,
-} from '../precision/perturbRows.ts';
+} from '../precision/kernels/rowsJob.ts';
+import { perturbRange } from '../precision/kernels/doubleRows.ts';
 
 /**
- * Double-delta perturbation of image pixels off the main thread, one worker per core (`perturbPool.ts`). A
+ * Double-delta perturbation of image pixels off the main thread, one worker per core (`precision/pipeline/rowPool.ts`). A
  * render sends its job once — the orbits and BLA tables only where they differ from the worker's last job —
  * then ranges of pixels; each comes back transferred.
  */

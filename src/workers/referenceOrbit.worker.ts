@@ -1,5 +1,5 @@
 /// <reference lib="webworker" />
-import { referenceOrbit, type OrbitRequest } from '../precision/referenceOrbit.ts';
+import { referenceOrbit, type OrbitRequest } from '../precision/orbit/referenceOrbit.ts';
 
 /**
  * Computes reference orbits off the main thread: a 1e-300 view's orbit takes BigInt arithmetic on ~1100-bit

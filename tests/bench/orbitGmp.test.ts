@@ -2,13 +2,13 @@ import type { GMPFunctions } from 'gmp-wasm';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { gmpReferenceOrbit, loadGmp, type GmpArithmetic } from '../../bench/orbitGmp.ts';
 import { agreement } from '../../bench/orbitTask.ts';
-import { pixelGeometry } from '../../src/precision/deepView.ts';
+import { pixelGeometry } from '../../src/precision/pipeline/view.ts';
 import {
   referenceOrbit,
   ZERO_EXP,
   type OrbitArrays,
   type OrbitRequest,
-} from '../../src/precision/referenceOrbit.ts';
+} from '../../src/precision/orbit/referenceOrbit.ts';
 import { referenceCase, SEAHORSE } from '../referenceCases.ts';
 
 /**

@@ -1,6 +1,6 @@
 import { z } from '../../document/zod.ts';
 import { complexNumber, int, num } from '../../document/fields.ts';
-import { complexDf64Uniform } from '../../precision/df64Scene.ts';
+import { complexDf64Uniform } from '../../precision/df64/scene.ts';
 import type { EscapeChannels, EscapeFractalPlugin, FractalContext, ShaderPart } from '../../plugins/types.ts';
 import { cpow, smoothCount } from './complex.ts';
 import { escapeLoop, iterateEscape } from './escapeLoop.ts';

@@ -1,12 +1,12 @@
 import * as THREE from 'three';
-import { viewBla, viewBlaSliced, type BlaPair, type BlaTable, type ViewBla } from '../../precision/bla.ts';
-import { correctUnreliable } from '../../precision/correct.ts';
-import { BLA_MAX_LEVELS } from '../../precision/deepLimits.ts';
-import { publishDeepFrame } from '../../precision/deepFrame.ts';
-import { deepProbeParts, ORBIT_TEXTURE_WIDTH, type DeepPlan } from '../../precision/deepScene.ts';
-import { maxOffsetLog2, pixelGeometry, type DeepView } from '../../precision/deepView.ts';
-import { computeReferenceOrbit } from '../../precision/orbitClient.ts';
-import type { OrbitArrays, ReferenceOrbit } from '../../precision/referenceOrbit.ts';
+import { viewBla, viewBlaSliced, type BlaPair, type BlaTable, type ViewBla } from '../../precision/bla/linearBla.ts';
+import { correctUnreliable } from '../../precision/correction/mirror.ts';
+import { BLA_MAX_LEVELS } from '../../precision/pipeline/limits.ts';
+import { publishDeepFrame } from '../../ui/deepStats.ts';
+import { deepProbeParts, ORBIT_TEXTURE_WIDTH, type DeepPlan } from '../../precision/pipeline/plan.ts';
+import { maxOffsetLog2, pixelGeometry, type DeepView } from '../../precision/pipeline/view.ts';
+import { computeReferenceOrbit } from '../../precision/orbit/orbitClient.ts';
+import type { OrbitArrays, ReferenceOrbit } from '../../precision/orbit/referenceOrbit.ts';
 import { assemble } from '../../shaders/assemble.ts';
 import { chunkLibraries } from '../../shaders/library.ts';
 import type { SceneSpec } from '../../scene/sceneSpec.ts';
@@ -440,7 +440,7 @@ async function correct(
     if (signal?.aborted) throw new RenderAborted();
   };
   if (plan.correction === 'pool') {
-    const { correctWithDoubles } = await import('../../precision/doubleDeltas.ts');
+    const { correctWithDoubles } = await import('../../precision/pipeline/doubleDeltas.ts');
     return correctWithDoubles(raw, view, plan, orbit, keepTrap, tables, signal).catch(abortedAs(signal));
   }
   return correctUnreliable(raw, view, plan, orbit, keepTrap, tables, aborted);
@@ -454,7 +454,7 @@ function abortedAs(signal: AbortSignal | undefined): (error: unknown) => never {
   };
 }
 
-/** The channels of a double-delta plan, iterated by the CPU's worker pool (`precision/doubleDeltas.ts`). */
+/** The channels of a double-delta plan, iterated by the CPU's worker pool (`precision/pipeline/doubleDeltas.ts`). */
 async function cpuChannels(
   spec: SceneSpec,
   plan: DeepPlan,
@@ -462,7 +462,7 @@ async function cpuChannels(
   opts: RenderOptions,
   times: { readonly start: number; readonly referenceMs: number },
 ): Promise<{ pixels: Float32Array; stats: DeepRenderStats }> {
-  const { doubleDeltaChannels } = await import('../../precision/doubleDeltas.ts');
+  const { doubleDeltaChannels } = await import('../../precision/pipeline/doubleDeltas.ts');
   const total = spec.width * spec.height;
   const keepTrap = spec.coloring.needs.includes('trap');
   const result = await doubleDeltaChannels(viewOf(spec, plan), plan, orbit, keepTrap, {

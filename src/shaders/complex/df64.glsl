@@ -1,6 +1,6 @@
 // df64: float-float numbers in a vec2, value x + y with |y| ≤ ulp(x)/2 (about 48 significant bits); a
 // complex df64 is a vec4 (re.hi, re.lo, im.hi, im.lo). Error-free transforms of Knuth (twoSum) and Dekker
-// (split, twoProd), written without fma: WebGL2 has none. The CPU mirror is `precision/df64.ts`.
+// (split, twoProd), written without fma: WebGL2 has none. The CPU mirror is `precision/df64/arithmetic.ts`.
 //
 // d_one is a uniform set to 1.0. GPU compilers may treat float arithmetic as associative and rewrite
 // (a + b) − a into b, which turns every error term into 0 and df64 into float32. A product with a value the

@@ -1,6 +1,6 @@
 // Extended-exponent complex numbers: value = m · 2^e with max(|m.x|, |m.y|) in [1, 2), or m = 0 and
 // e = FE_ZERO. float32 mantissas, int exponents: deltas far below 1e-38 (and 1e-300) keep 24 bits.
-// Mirrored operation by operation by `precision/perturb.ts` (f32).
+// Mirrored operation by operation by `precision/kernels/pixelMirror.ts` (f32).
 const int FE_ZERO = -268435456;
 
 struct FE {

@@ -7,25 +7,23 @@ import {
   SEAHORSE,
   seahorseTarget,
   type CaseView,
-} from '../referenceCases.ts';
-import { decimalToFixed, fixedToNumber, numberToFixed } from '../../src/precision/bigFixed.ts';
-import { buildBla } from '../../src/precision/bla.ts';
-import { BACKWARD_LIMIT } from '../../src/precision/deepLimits.ts';
-import { deepPlan } from '../../src/precision/deepScene.ts';
-import { correctFlagged, correctWithDoubles, doubleDeltaChannels } from '../../src/precision/doubleDeltas.ts';
-import { maxOffsetLog2, pixelGeometry, pixelOffset } from '../../src/precision/deepView.ts';
-import { buildQuadBla, type QuadBla } from '../../src/precision/quadBla.ts';
-import { perturbPixel } from '../../src/precision/perturb.ts';
-import { renderRows } from '../../src/precision/perturbPool.ts';
+} from '../../referenceCases.ts';
+import { decimalToFixed, fixedToNumber, numberToFixed } from '../../../src/precision/numbers/bigFixed.ts';
+import { buildBla } from '../../../src/precision/bla/linearBla.ts';
+import { BACKWARD_LIMIT } from '../../../src/precision/pipeline/limits.ts';
+import { deepPlan } from '../../../src/precision/pipeline/plan.ts';
 import {
-  directConstant,
-  perturbRange,
-  perturbRows,
-  plainBla,
-  rowsOrbits,
-  type BlaRadius,
-  type RowsJob,
-} from '../../src/precision/perturbRows.ts';
+  correctFlagged,
+  correctWithDoubles,
+  doubleDeltaChannels,
+} from '../../../src/precision/pipeline/doubleDeltas.ts';
+import { maxOffsetLog2, pixelGeometry, pixelOffset } from '../../../src/precision/pipeline/view.ts';
+import { buildQuadBla, type QuadBla } from '../../../src/precision/bla/quadBla.ts';
+import { perturbPixel } from '../../../src/precision/kernels/pixelMirror.ts';
+import { renderRows } from '../../../src/precision/pipeline/rowPool.ts';
+import { directConstant, type RowsJob } from '../../../src/precision/kernels/rowsJob.ts';
+import { perturbRange, perturbRows } from '../../../src/precision/kernels/doubleRows.ts';
+import { plainBla, rowsOrbits, type BlaRadius } from '../../../src/precision/bla/plain.ts';
 
 /** A view's orbit and tables (linear; quadratic on first use), built once per view and power: tests only read them. */
 function buildView(c: CaseView, power: number) {

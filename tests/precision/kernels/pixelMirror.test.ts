@@ -1,14 +1,14 @@
 import { describe, expect, it } from 'vitest';
-import { caseOrbit, referenceCases, type ReferenceCase as Case } from '../referenceCases.ts';
-import { decimalToFloatExp } from '../../src/precision/bigFixed.ts';
-import { pixelGeometry, pixelOffset, type DeepView } from '../../src/precision/deepView.ts';
+import { caseOrbit, referenceCases, type ReferenceCase as Case } from '../../referenceCases.ts';
+import { decimalToFloatExp } from '../../../src/precision/numbers/bigFixed.ts';
+import { pixelGeometry, pixelOffset, type DeepView } from '../../../src/precision/pipeline/view.ts';
 import {
   offsetOf,
   perturbPixel,
   type DeltaPrecision,
   type PerturbParams,
-} from '../../src/precision/perturb.ts';
-import { referenceOrbit } from '../../src/precision/referenceOrbit.ts';
+} from '../../../src/precision/kernels/pixelMirror.ts';
+import { referenceOrbit } from '../../../src/precision/orbit/referenceOrbit.ts';
 
 const cases = referenceCases();
 

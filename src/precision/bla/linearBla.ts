@@ -1,5 +1,5 @@
-import { BLA_MAX_LEVELS, BLA_MIN_LEVEL } from './deepLimits.ts';
-import { ZERO_EXP, type OrbitArrays, type ReferenceOrbit } from './referenceOrbit.ts';
+import { BLA_MAX_LEVELS, BLA_MIN_LEVEL } from '../pipeline/limits.ts';
+import { ZERO_EXP, type OrbitArrays, type ReferenceOrbit } from '../orbit/referenceOrbit.ts';
 
 /**
  * Bilinear approximation (BLA) of perturbation: l iterations of δ ← 2Zδ + δ² + δc starting at reference index
@@ -272,7 +272,7 @@ export interface MergedTree<L> {
 const MERGE_SLICE = 4096;
 
 /**
- * The merge tree of a BLA table (this one's and `quadBla.ts`'s): level 0 holds `n` single steps, and each
+ * The merge tree of a BLA table (this one's and `precision/bla/quadBla.ts`'s): level 0 holds `n` single steps, and each
  * level above merges entries 2j and 2j + 1 of the one below (`merge` writes entry j and says whether it is
  * valid). Levels from BLA_MIN_LEVEL are kept, at most BLA_MAX_LEVELS, until one has no valid entry.
  * A generator, so a long orbit's tree can be built in slices (it yields after each MERGE_SLICE merges).

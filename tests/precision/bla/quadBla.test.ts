@@ -1,14 +1,14 @@
 import { describe, expect, it } from 'vitest';
-import { caseOrbit, referenceCase, seahorseTarget, type CaseView } from '../referenceCases.ts';
-import { maxOffsetLog2 } from '../../src/precision/deepView.ts';
-import { BLA_MIN_LEVEL } from '../../src/precision/deepLimits.ts';
-import { rowsOrbits, type PlainOrbit } from '../../src/precision/perturbRows.ts';
+import { caseOrbit, referenceCase, seahorseTarget, type CaseView } from '../../referenceCases.ts';
+import { maxOffsetLog2 } from '../../../src/precision/pipeline/view.ts';
+import { BLA_MIN_LEVEL } from '../../../src/precision/pipeline/limits.ts';
+import { rowsOrbits, type PlainOrbit } from '../../../src/precision/bla/plain.ts';
 import {
   buildQuadBla,
   buildQuadBlaSliced,
   QUAD_MIN_LOG_DC,
   type QuadBla,
-} from '../../src/precision/quadBla.ts';
+} from '../../../src/precision/bla/quadBla.ts';
 
 const TARGET = seahorseTarget(32, 18);
 

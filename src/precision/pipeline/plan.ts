@@ -1,5 +1,5 @@
-import type { DeepMap, DeepPlane, ShaderPart } from '../plugins/types.ts';
-import { pixelLog2, PLAIN_F64_MIN_LOG2 } from './choosePrecision.ts';
+import type { DeepMap, DeepPlane, ShaderPart } from '../../plugins/types.ts';
+import { pixelLog2, PLAIN_F64_MIN_LOG2 } from '../choose.ts';
 import {
   BACKWARD_LIMIT,
   BLA_MAX_LEVELS,
@@ -7,7 +7,7 @@ import {
   BLA_ROUNDINGS,
   REBASE_ROUNDINGS,
   STEP_ROUNDINGS,
-} from './deepLimits.ts';
+} from './limits.ts';
 
 /**
  * The perturbation variant of a complex-plot scene: what the deep renderer needs (strings and numbers only,
@@ -25,7 +25,7 @@ export interface DeepPlan {
   readonly bailout: number;
   /**
    * GPU: plain float32 deltas while the pixels stay inside float32's range, else extended exponents.
-   * `double`: double deltas on the CPU (`perturbRows.ts`), the GPU only colors.
+   * `double`: double deltas on the CPU (`precision/kernels/doubleRows.ts`), the GPU only colors.
    */
   readonly deltas: 'plain' | 'extended' | 'double';
   /**

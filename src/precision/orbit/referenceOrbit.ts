@@ -1,5 +1,5 @@
-import type { DeepPlane } from '../plugins/types.ts';
-import { bitLength, decimalToFixed, numberToFixed } from './bigFixed.ts';
+import type { DeepPlane } from '../../plugins/types.ts';
+import { bitLength, decimalToFixed, numberToFixed } from '../numbers/bigFixed.ts';
 
 /**
  * The reference orbit of perturbation rendering: Z_0..Z_N computed at arbitrary precision (BigInt fixed

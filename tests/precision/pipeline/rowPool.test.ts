@@ -1,20 +1,18 @@
 import { afterEach, beforeEach, describe, expect, it, vi } from 'vitest';
-import { caseOrbit, referenceCase } from '../referenceCases.ts';
-import { maxOffsetLog2 } from '../../src/precision/deepView.ts';
-import { buildBla } from '../../src/precision/bla.ts';
+import { caseOrbit, referenceCase } from '../../referenceCases.ts';
+import { maxOffsetLog2 } from '../../../src/precision/pipeline/view.ts';
+import { buildBla } from '../../../src/precision/bla/linearBla.ts';
 import {
   applyJobUpdate,
   directConstant,
   ORBIT_PARTS,
-  perturbRange,
-  perturbRows,
-  plainBla,
-  rowsOrbits,
   type JobUpdate,
   type OrbitPart,
   type RowsJob,
-} from '../../src/precision/perturbRows.ts';
-import { FakeWorker as BaseWorker } from './fakeWorker.ts';
+} from '../../../src/precision/kernels/rowsJob.ts';
+import { perturbRange, perturbRows } from '../../../src/precision/kernels/doubleRows.ts';
+import { plainBla, rowsOrbits } from '../../../src/precision/bla/plain.ts';
+import { FakeWorker as BaseWorker } from '../../support/fakeWorker.ts';
 
 /**
  * A Worker stand-in that runs `perturbRange` as the real worker script does (`workers/perturbRows.worker.ts`),
@@ -96,7 +94,7 @@ describe('the row pool with workers', () => {
   afterEach(() => vi.unstubAllGlobals());
 
   it('hands batches to every worker and assembles the image a single call would give', async () => {
-    const { renderRows } = await import('../../src/precision/perturbPool.ts');
+    const { renderRows } = await import('../../../src/precision/pipeline/rowPool.ts');
     const j = job(64, 200);
     const whole = new Float32Array(64 * 200 * 4);
     perturbRows(j, 0, 200, whole);
@@ -119,7 +117,7 @@ describe('the row pool with workers', () => {
   });
 
   it('sends a worker the orbits and tables of a job only where they differ from its last one', async () => {
-    const { renderRows } = await import('../../src/precision/perturbPool.ts');
+    const { renderRows } = await import('../../../src/precision/pipeline/rowPool.ts');
     const j = job(64, 200);
     const whole = new Float32Array(64 * 200 * 4);
     perturbRows(j, 0, 200, whole);
@@ -150,7 +148,7 @@ describe('the row pool with workers', () => {
   });
 
   it('copies the job to one worker per task, so the page gets turns between the copies', async () => {
-    const { renderRows } = await import('../../src/precision/perturbPool.ts');
+    const { renderRows } = await import('../../../src/precision/pipeline/rowPool.ts');
     const pending = renderRows(job(64, 200));
     // the render starts in a microtask: the first copy goes out then, the others in tasks of their own
     for (let k = 0; k < 5; k++) await Promise.resolve();
@@ -161,7 +159,7 @@ describe('the row pool with workers', () => {
   });
 
   it('a cancelled render terminates its workers; the next one gets fresh ones', async () => {
-    const { renderRows } = await import('../../src/precision/perturbPool.ts');
+    const { renderRows } = await import('../../../src/precision/pipeline/rowPool.ts');
     const j = job(64, 300);
     const controller = new AbortController();
     const pending = renderRows(j, { signal: controller.signal, onProgress: () => controller.abort() });
@@ -175,7 +173,7 @@ describe('the row pool with workers', () => {
   });
 
   it('a long orbit gets fewer workers rather than hundreds of megabytes of copies', async () => {
-    const { renderRows } = await import('../../src/precision/perturbPool.ts');
+    const { renderRows } = await import('../../../src/precision/pipeline/rowPool.ts');
     const j = job(8, 8);
     // 120 MB of orbit per copy: two copies fit the pool's budget, three do not
     const n = 7_500_000;

@@ -1,4 +1,4 @@
-import type { ShaderPart } from '../plugins/types.ts';
+import type { ShaderPart } from '../../plugins/types.ts';
 
 /**
  * The df64 variant of a complex-plot scene: the fractal's own df64 part (`DeepSupport.df64`) and this df64

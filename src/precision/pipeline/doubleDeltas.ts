@@ -1,18 +1,11 @@
-import { viewBla, type BlaPair } from './bla.ts';
-import type { DeepPlan } from './deepScene.ts';
-import { maxOffsetLog2, pixelGeometry, type DeepView } from './deepView.ts';
-import { renderRows, type RowsOptions } from './perturbPool.ts';
-import {
-  directConstant,
-  plainBla,
-  rowsOrbits,
-  type BlaRadius,
-  type PlainBla,
-  type PlainOrbit,
-  type RowsJob,
-} from './perturbRows.ts';
-import { buildQuadBlaSliced, type QuadBla } from './quadBla.ts';
-import type { ReferenceOrbit } from './referenceOrbit.ts';
+import { viewBla, type BlaPair } from '../bla/linearBla.ts';
+import type { DeepPlan } from './plan.ts';
+import { maxOffsetLog2, pixelGeometry, type DeepView } from './view.ts';
+import { renderRows, type RowsOptions } from './rowPool.ts';
+import { directConstant, type RowsJob } from '../kernels/rowsJob.ts';
+import { plainBla, rowsOrbits, type BlaRadius, type PlainBla, type PlainOrbit } from '../bla/plain.ts';
+import { buildQuadBlaSliced, type QuadBla } from '../bla/quadBla.ts';
+import type { ReferenceOrbit } from '../orbit/referenceOrbit.ts';
 
 /**
  * The `perturbation-f64` channels of a view: double deltas in the worker pool with the loose BLA radii, then

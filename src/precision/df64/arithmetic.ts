@@ -1,5 +1,5 @@
-import type { DeepPlane } from '../plugins/types.ts';
-import { splitDouble } from './df64Scene.ts';
+import type { DeepPlane } from '../../plugins/types.ts';
+import { splitDouble } from './scene.ts';
 
 /**
  * The df64 escape-time program on the CPU, operation by operation as `shaders/complex/df64.glsl`,

@@ -1,20 +1,13 @@
-import type { DeepPlane } from '../plugins/types.ts';
-import { decimalToDoubles } from './bigFixed.ts';
-import { trailingZeros, type BlaTable } from './bla.ts';
-import {
-  BACKWARD_LIMIT,
-  BLA_MIN_LEVEL,
-  BLA_ROUNDINGS,
-  REBASE_ROUNDINGS,
-  STEP_ROUNDINGS,
-} from './deepLimits.ts';
-import { binomials } from './perturb.ts';
-import type { QuadBla } from './quadBla.ts';
-import type { OrbitArrays, ReferenceOrbit } from './referenceOrbit.ts';
+import { trailingZeros } from '../bla/linearBla.ts';
+import { BACKWARD_LIMIT, BLA_MIN_LEVEL, REBASE_ROUNDINGS, STEP_ROUNDINGS } from '../pipeline/limits.ts';
+import { binomials } from './pixelMirror.ts';
+import type { RowsJob, RowsResult } from './rowsJob.ts';
+import { U64, type PlainBla } from '../bla/plain.ts';
+import type { QuadBla } from '../bla/quadBla.ts';
 
 /**
  * Perturbation with double deltas over an image's pixels, as tight as JavaScript allows: the `perturbation-f64`
- * mode for views whose pixels stay inside the double range, run in workers (`perturbPool.ts`).
+ * mode for views whose pixels stay inside the double range, run in workers (`precision/pipeline/rowPool.ts`).
  *
  * The algorithm is `perturbPixel`'s (rebasing, aligned BLA steps, backward error) with plain doubles in place
  * of mantissa-exponent pairs; scaling by powers of two is exact, so with the same BLA table and no direct phase
@@ -31,7 +24,7 @@ import type { OrbitArrays, ReferenceOrbit } from './referenceOrbit.ts';
  * (Measured on the 1e-12 and 1e-30 targets: 2^-22 saves 13–17 % of the steps but quadruples the backward
  * error, to 1.3e-2 px at 1e-30; 2^-20 flags most pixels there.)
  *
- * Quadratic skips (z² + c, `quadBla.ts`): where the job has a quadratic table for the orbit, lookups read it
+ * Quadratic skips (z² + c, `precision/bla/quadBla.ts`): where the job has a quadratic table for the orbit, lookups read it
  * instead of the linear one. Its skips keep δ², δ·δc and δc², reach |δ| ~ 2^-17·|Z| over four steps, and add
  * their bounded truncation (a cubic in |δ|) to β with the model's roundings. D goes through the model's
  * derivative (A + 2Cδ + E·δc)·D + B + E·δ + 2F·δc. (Measured on the 1e-12 target in one Chromium worker:
@@ -53,150 +46,6 @@ import type { OrbitArrays, ReferenceOrbit } from './referenceOrbit.ts';
  * Norms are Euclidean and squared (no square roots or max-norms in the loop): β² += 2k²(|a|² + |b|²)/|D|²
  * bounds (k(|a| + |b|)/|D|)².
  */
-export interface PlainOrbit {
-  readonly length: number;
-  readonly x: Float64Array;
-  readonly y: Float64Array;
-}
-
-/** A BLA table in plain doubles: R² of the chosen radius, and the squared orbit-trap minimum of each step. */
-export interface PlainBla {
-  readonly levels: number;
-  readonly count: Int32Array;
-  readonly offset: Int32Array;
-  readonly ax: Float64Array;
-  readonly ay: Float64Array;
-  readonly bx: Float64Array;
-  readonly by: Float64Array;
-  readonly r2: Float64Array;
-  readonly minZ2: Float64Array;
-  /** 2·(rounding + truncation in units of u)² of a skip at each stored level */
-  readonly weight: Float64Array;
-}
-
-export interface RowsJob {
-  readonly parameterPlane: boolean;
-  readonly power: number;
-  readonly maxiter: number;
-  readonly bailout: number;
-  readonly width: number;
-  readonly height: number;
-  /** pixel size, a plain double (≥ 2^PLAIN_F64_MIN_LOG2, `choosePrecision.ts`) */
-  readonly pixel: number;
-  readonly cos: number;
-  readonly sin: number;
-  readonly main: PlainOrbit;
-  readonly rebase: PlainOrbit;
-  readonly blaMain: PlainBla | null;
-  readonly blaRebase: PlainBla | null;
-  /** z² + c only: the quadratic tables (`quadBla.ts`), used in place of the linear ones where present */
-  readonly quadMain?: QuadBla | null;
-  readonly quadRebase?: QuadBla | null;
-  readonly keepTrap: boolean;
-  /** c of the direct phase (Mandelbrot: the view center; Julia: the parameter), see `directConstant` */
-  readonly constant: DirectConstant;
-  /** false: perturbation to the end, no direct phase (the per-pixel mirror's algorithm; the strict pass) */
-  readonly direct?: boolean;
-  /** pixel indices (j·W + i) to compute instead of the whole image: the correction of flagged pixels */
-  readonly only?: Int32Array;
-}
-
-/**
- * The parts of a job that come with its reference orbit: large (about 80 MB at 10⁶ iterations) and often
- * the same from one render to the next (a recoloring, a resize; the correction of flagged pixels keeps the
- * orbits). A worker keeps the last ones it was sent, so these are sent again only when they change.
- */
-export const ORBIT_PARTS = ['main', 'rebase', 'blaMain', 'blaRebase', 'quadMain', 'quadRebase'] as const;
-export type OrbitPart = (typeof ORBIT_PARTS)[number];
-
-/** A job as a worker is sent it: the parts listed in `kept` are those of its previous job, left out. */
-export interface JobUpdate {
-  readonly job: Omit<RowsJob, OrbitPart> & Partial<Pick<RowsJob, OrbitPart>>;
-  readonly kept: readonly OrbitPart[];
-}
-
-/** The job an update stands for, given the one the worker held before. */
-export function applyJobUpdate(update: JobUpdate, previous: RowsJob | undefined): RowsJob {
-  if (update.kept.length > 0 && !previous) {
-    throw new Error(`the job keeps ${update.kept.join(', ')} of a job this worker never had`);
-  }
-  const kept = Object.fromEntries(update.kept.map((part) => [part, previous![part]]));
-  return { ...update.job, ...kept } as RowsJob;
-}
-
-/** A constant as hi + lo doubles: x = hx + lx, y = hy + ly to ~2^-106. */
-export interface DirectConstant {
-  readonly hx: number;
-  readonly lx: number;
-  readonly hy: number;
-  readonly ly: number;
-}
-
-/** The c of z² + c for the direct phase: the center's decimal strings (Mandelbrot) or the Julia parameter. */
-export function directConstant(
-  plane: DeepPlane,
-  center: readonly [string, string],
-  c?: readonly [number, number],
-): DirectConstant {
-  if (plane === 'dynamical') return { hx: c?.[0] ?? 0, lx: 0, hy: c?.[1] ?? 0, ly: 0 };
-  const [hx, lx] = decimalToDoubles(center[0]);
-  const [hy, ly] = decimalToDoubles(center[1]);
-  return { hx, lx, hy, ly };
-}
-
-/** 'strict': the double radii (dropped terms below the rounding); 'loose': the float32 radii (see above). */
-export type BlaRadius = 'strict' | 'loose';
-
-const U64 = 2 ** -53;
-const LOOSE_EPS = 2 ** -24;
-
-function plainOrbit(o: OrbitArrays): PlainOrbit {
-  const x = new Float64Array(o.length);
-  const y = new Float64Array(o.length);
-  for (let n = 0; n < o.length; n++) {
-    const s = 2 ** o.e[n]!;
-    x[n] = o.mx[n]! * s;
-    y[n] = o.my[n]! * s;
-  }
-  return { length: o.length, x, y };
-}
-
-export function rowsOrbits(orbit: ReferenceOrbit): { main: PlainOrbit; rebase: PlainOrbit } {
-  const main = plainOrbit(orbit.main);
-  return { main, rebase: orbit.rebase === orbit.main ? main : plainOrbit(orbit.rebase) };
-}
-
-/** A step whose A or B leaves the double range is never valid for such pixels: its R² is 0. */
-export function plainBla(t: BlaTable, radius: BlaRadius): PlainBla {
-  const logR = radius === 'loose' ? t.logR32 : t.logR64;
-  // the radius's ε in units of the rounding: what a skip may drop, as in `perturbPixel`
-  const eps = radius === 'loose' ? LOOSE_EPS / U64 : 1;
-  const n = t.ax.length;
-  const ax = new Float64Array(n);
-  const ay = new Float64Array(n);
-  const bx = new Float64Array(n);
-  const by = new Float64Array(n);
-  const r2 = new Float64Array(n);
-  const minZ2 = new Float64Array(n);
-  for (let k = 0; k < n; k++) {
-    const sa = 2 ** t.ae[k]!;
-    const sb = 2 ** t.be[k]!;
-    ax[k] = t.ax[k]! * sa;
-    ay[k] = t.ay[k]! * sa;
-    bx[k] = t.bx[k]! * sb;
-    by[k] = t.by[k]! * sb;
-    const ok = Number.isFinite(sa) && Number.isFinite(sb) && logR[k]! > -1000;
-    r2[k] = ok ? 2 ** (2 * logR[k]!) : 0;
-    minZ2[k] = t.minZ[k]! * t.minZ[k]!;
-  }
-  const weight = new Float64Array(t.levels);
-  for (let k = 0; k < t.levels; k++) {
-    const units = BLA_ROUNDINGS + eps * Math.sqrt(2 ** (BLA_MIN_LEVEL + k));
-    weight[k] = 2 * units * units;
-  }
-  return { levels: t.levels, count: t.count, offset: t.offset, ax, ay, bx, by, r2, minZ2, weight };
-}
-
 /** β² weights of a plain step and of a rebase (see `plainBla` for skips). */
 const STEP_WEIGHT = 2 * STEP_ROUNDINGS * STEP_ROUNDINGS;
 const REBASE_WEIGHT = 2 * REBASE_ROUNDINGS * REBASE_ROUNDINGS;
@@ -204,19 +53,6 @@ const REBASE_WEIGHT = 2 * REBASE_ROUNDINGS * REBASE_ROUNDINGS;
 const DIRECT_WEIGHT = 36;
 /** the direct phase starts where δ² > 2^-8·Z², where δ is within a few bits of z */
 const DIRECT_DEPARTURE = 2 ** -8;
-
-export interface RowsResult {
-  /** largest backward error (pixels) of the counts not flagged */
-  readonly backwardMax: number;
-  /** largest backward error of all the counts, flagged ones included (Infinity for a NaN) */
-  readonly worstBackward: number;
-  /** pixels flagged unreliable (class + 2) */
-  readonly flagged: number;
-  /** loop steps: iterations plus BLA skips */
-  readonly steps: number;
-  /** of those, direct steps (z² + c) */
-  readonly direct: number;
-}
 
 /** Rows `rowStart` ≤ j < `rowEnd` of the whole image (see `perturbRange`). */
 export function perturbRows(job: RowsJob, rowStart: number, rowEnd: number, out: Float32Array): RowsResult {

@@ -1,9 +1,9 @@
 import { describe, expect, it } from 'vitest';
-import { buildBla, trailingZeros } from '../../src/precision/bla.ts';
-import { BLA_MIN_LEVEL } from '../../src/precision/deepLimits.ts';
-import { maxOffsetLog2, pixelOffset } from '../../src/precision/deepView.ts';
-import { perturbPixel } from '../../src/precision/perturb.ts';
-import { caseOrbit, SEAHORSE } from '../referenceCases.ts';
+import { buildBla, trailingZeros } from '../../../src/precision/bla/linearBla.ts';
+import { BLA_MIN_LEVEL } from '../../../src/precision/pipeline/limits.ts';
+import { maxOffsetLog2, pixelOffset } from '../../../src/precision/pipeline/view.ts';
+import { perturbPixel } from '../../../src/precision/kernels/pixelMirror.ts';
+import { caseOrbit, SEAHORSE } from '../../referenceCases.ts';
 
 /** Seahorse 1e-30 at 64×36, 20,000 iterations: its orbit and BLA table, built once (the tests only read them). */
 function build() {

@@ -1,7 +1,7 @@
 import { afterEach, beforeEach, describe, expect, it, vi } from 'vitest';
-import type { OrbitRequest } from '../../src/precision/referenceOrbit.ts';
-import { referenceOrbit } from '../../src/precision/referenceOrbit.ts';
-import { FakeWorker as BaseWorker } from './fakeWorker.ts';
+import type { OrbitRequest } from '../../../src/precision/orbit/referenceOrbit.ts';
+import { referenceOrbit } from '../../../src/precision/orbit/referenceOrbit.ts';
+import { FakeWorker as BaseWorker } from '../../support/fakeWorker.ts';
 
 /** A Worker stand-in that answers orbit requests after a few milliseconds, and records terminations. */
 class FakeWorker extends BaseWorker {
@@ -29,7 +29,7 @@ describe('reference orbits shared between renders', () => {
   afterEach(() => vi.unstubAllGlobals());
 
   it('cancelling one of two renders that share an orbit leaves the other its orbit', async () => {
-    const { computeReferenceOrbit } = await import('../../src/precision/orbitClient.ts');
+    const { computeReferenceOrbit } = await import('../../../src/precision/orbit/orbitClient.ts');
     const first = new AbortController();
     const a = computeReferenceOrbit(request, first.signal);
     const b = computeReferenceOrbit(request);
@@ -41,7 +41,7 @@ describe('reference orbits shared between renders', () => {
   });
 
   it('the computation stops once every render waiting for it has cancelled', async () => {
-    const { computeReferenceOrbit } = await import('../../src/precision/orbitClient.ts');
+    const { computeReferenceOrbit } = await import('../../../src/precision/orbit/orbitClient.ts');
     const x = new AbortController();
     const y = new AbortController();
     const a = computeReferenceOrbit(request, x.signal);

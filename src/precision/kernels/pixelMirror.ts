@@ -1,13 +1,13 @@
-import type { DeepPlane } from '../plugins/types.ts';
-import { trailingZeros, type BlaPair } from './bla.ts';
+import type { DeepPlane } from '../../plugins/types.ts';
+import { trailingZeros, type BlaPair } from '../bla/linearBla.ts';
 import {
   BACKWARD_LIMIT,
   BLA_MIN_LEVEL,
   BLA_ROUNDINGS,
   REBASE_ROUNDINGS,
   STEP_ROUNDINGS,
-} from './deepLimits.ts';
-import { ZERO_EXP, type OrbitArrays, type ReferenceOrbit } from './referenceOrbit.ts';
+} from '../pipeline/limits.ts';
+import { ZERO_EXP, type OrbitArrays, type ReferenceOrbit } from '../orbit/referenceOrbit.ts';
 
 /**
  * Perturbation iteration of one pixel on the CPU: z_n = Z_m + δ_n with δ a complex number sharing one
@@ -19,7 +19,7 @@ import { ZERO_EXP, type OrbitArrays, type ReferenceOrbit } from './referenceOrbi
  *   float32 pass marks unreliable.
  *
  * Rebasing (Zhuoran): when |z| < |δ|, or the reference orbit ends, continue from the start of the rebase
- * orbit with δ = z. Bilinear approximation (`bla.ts`) skips runs of iterations where it is valid.
+ * orbit with δ = z. Bilinear approximation (`precision/bla/linearBla.ts`) skips runs of iterations where it is valid.
  *
  * Reliability by backward error: the computed orbit is, to first order, the exact orbit of a point c' near
  * the pixel's c, and its count is count(c'). A rounding error η committed at iteration k moves z_n as a shift

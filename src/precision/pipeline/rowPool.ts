@@ -1,12 +1,12 @@
-import type { RowsMessage, RowsReply } from '../workers/perturbRows.worker.ts';
+import type { RowsMessage, RowsReply } from '../../workers/perturbRows.worker.ts';
 import {
   ORBIT_PARTS,
-  perturbRange,
   type JobUpdate,
   type OrbitPart,
   type RowsJob,
   type RowsResult,
-} from './perturbRows.ts';
+} from '../kernels/rowsJob.ts';
+import { perturbRange } from '../kernels/doubleRows.ts';
 
 /**
  * Runs `perturbRange` over a job's pixels (the whole image, or the listed ones) in a pool of workers, one per
@@ -65,7 +65,7 @@ function poolSize(): number {
 function getPool(): Worker[] {
   pool ??= Array.from(
     { length: poolSize() },
-    () => new Worker(new URL('../workers/perturbRows.worker.ts', import.meta.url), { type: 'module' }),
+    () => new Worker(new URL('../../workers/perturbRows.worker.ts', import.meta.url), { type: 'module' }),
   );
   return pool;
 }

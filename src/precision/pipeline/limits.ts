@@ -1,5 +1,5 @@
 /**
- * Constants the CPU perturbation (`perturb.ts`, `bla.ts`) and the GPU program (`deepScene.ts` defines) must
+ * Constants the CPU perturbation (`precision/kernels/pixelMirror.ts`, `precision/bla/linearBla.ts`) and the GPU program (`precision/pipeline/plan.ts` defines) must
  * share. Light on purpose: the scene spec of every view imports it, so it holds numbers only.
  */
 

@@ -93,7 +93,7 @@ export const DF64_ITERATION_COST = 12;
 export const DF64_COST_PER_PERTURBATION = 0.57;
 
 /**
- * Smallest pixel size (log2) double deltas serve without an extended exponent (`perturbRows.ts`): deltas a
+ * Smallest pixel size (log2) double deltas serve without an extended exponent (`precision/kernels/doubleRows.ts`): deltas a
  * few thousand pixels wide and their squares stay far above the double range's floor (2^-1022).
  */
 export const PLAIN_F64_MIN_LOG2 = -960;

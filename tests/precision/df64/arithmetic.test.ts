@@ -12,9 +12,9 @@ import {
   twoSum,
   type Df64,
   type Df64Params,
-} from '../../src/precision/df64.ts';
-import { compareCounts } from '../../bench/accuracyCompare.ts';
-import { casePlane, referenceCase, type ReferenceCase } from '../referenceCases.ts';
+} from '../../../src/precision/df64/arithmetic.ts';
+import { compareCounts } from '../../../bench/accuracyCompare.ts';
+import { casePlane, referenceCase, type ReferenceCase } from '../../referenceCases.ts';
 
 const f = Math.fround;
 

@@ -27,7 +27,7 @@ const cancelled = (): DOMException => new DOMException('orbit cancelled', 'Abort
 
 function getWorker(): Worker {
   if (worker) return worker;
-  worker = new Worker(new URL('../workers/referenceOrbit.worker.ts', import.meta.url), { type: 'module' });
+  worker = new Worker(new URL('../../workers/referenceOrbit.worker.ts', import.meta.url), { type: 'module' });
   worker.onmessage = (event: MessageEvent<Reply>) => {
     const reply = event.data;
     const entry = pending.get(reply.id);

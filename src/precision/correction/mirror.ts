@@ -1,8 +1,8 @@
-import type { BlaPair } from './bla.ts';
-import type { DeepPlan } from './deepScene.ts';
-import { pixelGeometry, pixelOffset, type DeepView } from './deepView.ts';
-import { perturbPixel } from './perturb.ts';
-import type { ReferenceOrbit } from './referenceOrbit.ts';
+import type { BlaPair } from '../bla/linearBla.ts';
+import type { DeepPlan } from '../pipeline/plan.ts';
+import { pixelGeometry, pixelOffset, type DeepView } from '../pipeline/view.ts';
+import { perturbPixel } from '../kernels/pixelMirror.ts';
+import type { ReferenceOrbit } from '../orbit/referenceOrbit.ts';
 
 /** Main-thread work between yields: the page stays responsive while many pixels are corrected. */
 const SLICE_MS = 30;

@@ -1,13 +1,13 @@
-import { supportOf as support } from '../support/deepSupport.ts';
+import { supportOf as support } from '../../support/deepSupport.ts';
 import { describe, expect, it } from 'vitest';
-import { parseDocument, serializeDocument, parseDocumentJson } from '../../src/document/document.ts';
-import { assemble } from '../../src/shaders/assemble.ts';
-import { chunkLibraries } from '../../src/shaders/library.ts';
-import { keyframeScene, type SceneSpec } from '../../src/scene/sceneSpec.ts';
-import { choosePrecision, decimalLog10 } from '../../src/precision/choosePrecision.ts';
-import { glDeviceProfile, type DeviceProfile } from '../../src/scene/device.ts';
-import { SEAHORSE } from '../referenceCases.ts';
-import { nagaAvailable, sceneNagaErrors } from '../shaders/nagaGlsl.ts';
+import { parseDocument, serializeDocument, parseDocumentJson } from '../../../src/document/document.ts';
+import { assemble } from '../../../src/shaders/assemble.ts';
+import { chunkLibraries } from '../../../src/shaders/library.ts';
+import { keyframeScene, type SceneSpec } from '../../../src/scene/sceneSpec.ts';
+import { choosePrecision, decimalLog10 } from '../../../src/precision/choose.ts';
+import { glDeviceProfile, type DeviceProfile } from '../../../src/scene/device.ts';
+import { SEAHORSE } from '../../referenceCases.ts';
+import { nagaAvailable, sceneNagaErrors } from '../../shaders/nagaGlsl.ts';
 
 function scene(
   keyframe: Record<string, unknown>,

@@ -1,12 +1,12 @@
-import { drain, mergeSlices, runSliced } from './bla.ts';
-import { BLA_MIN_LEVEL, BLA_ROUNDINGS } from './deepLimits.ts';
-import type { PlainBla, PlainOrbit } from './perturbRows.ts';
+import { drain, mergeSlices, runSliced } from './linearBla.ts';
+import { BLA_MIN_LEVEL, BLA_ROUNDINGS } from '../pipeline/limits.ts';
+import type { PlainBla, PlainOrbit } from './plain.ts';
 
 /**
- * Bi-quadratic approximation of z² + c perturbation, for the CPU's double deltas (`perturbRows.ts`): l steps
+ * Bi-quadratic approximation of z² + c perturbation, for the CPU's double deltas (`precision/kernels/doubleRows.ts`): l steps
  * of δ ← 2Zδ + δ² + b·δc from reference index s collapse into
  *   δ ← A·δ + B·δc + C·δ² + E·δ·δc + F·δc²,
- * with a bound on what that drops. The linear BLA (`bla.ts`) is valid only while δ² is below ε·|2Zδ|, i.e.
+ * with a bound on what that drops. The linear BLA (`precision/bla/linearBla.ts`) is valid only while δ² is below ε·|2Zδ|, i.e.
  * |δ| < 2^-24·|Z|; past it, in the seahorse valley's slow crawl, pixels spent most of their single steps
  * (measured at 1e-12: 430 of 530 a pixel with 2^-24 < |δ|/|Z| < 2^-12). Keeping the quadratic terms moves
  * the limit to where the dropped cubic terms reach QUAD_EPS: |δ| ~ 2^-17·|Z| for a four-step skip.

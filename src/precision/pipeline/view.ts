@@ -1,6 +1,6 @@
-import { decimalToFloatExp } from './bigFixed.ts';
-import { offsetOf, type PixelOffset } from './perturb.ts';
-import { orbitBits } from './referenceOrbit.ts';
+import { decimalToFloatExp } from '../numbers/bigFixed.ts';
+import { offsetOf, type PixelOffset } from '../kernels/pixelMirror.ts';
+import { orbitBits } from '../orbit/referenceOrbit.ts';
 
 /**
  * A view at any depth: center and scale stay decimal strings; the pixel size is carried as mant · 2^exp so

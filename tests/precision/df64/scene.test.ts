@@ -1,11 +1,11 @@
-import { supportOf as support } from '../support/deepSupport.ts';
+import { supportOf as support } from '../../support/deepSupport.ts';
 import { describe, expect, it } from 'vitest';
-import { parseDocument } from '../../src/document/document.ts';
-import { choosePrecision, df64MarginLog10 } from '../../src/precision/choosePrecision.ts';
-import { assemble } from '../../src/shaders/assemble.ts';
-import { chunkLibraries } from '../../src/shaders/library.ts';
-import { keyframeScene, type SceneSpec } from '../../src/scene/sceneSpec.ts';
-import { nagaAvailable, sceneNagaErrors } from '../shaders/nagaGlsl.ts';
+import { parseDocument } from '../../../src/document/document.ts';
+import { choosePrecision, df64MarginLog10 } from '../../../src/precision/choose.ts';
+import { assemble } from '../../../src/shaders/assemble.ts';
+import { chunkLibraries } from '../../../src/shaders/library.ts';
+import { keyframeScene, type SceneSpec } from '../../../src/scene/sceneSpec.ts';
+import { nagaAvailable, sceneNagaErrors } from '../../shaders/nagaGlsl.ts';
 
 function scene(keyframe: Record<string, unknown>, width = 640, height = 360): SceneSpec {
   const parsed = parseDocument({ keyframes: [keyframe] });

@@ -1,0 +1,91 @@
+import type { DeepPlane } from '../../plugins/types.ts';
+import { decimalToDoubles } from '../numbers/bigFixed.ts';
+import type { PlainBla, PlainOrbit } from '../bla/plain.ts';
+import type { QuadBla } from '../bla/quadBla.ts';
+
+/**
+ * The double-delta job protocol: what a worker of the row pool is sent (`precision/pipeline/rowPool.ts`)
+ * and what it answers, as plain data.
+ */
+export interface RowsJob {
+  readonly parameterPlane: boolean;
+  readonly power: number;
+  readonly maxiter: number;
+  readonly bailout: number;
+  readonly width: number;
+  readonly height: number;
+  /** pixel size, a plain double (≥ 2^PLAIN_F64_MIN_LOG2, `precision/choose.ts`) */
+  readonly pixel: number;
+  readonly cos: number;
+  readonly sin: number;
+  readonly main: PlainOrbit;
+  readonly rebase: PlainOrbit;
+  readonly blaMain: PlainBla | null;
+  readonly blaRebase: PlainBla | null;
+  /** z² + c only: the quadratic tables (`precision/bla/quadBla.ts`), used in place of the linear ones where present */
+  readonly quadMain?: QuadBla | null;
+  readonly quadRebase?: QuadBla | null;
+  readonly keepTrap: boolean;
+  /** c of the direct phase (Mandelbrot: the view center; Julia: the parameter), see `directConstant` */
+  readonly constant: DirectConstant;
+  /** false: perturbation to the end, no direct phase (the per-pixel mirror's algorithm; the strict pass) */
+  readonly direct?: boolean;
+  /** pixel indices (j·W + i) to compute instead of the whole image: the correction of flagged pixels */
+  readonly only?: Int32Array;
+}
+
+/**
+ * The parts of a job that come with its reference orbit: large (about 80 MB at 10⁶ iterations) and often
+ * the same from one render to the next (a recoloring, a resize; the correction of flagged pixels keeps the
+ * orbits). A worker keeps the last ones it was sent, so these are sent again only when they change.
+ */
+export const ORBIT_PARTS = ['main', 'rebase', 'blaMain', 'blaRebase', 'quadMain', 'quadRebase'] as const;
+export type OrbitPart = (typeof ORBIT_PARTS)[number];
+
+/** A job as a worker is sent it: the parts listed in `kept` are those of its previous job, left out. */
+export interface JobUpdate {
+  readonly job: Omit<RowsJob, OrbitPart> & Partial<Pick<RowsJob, OrbitPart>>;
+  readonly kept: readonly OrbitPart[];
+}
+
+/** The job an update stands for, given the one the worker held before. */
+export function applyJobUpdate(update: JobUpdate, previous: RowsJob | undefined): RowsJob {
+  if (update.kept.length > 0 && !previous) {
+    throw new Error(`the job keeps ${update.kept.join(', ')} of a job this worker never had`);
+  }
+  const kept = Object.fromEntries(update.kept.map((part) => [part, previous![part]]));
+  return { ...update.job, ...kept } as RowsJob;
+}
+
+/** A constant as hi + lo doubles: x = hx + lx, y = hy + ly to ~2^-106. */
+export interface DirectConstant {
+  readonly hx: number;
+  readonly lx: number;
+  readonly hy: number;
+  readonly ly: number;
+}
+
+/** The c of z² + c for the direct phase: the center's decimal strings (Mandelbrot) or the Julia parameter. */
+export function directConstant(
+  plane: DeepPlane,
+  center: readonly [string, string],
+  c?: readonly [number, number],
+): DirectConstant {
+  if (plane === 'dynamical') return { hx: c?.[0] ?? 0, lx: 0, hy: c?.[1] ?? 0, ly: 0 };
+  const [hx, lx] = decimalToDoubles(center[0]);
+  const [hy, ly] = decimalToDoubles(center[1]);
+  return { hx, lx, hy, ly };
+}
+
+export interface RowsResult {
+  /** largest backward error (pixels) of the counts not flagged */
+  readonly backwardMax: number;
+  /** largest backward error of all the counts, flagged ones included (Infinity for a NaN) */
+  readonly worstBackward: number;
+  /** pixels flagged unreliable (class + 2) */
+  readonly flagged: number;
+  /** loop steps: iterations plus BLA skips */
+  readonly steps: number;
+  /** of those, direct steps (z² + c) */
+  readonly direct: number;
+}

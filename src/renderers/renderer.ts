@@ -1,0 +1,88 @@
+import type { DeviceProfile } from '../scene/device.ts';
+import type { SceneSpec } from '../scene/sceneSpec.ts';
+import type { TileRect } from './tiles.ts';
+
+/**
+ * The one seam between what to draw and how: every caller (the view, thumbnails, PNG/raw export, video
+ * frames, the command line's page) holds a `Renderer` from the dispatcher (`dispatch.ts`), never a concrete
+ * backend. A backend draws scene specs; it reads nothing of the document.
+ */
+export type BackendId = 'webgl2' | 'canvas2d';
+
+export interface RenderOptions {
+  readonly signal?: AbortSignal;
+  readonly onProgress?: (done: number, total: number) => void;
+  /** pixel-iterations per draw (see `planTiles`) */
+  readonly tileBudget?: number;
+}
+
+export interface PixelOptions extends RenderOptions {
+  /**
+   * Takes each tile as it lands (GL orientation: `tile.y` from the bottom; rows of `rgba` from the top), so
+   * a large export never holds the whole image; the result's `pixels` is undefined then.
+   */
+  readonly onTile?: (tile: TileRect, rgba: Uint8Array) => void;
+}
+
+/** The measured error and cost of a perturbation frame (present on its render result). */
+export interface DeepStats {
+  readonly precision: 'perturbation' | 'perturbation-f64';
+  /** pixels the GPU marked unreliable and the CPU recomputed with double deltas */
+  readonly corrected: number;
+  readonly correctedRate: number;
+  /** the largest backward error of the frame's counts, in pixels (after correction) */
+  readonly backwardMax: number;
+  /** BLA levels of the main orbit (0: none valid at this view) */
+  readonly blaLevels: number;
+  readonly blaMs: number;
+  readonly referenceMs: number;
+  readonly referenceLength: number;
+  readonly correctMs: number;
+}
+
+export interface RenderStats {
+  /** wall time of the render */
+  readonly ms: number;
+  /** time spent compiling and linking programs for this render */
+  readonly compileMs: number;
+  /** draws the image was split into */
+  readonly tiles: number;
+  readonly deep?: DeepStats;
+}
+
+export interface AccumulateOptions extends RenderOptions {
+  readonly samples: number;
+  /** after each sample is shown: samples done so far */
+  readonly onSample?: (done: number) => void;
+}
+
+export class RenderAborted extends Error {
+  override name = 'AbortError';
+  constructor() {
+    super('render cancelled');
+  }
+}
+
+export interface Renderer {
+  readonly backend: BackendId;
+  /** what scene specs need to know of the device (where deep deltas run best) */
+  readonly device: DeviceProfile;
+  /** the GPU context is gone until the browser restores it */
+  readonly contextLost: boolean;
+  /** Called after a lost context comes back (the caller redraws then). */
+  onContextRestored(listener: () => void): () => void;
+  /** Draws the scene on the backend's canvas, resized to the scene's size. */
+  renderToCanvas(spec: SceneSpec, opts?: RenderOptions): Promise<RenderStats>;
+  /**
+   * Averages `samples` jittered renders on the canvas, the running mean shown after each (the ray march's
+   * anti-aliasing); resolves with the samples drawn.
+   */
+  accumulate(spec: SceneSpec, opts: AccumulateOptions): Promise<number>;
+  /** RGBA8 rows from the top, off screen at the scene's size. */
+  renderPixels(spec: SceneSpec, opts?: PixelOptions): Promise<{ pixels: Uint8Array | undefined; stats: RenderStats }>;
+  /** Raw channels `[count, class, nu, trap]` as float32 rows from the top. */
+  renderRaw(spec: SceneSpec, opts?: RenderOptions): Promise<{ pixels: Float32Array; stats: RenderStats }>;
+  /** Vector output, for backends that draw primitives. */
+  renderSvg?(spec: SceneSpec): string;
+  dispose(): void;
+}
