@@ -1,6 +1,11 @@
-import { decimalToFloatExp } from '../src/precision/bigFixed.ts';
-import { offsetOf, perturbPixel, type PixelOffset, type PixelResult } from '../src/precision/perturb.ts';
-import { referenceOrbit, type ReferenceOrbit } from '../src/precision/referenceOrbit.ts';
+import { decimalToFloatExp } from '../src/precision/numbers/bigFixed.ts';
+import {
+  offsetOf,
+  perturbPixel,
+  type PixelOffset,
+  type PixelResult,
+} from '../src/precision/kernels/pixelMirror.ts';
+import { referenceOrbit, type ReferenceOrbit } from '../src/precision/orbit/referenceOrbit.ts';
 import { pointReference } from '../tests/support/referenceCases.ts';
 
 /**
@@ -10,7 +15,7 @@ import { pointReference } from '../tests/support/referenceCases.ts';
  */
 export function exactChecks(): string[] {
   const lines: string[] = [];
-  const mandel = (maxiter: number) => ({ fractal: 'mandelbrot' as const, power: 2, maxiter, bailout: 2 });
+  const mandel = (maxiter: number) => ({ plane: 'parameter' as const, power: 2, maxiter, bailout: 2 });
   const im = (text: string): PixelOffset => {
     const d = decimalToFloatExp(text);
     return offsetOf(0, d.mant, d.exp);
@@ -22,7 +27,7 @@ export function exactChecks(): string[] {
   const doubleCount = pointReference({ fractal: 'mandelbrot', maxiter: 3_200_000, bailout: 2 });
   // exact reference orbits of Mandelbrot (bailout 2) at decimal centers
   const orbitAt = (center: readonly [string, string], maxiter: number, bits: number) =>
-    referenceOrbit({ fractal: 'mandelbrot', power: 2, center, maxiter, bailout: 2, bits });
+    referenceOrbit({ plane: 'parameter', power: 2, center, maxiter, bailout: 2, bits });
   // a count the backward error flags is one the renderer would recompute: say so next to it
   const shown = (r: PixelResult): string => `${r.count}${r.unreliable ? ' (flagged)' : ''}`;
   lines.push(

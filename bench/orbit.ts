@@ -11,8 +11,8 @@ import { gzipSync } from 'node:zlib';
 import { resolve } from 'node:path';
 import type { GMPFunctions } from 'gmp-wasm';
 import type { InlineConfig } from 'vite';
-import { pixelGeometry } from '../src/precision/deepView.ts';
-import type { OrbitRequest } from '../src/precision/referenceOrbit.ts';
+import { pixelGeometry } from '../src/precision/pipeline/view.ts';
+import type { OrbitRequest } from '../src/precision/orbit/referenceOrbit.ts';
 import { referenceCase } from '../tests/support/referenceCases.ts';
 import { withDevPage } from './devPage.ts';
 import { loadGmpTimed } from './orbitGmp.ts';
@@ -55,7 +55,7 @@ function points(): Point[] {
       const { bits } = pixelGeometry({ center: c.center, scale: view, rotation: 0, width: 640, height: 360 });
       for (const maxiter of ITERATIONS) {
         const request: OrbitRequest = {
-          fractal: 'mandelbrot',
+          plane: 'parameter',
           power: 2,
           center: c.center,
           maxiter,
@@ -98,7 +98,7 @@ function fastest(results: readonly Timing[], count: number): Timing[] {
 /** A few short orbits per engine first, so no timing includes the JIT compiling the loops. */
 function warmupTasks(): OrbitTask[] {
   const request: OrbitRequest = {
-    fractal: 'mandelbrot',
+    plane: 'parameter',
     power: 2,
     center: referenceCase(CENTERS[0].caseId).center,
     maxiter: 3000,
@@ -376,9 +376,9 @@ async function main() {
     `${SWITCH_SPEEDUP}× in the browser: ${meets ? 'this run meets it, so the choice below should be revisited' : 'missed'}.`,
     `gmp-wasm would also cost a ${size.gzip} KB (gzipped) download and ${fmt(browser.load.initMs)} ms of wasm`,
     'instantiation per worker start. The app therefore keeps native BigInt fixed point',
-    '(`src/precision/referenceOrbit.ts`): no wasm, no extra chunk, about the same speed. The gmp-wasm engines',
+    '(`precision/orbit/referenceOrbit.ts`): no wasm, no extra chunk, about the same speed. The gmp-wasm engines',
     'stay in the benchmark (`bench/orbitGmp.ts`, tested to give the same orbit in',
-    '`tests/bench/orbitGmp.test.ts`) so the comparison can be rerun as engines change.',
+    '`bench/orbitGmp.test.ts`) so the comparison can be rerun as engines change.',
   );
   lines.push('');
   writeFileSync(resolve(import.meta.dirname, 'orbit.md'), lines.join('\n'));

@@ -1,9 +1,4 @@
-import {
-  describeBackward,
-  describeCorrected,
-  onDeepFrame,
-  type DeepFrameStats,
-} from '../precision/deepFrame.ts';
+import { describeBackward, describeCorrected, onDeepFrame, type DeepFrameStats } from './deepStats.ts';
 import { el } from './dom.ts';
 import type { RenderStatus, RenderView } from './renderView.ts';
 

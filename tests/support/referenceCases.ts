@@ -1,8 +1,9 @@
 import { readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
-import { pixelGeometry, type DeepView } from '../../src/precision/deepView.ts';
-import type { PerturbParams } from '../../src/precision/perturb.ts';
-import { referenceOrbit } from '../../src/precision/referenceOrbit.ts';
+import type { DeepPlane } from '../../src/plugins/types.ts';
+import { pixelGeometry, type DeepView } from '../../src/precision/pipeline/view.ts';
+import type { PerturbParams } from '../../src/precision/kernels/pixelMirror.ts';
+import { referenceOrbit } from '../../src/precision/orbit/referenceOrbit.ts';
 import { pixelToPoint } from '../../src/scene/pixelContract.ts';
 import { fractalReference } from './fractalReference.ts';
 
@@ -77,6 +78,11 @@ export function seahorseTarget(width: number, height: number): CaseView {
   };
 }
 
+/** The plane the deep pipeline iterates a case's fractal on. */
+export function casePlane(c: Pick<CaseView, 'fractal'>): DeepPlane {
+  return c.fractal === 'julia' ? 'dynamical' : 'parameter';
+}
+
 /**
  * What perturbation needs for a view: its geometry, the reference orbit (`extraBits` finer, of z^`power` + c)
  * and parameters.
@@ -90,8 +96,9 @@ export function caseOrbit(c: CaseView, extraBits = 0, power = 2) {
     height: c.height,
   };
   const geometry = pixelGeometry(view);
+  const plane = casePlane(c);
   const orbit = referenceOrbit({
-    fractal: c.fractal,
+    plane,
     power,
     center: c.center,
     ...(c.c ? { c: [Number(c.c[0]), Number(c.c[1])] as const } : {}),
@@ -99,7 +106,7 @@ export function caseOrbit(c: CaseView, extraBits = 0, power = 2) {
     bailout: c.bailout,
     bits: geometry.bits + extraBits,
   });
-  const params: PerturbParams = { fractal: c.fractal, power, maxiter: c.maxiter, bailout: c.bailout };
+  const params: PerturbParams = { plane, power, maxiter: c.maxiter, bailout: c.bailout };
   return { view, geometry, orbit, params };
 }
 

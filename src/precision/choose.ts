@@ -1,0 +1,175 @@
+import { decimalLog10 } from '../core/decimal.ts';
+import type { DeepSupport } from '../plugins/types.ts';
+import type { DeviceProfile } from '../scene/device.ts';
+
+/**
+ * Which precision a complex-plot view gets. Light on purpose: the scene spec imports it for every view, so it
+ * holds only decisions on plain numbers and strings; the arbitrary-precision code loads with the deep renderer.
+ *
+ * - `f32`: the fractal's own float32 program. Adequate while a pixel spans many float32 steps.
+ * - `perturbation`: a reference orbit at arbitrary precision (Web Worker) plus float32 deltas with an
+ *   extended exponent on the GPU; unreliable pixels are recomputed with double deltas on the CPU.
+ * - `perturbation-f64`: the same orbit with double deltas, iterated on the CPU in one worker per core. The
+ *   accurate mode, for pixels ≥ 2^-960 (about 1e-289); and `auto`'s deep mode where WebGL2 is a software
+ *   rasterizer: measured on this machine (2 cores, Chromium's SwiftShader), a perturbation loop step costs
+ *   90–120 ns on the software "GPU" (both cores) and 10–17 ns in one JavaScript worker with double deltas,
+ *   so two workers are 10–20× faster, and exact where float32 deltas are not. On a hardware GPU the float32
+ *   passes are far faster than any CPU and stay `auto`'s choice.
+ * - `df64`: float-float arithmetic (about 48 bits) on the GPU, no worker; Mandelbrot, multibrot and Julia
+ *   with integer powers, down to pixels of about 2^-42 relative to the center.
+ */
+export type ResolvedPrecision = 'f32' | 'perturbation' | 'perturbation-f64' | 'df64';
+
+/** float32 carries 24 significant bits. */
+const F32_EPSILON = 2 ** -23;
+
+/**
+ * Pixel spacing in float32 steps at the view's largest coordinate below which `auto` leaves float32: at 16
+ * the rounding of a point is 1/16 pixel, and escape counts amplify it little for the views float32 can show.
+ * Measured (1920×1080 around −0.745 + 0.1i, 5000 iterations, float32 mirror against doubles): margin 2 gives
+ * 73–82 % exact counts, margin 16 gives 73–93 %; below 16 float32 is outside the 95 % budget, so it stays.
+ */
+export const AUTO_F32_MARGIN = 16;
+
+/**
+ * How many float32 steps a pixel spans at this view, in log10 (so 1e-1000 views stay finite). Steps are
+ * measured at the larger of the center and 1: every escaping orbit passes magnitudes near 1, where float32
+ * resolves only 1.2e-7, even when the view sits at 0.
+ */
+export function float32MarginLog10(center: readonly [string, string], scale: string, height: number): number {
+  const pixelLog = pixelLog2(scale, height) / Math.log2(10);
+  const magLog = Math.max(decimalLog10(absText(center[0])), decimalLog10(absText(center[1])), 0);
+  return pixelLog - magLog - Math.log10(F32_EPSILON);
+}
+
+/**
+ * df64 carries 2 × 24 significant bits; its add and multiply round at about 2^-47 relative, and a couple of
+ * bits more go in a chain of them, so a df64 step counts as 2^-46 (the float32 rule, with this epsilon).
+ */
+const DF64_EPSILON = 2 ** -46;
+
+/** How many df64 steps a pixel spans at this view, in log10 (the float32 margin with df64's epsilon). */
+export function df64MarginLog10(center: readonly [string, string], scale: string, height: number): number {
+  return df64FromFloat32(float32MarginLog10(center, scale, height));
+}
+
+function df64FromFloat32(marginLog10: number): number {
+  return marginLog10 + Math.log10(F32_EPSILON) - Math.log10(DF64_EPSILON);
+}
+
+/**
+ * A df64 iteration in float32 iterations: float-float multiplies are ~20 float operations (Dekker splits,
+ * no fma). Sizes df64 tiles so a draw stays inside the watchdog budget.
+ */
+export const DF64_ITERATION_COST = 12;
+
+/**
+ * df64's cost per pixel-iteration over perturbation's, for `auto`'s choice between them where float32 is
+ * inadequate and df64 still resolves the view. Both spend their time in the per-pixel loop (perturbation's
+ * reference orbit is one pixel's worth of BigInt work, and its CPU correction touches few pixels), so the
+ * costs compare per pixel-iteration and the choice does not depend on the depth, only on this ratio.
+ *
+ * Measured on this machine (Chromium, WebGL2 in SwiftShader, 2 shared cores, load 5–10): pub-seahorse-1e-5,
+ * 640×360, 3000 iterations, raw through `render.html` (stats.renderMs, warm program), before bilinear
+ * approximation: perturbation 5.0–9.2 s; df64 2.2–2.8 s, and 2.9–3.8 s with its interior check and
+ * periodicity off (the same iterations as perturbation): ratio 0.38–0.57. The larger is taken. Re-measured
+ * with BLA and the backward-error tracking (`bench/accuracy.md`, quiet machine): df64 1.09 s, perturbation
+ * 8.8 s (BLA finds nothing valid at 1e-5: the deltas are too large), ratio 0.12. At a ratio ≥ 1 `auto`
+ * would never pick df64.
+ */
+export const DF64_COST_PER_PERTURBATION = 0.57;
+
+/**
+ * Smallest pixel size (log2) double deltas serve without an extended exponent (`precision/kernels/doubleRows.ts`): deltas a
+ * few thousand pixels wide and their squares stay far above the double range's floor (2^-1022).
+ */
+export const PLAIN_F64_MIN_LOG2 = -960;
+
+/** log2 of the pixel size, from decimal strings (finite at any depth). */
+export function pixelLog2(scale: string, height: number): number {
+  return (decimalLog10(scale) - Math.log10(height)) * Math.log2(10);
+}
+
+function absText(text: string): string {
+  return text.trim().replace(/^[+-]/, '');
+}
+
+export interface PrecisionChoice {
+  readonly precision: ResolvedPrecision;
+  readonly notices: readonly string[];
+  /** log10 of the float32 margin (pixel spacing in float32 steps) */
+  readonly marginLog10: number;
+}
+
+/** What the choice depends on besides the view: the measured df64 cost and the device (hardware GPU by default). */
+export interface ChoiceContext {
+  readonly df64CostPerPerturbation?: number;
+  readonly device?: Pick<DeviceProfile, 'softwareGl'>;
+}
+
+export function choosePrecision(
+  requested: string,
+  /** the fractal's deep-zoom support, or why it has none */
+  capability: Pick<DeepSupport, 'df64'> | string,
+  center: readonly [string, string],
+  scale: string,
+  height: number,
+  {
+    df64CostPerPerturbation = DF64_COST_PER_PERTURBATION,
+    device = { softwareGl: false },
+  }: ChoiceContext = {},
+): PrecisionChoice {
+  const marginLog10 = float32MarginLog10(center, scale, height);
+  const f32Adequate = marginLog10 >= Math.log10(AUTO_F32_MARGIN);
+  const df64Log10 = df64FromFloat32(marginLog10);
+  const df64Adequate = df64Log10 >= Math.log10(AUTO_F32_MARGIN);
+  const notices: string[] = [];
+  const inadequate = (): string =>
+    `float32 is inadequate here: a pixel spans ${formatPow10(marginLog10)} float32 steps ` +
+    `(needs ≥ ${AUTO_F32_MARGIN}), so counts are wrong`;
+  if (requested === 'f32') {
+    if (!f32Adequate) notices.push(inadequate());
+    return { precision: 'f32', notices, marginLog10 };
+  }
+  if (requested === 'df64') {
+    if (typeof capability === 'string' || !capability.df64) {
+      const unsupported = `df64 does not support this fractal${typeof capability === 'string' ? ` (${capability})` : ''}`;
+      notices.push(f32Adequate ? `${unsupported}; using float32` : `${inadequate()}; ${unsupported}`);
+      return { precision: 'f32', notices, marginLog10 };
+    }
+    if (!df64Adequate)
+      notices.push(
+        `df64 is inadequate here: a pixel spans ${formatPow10(df64Log10)} df64 steps ` +
+          `(needs ≥ ${AUTO_F32_MARGIN}), so counts are wrong; perturbation reaches deeper`,
+      );
+    return { precision: 'df64', notices, marginLog10 };
+  }
+  const forced = requested === 'perturbation' || requested === 'perturbation-f64';
+  if (forced || !f32Adequate) {
+    if (typeof capability === 'string') {
+      if (!f32Adequate) notices.push(`${inadequate()}; ${capability}`);
+      else notices.push(`${capability}; using float32`);
+      return { precision: 'f32', notices, marginLog10 };
+    }
+    const plainDoubles = pixelLog2(scale, height) >= PLAIN_F64_MIN_LOG2;
+    // auto on a software GL: double deltas on the CPU beat df64 too (pub-seahorse-1e-5: 0.43 s against 1.1 s)
+    const cpuFirst = plainDoubles && device.softwareGl;
+    // auto: df64 where it resolves the view and costs less than perturbation would
+    if (!forced && !cpuFirst && capability.df64 && df64Adequate && df64CostPerPerturbation < 1)
+      return { precision: 'df64', notices, marginLog10 };
+    if (requested === 'perturbation-f64' && !plainDoubles) {
+      notices.push(
+        'double deltas reach pixels of about 1e-289; this deeper view uses float32 deltas with an ' +
+          'extended exponent (perturbation)',
+      );
+      return { precision: 'perturbation', notices, marginLog10 };
+    }
+    const cpu = requested === 'perturbation-f64' || (!forced && cpuFirst);
+    return { precision: cpu ? 'perturbation-f64' : 'perturbation', notices, marginLog10 };
+  }
+  return { precision: 'f32', notices, marginLog10 };
+}
+
+function formatPow10(log10: number): string {
+  return Math.abs(log10) < 4 ? (10 ** log10).toPrecision(2) : `1e${Math.round(log10)}`;
+}

@@ -1,0 +1,497 @@
+import { trailingZeros } from '../bla/linearBla.ts';
+import { BACKWARD_LIMIT, BLA_MIN_LEVEL, REBASE_ROUNDINGS, STEP_ROUNDINGS } from '../pipeline/limits.ts';
+import { binomials } from './pixelMirror.ts';
+import type { RowsJob, RowsResult } from './rowsJob.ts';
+import { U64, type PlainBla } from '../bla/plain.ts';
+import type { QuadBla } from '../bla/quadBla.ts';
+
+/**
+ * Perturbation with double deltas over an image's pixels, as tight as JavaScript allows: the `perturbation-f64`
+ * mode for views whose pixels stay inside the double range, run in workers (`precision/pipeline/rowPool.ts`).
+ *
+ * The algorithm is `perturbPixel`'s (rebasing, aligned BLA steps, backward error) with plain doubles in place
+ * of mantissa-exponent pairs; scaling by powers of two is exact, so with the same BLA table and no direct phase
+ * (below) both round alike and give the same counts (a test holds them to it). What it saves is the per-operation bookkeeping of the
+ * mirror: ~10 ns a loop step here against ~300 ns.
+ *
+ * BLA radius: the table's float32 radii R = 2^-24·|Z| (`BlaRadius` 'loose'), not the double ones (2^-53·|Z|),
+ * under which a skip is valid only while δ < 1e-16 and which at 1e-12 skip nothing (measured: 2116 loop
+ * steps a pixel for 2114 iterations). A skip then drops terms up to 2^-24 of its linear terms, and the
+ * backward error counts them: a skip of l iterations drops, at each constituent step k, at most ε·|2Z_k δ_k|,
+ * which the rest of the skip multiplies to ε·|A·δ| (A_{k+1→end} · 2Z_k · A_{s→k} = A), so the whole skip
+ * errs by ε·√l·|A·δ + B·δc| with the constituent errors added in quadrature like roundings. A pixel whose β
+ * passes `BACKWARD_LIMIT` is flagged (class + 2) and the correction pass recomputes it with the strict table.
+ * (Measured on the 1e-12 and 1e-30 targets: 2^-22 saves 13–17 % of the steps but quadruples the backward
+ * error, to 1.3e-2 px at 1e-30; 2^-20 flags most pixels there.)
+ *
+ * Quadratic skips (z² + c, `precision/bla/quadBla.ts`): where the job has a quadratic table for the orbit, lookups read it
+ * instead of the linear one. Its skips keep δ², δ·δc and δc², reach |δ| ~ 2^-17·|Z| over four steps, and add
+ * their bounded truncation (a cubic in |δ|) to β with the model's roundings. D goes through the model's
+ * derivative (A + 2Cδ + E·δc)·D + B + E·δ + 2F·δc. (Measured on the 1e-12 target in one Chromium worker:
+ * 803 loop steps a pixel against 1277 with the linear table, 1.8 s against 2.9 s, and the same largest
+ * backward error, 9.5e-4 px.)
+ *
+ * Direct phase (z² + c): once δ is as large as z within a few bits (|δ| > |Z|/16), a delta buys no accuracy,
+ * since its roundings are those of z itself, and the loop iterates z ← z² + c directly, with c = hi + (lo + δc)
+ * so the pixel's c is exact to ~2^-106. A step then has no orbit loads and no rebase test (measured on the
+ * 1e-12 target in one Chromium worker: 620 of 1277 loop steps a pixel direct, 2.6 s against 3.3–4.2 s, the
+ * same largest backward error, 9.5e-4 px; entering at |Z|/128 tripled it at 1e-30, and at |Z|/1024 flagged
+ * pixels there).
+ * It stays accounted: β adds each direct step's roundings, ≤ 6u(|z|² + |z'|) a component, over the pixel's
+ * own derivative. Where the derivative is small, z's absolute roundings would weigh more than a delta's
+ * relative ones: a direct step may add at most a quarter of the β² budget over maxiter, and one that would
+ * add more (right after z passes near 0, or all along a parabolic crawl) is not taken; the loop rebases to
+ * the orbit's start instead, where a delta relative to a small z is exact again.
+ *
+ * Norms are Euclidean and squared (no square roots or max-norms in the loop): β² += 2k²(|a|² + |b|²)/|D|²
+ * bounds (k(|a| + |b|)/|D|)².
+ */
+/** β² weights of a plain step and of a rebase (see `plainBla` for skips). */
+const STEP_WEIGHT = 2 * STEP_ROUNDINGS * STEP_ROUNDINGS;
+const REBASE_WEIGHT = 2 * REBASE_ROUNDINGS * REBASE_ROUNDINGS;
+/** a direct step's β² weight on |z|⁴ + |z'|²: (3u|z|² + 2u|z'|)² a component, doubled */
+const DIRECT_WEIGHT = 36;
+/** the direct phase starts where δ² > 2^-8·Z², where δ is within a few bits of z */
+const DIRECT_DEPARTURE = 2 ** -8;
+
+/** Rows `rowStart` ≤ j < `rowEnd` of the whole image (see `perturbRange`). */
+export function perturbRows(job: RowsJob, rowStart: number, rowEnd: number, out: Float32Array): RowsResult {
+  return perturbRange(job, rowStart * job.width, rowEnd * job.width, out);
+}
+
+/**
+ * Pixels `start` ≤ q < `end` of the job, [count, class, nu, trap] each from `out`'s first element: pixel q
+ * of the image (rows from the top), or pixel `only[q]` when the job lists pixels. Class 0 escaped, 1
+ * bounded, + 2 when the backward error flags the count.
+ */
+export function perturbRange(job: RowsJob, start: number, end: number, out: Float32Array): RowsResult {
+  const totals = new Totals(job, out, start);
+  if (Math.round(job.power) === 2) quadratic(job, start, end, totals);
+  else higherPower(job, start, end, totals);
+  return totals.result();
+}
+
+/** A pixel's offset δc from the view center (the pixel contract, rotation included). */
+function plainOffset(job: RowsJob, q: number): [number, number] {
+  const { width, height, pixel, cos, sin } = job;
+  const index = job.only === undefined ? q : job.only[q]!;
+  const j = Math.floor(index / width);
+  const i = index - j * width;
+  const v = (height / 2 - j - 0.5) * pixel;
+  const u = (i + 0.5 - width / 2) * pixel;
+  return [u * cos - v * sin, u * sin + v * cos];
+}
+
+/** Writes each pixel's channels and sums the range's statistics. */
+class Totals {
+  backwardMax = 0;
+  worstBackward = 0;
+  flagged = 0;
+  steps = 0;
+  direct = 0;
+  private readonly unit: number;
+  readonly limit2: number;
+  private readonly logBailout: number;
+  private readonly logP: number;
+
+  constructor(
+    private readonly job: RowsJob,
+    private readonly out: Float32Array,
+    private readonly start: number,
+  ) {
+    this.unit = U64 / job.pixel;
+    this.limit2 = (BACKWARD_LIMIT / this.unit) ** 2;
+    this.logBailout = Math.log(job.bailout);
+    this.logP = Math.log(Math.round(job.power));
+  }
+
+  pixel(q: number, count: number, r2: number, trap2: number, beta2: number, steps: number, direct: number) {
+    this.steps += steps;
+    this.direct += direct;
+    // NaN (a vanishing derivative) counts as unreliable too
+    const reliable = beta2 < this.limit2;
+    const backward = beta2 >= 0 ? Math.sqrt(beta2) * this.unit : Infinity;
+    if (reliable) this.backwardMax = Math.max(this.backwardMax, backward);
+    else this.flagged++;
+    this.worstBackward = Math.max(this.worstBackward, backward);
+    const o = (q - this.start) * 4;
+    const out = this.out;
+    out[o] = count;
+    out[o + 1] = (count < 0 ? 1 : 0) + (reliable ? 0 : 2);
+    out[o + 2] = count < 0 ? -1 : count - Math.log((0.5 * Math.log(r2)) / this.logBailout) / this.logP;
+    out[o + 3] = this.job.keepTrap ? Math.sqrt(trap2) : 0;
+  }
+
+  result(): RowsResult {
+    const { backwardMax, worstBackward, flagged, steps, direct } = this;
+    return { backwardMax, worstBackward, flagged, steps, direct };
+  }
+}
+
+/**
+ * The level of the longest valid skip from reference index s + 1 (−1: none). Levels grow while s stays
+ * aligned, the step stays inside the table and the cap, and |δ|² < R².
+ */
+function longestSkip(
+  levels: number,
+  count: Int32Array,
+  offset: Int32Array,
+  r2: Float64Array,
+  s: number,
+  it: number,
+  maxiter: number,
+  d2: number,
+): number {
+  let level = -1;
+  const top = Math.min(levels, trailingZeros(s) - BLA_MIN_LEVEL + 1);
+  for (let k = 0; k < top; k++) {
+    const j = s >> (BLA_MIN_LEVEL + k);
+    if (j >= count[k]! || it + (1 << (BLA_MIN_LEVEL + k)) > maxiter) break;
+    if (!(d2 < r2[offset[k]! + j]!)) break;
+    level = k;
+  }
+  return level;
+}
+
+const EMPTY = new Float64Array(0);
+const NO_LEVELS = new Int32Array(0);
+
+/** What a skip lookup reads for one orbit: its quadratic table where there is one, else its linear one. */
+function lookup(quadTable: QuadBla | null | undefined, linear: PlainBla | null) {
+  const quad = quadTable ?? null;
+  const bla = quad ? null : linear;
+  const active = quad ?? bla;
+  return {
+    quad,
+    bla,
+    levels: active?.levels ?? 0,
+    count: active?.count ?? NO_LEVELS,
+    offset: active?.offset ?? NO_LEVELS,
+    r2: active?.r2 ?? EMPTY,
+  };
+}
+
+/**
+ * z² + c (Mandelbrot, Julia): skips at the lookup points (reference index ≡ 1 mod 4), single steps between
+ * them, and the direct phase. Its own loop, apart from the general power's: V8 keeps this one's state in
+ * registers (measured: 20 % faster than one loop for every power).
+ */
+function quadratic(job: RowsJob, start: number, end: number, totals: Totals): void {
+  const { maxiter } = job;
+  const paramPlane = job.parameterPlane;
+  const b2 = job.bailout * job.bailout;
+  // the β² a direct step may add: a quarter of the budget over maxiter steps (negative: no direct phase)
+  const perStep = job.direct === false ? -1 : totals.limit2 / (4 * maxiter);
+  // c = hi + lo of the direct phase (`directConstant`)
+  const { hx: chx, hy: chy, lx: clx, ly: cly } = job.constant;
+  const one = paramPlane ? 1 : 0;
+  const rebaseOrbit = job.rebase;
+  for (let q = start; q < end; q++) {
+    const [dcx, dcy] = plainOffset(job, q);
+    // the direct phase's c less its high part: lo + δc (Mandelbrot), lo (Julia)
+    const cx0 = paramPlane ? clx + dcx : clx;
+    const cy0 = paramPlane ? cly + dcy : cly;
+    // the constant of a step's δ: δc (Mandelbrot), none (Julia)
+    const ax0 = paramPlane ? dcx : 0;
+    const ay0 = paramPlane ? dcy : 0;
+    let zx = job.main.x;
+    let zy = job.main.y;
+    let last = job.main.length - 1;
+    // the lookup's arrays in locals, swapped at a rebase: reading them through `bla.` made the 1e-30
+    // target 2.6× slower (V8 reloads fields of an object a loop reassigns)
+    let { quad, bla, levels, count: bCount, offset: bOffset, r2: bR2 } = lookup(job.quadMain, job.blaMain);
+    // δc², for the F·δc² term of a quadratic skip
+    const c2x = dcx * dcx - dcy * dcy;
+    const c2y = 2 * dcx * dcy;
+    // Mandelbrot from z_1 = c (Z_1 + δc, D_1 = 1); Julia from z_0 = Z_0 + δc (D_0 = 1)
+    let m = paramPlane ? 1 : 0;
+    let it = m;
+    let dx = dcx;
+    let dy = dcy;
+    let Dx = 1;
+    let Dy = 0;
+    let beta2 = 0;
+    let steps = m;
+    let direct = 0;
+    let wx = zx[m]! + dx;
+    let wy = zy[m]! + dy;
+    let r2 = wx * wx + wy * wy;
+    let d2 = dx * dx + dy * dy;
+    let trap2 = r2;
+    let count = r2 > b2 ? it : -1;
+    // Z_m and |Z_m|², loaded by each test and kept for the next step (which reads the same m)
+    let Zx = zx[m]!;
+    let Zy = zy[m]!;
+    let zz = Zx * Zx + Zy * Zy;
+    pixel: while (count < 0 && it < maxiter) {
+      const s = m - 1;
+      let level = (s & 3) === 0 && m > 0 ? longestSkip(levels, bCount, bOffset, bR2, s, it, maxiter, d2) : -1;
+      if (level >= 0 && quad !== null) {
+        steps++;
+        // δ ← A·δ + B·δc + C·δ² + E·δ·δc + F·δc², D ← (A + 2Cδ + E·δc)·D + B + E·δ + 2F·δc
+        const e = bOffset[level]! + (s >> (BLA_MIN_LEVEL + level));
+        const ax = quad.ax[e]!;
+        const ay = quad.ay[e]!;
+        const bx = quad.bx[e]!;
+        const by = quad.by[e]!;
+        const cx = quad.cx[e]!;
+        const cy = quad.cy[e]!;
+        const ex = quad.ex[e]!;
+        const ey = quad.ey[e]!;
+        const fx = quad.fx[e]!;
+        const fy = quad.fy[e]!;
+        const sx = dx * dx - dy * dy;
+        const sy = 2 * dx * dy;
+        const px = dx * dcx - dy * dcy;
+        const py = dx * dcy + dy * dcx;
+        const lx = ax * dx - ay * dy;
+        const ly = ax * dy + ay * dx;
+        const mx = bx * dcx - by * dcy;
+        const my = bx * dcy + by * dcx;
+        const qx = cx * sx - cy * sy;
+        const qy = cx * sy + cy * sx;
+        const gx = ex * px - ey * py;
+        const gy = ex * py + ey * px;
+        const hx = fx * c2x - fy * c2y;
+        const hy = fx * c2y + fy * c2x;
+        const jx = ax + 2 * (cx * dx - cy * dy) + (ex * dcx - ey * dcy);
+        const jy = ay + 2 * (cx * dy + cy * dx) + (ex * dcy + ey * dcx);
+        const kx = bx + (ex * dx - ey * dy) + 2 * (fx * dcx - fy * dcy);
+        const ky = by + (ex * dy + ey * dx) + 2 * (fx * dcy + fy * dcx);
+        const nx = jx * Dx - jy * Dy + kx;
+        Dy = jx * Dy + jy * Dx + ky;
+        Dx = nx;
+        dx = lx + mx + qx + gx + hx;
+        dy = ly + my + qy + gy + hy;
+        // the model's roundings, and the truncation it drops (bounded, in units of u)
+        const r = Math.sqrt(d2);
+        const tq = quad.t;
+        const t = (tq[4 * e]! + r * (tq[4 * e + 1]! + r * (tq[4 * e + 2]! + r * tq[4 * e + 3]!))) / U64;
+        const terms = lx * lx + ly * ly + mx * mx + my * my + qx * qx + qy * qy;
+        const cross = gx * gx + gy * gy + hx * hx + hy * hy;
+        beta2 += (quad.weight[level]! * (terms + cross) + t * t) / (Dx * Dx + Dy * Dy);
+        const tz = quad.minZ2[e]!;
+        if (tz < trap2) trap2 = tz;
+        const skip = 1 << (BLA_MIN_LEVEL + level);
+        m += skip;
+        it += skip;
+      } else if (level >= 0 && bla !== null) {
+        steps++;
+        // δ ← A·δ + B·δc, D ← A·D + B (Julia: B = 0)
+        const e = bOffset[level]! + (s >> (BLA_MIN_LEVEL + level));
+        const ax = bla.ax[e]!;
+        const ay = bla.ay[e]!;
+        const bx = bla.bx[e]!;
+        const by = bla.by[e]!;
+        const tx = ax * dx - ay * dy;
+        const ty = ax * dy + ay * dx;
+        const cx = bx * dcx - by * dcy;
+        const cy = bx * dcy + by * dcx;
+        const ex = ax * Dx - ay * Dy;
+        Dy = ax * Dy + ay * Dx + by;
+        Dx = ex + bx;
+        dx = tx + cx;
+        dy = ty + cy;
+        beta2 += (bla.weight[level]! * (tx * tx + ty * ty + cx * cx + cy * cy)) / (Dx * Dx + Dy * Dy);
+        const tz = bla.minZ2[e]!;
+        if (tz < trap2) trap2 = tz;
+        const skip = 1 << (BLA_MIN_LEVEL + level);
+        m += skip;
+        it += skip;
+      }
+      // single steps up to the next lookup point; after a skip, only the tests
+      do {
+        if (level >= 0) level = -1;
+        else {
+          steps++;
+          // 2Z·δ formed as (2Z)·δ, which rounds identically and shortens the chain
+          const Zx2 = 2 * Zx;
+          const Zy2 = 2 * Zy;
+          // D ← 2zD + 1 (Julia: 2zD), z = w from the last test
+          const nx = 2 * (wx * Dx - wy * Dy) + one;
+          Dy = 2 * (wx * Dy + wy * Dx);
+          Dx = nx;
+          // 2Zδ + δ² (+ δc)
+          const x1 = Zx2 * dx - Zy2 * dy;
+          const y1 = Zx2 * dy + Zy2 * dx;
+          const x2 = dx * dx - dy * dy;
+          const y2 = 2 * dx * dy;
+          // |2Zδ|² + |δ²|² = |δ|²(4|Z|² + |δ|²), from the last test's |Z|² and |δ|²
+          beta2 += (STEP_WEIGHT * d2 * (4 * zz + d2)) / (Dx * Dx + Dy * Dy);
+          dx = x1 + x2 + ax0;
+          dy = y1 + y2 + ay0;
+          m++;
+          it++;
+        }
+        // z = Z_m + δ: escape, then rebase (not after the last iteration: it would only add rounding)
+        Zx = zx[m]!;
+        Zy = zy[m]!;
+        zz = Zx * Zx + Zy * Zy;
+        wx = Zx + dx;
+        wy = Zy + dy;
+        r2 = wx * wx + wy * wy;
+        d2 = dx * dx + dy * dy;
+        if (r2 < trap2) trap2 = r2;
+        if (r2 > b2) {
+          count = it;
+          break pixel;
+        }
+        if (it >= maxiter) break pixel;
+        let rebase = m === last || r2 < d2;
+        // δ becomes Z + δ: that sum rounds, and Z itself is stored rounded
+        if (rebase) beta2 += (REBASE_WEIGHT * (zz + r2)) / (Dx * Dx + Dy * Dy);
+        else if (
+          d2 > DIRECT_DEPARTURE * zz &&
+          DIRECT_WEIGHT * (r2 * r2 + r2) < perStep * (Dx * Dx + Dy * Dy)
+        ) {
+          // the direct phase, until escape, the cap, or a step whose roundings would weigh more than
+          // `perStep` over its derivative: that step is not taken, and perturbation resumes from Z_0 = 0
+          // with δ = z exactly (a rebase)
+          while (it < maxiter) {
+            const nx = 2 * (wx * Dx - wy * Dy) + one;
+            const ny = 2 * (wx * Dy + wy * Dx);
+            const x = wx * wx - wy * wy + cx0 + chx;
+            const y = 2 * wx * wy + cy0 + chy;
+            const next = x * x + y * y;
+            const e2 = DIRECT_WEIGHT * (r2 * r2 + next);
+            const dd = nx * nx + ny * ny;
+            if (!(e2 < perStep * dd)) {
+              rebase = true;
+              break;
+            }
+            beta2 += e2 / dd;
+            Dx = nx;
+            Dy = ny;
+            wx = x;
+            wy = y;
+            r2 = next;
+            it++;
+            steps++;
+            direct++;
+            if (r2 < trap2) trap2 = r2;
+            if (r2 > b2) {
+              count = it;
+              break pixel;
+            }
+          }
+          if (!rebase) break pixel;
+        }
+        if (rebase) {
+          dx = wx;
+          dy = wy;
+          d2 = r2;
+          zx = rebaseOrbit.x;
+          zy = rebaseOrbit.y;
+          last = rebaseOrbit.length - 1;
+          ({
+            quad,
+            bla,
+            levels,
+            count: bCount,
+            offset: bOffset,
+            r2: bR2,
+          } = lookup(job.quadRebase, job.blaRebase));
+          m = 0;
+          Zx = zx[0]!;
+          Zy = zy[0]!;
+          zz = Zx * Zx + Zy * Zy;
+        }
+      } while (((m - 1) & 3) !== 0);
+    }
+    totals.pixel(q, count, r2, trap2, beta2, steps, direct);
+  }
+}
+
+/** z^p + c for p ≥ 3: the perturbation step by Horner in δ; no BLA (`buildBla`) and no direct phase. */
+function higherPower(job: RowsJob, start: number, end: number, totals: Totals): void {
+  const { maxiter } = job;
+  const paramPlane = job.parameterPlane;
+  const p = Math.round(job.power);
+  const coef = binomials(p);
+  const b2 = job.bailout * job.bailout;
+  for (let q = start; q < end; q++) {
+    const [dcx, dcy] = plainOffset(job, q);
+    let zx = job.main.x;
+    let zy = job.main.y;
+    let last = job.main.length - 1;
+    let m = 0;
+    let it = 0;
+    let dx = paramPlane ? 0 : dcx;
+    let dy = paramPlane ? 0 : dcy;
+    // D = dz/dc (Mandelbrot, D_0 = 0) or dz/dz_0 (Julia, D_0 = 1)
+    let Dx = paramPlane ? 0 : 1;
+    let Dy = 0;
+    let beta2 = 0;
+    let steps = 0;
+    let wx = zx[0]! + dx;
+    let wy = zy[0]! + dy;
+    let r2 = wx * wx + wy * wy;
+    let trap2 = paramPlane ? Infinity : r2;
+    let count = !paramPlane && r2 > b2 ? 0 : -1;
+    while (count < 0 && it < maxiter) {
+      steps++;
+      const Zx = zx[m]!;
+      const Zy = zy[m]!;
+      // D ← p z^(p−1) D (+ 1)
+      if (it === 0 && paramPlane) {
+        Dx = 1;
+        Dy = 0;
+      } else {
+        let px = p;
+        let py = 0;
+        for (let k = 1; k < p; k++) {
+          const t = px * wx - py * wy;
+          py = px * wy + py * wx;
+          px = t;
+        }
+        const nx = px * Dx - py * Dy;
+        Dy = px * Dy + py * Dx;
+        Dx = paramPlane ? nx + 1 : nx;
+      }
+      // z^p − Z^p = δ·Σ_k binom(p, k) Z^(p−k) δ^(k−1), by Horner in δ
+      let accx = 1;
+      let accy = 0;
+      for (let k = p - 1; k >= 1; k--) {
+        let zpx = coef[k]!;
+        let zpy = 0;
+        for (let n = 0; n < p - k; n++) {
+          const t = zpx * Zx - zpy * Zy;
+          zpy = zpx * Zy + zpy * Zx;
+          zpx = t;
+        }
+        const tx = dx * accx - dy * accy;
+        accy = zpy + dx * accy + dy * accx;
+        accx = zpx + tx;
+      }
+      const sx = dx * accx - dy * accy;
+      const sy = dx * accy + dy * accx;
+      beta2 += (STEP_WEIGHT * p * p * (sx * sx + sy * sy)) / (Dx * Dx + Dy * Dy);
+      dx = paramPlane ? sx + dcx : sx;
+      dy = paramPlane ? sy + dcy : sy;
+      m++;
+      it++;
+      // z = Z_m + δ: escape, then rebase (not after the last iteration: it would only add rounding)
+      const Wx = zx[m]!;
+      const Wy = zy[m]!;
+      wx = Wx + dx;
+      wy = Wy + dy;
+      r2 = wx * wx + wy * wy;
+      if (r2 < trap2) trap2 = r2;
+      if (r2 > b2) {
+        count = it;
+        break;
+      }
+      if (it >= maxiter) break;
+      if (m === last || r2 < dx * dx + dy * dy) {
+        beta2 += (REBASE_WEIGHT * (Wx * Wx + Wy * Wy + r2)) / (Dx * Dx + Dy * Dy);
+        dx = wx;
+        dy = wy;
+        zx = job.rebase.x;
+        zy = job.rebase.y;
+        last = job.rebase.length - 1;
+        m = 0;
+      }
+    }
+    totals.pixel(q, count, r2, trap2, beta2, steps, 0);
+  }
+}

@@ -1,0 +1,234 @@
+import { viewBla, type BlaPair } from '../bla/linearBla.ts';
+import type { DeepPlan } from './plan.ts';
+import { maxOffsetLog2, pixelGeometry, type DeepView } from './view.ts';
+import { renderRows, type RowsOptions } from './rowPool.ts';
+import { directConstant, type RowsJob } from '../kernels/rowsJob.ts';
+import { plainBla, rowsOrbits, type BlaRadius, type PlainBla, type PlainOrbit } from '../bla/plain.ts';
+import { buildQuadBlaSliced, type QuadBla } from '../bla/quadBla.ts';
+import type { ReferenceOrbit } from '../orbit/referenceOrbit.ts';
+
+/**
+ * The `perturbation-f64` channels of a view: double deltas in the worker pool with the loose BLA radii, then
+ * the pixels their backward error flags recomputed in the pool with the strict ones. No GPU involved; the
+ * renderer only colors the result.
+ */
+export interface DoubleDeltaChannels {
+  /** [count, class, nu, trap] per pixel, rows from the top */
+  readonly pixels: Float32Array;
+  readonly corrected: number;
+  readonly backwardMax: number;
+  readonly blaLevels: number;
+  readonly blaMs: number;
+  readonly correctMs: number;
+}
+
+interface Tables {
+  readonly main: PlainBla | null;
+  readonly rebase: PlainBla | null;
+}
+
+interface QuadTables {
+  readonly main: QuadBla | null;
+  readonly rebase: QuadBla | null;
+}
+
+interface Prepared {
+  readonly orbit: ReferenceOrbit;
+  readonly tables: BlaPair;
+  readonly levels: number;
+  readonly plain: { readonly main: PlainOrbit; readonly rebase: PlainOrbit };
+  /** the GPU pass's correction needs only the strict ones; most views never need them */
+  readonly loose: () => Tables;
+  readonly strict: () => Tables;
+  /** the quadratic tables of the loose pass, for z² + c, built in slices on first use */
+  readonly quad: (signal?: AbortSignal) => Promise<QuadTables>;
+  readonly ms: number;
+}
+
+// the last view's doubles: recoloring and re-rendering at the same center reuse them
+let cache: Prepared | undefined;
+
+function lazy<T>(make: () => T): () => T {
+  let value: T | undefined;
+  return () => (value ??= make());
+}
+
+/** `built`: the view's BLA tables when the GPU pass has them already (else `viewBla`'s). */
+function prepare(orbit: ReferenceOrbit, plan: DeepPlan, logMaxDc: number, built?: BlaPair): Prepared {
+  const view = built ? undefined : viewBla(orbit, plan.plane === 'parameter', plan.power, logMaxDc);
+  const tables = built ?? view!.tables;
+  if (cache?.tables === tables) return cache;
+  const start = performance.now();
+  const { main, rebase } = tables;
+  const plainTables = (radius: BlaRadius): Tables => {
+    const m = main.levels > 0 ? plainBla(main, radius) : null;
+    return {
+      main: m,
+      rebase: rebase === main ? m : rebase.levels > 0 ? plainBla(rebase, radius) : null,
+    };
+  };
+  const plain = cache?.orbit === orbit ? cache.plain : rowsOrbits(orbit);
+  cache = {
+    orbit,
+    tables,
+    levels: main.levels,
+    plain,
+    loose: lazy(() => plainTables('loose')),
+    strict: lazy(() => plainTables('strict')),
+    quad: quadTables(plain, plan, logMaxDc),
+    ms: (view?.ms ?? 0) + performance.now() - start,
+  };
+  return cache;
+}
+
+/**
+ * The quadratic tables of a view's orbits (whose bailout is the plan's: an orbit is computed for one), built
+ * on first use and kept; a build a cancelled render left unfinished is not.
+ */
+function quadTables(plain: Prepared['plain'], plan: DeepPlan, logMaxDc: number): Prepared['quad'] {
+  // `pending`: the signal of the render building them, until they are built
+  let built: { pending: AbortSignal | undefined; tables: Promise<QuadTables> } | undefined;
+  const build = async (signal?: AbortSignal): Promise<QuadTables> => {
+    if (Math.round(plan.power) !== 2) return { main: null, rebase: null };
+    const parameterPlane = plan.plane === 'parameter';
+    const table = (o: PlainOrbit) => buildQuadBlaSliced(o, parameterPlane, logMaxDc, plan.bailout, signal);
+    const main = await table(plain.main);
+    return { main, rebase: plain.rebase === plain.main ? main : await table(plain.rebase) };
+  };
+  return (signal) => {
+    // a build whose render was cancelled stops at its next slice: a later render starts its own
+    if (!built || built.pending?.aborted) {
+      const tables = build(signal);
+      const entry = { tables, pending: signal };
+      built = entry;
+      tables.then(
+        () => (entry.pending = undefined),
+        () => {
+          if (built === entry) built = undefined;
+        },
+      );
+    }
+    return built.tables;
+  };
+}
+
+/** The view's rows job, its tables left for the pass to choose (none yet), and its prepared tables. */
+function viewJob(
+  view: DeepView,
+  plan: DeepPlan,
+  orbit: ReferenceOrbit,
+  keepTrap: boolean,
+  built?: BlaPair,
+): { job: RowsJob; prepared: Prepared } {
+  const g = pixelGeometry(view);
+  const prepared = prepare(orbit, plan, maxOffsetLog2(view.width, view.height, g), built);
+  const job: RowsJob = {
+    parameterPlane: plan.plane === 'parameter',
+    power: plan.power,
+    maxiter: plan.maxiter,
+    bailout: plan.bailout,
+    width: view.width,
+    height: view.height,
+    pixel: g.mant * 2 ** g.exp,
+    cos: g.cos,
+    sin: g.sin,
+    main: prepared.plain.main,
+    rebase: prepared.plain.rebase,
+    blaMain: null,
+    blaRebase: null,
+    keepTrap,
+    constant: directConstant(plan.plane, view.center, plan.c),
+  };
+  return { job, prepared };
+}
+
+export async function doubleDeltaChannels(
+  view: DeepView,
+  plan: DeepPlan,
+  orbit: ReferenceOrbit,
+  keepTrap: boolean,
+  opts: RowsOptions = {},
+): Promise<DoubleDeltaChannels> {
+  const { job: base, prepared } = viewJob(view, plan, orbit, keepTrap);
+  const quadStart = performance.now();
+  const quad = await prepared.quad(opts.signal);
+  const quadMs = performance.now() - quadStart;
+  // the loose linear tables only where no quadratic one serves (they are not read there, nor copied)
+  const loose = quad.main && quad.rebase ? undefined : prepared.loose();
+  const job: RowsJob = {
+    ...base,
+    quadMain: quad.main,
+    quadRebase: quad.rebase,
+    blaMain: quad.main ? null : (loose?.main ?? null),
+    blaRebase: quad.rebase ? null : (loose?.rebase ?? null),
+  };
+  const rows = await renderRows(job, opts);
+  const correctStart = performance.now();
+  const correction =
+    rows.flagged > 0
+      ? await correctFlagged(rows.pixels, job, prepared.strict, opts.signal)
+      : { corrected: 0, backwardMax: 0 };
+  return {
+    pixels: rows.pixels,
+    corrected: correction.corrected,
+    backwardMax: Math.max(rows.backwardMax, correction.backwardMax),
+    // the levels of the table the pass read: the quadratic one where built
+    blaLevels: quad.main?.levels ?? prepared.levels,
+    blaMs: prepared.ms + quadMs,
+    correctMs: performance.now() - correctStart,
+  };
+}
+
+/**
+ * The GPU float32 pass's correction, for views double deltas serve: its flagged pixels (class + 2 in `raw`,
+ * [count, class, nu, trap] rows from the top) recomputed in the pool with the strict radii, ~30× faster
+ * than the per-pixel mirror on the main thread.
+ */
+export function correctWithDoubles(
+  raw: Float32Array,
+  view: DeepView,
+  plan: DeepPlan,
+  orbit: ReferenceOrbit,
+  keepTrap: boolean,
+  built: BlaPair,
+  signal?: AbortSignal,
+): Promise<{ corrected: number; backwardMax: number }> {
+  const { job, prepared } = viewJob(view, plan, orbit, keepTrap, built);
+  return correctFlagged(raw, job, prepared.strict, signal);
+}
+
+/**
+ * Recomputes the pixels of `pixels` whose class carries the unreliable mark (+ 2) with the strict BLA radii
+ * and no direct phase, in the pool, and clears the mark. Returns how many there were and their largest
+ * backward error, which may still exceed the limit (a rounding-bound pixel): the frame's report then says so.
+ */
+export async function correctFlagged(
+  pixels: Float32Array,
+  job: RowsJob,
+  strict: () => Tables,
+  signal?: AbortSignal,
+): Promise<{ corrected: number; backwardMax: number }> {
+  const flagged: number[] = [];
+  for (let k = 0; k < pixels.length / 4; k++) if (pixels[4 * k + 1]! >= 2) flagged.push(k);
+  if (flagged.length === 0) return { corrected: 0, backwardMax: 0 };
+  const only = Int32Array.from(flagged);
+  const tables = strict();
+  const redo = await renderRows(
+    {
+      ...job,
+      blaMain: tables.main,
+      blaRebase: tables.rebase,
+      quadMain: null,
+      quadRebase: null,
+      direct: false,
+      only,
+    },
+    signal ? { signal } : {},
+  );
+  for (let q = 0; q < only.length; q++) {
+    const o = only[q]! * 4;
+    pixels.set(redo.pixels.subarray(4 * q, 4 * q + 4), o);
+    pixels[o + 1] = pixels[o + 1]! % 2;
+  }
+  return { corrected: only.length, backwardMax: redo.worstBackward };
+}

@@ -1,0 +1,237 @@
+import type { RowsMessage, RowsReply } from '../../workers/perturbRows.worker.ts';
+import {
+  ORBIT_PARTS,
+  type JobUpdate,
+  type OrbitPart,
+  type RowsJob,
+  type RowsResult,
+} from '../kernels/rowsJob.ts';
+import { perturbRange } from '../kernels/doubleRows.ts';
+
+/**
+ * Runs `perturbRange` over a job's pixels (the whole image, or the listed ones) in a pool of workers, one per
+ * core, handing out batches as workers come free (rows differ in cost by orders of magnitude, so a fixed
+ * split would leave a core idle).
+ * Without Worker (Node: tests, the bench) the batches run inline, yielding between them. A cancelled render
+ * terminates the pool: a batch cannot be interrupted, and a fresh pool serves the next render. Renders run
+ * one after another.
+ */
+export interface RowsRender extends RowsResult {
+  /** [count, class, nu, trap] per pixel: rows from the top, or the job's listed pixels in their order */
+  readonly pixels: Float32Array;
+  readonly workers: number;
+}
+
+export interface RowsOptions {
+  readonly signal?: AbortSignal;
+  readonly onProgress?: (done: number, total: number) => void;
+}
+
+/** Pixels a batch holds: small enough that progress moves and the last batches balance the cores. */
+const BATCH_PIXELS = 4096;
+
+/** Most workers: beyond this the job copies cost more than the cores give. */
+const MAX_WORKERS = 8;
+
+/**
+ * Bytes of job copies (one per worker: orbits and BLA tables, ~50 MB at 10⁶ iterations) the pool may hold
+ * at once; a phone with 8 cores gets fewer workers for a long orbit rather than 400 MB of copies.
+ */
+const JOB_COPIES_BUDGET = 256 * 2 ** 20;
+
+function jobBytes(job: RowsJob): number {
+  const orbit = (o: RowsJob['main']) => o.x.byteLength + o.y.byteLength;
+  const bla = (t: RowsJob['blaMain']) =>
+    t ? t.ax.byteLength * 6 + t.count.byteLength * 2 + t.weight.byteLength : 0;
+  // a quadratic table: 12 doubles an entry, 4 more for its bound
+  const quad = (t: RowsJob['quadMain']) => (t ? t.ax.byteLength * 16 : 0);
+  const rebase = job.rebase === job.main ? 0 : orbit(job.rebase);
+  const blaRebase = job.blaRebase === job.blaMain ? 0 : bla(job.blaRebase);
+  const quadRebase = job.quadRebase === job.quadMain ? 0 : quad(job.quadRebase);
+  return orbit(job.main) + rebase + bla(job.blaMain) + blaRebase + quad(job.quadMain) + quadRebase;
+}
+
+let pool: Worker[] | undefined;
+let nextId = 1;
+let tail: Promise<unknown> = Promise.resolve();
+
+const cancelled = (): DOMException => new DOMException('render cancelled', 'AbortError');
+
+function poolSize(): number {
+  const cores = typeof navigator === 'undefined' ? 1 : navigator.hardwareConcurrency || 1;
+  return Math.max(1, Math.min(MAX_WORKERS, cores));
+}
+
+function getPool(): Worker[] {
+  pool ??= Array.from(
+    { length: poolSize() },
+    () => new Worker(new URL('../../workers/perturbRows.worker.ts', import.meta.url), { type: 'module' }),
+  );
+  return pool;
+}
+
+/**
+ * Per worker, the orbit parts its last job had, held weakly: the parts of a view left behind may be
+ * collected here while the worker still holds its copies.
+ */
+const held = new WeakMap<Worker, Map<OrbitPart, WeakRef<object> | null | undefined>>();
+
+function weakly<T extends object>(value: T | null | undefined): WeakRef<T> | null | undefined {
+  return value ? new WeakRef(value) : value;
+}
+
+/** The job as `worker` is to be sent it, leaving out the orbit parts it already holds; notes what it holds. */
+function jobUpdate(worker: Worker, job: RowsJob): JobUpdate {
+  const before = held.get(worker);
+  const kept = ORBIT_PARTS.filter((part) => {
+    const had = before?.get(part);
+    return before?.has(part) && (had instanceof WeakRef ? had.deref() : had) === job[part];
+  });
+  held.set(worker, new Map(ORBIT_PARTS.map((part) => [part, weakly(job[part])])));
+  const sent = Object.fromEntries(
+    Object.entries(job).filter(([key]) => !(kept as readonly string[]).includes(key)),
+  );
+  return { job: sent as JobUpdate['job'], kept };
+}
+
+function dropPool(): void {
+  for (const worker of pool ?? []) worker.terminate();
+  pool = undefined;
+}
+
+interface Accumulator {
+  backwardMax: number;
+  worstBackward: number;
+  flagged: number;
+  steps: number;
+  direct: number;
+  done: number;
+}
+
+function accumulator(): Accumulator {
+  return { backwardMax: 0, worstBackward: 0, flagged: 0, steps: 0, direct: 0, done: 0 };
+}
+
+function place(
+  pixels: Float32Array,
+  start: number,
+  out: Float32Array,
+  acc: Accumulator,
+  r: RowsResult,
+): void {
+  pixels.set(out, start * 4);
+  acc.backwardMax = Math.max(acc.backwardMax, r.backwardMax);
+  acc.worstBackward = Math.max(acc.worstBackward, r.worstBackward);
+  acc.flagged += r.flagged;
+  acc.steps += r.steps;
+  acc.direct += r.direct;
+  acc.done += out.length / 4;
+}
+
+function result(pixels: Float32Array, acc: Accumulator, workers: number): RowsRender {
+  const { backwardMax, worstBackward, flagged, steps, direct } = acc;
+  return { pixels, backwardMax, worstBackward, flagged, steps, direct, workers };
+}
+
+function size(job: RowsJob): number {
+  return job.only?.length ?? job.width * job.height;
+}
+
+/** Whole rows for an image (about BATCH_PIXELS each), plain ranges for a list. */
+function batches(job: RowsJob): [number, number][] {
+  const step = job.only ? BATCH_PIXELS : Math.max(1, Math.floor(BATCH_PIXELS / job.width)) * job.width;
+  const total = size(job);
+  const list: [number, number][] = [];
+  for (let q = 0; q < total; q += step) list.push([q, Math.min(total, q + step)]);
+  return list;
+}
+
+async function inline(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
+  const pixels = new Float32Array(size(job) * 4);
+  const acc = accumulator();
+  for (const [start, end] of batches(job)) {
+    if (opts.signal?.aborted) throw cancelled();
+    const out = new Float32Array((end - start) * 4);
+    place(pixels, start, out, acc, perturbRange(job, start, end, out));
+    opts.onProgress?.(acc.done, size(job));
+    await new Promise((resolve) => setTimeout(resolve, 0));
+  }
+  return result(pixels, acc, 0);
+}
+
+function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
+  if (opts.signal?.aborted) return Promise.reject(cancelled());
+  const all = getPool();
+  const workers = all.slice(
+    0,
+    Math.max(1, Math.min(all.length, Math.floor(JOB_COPIES_BUDGET / jobBytes(job)))),
+  );
+  const id = nextId++;
+  const queue = batches(job);
+  const pixels = new Float32Array(size(job) * 4);
+  const acc = accumulator();
+  return new Promise<RowsRender>((resolve, reject) => {
+    let active = 0;
+    let settled = false;
+    const finish = (error?: Error): void => {
+      if (settled) return;
+      settled = true;
+      opts.signal?.removeEventListener('abort', onAbort);
+      for (const worker of workers) {
+        worker.onmessage = null;
+        worker.onerror = null;
+      }
+      if (error) {
+        dropPool();
+        reject(error);
+      } else resolve(result(pixels, acc, workers.length));
+    };
+    const onAbort = (): void => finish(cancelled());
+    opts.signal?.addEventListener('abort', onAbort, { once: true });
+    const feed = (worker: Worker): void => {
+      const next = queue.shift();
+      if (!next) {
+        if (active === 0) finish();
+        return;
+      }
+      active++;
+      const range: RowsMessage = { type: 'range', id, start: next[0], end: next[1] };
+      worker.postMessage(range);
+    };
+    workers.forEach((worker, k) => {
+      worker.onmessage = (event: MessageEvent<RowsReply>) => {
+        const reply = event.data;
+        if (reply.id !== id) return;
+        active--;
+        if ('error' in reply) {
+          finish(new Error(`perturbation worker: ${reply.error}`));
+          return;
+        }
+        place(pixels, reply.start, reply.out, acc, reply);
+        opts.onProgress?.(acc.done, size(job));
+        feed(worker);
+      };
+      worker.onerror = (event) => finish(new Error(`perturbation worker failed: ${event.message}`));
+      // The job is copied to each worker once; its batches then cost a few numbers each. Each copy is a task
+      // of its own (at 10⁶ iterations one takes ~140 ms), so the page gets turns between them; orbits and
+      // tables a worker holds from its last job are not copied again.
+      const start = (): void => {
+        if (settled || queue.length === 0) return;
+        const message: RowsMessage = { type: 'job', id, ...jobUpdate(worker, job) };
+        worker.postMessage(message);
+        feed(worker);
+      };
+      if (k === 0) start();
+      else setTimeout(start, 0);
+    });
+  });
+}
+
+/** The job's pixels, [count, class, nu, trap] each; rejects with an AbortError when cancelled. */
+export function renderRows(job: RowsJob, opts: RowsOptions = {}): Promise<RowsRender> {
+  const run = (): Promise<RowsRender> =>
+    typeof Worker === 'undefined' ? inline(job, opts) : inWorkers(job, opts);
+  const rendered = tail.then(run, run);
+  tail = rendered.catch(() => undefined);
+  return rendered;
+}
