@@ -5,7 +5,6 @@ import { z } from './zod.ts';
  * Deep views need more digits than a double holds, so coordinates travel as decimal strings and are only
  * rounded where a renderer consumes them. Numbers are accepted and converted with their shortest exact form.
  */
-
 export const decimalSchema = z
   .union([z.string(), z.number()], { error: 'expected a decimal number or string' })
   .transform((value, ctx) => {
