@@ -5,6 +5,7 @@ import { pixelGeometry, type DeepView } from '../../src/precision/pipeline/view.
 import type { PerturbParams } from '../../src/precision/kernels/pixelMirror.ts';
 import { referenceOrbit } from '../../src/precision/orbit/referenceOrbit.ts';
 import { pixelToPoint } from '../../src/scene/pixelContract.ts';
+import { supportOf } from './deepSupport.ts';
 import { fractalReference } from './fractalReference.ts';
 
 /**
@@ -80,7 +81,9 @@ export function seahorseTarget(width: number, height: number): CaseView {
 
 /** The plane the deep pipeline iterates a case's fractal on. */
 export function casePlane(c: Pick<CaseView, 'fractal'>): DeepPlane {
-  return c.fractal === 'julia' ? 'dynamical' : 'parameter';
+  const support = supportOf({ type: c.fractal });
+  if (typeof support === 'string') throw new Error(`${c.fractal}: ${support}`);
+  return support.map.plane;
 }
 
 /**
