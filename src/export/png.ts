@@ -1,4 +1,4 @@
-import type { GLRenderer, RenderOptions, RenderStats } from '../renderers/webgl2/glRenderer.ts';
+import type { Renderer, RenderOptions, RenderStats } from '../renderers/renderer.ts';
 import type { SceneSpec } from '../scene/sceneSpec.ts';
 
 /**
@@ -7,7 +7,7 @@ import type { SceneSpec } from '../scene/sceneSpec.ts';
  * W×H×4 buffer exists besides the canvas itself (an 8000×8000 image would need 256 MB more).
  */
 export async function renderPng(
-  renderer: GLRenderer,
+  renderer: Renderer,
   spec: SceneSpec,
   opts: RenderOptions = {},
 ): Promise<{ blob: Blob; stats: RenderStats }> {

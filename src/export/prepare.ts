@@ -3,6 +3,7 @@ import { parseDocument } from '../document/document.ts';
 import type { ChaosDocument } from '../document/schema.ts';
 import { formatIssues } from '../document/errors.ts';
 import type { RendererId } from '../plugins/types.ts';
+import type { DeviceProfile } from '../precision/choose.ts';
 import { documentScene, type SceneSpec } from '../scene/sceneSpec.ts';
 import type { RenderFailure, RenderRequestOptions } from './renderApi.ts';
 
@@ -27,11 +28,13 @@ const optionsSchema = z.strictObject({
 
 /**
  * Turns whatever a caller sends (a document object or its JSON text, plus overrides) into a scene, or one
- * message naming the problem. Pure: no DOM, no GPU, so the command line and the page agree on every check.
+ * message naming the problem. Pure: no DOM, no GPU, so the command line and the page agree on every check;
+ * `device` is the renderer's, once one has started.
  */
 export function prepareRender(
   input: unknown,
   options: RenderRequestOptions = {},
+  device?: DeviceProfile,
 ): PreparedRender | RenderFailure {
   let json = input;
   if (typeof input === 'string') {
@@ -75,7 +78,7 @@ export function prepareRender(
 
   let spec: SceneSpec;
   try {
-    spec = documentScene(doc, index);
+    spec = documentScene(doc, index, undefined, device);
   } catch (error) {
     return fail((error as Error).message);
   }

@@ -55,7 +55,7 @@ export function unpackCountClass(
   return { count, cls };
 }
 
-/** The renderer surface raw export needs (GLRenderer has it; a WebGPU renderer can too). */
+/** The part of a `Renderer` raw export needs. */
 export interface RawChannelRenderer<Spec, Stats> {
   renderRaw(spec: Spec): Promise<{ pixels: Float32Array; stats: Stats }>;
 }

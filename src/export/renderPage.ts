@@ -1,12 +1,12 @@
-import type { GLRenderer, RenderStats } from '../renderers/webgl2/glRenderer.ts';
-import { awaitsDevice, type SceneSpec } from '../scene/sceneSpec.ts';
+import { offscreenDispatcher } from '../renderers/dispatch.ts';
+import type { RenderStats } from '../renderers/renderer.ts';
+import { awaitsDevice } from '../scene/sceneSpec.ts';
 import { blobToBase64, bytesToBase64 } from './base64.ts';
 import { prepareRender, type PreparedRender } from './prepare.ts';
 import { exportRaw, float32LE } from './raw.ts';
 import { cancelVideo, videoRequest, videoStatus } from './video/videoRequest.ts';
 import type {
   Base64Payload,
-  DeepRenderInfo,
   ChaosRenderApi,
   RenderFailure,
   RenderInfo,
@@ -20,50 +20,24 @@ import type {
  * from the window.
  */
 
-/** What H5's canvas2d renderer provides for line drawings (render method `draw`). */
-interface DrawingModule {
-  renderDrawingPng(spec: SceneSpec): Promise<Blob>;
-  renderDrawingSvg(spec: SceneSpec): string;
-}
+const dispatcher = offscreenDispatcher();
 
-// A glob instead of an import: the drawing renderer is optional and loaded only by drawing scenes.
-const drawingModules = import.meta.glob<DrawingModule>('../renderers/canvas2d/index.ts');
-
-let glRenderer: Promise<GLRenderer> | undefined;
-
-function webgl(): Promise<GLRenderer> {
-  glRenderer ??= import('../renderers/webgl2/glRenderer.ts').then(({ GLRenderer }) => {
-    // The canvas only hosts the context: every export draws into render targets of the scene's size.
-    return new GLRenderer(new OffscreenCanvas(1, 1));
-  });
-  return glRenderer;
-}
-
-async function drawing(): Promise<DrawingModule> {
-  const load = Object.values(drawingModules)[0];
-  if (!load) throw new Error('line drawings cannot be rendered: this build has no canvas2d renderer');
-  return load();
-}
-
-function info(
-  prepared: PreparedRender,
-  stats: Pick<RenderStats, 'ms' | 'compileMs' | 'tiles'> & {
-    readonly corrected?: number;
-  } & Partial<DeepRenderInfo>,
-): RenderInfo {
-  const { referenceMs, referenceLength, blaMs, blaLevels, correctMs, backwardMax } = stats;
-  const deep =
-    referenceMs !== undefined &&
-    referenceLength !== undefined &&
-    blaMs !== undefined &&
-    blaLevels !== undefined &&
-    correctMs !== undefined &&
-    backwardMax !== undefined
-      ? { deep: { referenceMs, referenceLength, blaMs, blaLevels, correctMs, backwardMax } }
-      : {};
+function info(prepared: PreparedRender, stats: RenderStats): RenderInfo {
+  const deep = stats.deep;
   return {
-    ...(stats.corrected === undefined ? {} : { corrected: stats.corrected }),
-    ...deep,
+    ...(deep
+      ? {
+          corrected: deep.corrected,
+          deep: {
+            referenceMs: deep.referenceMs,
+            referenceLength: deep.referenceLength,
+            blaMs: deep.blaMs,
+            blaLevels: deep.blaLevels,
+            correctMs: deep.correctMs,
+            backwardMax: deep.backwardMax,
+          },
+        }
+      : {}),
     ok: true,
     width: prepared.spec.width,
     height: prepared.spec.height,
@@ -86,62 +60,40 @@ function gpuOnly(prepared: PreparedRender, what: string): RenderFailure | undefi
 }
 
 async function png(prepared: PreparedRender): Promise<RenderResult<Base64Payload>> {
-  if (prepared.spec.renderer === 'canvas2d') {
-    const module = await drawing();
-    const start = performance.now();
-    const blob = await module.renderDrawingPng(prepared.spec);
-    const ms = performance.now() - start;
-    return { ...info(prepared, { ms, compileMs: 0, tiles: 1 }), base64: await blobToBase64(blob) };
-  }
   const { renderPng } = await import('./png.ts');
-  const { blob, stats } = await renderPng(await webgl(), prepared.spec);
+  const { blob, stats } = await renderPng(await dispatcher.rendererFor(prepared.spec), prepared.spec);
   return { ...info(prepared, stats), base64: await blobToBase64(blob) };
 }
 
 async function rgba(prepared: PreparedRender): Promise<RenderResult<Base64Payload>> {
-  if (prepared.spec.renderer === 'canvas2d') {
-    const module = await drawing();
-    const start = performance.now();
-    const blob = await module.renderDrawingPng(prepared.spec);
-    const ms = performance.now() - start;
-    const bitmap = await createImageBitmap(blob);
-    const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
-    const context = canvas.getContext('2d', { willReadFrequently: true })!;
-    context.drawImage(bitmap, 0, 0);
-    const data = context.getImageData(0, 0, bitmap.width, bitmap.height).data;
-    return {
-      ...info(prepared, { ms, compileMs: 0, tiles: 1 }),
-      base64: await bytesToBase64(new Uint8Array(data.buffer)),
-    };
-  }
-  const { pixels, stats } = await (await webgl()).renderPixels(prepared.spec);
+  const { pixels, stats } = await (await dispatcher.rendererFor(prepared.spec)).renderPixels(prepared.spec);
   return { ...info(prepared, stats), base64: await bytesToBase64(pixels!) };
 }
 
 async function raw(prepared: PreparedRender): Promise<RenderResult<Base64Payload>> {
   const refused = gpuOnly(prepared, 'raw export');
   if (refused) return refused;
-  const { bytes, stats } = await exportRaw(await webgl(), prepared.spec);
+  const { bytes, stats } = await exportRaw(await dispatcher.rendererFor(prepared.spec), prepared.spec);
   return { ...info(prepared, stats), base64: await bytesToBase64(bytes) };
 }
 
 async function channels(prepared: PreparedRender): Promise<RenderResult<Base64Payload>> {
   const refused = gpuOnly(prepared, 'channel export');
   if (refused) return refused;
-  const { pixels, stats } = await (await webgl()).renderRaw(prepared.spec);
+  const { pixels, stats } = await (await dispatcher.rendererFor(prepared.spec)).renderRaw(prepared.spec);
   return { ...info(prepared, stats), base64: await bytesToBase64(float32LE(pixels)) };
 }
 
 async function svg(prepared: PreparedRender): Promise<RenderResult<{ readonly svg: string }>> {
-  if (prepared.spec.renderer !== 'canvas2d') {
+  const renderer = await dispatcher.rendererFor(prepared.spec);
+  if (!renderer.renderSvg) {
     return {
       ok: false,
       error: `svg export is for line drawings; render method ${prepared.spec.method.id} renders pixels (use png)`,
     };
   }
-  const module = await drawing();
   const start = performance.now();
-  const text = module.renderDrawingSvg(prepared.spec);
+  const text = renderer.renderSvg(prepared.spec);
   return { ...info(prepared, { ms: performance.now() - start, compileMs: 0, tiles: 1 }), svg: text };
 }
 
@@ -151,11 +103,11 @@ let queue: Promise<unknown> = Promise.resolve();
 function request<T>(run: (prepared: PreparedRender) => Promise<RenderResult<T>>) {
   return (doc: unknown, opts?: RenderRequestOptions): Promise<RenderResult<T>> => {
     const job = queue.then(async (): Promise<RenderResult<T>> => {
-      let prepared = prepareRender(doc, opts);
+      let prepared = prepareRender(doc, opts, dispatcher.device);
       if (!prepared.ok) return prepared;
       if (awaitsDevice(prepared.spec)) {
-        await webgl();
-        prepared = prepareRender(doc, opts);
+        const { device } = await dispatcher.rendererFor(prepared.spec);
+        prepared = prepareRender(doc, opts, device);
         if (!prepared.ok) return prepared;
       }
       try {

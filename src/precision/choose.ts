@@ -1,5 +1,4 @@
 import type { DeepSupport } from '../plugins/types.ts';
-import type { DeviceProfile } from '../scene/device.ts';
 
 /**
  * Which precision a complex-plot view gets. Light on purpose: the scene spec imports it for every view, so it
@@ -9,13 +8,11 @@ import type { DeviceProfile } from '../scene/device.ts';
  * - `perturbation`: a reference orbit at arbitrary precision (Web Worker) plus float32 deltas with an
  *   extended exponent on the GPU; unreliable pixels are recomputed with double deltas on the CPU.
  * - `perturbation-f64`: the same orbit with double deltas, iterated on the CPU in one worker per core. The
- *   accurate mode, for pixels ≥ 2^-960 (about 1e-289); and `auto`'s deep mode where WebGL2 is a software
- *   rasterizer: measured on this machine (2 cores, Chromium's SwiftShader), a perturbation loop step costs
- *   90–120 ns on the software "GPU" (both cores) and 10–17 ns in one JavaScript worker with double deltas,
- *   so two workers are 10–20× faster, and exact where float32 deltas are not. On a hardware GPU the float32
- *   passes are far faster than any CPU and stay `auto`'s choice.
- * - `df64`: float-float arithmetic (about 48 bits) on the GPU, no worker; Mandelbrot, multibrot and Julia
- *   with integer powers, down to pixels of about 2^-42 relative to the center.
+ *   accurate mode, for pixels ≥ 2^PLAIN_F64_MIN_LOG2; and `auto`'s deep mode where the GPU is a software
+ *   rasterizer, whose shader cores are the same CPU cores running a slower loop (`bench/accuracy.md`
+ *   compares the modes' times). On a hardware GPU the float32 passes are far faster than any CPU.
+ * - `df64`: float-float arithmetic (about 48 bits) on the GPU, no worker, for fractals whose deep-zoom
+ *   support offers a df64 part; down to pixels of about 2^-42 relative to the center.
  */
 export type ResolvedPrecision = 'f32' | 'perturbation' | 'perturbation-f64' | 'df64';
 
@@ -24,9 +21,8 @@ const F32_EPSILON = 2 ** -23;
 
 /**
  * Pixel spacing in float32 steps at the view's largest coordinate below which `auto` leaves float32: at 16
- * the rounding of a point is 1/16 pixel, and escape counts amplify it little for the views float32 can show.
- * Measured (1920×1080 around −0.745 + 0.1i, 5000 iterations, float32 mirror against doubles): margin 2 gives
- * 73–82 % exact counts, margin 16 gives 73–93 %; below 16 float32 is outside the 95 % budget, so it stays.
+ * the rounding of a point is 1/16 pixel, and escape counts amplify it little for the views float32 can show;
+ * below it float32 falls outside the accuracy budget that `bench/accuracy.md` checks.
  */
 export const AUTO_F32_MARGIN = 16;
 
@@ -80,15 +76,9 @@ export const DF64_ITERATION_COST = 12;
  * df64's cost per pixel-iteration over perturbation's, for `auto`'s choice between them where float32 is
  * inadequate and df64 still resolves the view. Both spend their time in the per-pixel loop (perturbation's
  * reference orbit is one pixel's worth of BigInt work, and its CPU correction touches few pixels), so the
- * costs compare per pixel-iteration and the choice does not depend on the depth, only on this ratio.
- *
- * Measured on this machine (Chromium, WebGL2 in SwiftShader, 2 shared cores, load 5–10): pub-seahorse-1e-5,
- * 640×360, 3000 iterations, raw through `render.html` (stats.renderMs, warm program), before bilinear
- * approximation: perturbation 5.0–9.2 s; df64 2.2–2.8 s, and 2.9–3.8 s with its interior check and
- * periodicity off (the same iterations as perturbation): ratio 0.38–0.57. The larger is taken. Re-measured
- * with BLA and the backward-error tracking (`bench/accuracy.md`, quiet machine): df64 1.09 s, perturbation
- * 8.8 s (BLA finds nothing valid at 1e-5: the deltas are too large), ratio 0.12. At a ratio ≥ 1 `auto`
- * would never pick df64.
+ * costs compare per pixel-iteration and the choice does not depend on the depth, only on this ratio: the
+ * largest ratio measured on a software rasterizer, where df64 pays most (`bench/accuracy.md` has the
+ * modes' times). At a ratio ≥ 1 `auto` would never pick df64.
  */
 export const DF64_COST_PER_PERTURBATION = 0.57;
 
@@ -112,6 +102,18 @@ export interface PrecisionChoice {
   readonly notices: readonly string[];
   /** log10 of the float32 margin (pixel spacing in float32 steps) */
   readonly marginLog10: number;
+}
+
+/**
+ * What a scene spec needs to know of the machine to choose where deep-zoom deltas run: a value a renderer
+ * reports when it starts (`Renderer.device`); until one has, the GPU is taken as hardware and a view past
+ * float32 is chosen again once it is known.
+ */
+export interface DeviceProfile {
+  /** the GPU is a software rasterizer (SwiftShader, llvmpipe): its shader cores are the CPU's */
+  readonly softwareGl: boolean;
+  /** the GPU's name, for reports */
+  readonly renderer: string;
 }
 
 /** What the choice depends on besides the view: the measured df64 cost and the device (hardware GPU by default). */
@@ -165,7 +167,7 @@ export function choosePrecision(
       return { precision: 'f32', notices, marginLog10 };
     }
     const plainDoubles = pixelLog2(scale, height) >= PLAIN_F64_MIN_LOG2;
-    // auto on a software GL: double deltas on the CPU beat df64 too (pub-seahorse-1e-5: 0.43 s against 1.1 s)
+    // auto on a software GL: double deltas on the CPU beat df64 too (`bench/accuracy.md`)
     const cpuFirst = plainDoubles && device.softwareGl;
     // auto: df64 where it resolves the view and costs less than perturbation would
     if (!forced && !cpuFirst && capability.df64 && df64Adequate && df64CostPerPerturbation < 1)

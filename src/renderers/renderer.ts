@@ -1,4 +1,5 @@
-import type { DeviceProfile } from '../scene/device.ts';
+import type { DeviceProfile } from '../precision/choose.ts';
+import type { DeepStats } from '../precision/pipeline/deepFrame.ts';
 import type { SceneSpec } from '../scene/sceneSpec.ts';
 import type { TileRect } from './tiles.ts';
 
@@ -24,22 +25,6 @@ export interface PixelOptions extends RenderOptions {
   readonly onTile?: (tile: TileRect, rgba: Uint8Array) => void;
 }
 
-/** The measured error and cost of a perturbation frame (present on its render result). */
-export interface DeepStats {
-  readonly precision: 'perturbation' | 'perturbation-f64';
-  /** pixels the GPU marked unreliable and the CPU recomputed with double deltas */
-  readonly corrected: number;
-  readonly correctedRate: number;
-  /** the largest backward error of the frame's counts, in pixels (after correction) */
-  readonly backwardMax: number;
-  /** BLA levels of the main orbit (0: none valid at this view) */
-  readonly blaLevels: number;
-  readonly blaMs: number;
-  readonly referenceMs: number;
-  readonly referenceLength: number;
-  readonly correctMs: number;
-}
-
 export interface RenderStats {
   /** wall time of the render */
   readonly ms: number;
@@ -47,6 +32,7 @@ export interface RenderStats {
   readonly compileMs: number;
   /** draws the image was split into */
   readonly tiles: number;
+  /** present on a perturbation frame */
   readonly deep?: DeepStats;
 }
 
@@ -54,13 +40,6 @@ export interface AccumulateOptions extends RenderOptions {
   readonly samples: number;
   /** after each sample is shown: samples done so far */
   readonly onSample?: (done: number) => void;
-}
-
-export class RenderAborted extends Error {
-  override name = 'AbortError';
-  constructor() {
-    super('render cancelled');
-  }
 }
 
 export interface Renderer {
@@ -79,7 +58,10 @@ export interface Renderer {
    */
   accumulate(spec: SceneSpec, opts: AccumulateOptions): Promise<number>;
   /** RGBA8 rows from the top, off screen at the scene's size. */
-  renderPixels(spec: SceneSpec, opts?: PixelOptions): Promise<{ pixels: Uint8Array | undefined; stats: RenderStats }>;
+  renderPixels(
+    spec: SceneSpec,
+    opts?: PixelOptions,
+  ): Promise<{ pixels: Uint8Array | undefined; stats: RenderStats }>;
   /** Raw channels `[count, class, nu, trap]` as float32 rows from the top. */
   renderRaw(spec: SceneSpec, opts?: RenderOptions): Promise<{ pixels: Float32Array; stats: RenderStats }>;
   /** Vector output, for backends that draw primitives. */

@@ -20,13 +20,16 @@ export interface TilePlanOptions {
 /** ~40 ms on a mid-range GPU, under half a second on a phone; the worst case assumes every pixel runs to the cap. */
 export const DEFAULT_TILE_BUDGET = 4e8;
 
+/** Largest side of a tile: under every GPU's texture limit and every browser's canvas limit. */
+export const MAX_TILE_SIDE = 4096;
+
 export function planTiles(
   width: number,
   height: number,
   costPerPixel: number,
   opts: TilePlanOptions = {},
 ): TileRect[] {
-  const maxSide = Math.max(1, Math.floor(opts.maxSide ?? 4096));
+  const maxSide = Math.max(1, Math.floor(opts.maxSide ?? MAX_TILE_SIDE));
   const budget = opts.budget ?? DEFAULT_TILE_BUDGET;
   const maxPixels = Math.max(64 * 64, Math.floor(budget / Math.max(1, costPerPixel)));
   let tileW = Math.min(width, maxSide);

@@ -1,11 +1,10 @@
 import type { ChaosDocument, Keyframe } from '../document/schema.ts';
 import { complexPlotSchema } from '../renderMethods/complexPlot.ts';
 import { orbitShaderSlots } from '../fractals/escape/orbit.ts';
-import { choosePrecision, DF64_ITERATION_COST } from '../precision/choose.ts';
+import { choosePrecision, DF64_ITERATION_COST, type DeviceProfile } from '../precision/choose.ts';
 import { deepColorParts, deepPlan, deepRawPart, type DeepPlan } from '../precision/pipeline/plan.ts';
 import { df64MethodPart } from '../precision/df64/scene.ts';
 import { colorings, fractals, renderMethods } from '../plugins/registry.ts';
-import { deviceProfile, deviceRecorded, type DeviceProfile } from './device.ts';
 import type {
   ColoringPlugin,
   DeepSupport,
@@ -43,18 +42,10 @@ export interface SceneSpec {
   readonly notices: readonly string[];
   /** Precision actually used. */
   readonly precision: string;
-  /** Present when the view renders by perturbation (`renderers/webgl2/deepRenderer.ts`). */
+  /** Present when the view renders by perturbation (`precision/pipeline/deepFrame.ts`). */
   readonly deep?: DeepPlan;
-}
-
-/** float32 carries 24 significant bits. */
-const F32_EPSILON = 2 ** -23;
-
-/** How many float32 steps a pixel spans at this view: below ~2 the image turns into blocks. */
-export function float32Margin(center: readonly [string, string], scale: string, height: number): number {
-  const pixel = Number(scale) / height;
-  const magnitude = Math.max(Math.abs(Number(center[0])), Math.abs(Number(center[1])), pixel * height);
-  return pixel / (magnitude * F32_EPSILON);
+  /** The device the precision was chosen for; absent while no renderer has reported one. */
+  readonly device?: DeviceProfile;
 }
 
 /** What a fractal offers past float32 at these (parsed) parameters, or why it offers nothing. */
@@ -77,12 +68,11 @@ function passProgram(
   };
 }
 
-/** `device`: where deep deltas run best depends on the GPU (see `choosePrecision`). */
-export function keyframeScene(
-  keyframe: Keyframe,
-  size: ViewSize,
-  device: DeviceProfile = deviceProfile(),
-): SceneSpec {
+/**
+ * `device`: where deep deltas run best depends on the GPU (see `choosePrecision`); undefined until a renderer
+ * has reported one, when the GPU is taken as hardware (see `awaitsDevice`).
+ */
+export function keyframeScene(keyframe: Keyframe, size: ViewSize, device?: DeviceProfile): SceneSpec {
   const fractal = fractals.require(keyframe.fractal.type);
   const coloring = colorings.require(keyframe.shader.type);
   const method = renderMethods.require(keyframe.render.method);
@@ -102,9 +92,14 @@ export function keyframeScene(
     const render = complexPlotSchema.parse(keyframe.render);
     const support =
       fractal.deep?.(fractalParams) ?? `perturbation does not support the ${fractal.id} fractal`;
-    const choice = choosePrecision(render.precision, support, render.center, render.scale, size.height, {
-      device,
-    });
+    const choice = choosePrecision(
+      render.precision,
+      support,
+      render.center,
+      render.scale,
+      size.height,
+      device ? { device } : {},
+    );
     precision = choice.precision;
     notices.push(...choice.notices);
     const perturbation = choice.precision === 'perturbation' || choice.precision === 'perturbation-f64';
@@ -117,15 +112,6 @@ export function keyframeScene(
     }
     if (choice.precision === 'df64' && typeof support !== 'string' && support.df64)
       df64 = support.df64({ needs: coloring.needs });
-    const margin = float32Margin(render.center, render.scale, size.height);
-    // choosePrecision already reported an inadequate float32; this older notice covers the rest
-    if (margin < 2 && choice.precision === 'f32' && choice.notices.length === 0) {
-      const pixel = Number(render.scale) / size.height;
-      notices.push(
-        `float32 limit: pixels are ${pixel.toPrecision(2)} apart here, finer than float32 resolves at this ` +
-          `center (about ${((2 * pixel) / margin).toPrecision(2)}), so the image shows blocks.`,
-      );
-    }
   }
 
   let program: SceneSpec['program'];
@@ -165,6 +151,7 @@ export function keyframeScene(
     notices,
     precision,
     ...(deep ? { deep } : {}),
+    ...(device ? { device } : {}),
   };
 }
 
@@ -172,7 +159,7 @@ export function documentScene(
   doc: ChaosDocument,
   index = 0,
   size?: ViewSize,
-  device: DeviceProfile = deviceProfile(),
+  device?: DeviceProfile,
 ): SceneSpec {
   const keyframe = doc.keyframes[index];
   if (!keyframe) throw new Error(`keyframes[${index}]: no such keyframe`);
@@ -181,8 +168,8 @@ export function documentScene(
 
 /**
  * Whether this spec's precision was chosen for a device not yet known: past float32, `choosePrecision` picks
- * df64 or where deltas run by the GPU. Such a spec is chosen again once the GL renderer has started.
+ * df64 or where deltas run by the GPU. Such a spec is chosen again once a renderer reports its device.
  */
 export function awaitsDevice(spec: SceneSpec): boolean {
-  return spec.precision !== 'f32' && !deviceRecorded();
+  return spec.precision !== 'f32' && spec.device === undefined;
 }

@@ -1,7 +1,9 @@
 import type { Keyframe } from '../document/schema.ts';
 import type { DocumentStore } from '../document/store.ts';
-import type { Accumulator } from '../renderers/webgl2/accumulate.ts';
-import type { GLRenderer } from '../renderers/webgl2/glRenderer.ts';
+import type { DeviceProfile } from '../precision/choose.ts';
+import type { DeepStats } from '../precision/pipeline/deepFrame.ts';
+import { RenderDispatcher } from '../renderers/dispatch.ts';
+import type { Renderer, RenderStats } from '../renderers/renderer.ts';
 import { rayMarchSchema } from '../renderMethods/rayMarch.ts';
 import { awaitsDevice, keyframeScene, type SceneSpec } from '../scene/sceneSpec.ts';
 import type { KeyframeSelection } from './selection.ts';
@@ -21,6 +23,8 @@ export interface RenderStatus {
   readonly error: string | undefined;
   /** anti-aliasing samples shown / planned while a ray-marched view refines; undefined otherwise */
   readonly samples: readonly [number, number] | undefined;
+  /** the measured error of the last finished perturbation frame of `spec` */
+  readonly deep: DeepStats | undefined;
 }
 
 /** Preview frames aim at this draw time, so a moving view stays above 20 frames per second. */
@@ -29,6 +33,12 @@ const PREVIEW_TARGET_MS = 30;
 const PREVIEW_LEVELS = [1, 1.5, 2, 3, 4, 6, 8, 12, 16];
 
 type Waiter = { resolve: (v: { ms: number }) => void; reject: (e: Error) => void };
+
+/** What an idle task (a thumbnail) renders with: the view's own renderers and device. */
+export interface IdleRenderers {
+  device(): DeviceProfile | undefined;
+  rendererFor(spec: Pick<SceneSpec, 'renderer'>): Promise<Renderer>;
+}
 
 /**
  * The main view: draws the shown keyframe into one of two canvases (WebGL2, or Canvas2D for drawings: a
@@ -40,12 +50,12 @@ export class RenderView {
   readonly element: HTMLElement;
   readonly glCanvas: HTMLCanvasElement;
   readonly drawCanvas: HTMLCanvasElement;
-  #gl: Promise<GLRenderer> | undefined;
+  readonly #dispatcher: RenderDispatcher;
+  #gpu: Promise<Renderer> | undefined;
   /** the main canvas's WebGL2 context when the first frame created it; the three.js renderer adopts it */
   #context: WebGL2RenderingContext | undefined;
   /** the three.js renderer exists (and redraws after a context loss itself) */
   #threeReady = false;
-  #accumulator: Promise<Accumulator> | undefined;
   #running = false;
   #pending: Quality | undefined;
   #controller: AbortController | undefined;
@@ -63,6 +73,7 @@ export class RenderView {
     spec: undefined,
     error: undefined,
     samples: undefined,
+    deep: undefined,
   };
   readonly #statusListeners = new Set<(status: RenderStatus) => void>();
   #waiters: Waiter[] = [];
@@ -84,6 +95,11 @@ export class RenderView {
     }
     this.glCanvas.dataset.role = 'main';
     this.drawCanvas.hidden = true;
+    this.#dispatcher = new RenderDispatcher({
+      webgl2: () => this.glCanvas,
+      canvas2d: () => this.drawCanvas,
+      context: () => this.#context,
+    });
     this.glCanvas.addEventListener('webglcontextlost', (event) => {
       // Without preventDefault the browser never restores the context.
       event.preventDefault();
@@ -162,23 +178,29 @@ export class RenderView {
     return new Promise((resolve, reject) => this.#waiters.push({ resolve, reject }));
   }
 
-  /** Runs a task (a thumbnail) when no frame of the main view is waiting. */
-  whenIdle<T>(task: (gl: () => Promise<GLRenderer>) => Promise<T>): Promise<T> {
+  /**
+   * Runs a task (a thumbnail) when no frame of the main view is waiting; it is handed the renderer of a
+   * spec and the device scene specs should be chosen for.
+   */
+  whenIdle<T>(task: (renderers: IdleRenderers) => Promise<T>): Promise<T> {
     return new Promise((resolve, reject) => {
-      this.#idleTasks.push(() => task(() => this.#renderer()).then(resolve, reject));
+      const renderers: IdleRenderers = {
+        device: () => this.#dispatcher.device,
+        rendererFor: (spec) =>
+          spec.renderer === 'webgl2' ? this.#renderer() : this.#dispatcher.rendererFor(spec),
+      };
+      this.#idleTasks.push(() => task(renderers).then(resolve, reject));
       queueMicrotask(() => void this.#pump());
     });
   }
 
-  #renderer(): Promise<GLRenderer> {
-    this.#gl ??= this.#createRenderer();
-    return this.#gl;
+  #renderer(): Promise<Renderer> {
+    this.#gpu ??= this.#createRenderer();
+    return this.#gpu;
   }
 
-  async #createRenderer(): Promise<GLRenderer> {
+  async #createRenderer(): Promise<Renderer> {
     try {
-      const { GLRenderer } = await import('../renderers/webgl2/glRenderer.ts');
-      performance.mark('chaos:renderer-loaded');
       // three.js cannot set itself up on a lost context: it adopts the first frame's context once it is back
       const context = this.#context;
       if (context?.isContextLost()) {
@@ -186,13 +208,13 @@ export class RenderView {
           this.glCanvas.addEventListener('webglcontextrestored', resolve, { once: true }),
         );
       }
-      const renderer = new GLRenderer(this.glCanvas, context);
+      const renderer = await this.#dispatcher.renderer('webgl2');
       performance.mark('chaos:renderer-ready');
       this.#threeReady = true;
       renderer.onContextRestored(() => this.request('full'));
       return renderer;
     } catch (error) {
-      this.#gl = undefined; // the next frame tries again
+      this.#gpu = undefined; // the next frame tries again
       throw error;
     }
   }
@@ -234,14 +256,13 @@ export class RenderView {
     try {
       const size = this.#size(quality);
       if (quality === 'full') this.#fullSize = size;
-      spec = keyframeScene(this.shownKeyframe(), size);
-      if (awaitsDevice(spec)) {
-        await this.#renderer();
-        spec = keyframeScene(this.shownKeyframe(), size);
-      }
-      this.#emit({ quality, progress: [0, 0], spec, error: undefined, samples: undefined });
-      const ms = await this.#draw(spec, quality, controller.signal);
-      if (ms === undefined) return; // cancelled, or the GPU context is gone until it returns
+      spec = keyframeScene(this.shownKeyframe(), size, this.#dispatcher.device);
+      if (awaitsDevice(spec))
+        spec = keyframeScene(this.shownKeyframe(), size, (await this.#renderer()).device);
+      this.#emit({ quality, progress: [0, 0], spec, error: undefined, samples: undefined, deep: undefined });
+      const stats = await this.#draw(spec, quality, controller.signal);
+      if (stats === undefined) return; // cancelled, or the GPU context is gone until it returns
+      const { ms } = stats;
       // User Timing entries: frame rate while moving and time to first picture can be read in devtools or tests
       performance.measure(`chaos:${quality}`, { start: started });
       if (!this.#drawn) {
@@ -262,7 +283,7 @@ export class RenderView {
         if (!this.#moving && this.#pending === undefined) this.#pending = 'full';
         return;
       }
-      this.#emit({ lastMs: ms });
+      this.#emit({ lastMs: ms, deep: stats.deep });
       if (this.#pending === undefined) {
         this.#setState('done');
         const waiters = this.#waiters;
@@ -285,29 +306,32 @@ export class RenderView {
     }
   }
 
-  /** Draws one frame; the draw time in ms, or undefined when it was cancelled. */
-  async #draw(spec: SceneSpec, quality: Quality, signal: AbortSignal): Promise<number | undefined> {
+  /** Draws one frame; its draw time (ms) and deep stats, or undefined when it was cancelled. */
+  async #draw(
+    spec: SceneSpec,
+    quality: Quality,
+    signal: AbortSignal,
+  ): Promise<Pick<RenderStats, 'ms' | 'deep'> | undefined> {
     const onProgress = (done: number, total: number) => this.#emit({ progress: [done, total], quality });
     if (spec.renderer === 'canvas2d') {
-      const { renderDrawing } = await import('../renderers/canvas2d/index.ts');
+      const renderer = await this.#dispatcher.rendererFor(spec);
       if (signal.aborted) return undefined;
-      const { ms } = await renderDrawing(spec, this.drawCanvas);
+      const { ms } = await renderer.renderToCanvas(spec, { onProgress });
       this.#show(this.drawCanvas);
-      onProgress(1, 1);
-      return ms;
+      return { ms };
     }
-    if (!this.#gl && quality === 'full') {
+    if (!this.#gpu && quality === 'full') {
       const ms = await this.#firstFrame(spec, signal, onProgress);
-      if (ms !== 'three') return ms;
+      if (ms !== 'three') return ms === undefined ? undefined : { ms };
     }
     const gl = await this.#renderer();
     if (gl.contextLost || signal.aborted) return undefined;
     try {
       const samples = quality === 'full' ? accumulatedSamples(spec) : 1;
-      if (samples > 1) return await this.#accumulate(gl, spec, samples, signal);
+      if (samples > 1) return { ms: await this.#accumulate(gl, spec, samples, signal) };
       const stats = await gl.renderToCanvas(spec, { signal, onProgress });
       this.#show(this.glCanvas);
-      return stats.ms - stats.compileMs;
+      return { ms: stats.ms - stats.compileMs, ...(stats.deep ? { deep: stats.deep } : {}) };
     } catch (error) {
       if (signal.aborted || gl.contextLost) return undefined;
       throw error;
@@ -326,7 +350,7 @@ export class RenderView {
     if (accumulatedSamples(spec) > 1) return 'three';
     const first = await import('../renderers/webgl2/firstFrame.ts');
     if (!first.drawsFirstFrame(spec)) return 'three';
-    if (signal.aborted || this.#gl) return this.#gl ? 'three' : undefined;
+    if (signal.aborted || this.#gpu) return this.#gpu ? 'three' : undefined;
     if (!this.#context) {
       this.#context = first.firstFrameContext(this.glCanvas, spec) ?? undefined;
       performance.mark('chaos:context-ready');
@@ -346,14 +370,10 @@ export class RenderView {
    * The settled picture of a ray-marched view: jittered samples averaged on the GPU, each its own draw, the
    * running mean on screen after each one. A move of the view aborts it before the next sample.
    */
-  async #accumulate(gl: GLRenderer, spec: SceneSpec, samples: number, signal: AbortSignal): Promise<number> {
-    this.#accumulator ??= import('../renderers/webgl2/accumulate.ts').then(
-      ({ Accumulator }) => new Accumulator(gl),
-    );
-    const accumulator = await this.#accumulator;
+  async #accumulate(gl: Renderer, spec: SceneSpec, samples: number, signal: AbortSignal): Promise<number> {
     const start = performance.now();
     this.#emit({ samples: [0, samples], progress: [0, samples] });
-    await accumulator.render(spec, {
+    await gl.accumulate(spec, {
       samples,
       signal,
       onSample: (done) => {

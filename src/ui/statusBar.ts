@@ -1,9 +1,4 @@
-import {
-  describeBackward,
-  describeCorrected,
-  onDeepFrame,
-  type DeepFrameStats,
-} from './deepStats.ts';
+import { describeBackward, describeCorrected } from './deepStats.ts';
 import { el } from './dom.ts';
 import type { RenderStatus, RenderView } from './renderView.ts';
 
@@ -36,20 +31,10 @@ export function statusBar(view: RenderView): HTMLElement {
     notices,
   ]);
   let shownNotices = '';
-  let shown: RenderStatus | undefined;
-  let deepFrame: { spec: RenderStatus['spec']; stats: DeepFrameStats } | undefined;
-  const showCorrected = (): void => {
-    const frame = shown?.spec && deepFrame?.spec === shown.spec ? deepFrame.stats : undefined;
-    corrected.textContent = frame ? describeCorrected(frame) : '';
-    backward.textContent = frame ? describeBackward(frame) : '';
-  };
-  onDeepFrame((spec, stats) => {
-    deepFrame = { spec, stats };
-    showCorrected();
-  });
   view.onStatus((s: RenderStatus) => {
-    shown = s;
-    showCorrected();
+    // the stats of the finished frame of the spec shown (a new frame clears them)
+    corrected.textContent = s.deep ? describeCorrected(s.deep) : '';
+    backward.textContent = s.deep ? describeBackward(s.deep) : '';
     const [done, total] = s.progress;
     state.textContent =
       s.state === 'error'

@@ -1,6 +1,6 @@
 import { addKeyframe, deleteKeyframe, duplicateKeyframe, moveKeyframe } from '../document/commands.ts';
 import type { Keyframe } from '../document/schema.ts';
-import { keyframeScene } from '../scene/sceneSpec.ts';
+import { awaitsDevice, keyframeScene } from '../scene/sceneSpec.ts';
 import type { AppContext } from './appContext.ts';
 import { el } from './dom.ts';
 
@@ -139,15 +139,12 @@ async function drawThumbnail(
   canvas: HTMLCanvasElement,
   wanted: () => boolean,
 ): Promise<void> {
-  const spec = keyframeScene(keyframe, { width: THUMB_WIDTH, height: THUMB_HEIGHT });
-  await app.view.whenIdle(async (gl) => {
+  await app.view.whenIdle(async (renderers) => {
     if (!wanted()) return; // the keyframe changed again before its turn came
-    if (spec.renderer === 'canvas2d') {
-      const { renderDrawing } = await import('../renderers/canvas2d/index.ts');
-      await renderDrawing(spec, canvas);
-      return;
-    }
-    const renderer = await gl();
+    const size = { width: THUMB_WIDTH, height: THUMB_HEIGHT };
+    let spec = keyframeScene(keyframe, size, renderers.device());
+    const renderer = await renderers.rendererFor(spec);
+    if (awaitsDevice(spec)) spec = keyframeScene(keyframe, size, renderer.device);
     if (renderer.contextLost) return;
     const { pixels } = await renderer.renderPixels(spec);
     if (!pixels) return;

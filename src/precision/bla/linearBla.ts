@@ -1,5 +1,6 @@
 import { BLA_MAX_LEVELS, BLA_MIN_LEVEL } from '../pipeline/limits.ts';
 import { ZERO_EXP, type OrbitArrays, type ReferenceOrbit } from '../orbit/referenceOrbit.ts';
+import { RenderAborted, yieldToBrowser } from '../../core/work.ts';
 
 /**
  * Bilinear approximation (BLA) of perturbation: l iterations of δ ← 2Zδ + δ² + δc starting at reference index
@@ -37,7 +38,7 @@ export interface BlaTable {
   readonly minZ: Float64Array;
 }
 
-/** The tables of a view's main and rebase orbits (the same object for Mandelbrot). */
+/** The tables of a view's main and rebase orbits (the same object on the parameter plane). */
 export interface BlaPair {
   readonly main: BlaTable;
   readonly rebase: BlaTable;
@@ -170,7 +171,7 @@ function log2Minus(a: number, b: number): number {
 }
 
 /**
- * The BLA tree of one orbit. `mandelbrot`: the step adds δc (B = 1); Julia's does not (B = 0).
+ * The BLA tree of one orbit. `parameterPlane`: the step adds δc (B = 1); on the dynamical plane it does not (B = 0).
  * `logMaxDc`: log2 of the largest |δc| of the image. The entries linearize z² + c (A = 2Z): for another
  * power the table is empty and no step skips (z³'s would need A = 3Z² and its own radius).
  */
@@ -324,8 +325,8 @@ export async function runSliced<T>(work: Generator<void, T>, signal?: AbortSigna
     const step = work.next();
     if (step.done) return step.value;
     if (performance.now() - since < SLICE_MS) continue;
-    await new Promise((resolve) => setTimeout(resolve, 0));
-    if (signal?.aborted) throw new DOMException('render cancelled', 'AbortError');
+    await yieldToBrowser();
+    if (signal?.aborted) throw new RenderAborted();
     since = performance.now();
   }
 }

@@ -113,7 +113,7 @@ function level(n: number): Level {
 }
 
 /**
- * The table of one orbit (Julia: `mandelbrot` false, b = 0, and B = E = F = 0), or null when the view is too
+ * The table of one orbit (dynamical plane: `parameterPlane` false, b = 0, and B = E = F = 0), or null when the view is too
  * deep for it or the orbit too short for a stored level.
  */
 export function buildQuadBla(

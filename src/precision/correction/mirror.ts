@@ -3,6 +3,7 @@ import type { DeepPlan } from '../pipeline/plan.ts';
 import { pixelGeometry, pixelOffset, type DeepView } from '../pipeline/view.ts';
 import { perturbPixel } from '../kernels/pixelMirror.ts';
 import type { ReferenceOrbit } from '../orbit/referenceOrbit.ts';
+import { yieldToBrowser } from '../../core/work.ts';
 
 /** Main-thread work between yields: the page stays responsive while many pixels are corrected. */
 const SLICE_MS = 30;
@@ -41,7 +42,7 @@ export async function correctUnreliable(
       corrected++;
       backwardMax = Math.max(backwardMax, res.backward);
       if (performance.now() - sliceStart > SLICE_MS) {
-        await new Promise((resolve) => setTimeout(resolve, 0));
+        await yieldToBrowser();
         checkpoint?.();
         sliceStart = performance.now();
       }

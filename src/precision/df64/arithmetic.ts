@@ -114,9 +114,9 @@ export interface Df64Params {
   readonly power: number;
   readonly maxiter: number;
   readonly bailout: number;
-  /** Julia parameter */
+  /** the fixed c of the dynamical plane */
   readonly c?: readonly [number, number];
-  /** Mandelbrot power 2: skip the main cardioid and period-2 bulb (the shader's F_INTERIOR_CHECK) */
+  /** parameter plane, power 2: skip the main cardioid and period-2 bulb (the shader's F_INTERIOR_CHECK) */
   readonly interiorCheck?: boolean;
   /** stop on an exact repetition of the orbit (F_PERIODICITY) */
   readonly periodicity?: boolean;

@@ -12,7 +12,7 @@ export interface Df64View {
   readonly height: number;
 }
 
-/** A double as hi = fround(x), lo = fround(x − hi): how the center and Julia c reach the GPU. */
+/** A double as hi = fround(x), lo = fround(x − hi): how the center and a fixed c reach the GPU. */
 export function splitDouble(x: number): readonly [number, number] {
   const hi = Math.fround(x);
   return [hi, Math.fround(x - hi)];

@@ -172,7 +172,7 @@ function lookup(quadTable: QuadBla | null | undefined, linear: PlainBla | null) 
 }
 
 /**
- * z² + c (Mandelbrot, Julia): skips at the lookup points (reference index ≡ 1 mod 4), single steps between
+ * z² + c (either plane): skips at the lookup points (reference index ≡ 1 mod 4), single steps between
  * them, and the direct phase. Its own loop, apart from the general power's: V8 keeps this one's state in
  * registers (measured: 20 % faster than one loop for every power).
  */
@@ -188,10 +188,10 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
   const rebaseOrbit = job.rebase;
   for (let q = start; q < end; q++) {
     const [dcx, dcy] = plainOffset(job, q);
-    // the direct phase's c less its high part: lo + δc (Mandelbrot), lo (Julia)
+    // the direct phase's c less its high part: lo + δc (parameter plane), lo (dynamical plane)
     const cx0 = paramPlane ? clx + dcx : clx;
     const cy0 = paramPlane ? cly + dcy : cly;
-    // the constant of a step's δ: δc (Mandelbrot), none (Julia)
+    // the constant of a step's δ: δc (parameter plane), none (dynamical plane)
     const ax0 = paramPlane ? dcx : 0;
     const ay0 = paramPlane ? dcy : 0;
     let zx = job.main.x;
@@ -203,7 +203,7 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
     // δc², for the F·δc² term of a quadratic skip
     const c2x = dcx * dcx - dcy * dcy;
     const c2y = 2 * dcx * dcy;
-    // Mandelbrot from z_1 = c (Z_1 + δc, D_1 = 1); Julia from z_0 = Z_0 + δc (D_0 = 1)
+    // parameter plane from z_1 = c (Z_1 + δc, D_1 = 1); dynamical plane from z_0 = Z_0 + δc (D_0 = 1)
     let m = paramPlane ? 1 : 0;
     let it = m;
     let dx = dcx;
@@ -277,7 +277,7 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
         it += skip;
       } else if (level >= 0 && bla !== null) {
         steps++;
-        // δ ← A·δ + B·δc, D ← A·D + B (Julia: B = 0)
+        // δ ← A·δ + B·δc, D ← A·D + B (dynamical plane: B = 0)
         const e = bOffset[level]! + (s >> (BLA_MIN_LEVEL + level));
         const ax = bla.ax[e]!;
         const ay = bla.ay[e]!;
@@ -307,7 +307,7 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
           // 2Z·δ formed as (2Z)·δ, which rounds identically and shortens the chain
           const Zx2 = 2 * Zx;
           const Zy2 = 2 * Zy;
-          // D ← 2zD + 1 (Julia: 2zD), z = w from the last test
+          // D ← 2zD + 1 (dynamical plane: 2zD), z = w from the last test
           const nx = 2 * (wx * Dx - wy * Dy) + one;
           Dy = 2 * (wx * Dy + wy * Dx);
           Dx = nx;
@@ -418,7 +418,7 @@ function higherPower(job: RowsJob, start: number, end: number, totals: Totals): 
     let it = 0;
     let dx = paramPlane ? 0 : dcx;
     let dy = paramPlane ? 0 : dcy;
-    // D = dz/dc (Mandelbrot, D_0 = 0) or dz/dz_0 (Julia, D_0 = 1)
+    // D = dz/dc (parameter plane, D_0 = 0) or dz/dz_0 (dynamical plane, D_0 = 1)
     let Dx = paramPlane ? 0 : 1;
     let Dy = 0;
     let beta2 = 0;

@@ -143,7 +143,7 @@ export function binomials(p: number): number[] {
 }
 
 export interface PerturbOptions {
-  /** bilinear approximation of the orbit being iterated: `main` and (Julia) `rebase` */
+  /** bilinear approximation of the orbit being iterated: `main` and (dynamical plane) `rebase` */
   readonly bla?: BlaPair;
   /**
    * Pixel size mant · 2^exp that the backward error is measured in; a lone point (no image) is taken as one
@@ -183,7 +183,7 @@ export function perturbPixel(
   let m = 0;
   const d = new FE();
   if (!paramPlane) d.set(cx, cy, ce);
-  // D = dz/dc (Mandelbrot, D_0 = 0) or dz/dz_0 (Julia, D_0 = 1)
+  // D = dz/dc (parameter plane, D_0 = 0) or dz/dz_0 (dynamical plane, D_0 = 1)
   const D = new FE();
   if (!paramPlane) D.set(1, 0, 0);
   const w = new FE();
@@ -232,7 +232,7 @@ export function perturbPixel(
   let r2 = 0;
   let trap = Infinity;
   let it = 0;
-  // z_it = Z_m + δ: the escape and rebase tests shared by it = 0 (Julia) and every step
+  // z_it = Z_m + δ: the escape and rebase tests shared by it = 0 (dynamical plane) and every step
   const test = (): boolean => {
     zAt(ref, m, Z);
     add(Z, d, w);
@@ -316,7 +316,7 @@ export function perturbPixel(
       it += skipLen;
     } else {
       zAt(ref, m, Z);
-      // D ← p z^(p−1) D (+ 1), z = w from the last test (z_0 = 0 for Mandelbrot: D_1 = 1)
+      // D ← p z^(p−1) D (+ 1), z = w from the last test (z_0 = 0 on the parameter plane: D_1 = 1)
       if (it === 0 && paramPlane) D.copy(one);
       else {
         zp.set(p, 0, 0);

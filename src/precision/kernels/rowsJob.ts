@@ -26,7 +26,7 @@ export interface RowsJob {
   readonly quadMain?: QuadBla | null;
   readonly quadRebase?: QuadBla | null;
   readonly keepTrap: boolean;
-  /** c of the direct phase (Mandelbrot: the view center; Julia: the parameter), see `directConstant` */
+  /** c of the direct phase (parameter plane: the view center; dynamical plane: the fixed c), see `directConstant` */
   readonly constant: DirectConstant;
   /** false: perturbation to the end, no direct phase (the per-pixel mirror's algorithm; the strict pass) */
   readonly direct?: boolean;
@@ -65,7 +65,7 @@ export interface DirectConstant {
   readonly ly: number;
 }
 
-/** The c of z² + c for the direct phase: the center's decimal strings (Mandelbrot) or the Julia parameter. */
+/** The c of z² + c for the direct phase: the center's decimal strings (parameter plane) or the fixed c (dynamical plane). */
 export function directConstant(
   plane: DeepPlane,
   center: readonly [string, string],

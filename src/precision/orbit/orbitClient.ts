@@ -1,4 +1,5 @@
 import { referenceOrbit, type OrbitRequest, type ReferenceOrbit } from './referenceOrbit.ts';
+import { RenderAborted } from '../../core/work.ts';
 
 /**
  * Reference orbits from a Web Worker (in the browser) or inline (Node, tests, CLI). One worker is kept and
@@ -23,7 +24,7 @@ interface Job {
 
 let cached: Job | undefined;
 
-const cancelled = (): DOMException => new DOMException('orbit cancelled', 'AbortError');
+const cancelled = (): RenderAborted => new RenderAborted('orbit');
 
 function getWorker(): Worker {
   if (worker) return worker;

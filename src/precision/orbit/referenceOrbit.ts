@@ -6,8 +6,8 @@ import { bitLength, decimalToFixed, numberToFixed } from '../numbers/bigFixed.ts
  * point) and stored as complex numbers with a shared extended exponent, Z_n = (mx, my) · 2^e with
  * max(|mx|, |my|) in [1, 2), so an orbit passing 1e-400 from zero keeps its digits.
  *
- * Mandelbrot: orbit A starts at Z_0 = 0 with c = the view center; rebasing returns to it.
- * Julia: orbit A starts at the view center, and rebasing uses orbit B, the critical orbit (from 0), because
+ * Parameter plane: orbit A starts at Z_0 = 0 with c = the view center; rebasing returns to it.
+ * Dynamical plane: orbit A starts at the view center, and rebasing uses orbit B, the critical orbit (from 0), because
  * a rebased delta is the whole value z, which is only small relative to an orbit that starts at 0.
  */
 export interface OrbitRequest {
@@ -15,7 +15,7 @@ export interface OrbitRequest {
   readonly power: number;
   /** decimal strings, never rounded to doubles on the way */
   readonly center: readonly [string, string];
-  /** Julia parameter */
+  /** the fixed c of the dynamical plane */
   readonly c?: readonly [number, number];
   readonly maxiter: number;
   readonly bailout: number;
@@ -33,7 +33,7 @@ export interface OrbitArrays {
 
 export interface ReferenceOrbit {
   readonly main: OrbitArrays;
-  /** orbit used after a rebase (the same object as `main` for Mandelbrot) */
+  /** orbit used after a rebase (the same object as `main` on the parameter plane) */
   readonly rebase: OrbitArrays;
   readonly ms: number;
 }

@@ -7,6 +7,7 @@ import {
   type RowsResult,
 } from '../kernels/rowsJob.ts';
 import { perturbRange } from '../kernels/doubleRows.ts';
+import { RenderAborted, yieldToBrowser } from '../../core/work.ts';
 
 /**
  * Runs `perturbRange` over a job's pixels (the whole image, or the listed ones) in a pool of workers, one per
@@ -55,7 +56,7 @@ let pool: Worker[] | undefined;
 let nextId = 1;
 let tail: Promise<unknown> = Promise.resolve();
 
-const cancelled = (): DOMException => new DOMException('render cancelled', 'AbortError');
+const cancelled = (): RenderAborted => new RenderAborted();
 
 function poolSize(): number {
   const cores = typeof navigator === 'undefined' ? 1 : navigator.hardwareConcurrency || 1;
@@ -154,7 +155,7 @@ async function inline(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
     const out = new Float32Array((end - start) * 4);
     place(pixels, start, out, acc, perturbRange(job, start, end, out));
     opts.onProgress?.(acc.done, size(job));
-    await new Promise((resolve) => setTimeout(resolve, 0));
+    await yieldToBrowser();
   }
   return result(pixels, acc, 0);
 }

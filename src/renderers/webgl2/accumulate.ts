@@ -1,8 +1,10 @@
 import * as THREE from 'three';
+import { RenderAborted, throwIfAborted } from '../../core/work.ts';
 import type { ShaderPart } from '../../plugins/types.ts';
 import type { SceneSpec } from '../../scene/sceneSpec.ts';
-import { passTarget, RenderAborted, type GLRenderer } from './glRenderer.ts';
-import { FULL_SCREEN_TRIANGLE } from './fullScreen.ts';
+import type { AccumulateOptions } from '../renderer.ts';
+import { fitCanvas, passTarget, type PassHost } from './passes.ts';
+import { sceneProgram } from './sceneProgram.ts';
 
 /**
  * Progressive anti-aliasing for ray-marched scenes: the first sample is the pixel centre (the fast preview
@@ -56,27 +58,14 @@ export function jitteredScene(spec: SceneSpec, jitter: readonly [number, number]
   return { ...spec, program: { color: withJitter(spec.program.color), raw: spec.program.raw } };
 }
 
-export interface AccumulateOptions {
-  readonly samples: number;
-  readonly signal?: AbortSignal;
-  /** after each sample is shown: samples done so far */
-  readonly onSample?: (done: number) => void;
-}
-
 export class Accumulator {
-  readonly #gl: GLRenderer;
-  readonly #scene = new THREE.Scene();
-  readonly #camera = new THREE.Camera();
-  readonly #mesh: THREE.Mesh;
+  readonly #gl: PassHost;
   readonly #blend: THREE.RawShaderMaterial;
   readonly #copy: THREE.RawShaderMaterial;
   #targets: THREE.WebGLRenderTarget[] = [];
 
-  constructor(gl: GLRenderer) {
+  constructor(gl: PassHost) {
     this.#gl = gl;
-    const geometry = new THREE.BufferGeometry();
-    geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(FULL_SCREEN_TRIANGLE), 2));
-    geometry.boundingSphere = new THREE.Sphere(new THREE.Vector3(), Infinity);
     const material = (fragmentShader: string, uniforms: Record<string, THREE.IUniform>) =>
       new THREE.RawShaderMaterial({
         glslVersion: THREE.GLSL3,
@@ -92,23 +81,17 @@ export class Accumulator {
       u_weight: { value: 1 },
     });
     this.#copy = material(COPY, { u_image: { value: null } });
-    this.#mesh = new THREE.Mesh(geometry, this.#blend);
-    this.#mesh.frustumCulled = false;
-    this.#scene.add(this.#mesh);
   }
 
   /** Renders `samples` jittered passes of the scene into the canvas, showing the running mean. */
   async render(spec: SceneSpec, opts: AccumulateOptions): Promise<number> {
-    const three = this.#gl.three;
     const [sample, meanA, meanB] = this.#ensureTargets(spec.width, spec.height);
     let mean = meanA!;
     let spare = meanB!;
-    // Resizing clears the canvas even to the same size: only resize when it differs (no black flash).
-    const size = three.getSize(new THREE.Vector2());
-    if (size.x !== spec.width || size.y !== spec.height) three.setSize(spec.width, spec.height, false);
+    fitCanvas(this.#gl.three, spec.width, spec.height);
     for (let k = 0; k < opts.samples; k++) {
-      if (opts.signal?.aborted) throw new RenderAborted();
-      this.#gl.drawToTarget(jitteredScene(spec, sampleJitter(k)), sample!);
+      throwIfAborted(opts.signal);
+      this.#gl.drawScene(spec, sceneProgram(jitteredScene(spec, sampleJitter(k)), 'color'), sample!);
       this.#blend.uniforms.u_mean!.value = mean.texture;
       this.#blend.uniforms.u_sample!.value = sample!.texture;
       this.#blend.uniforms.u_weight!.value = 1 / (k + 1);
@@ -124,11 +107,7 @@ export class Accumulator {
   }
 
   #pass(material: THREE.RawShaderMaterial, target: THREE.WebGLRenderTarget | null, spec: SceneSpec): void {
-    const three = this.#gl.three;
-    this.#mesh.material = material;
-    three.setRenderTarget(target);
-    three.setViewport(0, 0, spec.width, spec.height);
-    three.render(this.#scene, this.#camera);
+    this.#gl.drawPass(material, target, { x: 0, y: 0, width: spec.width, height: spec.height });
   }
 
   #ensureTargets(width: number, height: number): THREE.WebGLRenderTarget[] {
@@ -145,6 +124,5 @@ export class Accumulator {
     for (const t of this.#targets) t.dispose();
     this.#blend.dispose();
     this.#copy.dispose();
-    this.#mesh.geometry.dispose();
   }
 }

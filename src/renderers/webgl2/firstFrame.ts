@@ -1,13 +1,8 @@
 import type { UniformValue } from '../../plugins/types.ts';
 import { awaitsDevice, type SceneSpec } from '../../scene/sceneSpec.ts';
-import { planTiles } from '../tiles.ts';
-import {
-  CONTEXT_ATTRIBUTES,
-  fencePassed,
-  FULL_SCREEN_TRIANGLE,
-  FULL_SCREEN_VERTEX,
-  yieldToBrowser,
-} from './fullScreen.ts';
+import { MAX_TILE_SIDE, planTiles } from '../tiles.ts';
+import { yieldToBrowser } from '../../core/work.ts';
+import { CONTEXT_ATTRIBUTES, fencePassed, FULL_SCREEN_TRIANGLE, FULL_SCREEN_VERTEX } from './fullScreen.ts';
 import { sceneProgram } from './sceneProgram.ts';
 
 /**
@@ -214,7 +209,7 @@ export async function drawFirstFrame(
     performance.mark('chaos:first-program-linked');
 
     // The tiles and the pacing of GLRenderer.renderToCanvas: each tile one draw, two in flight at most.
-    const tiles = planTiles(width, height, spec.pixelCost, { maxSide: 4096 });
+    const tiles = planTiles(width, height, spec.pixelCost, { maxSide: MAX_TILE_SIDE });
     // A quick frame is shown whole: while the canvas is on screen, each frame the compositor presents waits
     // for the tiles in flight and, headless or in software, reads the page back (measured on SwiftShader:
     // 40 ms less of a ~250 ms first frame). With nothing to show between them, its tiles go in one batch

@@ -1,3 +1,5 @@
+import { yieldToBrowser } from '../../core/work.ts';
+
 /**
  * What every full-screen WebGL2 pass shares: the context's attributes, the vertex stage, the one triangle
  * and waiting on a fence. Dependency-free, so the first frame (`firstFrame.ts`) can use it before three.js
@@ -26,11 +28,6 @@ void main() { gl_Position = vec4(position, 0.0, 1.0); }
 
 /** The one full-screen triangle, in clip space (`-1,-1  3,-1  -1,3`). */
 export const FULL_SCREEN_TRIANGLE: readonly number[] = [-1, -1, 3, -1, -1, 3];
-
-/** Lets input, progress and other frames in between draws. */
-export function yieldToBrowser(): Promise<void> {
-  return new Promise((resolve) => setTimeout(resolve, 0));
-}
 
 /**
  * Whether the GPU passed the fence (false: the context was lost meanwhile). WebGL updates a fence's status

@@ -1,33 +1,17 @@
 import * as THREE from 'three';
+import { throwIfAborted, yieldToBrowser } from '../../core/work.ts';
+import type { DeviceProfile } from '../../precision/choose.ts';
+import type { DeepChannels } from '../../precision/pipeline/deepFrame.ts';
 import type { UniformValue } from '../../plugins/types.ts';
 import type { AssembledProgram } from '../../shaders/assemble.ts';
-import { recordDevice } from '../../scene/device.ts';
 import type { OutputMode, SceneSpec } from '../../scene/sceneSpec.ts';
-import { planTiles, type TileRect } from '../tiles.ts';
-import { fencePassed, FULL_SCREEN_TRIANGLE, FULL_SCREEN_VERTEX, yieldToBrowser } from './fullScreen.ts';
+import type { AccumulateOptions, PixelOptions, Renderer, RenderOptions, RenderStats } from '../renderer.ts';
+import { MAX_TILE_SIDE, planTiles, type TileRect } from '../tiles.ts';
+import type { Accumulator } from './accumulate.ts';
+import { glDeviceProfile } from './device.ts';
+import { fencePassed, FULL_SCREEN_TRIANGLE, FULL_SCREEN_VERTEX } from './fullScreen.ts';
+import { fitCanvas, passTarget, type PassHost, type Viewport } from './passes.ts';
 import { sceneProgram } from './sceneProgram.ts';
-
-export interface RenderOptions {
-  readonly signal?: AbortSignal;
-  readonly onProgress?: (done: number, total: number) => void;
-  /** pixel-iterations per draw (see `planTiles`) */
-  readonly tileBudget?: number;
-}
-
-export interface RenderStats {
-  /** wall time from the first draw to the finished last tile */
-  readonly ms: number;
-  /** time spent compiling and linking programs for this render */
-  readonly compileMs: number;
-  readonly tiles: number;
-}
-
-export class RenderAborted extends Error {
-  override name = 'AbortError';
-  constructor() {
-    super('render cancelled');
-  }
-}
 
 interface CachedProgram {
   readonly material: THREE.RawShaderMaterial;
@@ -35,8 +19,13 @@ interface CachedProgram {
   lastUsed: number;
 }
 
-/** The GL resources of one WebGL2 context: a full-screen triangle, a program cache and readback targets. */
-export class GLRenderer {
+/**
+ * The WebGL2 backend: one context, a full-screen triangle, a program cache and readback targets. Deep views
+ * load their passes (`deepRenderer.ts`) and the ray march its accumulation (`accumulate.ts`) on first use.
+ */
+export class GLRenderer implements Renderer, PassHost {
+  readonly backend = 'webgl2';
+  readonly device: DeviceProfile;
   readonly three: THREE.WebGLRenderer;
   readonly canvas: HTMLCanvasElement | OffscreenCanvas;
   readonly #scene = new THREE.Scene();
@@ -46,6 +35,7 @@ export class GLRenderer {
   #shaderError: string | undefined;
   #useCounter = 0;
   #lost = false;
+  #accumulator: Promise<Accumulator> | undefined;
   readonly #restoreListeners = new Set<() => void>();
 
   /** `context`: the canvas's existing WebGL2 context (the app's first frame drew with it) to adopt. */
@@ -62,7 +52,7 @@ export class GLRenderer {
       powerPreference: 'high-performance',
     });
     if (context) this.three.resetState(); // whoever drew before left state three.js does not track
-    recordDevice(this.three.getContext() as WebGL2RenderingContext);
+    this.device = glDeviceProfile(this.three.getContext() as WebGL2RenderingContext);
     this.three.autoClear = false;
     this.three.setPixelRatio(1);
     this.three.debug.checkShaderErrors = true;
@@ -110,17 +100,20 @@ export class GLRenderer {
 
   /** Renders into the canvas, resized to the spec's size, in watchdog-sized tiles. */
   async renderToCanvas(spec: SceneSpec, opts: RenderOptions = {}): Promise<RenderStats> {
-    // perturbation views load their renderer (worker, BigInt orbit) only when one is shown
-    if (spec.deep) return (await import('./deepRenderer.ts')).renderDeepToCanvas(this, spec, opts);
+    if (spec.deep) {
+      const { channels, colorize } = await this.#deep(spec, opts);
+      fitCanvas(this.three, spec.width, spec.height);
+      const start = performance.now();
+      colorize(null);
+      return deepStats(channels, performance.now() - start);
+    }
     const program = GLRenderer.program(spec, 'color');
-    const size = new THREE.Vector2();
-    this.three.getSize(size);
-    if (size.x !== spec.width || size.y !== spec.height) this.three.setSize(spec.width, spec.height, false);
+    fitCanvas(this.three, spec.width, spec.height);
     this.three.setRenderTarget(null);
     this.three.setViewport(0, 0, spec.width, spec.height);
     const tiles = planTiles(spec.width, spec.height, spec.pixelCost, {
       budget: opts.tileBudget,
-      maxSide: 4096,
+      maxSide: MAX_TILE_SIDE,
     });
     const start = performance.now();
     const compileMs = this.#prepare(program, spec);
@@ -130,7 +123,7 @@ export class GLRenderer {
     const fences: (WebGLSync | null)[] = [];
     try {
       for (let k = 0; k < tiles.length; k++) {
-        if (opts.signal?.aborted) throw new RenderAborted();
+        throwIfAborted(opts.signal);
         const tile = tiles[k]!;
         // Set again each tile: another render may have run while this one waited on its fence.
         this.three.setRenderTarget(null);
@@ -154,10 +147,15 @@ export class GLRenderer {
     return { ms: performance.now() - start, compileMs, tiles: tiles.length };
   }
 
+  async accumulate(spec: SceneSpec, opts: AccumulateOptions): Promise<number> {
+    this.#accumulator ??= import('./accumulate.ts').then(({ Accumulator }) => new Accumulator(this));
+    return (await this.#accumulator).render(spec, opts);
+  }
+
   /** Renders off screen and returns RGBA8 rows from the top, tile by tile (`onTile` may consume them). */
   async renderPixels(
     spec: SceneSpec,
-    opts: RenderOptions & { onTile?: (tile: TileRect, rgbaTopDown: Uint8Array) => void } = {},
+    opts: PixelOptions = {},
   ): Promise<{ pixels: Uint8Array | undefined; stats: RenderStats }> {
     return this.#renderOffscreen(spec, 'color', THREE.UnsignedByteType, opts) as Promise<{
       pixels: Uint8Array | undefined;
@@ -181,17 +179,28 @@ export class GLRenderer {
     opts: RenderOptions & { onTile?: (tile: TileRect, data: Uint8Array) => void },
   ): Promise<{ pixels: Uint8Array | Float32Array | undefined; stats: RenderStats }> {
     if (spec.deep) {
-      const deep = await import('./deepRenderer.ts');
-      if (output === 'raw') return deep.renderDeepRaw(this, spec, opts);
-      const out = await deep.renderDeepPixels(this, spec, opts);
-      if (!opts.onTile) return out;
+      const { channels, colorize } = await this.#deep(spec, opts);
+      if (output === 'raw') return { pixels: channels.pixels, stats: deepStats(channels, 0) };
+      const start = performance.now();
+      const target = passTarget(spec.width, spec.height, THREE.UnsignedByteType);
+      const data = new Uint8Array(spec.width * spec.height * 4);
+      try {
+        colorize(target);
+        this.three.readRenderTargetPixels(target, 0, 0, spec.width, spec.height, data);
+      } finally {
+        this.three.setRenderTarget(null);
+        target.dispose();
+      }
+      const pixels = flipRows(data, spec.width, spec.height);
+      const stats = deepStats(channels, performance.now() - start);
+      if (!opts.onTile) return { pixels, stats };
       // the correction pass needs the whole image, so a deep render arrives as one tile
-      opts.onTile({ x: 0, y: 0, width: spec.width, height: spec.height }, out.pixels);
-      return { pixels: undefined, stats: out.stats };
+      opts.onTile({ x: 0, y: 0, width: spec.width, height: spec.height }, pixels);
+      return { pixels: undefined, stats };
     }
     const program = GLRenderer.program(spec, output);
     const float = type === THREE.FloatType;
-    const maxSide = Math.min(this.maxTextureSize, 4096);
+    const maxSide = Math.min(this.maxTextureSize, MAX_TILE_SIDE);
     const tiles = planTiles(spec.width, spec.height, spec.pixelCost, {
       budget: opts.tileBudget,
       maxSide,
@@ -210,7 +219,7 @@ export class GLRenderer {
     try {
       const compileMs = this.#prepare(program, spec);
       for (let k = 0; k < tiles.length; k++) {
-        if (opts.signal?.aborted) throw new RenderAborted();
+        throwIfAborted(opts.signal);
         const tile = tiles[k]!;
         this.three.setRenderTarget(target);
         this.three.setViewport(0, 0, tile.width, tile.height);
@@ -241,9 +250,43 @@ export class GLRenderer {
     }
   }
 
-  /** Draws a scene's color program once, untiled, into `target` of the scene's size (accumulation passes). */
-  drawToTarget(spec: SceneSpec, target: THREE.WebGLRenderTarget): void {
-    const program = GLRenderer.program(spec, 'color');
+  /**
+   * A deep frame's corrected channels (`precision/pipeline/deepFrame.ts`, the GPU deltas drawn by
+   * `deepRenderer.ts`, both loaded with the first deep view) and how to color them.
+   */
+  async #deep(
+    spec: SceneSpec,
+    opts: RenderOptions,
+  ): Promise<{ channels: DeepChannels; colorize: (target: THREE.WebGLRenderTarget | null) => void }> {
+    const plan = spec.deep!;
+    const [{ deepChannels }, { glDeltaPasses, colorizeChannels }] = await Promise.all([
+      import('../../precision/pipeline/deepFrame.ts'),
+      import('./deepRenderer.ts'),
+    ]);
+    const frame = {
+      plan,
+      width: spec.width,
+      height: spec.height,
+      keepTrap: spec.coloring.needs.includes('trap'),
+    };
+    const passes = glDeltaPasses(this, () => GLRenderer.program(spec, 'raw'), opts.tileBudget);
+    const channels = await deepChannels(frame, passes, opts);
+    const color = GLRenderer.program(spec, 'color');
+    return { channels, colorize: (target) => colorizeChannels(this, color, spec, channels.pixels, target) };
+  }
+
+  drawPass(material: THREE.Material, target: THREE.WebGLRenderTarget | null, viewport: Viewport): void {
+    this.#mesh.material = material;
+    this.three.setRenderTarget(target);
+    this.three.setViewport(viewport.x, viewport.y, viewport.width, viewport.height);
+    this.three.render(this.#scene, this.#camera);
+  }
+
+  drawScene(
+    spec: { readonly width: number; readonly height: number },
+    program: AssembledProgram,
+    target: THREE.WebGLRenderTarget,
+  ): void {
     this.three.setRenderTarget(target);
     this.#prepare(program, spec);
     this.three.setRenderTarget(target);
@@ -262,7 +305,7 @@ export class GLRenderer {
   }
 
   /** Compiles (once per source) and returns the milliseconds spent. */
-  #prepare(program: AssembledProgram, spec: SceneSpec): number {
+  #prepare(program: AssembledProgram, spec: { readonly width: number; readonly height: number }): number {
     const cached = this.#material(program);
     this.#mesh.material = cached.material;
     this.#setUniforms(cached.material, program, spec, { x: 0, y: 0 });
@@ -346,7 +389,7 @@ export class GLRenderer {
   #setUniforms(
     material: THREE.RawShaderMaterial,
     program: AssembledProgram,
-    spec: SceneSpec,
+    spec: { readonly width: number; readonly height: number },
     origin: { x: number; y: number },
   ): void {
     for (const [name, value] of Object.entries(program.uniforms))
@@ -355,7 +398,11 @@ export class GLRenderer {
     material.uniforms.u_tileOrigin!.value = new THREE.Vector2(origin.x, origin.y);
   }
 
-  #draw(program: AssembledProgram, spec: SceneSpec, origin: { x: number; y: number }): void {
+  #draw(
+    program: AssembledProgram,
+    spec: { readonly width: number; readonly height: number },
+    origin: { x: number; y: number },
+  ): void {
     const cached = this.#material(program);
     this.#mesh.material = cached.material;
     this.#setUniforms(cached.material, program, spec, origin);
@@ -388,30 +435,14 @@ export class GLRenderer {
   }
 
   dispose(): void {
+    void this.#accumulator?.then((accumulator) => accumulator.dispose());
     for (const program of this.#programs.values()) program.material.dispose();
     this.#programs.clear();
     this.#mesh.geometry.dispose();
     this.three.dispose();
+    // frees the GPU context at once rather than when it is collected
+    this.three.forceContextLoss();
   }
-}
-
-/** An offscreen RGBA target for full-screen passes: no depth or stencil, nearest texels, `count` attachments. */
-export function passTarget(
-  width: number,
-  height: number,
-  type: THREE.TextureDataType,
-  count = 1,
-): THREE.WebGLRenderTarget {
-  return new THREE.WebGLRenderTarget(width, height, {
-    count,
-    type,
-    format: THREE.RGBAFormat,
-    depthBuffer: false,
-    stencilBuffer: false,
-    minFilter: THREE.NearestFilter,
-    magFilter: THREE.NearestFilter,
-    generateMipmaps: false,
-  });
 }
 
 /** A plugin's uniform value as three.js wants it: numbers as they are, vectors and arrays flattened. */
@@ -428,4 +459,14 @@ function flipRows<T extends Uint8Array | Float32Array>(data: T, width: number, h
   for (let y = 0; y < height; y++)
     out.set(data.subarray((height - 1 - y) * row, (height - y) * row), y * row);
   return out;
+}
+
+/** The render stats of a deep frame, the coloring pass's time added. */
+function deepStats(channels: DeepChannels, colorMs: number): RenderStats {
+  return {
+    ms: channels.ms + colorMs,
+    compileMs: channels.compileMs,
+    tiles: channels.draws,
+    deep: channels.stats,
+  };
 }

@@ -5,7 +5,8 @@ import { assemble } from '../../../src/shaders/assemble.ts';
 import { chunkLibraries } from '../../../src/shaders/library.ts';
 import { keyframeScene, type SceneSpec } from '../../../src/scene/sceneSpec.ts';
 import { choosePrecision, decimalLog10 } from '../../../src/precision/choose.ts';
-import { glDeviceProfile, type DeviceProfile } from '../../../src/scene/device.ts';
+import type { DeviceProfile } from '../../../src/precision/choose.ts';
+import { glDeviceProfile } from '../../../src/renderers/webgl2/device.ts';
 import { SEAHORSE } from '../../referenceCases.ts';
 import { nagaAvailable, sceneNagaErrors } from '../../shaders/nagaGlsl.ts';
 

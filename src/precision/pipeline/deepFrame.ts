@@ -1,0 +1,212 @@
+import { RenderAborted, throwIfAborted } from '../../core/work.ts';
+import { viewBlaSliced, type BlaPair, type ViewBla } from '../bla/linearBla.ts';
+import { correctUnreliable } from '../correction/mirror.ts';
+import { computeReferenceOrbit } from '../orbit/orbitClient.ts';
+import type { ReferenceOrbit } from '../orbit/referenceOrbit.ts';
+import type { DeepPlan } from './plan.ts';
+import { maxOffsetLog2, pixelGeometry, type DeepView } from './view.ts';
+
+/**
+ * A perturbation frame from plan to corrected channels, whatever the backend: reference orbit (worker) →
+ * BLA tables (in slices) → the deltas, by the GPU backend's `DeltaPasses` or by the CPU's worker pool
+ * (double deltas) → correction of the pixels flagged unreliable → the frame's stats. The backend only
+ * iterates float32 deltas and colors the channels.
+ */
+export interface DeepFrame {
+  readonly plan: DeepPlan;
+  readonly width: number;
+  readonly height: number;
+  /** the coloring reads the orbit-trap channel */
+  readonly keepTrap: boolean;
+}
+
+/** The measured error and cost of a perturbation frame, carried in its render result. */
+export interface DeepStats {
+  readonly precision: 'perturbation' | 'perturbation-f64';
+  /** pixels recomputed with double deltas */
+  readonly corrected: number;
+  readonly correctedRate: number;
+  /** the largest backward error of the final counts, in pixels */
+  readonly backwardMax: number;
+  /** BLA levels of the main orbit (0: none valid at this view) */
+  readonly blaLevels: number;
+  readonly blaMs: number;
+  readonly referenceMs: number;
+  readonly referenceLength: number;
+  readonly correctMs: number;
+}
+
+export interface DeepOptions {
+  readonly signal?: AbortSignal;
+  readonly onProgress?: (done: number, total: number) => void;
+}
+
+/** The GPU's part: float32 (plain or extended-exponent) deltas over the whole image. */
+export interface DeltaPasses {
+  iterate(
+    frame: DeepFrame,
+    orbit: ReferenceOrbit,
+    tables: ViewBla,
+    opts: DeepOptions,
+  ): Promise<DeltaPassResult>;
+}
+
+export interface DeltaPassResult {
+  /** [count, class, nu, trap] rows from the top; class + 2 marks a pixel the CPU must recompute */
+  readonly pixels: Float32Array;
+  readonly flagged: number;
+  /** the largest backward error (pixels) of the counts not flagged */
+  readonly backwardMax: number;
+  readonly draws: number;
+  readonly compileMs: number;
+}
+
+export interface DeepChannels {
+  /** [count, class, nu, trap] rows from the top, corrected */
+  readonly pixels: Float32Array;
+  readonly orbit: ReferenceOrbit;
+  readonly stats: DeepStats;
+  readonly ms: number;
+  readonly compileMs: number;
+  readonly draws: number;
+}
+
+function viewOf(frame: DeepFrame): DeepView {
+  const { plan } = frame;
+  return {
+    center: plan.center,
+    scale: plan.scale,
+    rotation: plan.rotation,
+    width: frame.width,
+    height: frame.height,
+  };
+}
+
+/** A rejection handler: a cancelled step's AbortError, whatever threw it, becomes the render's. */
+function abortedAs(signal: AbortSignal | undefined): (error: unknown) => never {
+  return (error) => {
+    if (signal?.aborted) throw new RenderAborted();
+    throw error;
+  };
+}
+
+/** `gpu`: the backend's delta passes; a plan with double deltas never calls them. */
+export async function deepChannels(
+  frame: DeepFrame,
+  gpu: DeltaPasses,
+  opts: DeepOptions = {},
+): Promise<DeepChannels> {
+  const { plan } = frame;
+  const view = viewOf(frame);
+  const geometry = pixelGeometry(view);
+  const start = performance.now();
+  const orbit = await computeReferenceOrbit(
+    {
+      plane: plan.plane,
+      power: plan.power,
+      center: plan.center,
+      ...(plan.c ? { c: plan.c } : {}),
+      maxiter: plan.maxiter,
+      bailout: plan.bailout,
+      bits: geometry.bits,
+    },
+    opts.signal,
+  ).catch(abortedAs(opts.signal));
+  const referenceMs = performance.now() - start;
+  throwIfAborted(opts.signal);
+  // The BLA tables in slices, so a long orbit's do not freeze the page; both paths below find them built.
+  const tables = await viewBlaSliced(
+    orbit,
+    plan.plane === 'parameter',
+    plan.power,
+    maxOffsetLog2(frame.width, frame.height, geometry),
+    opts.signal,
+  ).catch(abortedAs(opts.signal));
+  const total = frame.width * frame.height;
+  if (plan.deltas === 'double') return cpuChannels(frame, orbit, opts, { start, referenceMs });
+
+  const passes = await gpu.iterate(frame, orbit, tables, opts);
+  const correctStart = performance.now();
+  const correction =
+    passes.flagged > 0
+      ? await correct(passes.pixels, frame, orbit, tables.tables, opts.signal)
+      : { corrected: 0, backwardMax: 0 };
+  const correctMs = performance.now() - correctStart;
+  opts.onProgress?.(total + 1, total + 1);
+  return {
+    pixels: passes.pixels,
+    orbit,
+    ms: performance.now() - start,
+    compileMs: passes.compileMs,
+    draws: passes.draws,
+    stats: {
+      precision: 'perturbation',
+      corrected: correction.corrected,
+      correctedRate: correction.corrected / total,
+      backwardMax: Math.max(passes.backwardMax, correction.backwardMax),
+      blaLevels: tables.tables.main.levels,
+      blaMs: tables.ms,
+      referenceMs,
+      referenceLength: orbit.main.length,
+      correctMs,
+    },
+  };
+}
+
+/**
+ * Recomputes the pixels the GPU flagged (class + 2): in the worker pool with double deltas where the pixels
+ * are inside the double range, else on the main thread with the extended-exponent mirror.
+ */
+async function correct(
+  raw: Float32Array,
+  frame: DeepFrame,
+  orbit: ReferenceOrbit,
+  tables: BlaPair,
+  signal?: AbortSignal,
+): Promise<{ corrected: number; backwardMax: number }> {
+  const view = viewOf(frame);
+  if (frame.plan.correction === 'pool') {
+    const { correctWithDoubles } = await import('./doubleDeltas.ts');
+    return correctWithDoubles(raw, view, frame.plan, orbit, frame.keepTrap, tables, signal).catch(
+      abortedAs(signal),
+    );
+  }
+  return correctUnreliable(raw, view, frame.plan, orbit, frame.keepTrap, tables, () =>
+    throwIfAborted(signal),
+  );
+}
+
+/** The channels of a double-delta plan, iterated by the CPU's worker pool (`doubleDeltas.ts`). */
+async function cpuChannels(
+  frame: DeepFrame,
+  orbit: ReferenceOrbit,
+  opts: DeepOptions,
+  times: { readonly start: number; readonly referenceMs: number },
+): Promise<DeepChannels> {
+  const { doubleDeltaChannels } = await import('./doubleDeltas.ts');
+  const total = frame.width * frame.height;
+  const result = await doubleDeltaChannels(viewOf(frame), frame.plan, orbit, frame.keepTrap, {
+    ...(opts.signal ? { signal: opts.signal } : {}),
+    // the last step (correction, coloring) shows as the final sliver of progress
+    onProgress: (done) => opts.onProgress?.(done, total + 1),
+  }).catch(abortedAs(opts.signal));
+  opts.onProgress?.(total + 1, total + 1);
+  return {
+    pixels: result.pixels,
+    orbit,
+    ms: performance.now() - times.start,
+    compileMs: 0,
+    draws: 1,
+    stats: {
+      precision: 'perturbation-f64',
+      corrected: result.corrected,
+      correctedRate: result.corrected / total,
+      backwardMax: result.backwardMax,
+      blaLevels: result.blaLevels,
+      blaMs: result.blaMs,
+      referenceMs: times.referenceMs,
+      referenceLength: orbit.main.length,
+      correctMs: result.correctMs,
+    },
+  };
+}

@@ -1,0 +1,84 @@
+import type { DeviceProfile } from '../precision/choose.ts';
+import type { SceneSpec } from '../scene/sceneSpec.ts';
+import type { BackendId, Renderer } from './renderer.ts';
+
+/**
+ * The one dispatcher: which backend draws a scene spec, each loaded on first use (a drawing never loads
+ * three.js, a shallow view never loads the deep-zoom code), one renderer per backend and surface.
+ */
+export interface Surfaces {
+  /** the canvas a WebGL2 context lives on (an OffscreenCanvas when nothing is shown) */
+  readonly webgl2: () => HTMLCanvasElement | OffscreenCanvas;
+  /** the canvas drawings go to */
+  readonly canvas2d: () => HTMLCanvasElement | OffscreenCanvas;
+  /** a WebGL2 context that already drew on `webgl2` (the first frame), for the renderer to adopt */
+  readonly context?: () => WebGL2RenderingContext | undefined;
+}
+
+export class RenderDispatcher {
+  readonly #surfaces: Surfaces;
+  readonly #renderers = new Map<BackendId, Promise<Renderer>>();
+  readonly #ready = new Map<BackendId, Renderer>();
+
+  constructor(surfaces: Surfaces) {
+    this.#surfaces = surfaces;
+  }
+
+  /** The renderer that draws `spec` (its backend started on first use). */
+  rendererFor(spec: Pick<SceneSpec, 'renderer'>): Promise<Renderer> {
+    return this.renderer(spec.renderer);
+  }
+
+  renderer(backend: BackendId): Promise<Renderer> {
+    let renderer = this.#renderers.get(backend);
+    if (!renderer) {
+      renderer = this.#start(backend).then(
+        (started) => {
+          this.#ready.set(backend, started);
+          return started;
+        },
+        (error: unknown) => {
+          this.#renderers.delete(backend); // the next frame tries again
+          throw error;
+        },
+      );
+      this.#renderers.set(backend, renderer);
+    }
+    return renderer;
+  }
+
+  /** The GPU's profile once the GPU backend has started (scene specs choose deep precision from it). */
+  get device(): DeviceProfile | undefined {
+    return this.#ready.get('webgl2')?.device;
+  }
+
+  /** A backend's renderer if it has started, without starting it. */
+  started(backend: BackendId): Renderer | undefined {
+    return this.#ready.get(backend);
+  }
+
+  async #start(backend: BackendId): Promise<Renderer> {
+    if (backend === 'canvas2d') {
+      const { DrawingRenderer } = await import('./canvas2d/index.ts');
+      return new DrawingRenderer(this.#surfaces.canvas2d());
+    }
+    const { GLRenderer } = await import('./webgl2/glRenderer.ts');
+    performance.mark('chaos:renderer-loaded');
+    return new GLRenderer(this.#surfaces.webgl2(), this.#surfaces.context?.());
+  }
+
+  dispose(): void {
+    for (const renderer of this.#ready.values()) renderer.dispose();
+    this.#ready.clear();
+    this.#renderers.clear();
+  }
+}
+
+/** A dispatcher for off-screen work (exports, video frames): every surface its own OffscreenCanvas. */
+export function offscreenDispatcher(): RenderDispatcher {
+  // the canvas only hosts the context: every export draws into render targets of the scene's size
+  return new RenderDispatcher({
+    webgl2: () => new OffscreenCanvas(1, 1),
+    canvas2d: () => new OffscreenCanvas(1, 1),
+  });
+}

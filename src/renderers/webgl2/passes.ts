@@ -1,0 +1,60 @@
+import * as THREE from 'three';
+import type { AssembledProgram } from '../../shaders/assemble.ts';
+
+/**
+ * What the WebGL2 renderer lends the modules that draw passes of their own (deep-zoom deltas, the ray
+ * march's sample accumulation): its context, its program cache and its one full-screen triangle. Those
+ * modules load on demand and see only this, never the renderer class.
+ */
+export interface PassHost {
+  readonly three: THREE.WebGLRenderer;
+  readonly maxTextureSize: number;
+  readonly contextLost: boolean;
+  /**
+   * The full-screen material of `program` from the renderer's cache (so a restored context recompiles it
+   * too): `extra` names the uniforms the caller sets. Throws with the driver's log when it does not link.
+   */
+  passMaterial(program: AssembledProgram, extra?: readonly string[]): THREE.RawShaderMaterial;
+  /** Draws the full-screen triangle with `material` into `target` (the canvas when null) over `viewport`. */
+  drawPass(material: THREE.Material, target: THREE.WebGLRenderTarget | null, viewport: Viewport): void;
+  /** Draws a scene's color program once, untiled, into `target` of the scene's size. */
+  drawScene(
+    spec: { readonly width: number; readonly height: number },
+    program: AssembledProgram,
+    target: THREE.WebGLRenderTarget,
+  ): void;
+  /** Resolves once the GPU has finished every draw issued so far. */
+  finish(): Promise<void>;
+}
+
+export interface Viewport {
+  readonly x: number;
+  readonly y: number;
+  readonly width: number;
+  readonly height: number;
+}
+
+/** An offscreen RGBA target for full-screen passes: no depth or stencil, nearest texels, `count` attachments. */
+export function passTarget(
+  width: number,
+  height: number,
+  type: THREE.TextureDataType,
+  count = 1,
+): THREE.WebGLRenderTarget {
+  return new THREE.WebGLRenderTarget(width, height, {
+    count,
+    type,
+    format: THREE.RGBAFormat,
+    depthBuffer: false,
+    stencilBuffer: false,
+    minFilter: THREE.NearestFilter,
+    magFilter: THREE.NearestFilter,
+    generateMipmaps: false,
+  });
+}
+
+/** Resizes the canvas's drawing buffer only when it differs: a resize clears it even to the same size. */
+export function fitCanvas(three: THREE.WebGLRenderer, width: number, height: number): void {
+  const size = three.getSize(new THREE.Vector2());
+  if (size.x !== width || size.y !== height) three.setSize(width, height, false);
+}
