@@ -15,7 +15,7 @@ export function curveIndex(c: Curve): number {
   return CURVES.indexOf(c);
 }
 
-/** CPU twin of `iterationFraction`: count / iterations through the curve, in [0, 1]; -1 (bounded) gives 1. */
+/** CPU reference of `iterationFraction`: count / iterations through the curve, in [0, 1]; -1 (bounded) gives 1. */
 export function iterationFraction(ch: EscapeChannels, iterations: number, c: Curve): number {
   const count = finiteOr(ch.count, -1);
   if (count < 0) return 1;

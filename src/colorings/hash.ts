@@ -1,7 +1,7 @@
 /**
  * PCG hash (Jarzynski & Olano, "Hash Functions for GPU Rendering", JCGT 2020) on 32-bit unsigned integers.
  * The seed's `fract(sin(dot) * 43758.5453)` depends on each GPU's sin precision; integer arithmetic wraps
- * identically everywhere, so this CPU twin of `coloring/pcg.glsl` agrees with the GPU bit for bit.
+ * identically everywhere, so this CPU reference of `coloring/pcg.glsl` agrees with the GPU bit for bit.
  */
 export function pcg(v: number): number {
   const state = (Math.imul(v >>> 0, 747796405) + 2891336453) >>> 0;

@@ -28,7 +28,7 @@ export function paletteUniforms(name: PaletteName): { c_palette: number[][]; c_p
   return { c_palette: padded, c_paletteSize: stops.length };
 }
 
-/** CPU twin of `palette(t)`. */
+/** CPU reference of `palette(t)`. */
 export function samplePalette(
   stops: readonly (readonly [number, number, number])[],
   t: number,

@@ -164,7 +164,7 @@ export const rayMarch: RenderMethodPlugin<typeof rayMarchSchema> = {
   },
   renderer: 'webgl2',
   fractalKinds: ['distance'],
-  outputChunks: { color: 'raymarch/output_color', raw: 'raymarch/output_raw' },
+  outputChunks: { color: 'raymarch/outputColor', raw: 'raymarch/outputRaw' },
   shader: (p, size) => {
     const basis = cameraBasis(p.camera);
     return {

@@ -102,14 +102,9 @@ export function keyframeScene(keyframe: Keyframe, size: ViewSize, device?: Devic
     );
     precision = choice.precision;
     notices.push(...choice.notices);
-    const perturbation = choice.precision === 'perturbation' || choice.precision === 'perturbation-f64';
-    if (perturbation && typeof support !== 'string') {
-      deep = deepPlan(
-        support.map,
-        { ...render, height: size.height },
-        choice.precision === 'perturbation-f64' ? 'cpu' : 'gpu',
-      );
-    }
+    const mode = choice.precision;
+    if ((mode === 'perturbation' || mode === 'perturbation-f64') && typeof support !== 'string')
+      deep = deepPlan(support.map, { ...render, height: size.height }, mode);
     if (choice.precision === 'df64' && typeof support !== 'string' && support.df64)
       df64 = support.df64({ needs: coloring.needs });
   }

@@ -30,7 +30,7 @@ describe('shader pruning', () => {
     expect(julia.chunks).toEqual([
       'common/header',
       'complex/math',
-      'fractal/escape_loop',
+      'fractal/escapeLoop',
       'fractal/julia',
       'coloring/palette',
       'coloring/smooth',
@@ -41,7 +41,7 @@ describe('shader pruning', () => {
 
   it('the Julia + smooth source has no Newton, orbit-trap or ray-march code', () => {
     for (const pattern of FOREIGN) expect(julia.source).not.toMatch(pattern);
-    for (const chunk of ['channel/trap_init', 'channel/trap_step']) {
+    for (const chunk of ['channel/trapInit', 'channel/trapStep']) {
       for (const line of codeLines(chunk)) expect(julia.source).not.toContain(line);
     }
     // Nor any other coloring's code: exactly one coloring() and no hash, HSV or fraction helpers.
@@ -66,7 +66,7 @@ describe('shader pruning', () => {
     for (const output of ['color', 'raw'] as const) {
       const program = programOf({ fractal: { type: 'julia' }, shader: { type: 'orbitTrap' } }, output);
       const fractalBody = program.source.slice(program.source.indexOf('Channels fractal('));
-      for (const chunk of ['channel/trap_init', 'channel/trap_step']) {
+      for (const chunk of ['channel/trapInit', 'channel/trapStep']) {
         for (const line of codeLines(chunk)) expect(fractalBody).toContain(line);
       }
       expect(program.source).not.toContain('#slot');
@@ -116,7 +116,7 @@ describe('shader pruning', () => {
   });
 
   it('only colorings that need the trap make any fractal run the trap slots', () => {
-    const step = codeLines('channel/trap_step');
+    const step = codeLines('channel/trapStep');
     for (const { name, keyframe } of gpuCombinations()) {
       const coloring = colorings.require((keyframe.shader as { type: string }).type);
       if (!coloring.appliesTo.includes('escape')) continue;

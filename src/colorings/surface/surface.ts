@@ -79,18 +79,18 @@ export function surfaceShader(p: SurfaceParams, iterations: number): ShaderPart 
   };
   if (p.ambientOcclusion > 0) {
     chunks.push('lighting/occlusion');
-    slots.shade_occlusion = ['lighting/occlusion_apply'];
+    slots.shade_occlusion = ['lighting/occlusionApply'];
     uniforms.c_aoStrength = p.ambientOcclusion;
     uniforms.c_aoRadius = p.occlusionRadius;
   }
   if (p.shadows && p.lights.length > 0) {
     chunks.push('lighting/shadow');
-    slots.shade_shadow = ['lighting/shadow_apply'];
+    slots.shade_shadow = ['lighting/shadowApply'];
     uniforms.c_shadowSharpness = p.shadowSharpness;
   }
   if (p.fog > 0) {
     chunks.push('lighting/fog');
-    slots.shade_fog = ['lighting/fog_apply'];
+    slots.shade_fog = ['lighting/fogApply'];
     uniforms.c_fogDensity = p.fog;
     uniforms.c_fogColor = hexToRgb(p.fogColor);
   }

@@ -22,7 +22,7 @@ export function escapeLoop(
 }
 
 /**
- * CPU twin of `shaders/fractal/escape_loop.glsl` in double precision, z ← z^p + c: count = the first n in
+ * CPU reference of `shaders/fractal/escapeLoop.glsl` in double precision, z ← z^p + c: count = the first n in
  * 1..iterations with |z_n| > bailout from z_0 (which the caller has tested), else −1. Cycle detection stops on an exact
  * repeat (Brent), which cannot change a count because the iteration is deterministic.
  */

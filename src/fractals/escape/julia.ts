@@ -20,7 +20,7 @@ export type JuliaParams = z.output<typeof juliaSchema>;
 /** The df64 program part (integer powers): the same loop in float-float arithmetic, c split in hi/lo floats. */
 function df64Part(p: JuliaParams, ctx: FractalContext): ShaderPart {
   return {
-    chunks: ['fractal/julia_df64'],
+    chunks: ['fractal/juliaDf64'],
     defines: { F_POWER: p.power, F_PERIODICITY: p.periodicity },
     slots: orbitShaderSlots(ctx.needs),
     uniforms: {

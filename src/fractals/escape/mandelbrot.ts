@@ -29,7 +29,7 @@ export function inMainComponents(x: number, y: number): boolean {
 /** The df64 program part: the same loop in float-float arithmetic, with the same interior shortcut. */
 function df64Part(p: MandelbrotParams, ctx: FractalContext): ShaderPart {
   return {
-    chunks: ['fractal/mandelbrot_df64'],
+    chunks: ['fractal/mandelbrotDf64'],
     defines: {
       F_POWER: p.power,
       F_PERIODICITY: p.periodicity,

@@ -3,7 +3,7 @@ import { splitDouble } from './scene.ts';
 
 /**
  * The df64 escape-time program on the CPU, operation by operation as `shaders/complex/df64.glsl`,
- * `shaders/fractal/escape_df64.glsl` and `shaders/method/complexPlotDf64.glsl` do it on the GPU: every
+ * `shaders/fractal/escapeDf64.glsl` and `shaders/method/complexPlotDf64.glsl` do it on the GPU: every
  * float32 operation is one Math.fround (rounding a double result to float32 gives the correctly rounded
  * float32 result for +, −, ×, so this is the GPU's arithmetic as long as the GPU fuses nothing). The tests
  * check the GPU algorithm with it, and the accuracy benchmark can score df64 at reference samples with it.

@@ -51,7 +51,12 @@ export interface DeepViewParams extends Pick<DeepPlan, 'center' | 'scale' | 'rot
   readonly height: number;
 }
 
-export function deepPlan(map: DeepMap, p: DeepViewParams, engine: 'gpu' | 'cpu' = 'gpu'): DeepPlan {
+/** `mode`: `perturbation` iterates deltas on the GPU, `perturbation-f64` double deltas on the CPU. */
+export function deepPlan(
+  map: DeepMap,
+  p: DeepViewParams,
+  mode: 'perturbation' | 'perturbation-f64' = 'perturbation',
+): DeepPlan {
   const pixel = pixelLog2(p.scale, p.height);
   return {
     plane: map.plane,
@@ -62,7 +67,7 @@ export function deepPlan(map: DeepMap, p: DeepViewParams, engine: 'gpu' | 'cpu' 
     ...(map.plane === 'dynamical' && map.c ? { c: map.c } : {}),
     maxiter: map.iterations,
     bailout: map.bailout,
-    deltas: engine === 'cpu' ? 'double' : pixel >= PLAIN_DELTA_MIN_LOG2 ? 'plain' : 'extended',
+    deltas: mode === 'perturbation-f64' ? 'double' : pixel >= PLAIN_DELTA_MIN_LOG2 ? 'plain' : 'extended',
     correction: pixel >= PLAIN_F64_MIN_LOG2 ? 'pool' : 'mirror',
   };
 }
@@ -89,8 +94,8 @@ export function deepRawPart(
       },
       slots: {
         ...orbitSlots,
-        delta: [plan.deltas === 'extended' ? 'deep/delta_fe' : 'deep/delta_plain'],
-        output: ['deep/output_raw'],
+        delta: [plan.deltas === 'extended' ? 'deep/deltaFe' : 'deep/deltaPlain'],
+        output: ['deep/outputRaw'],
       },
       uniforms: {
         f_iterations: plan.maxiter,

@@ -1,5 +1,5 @@
 // PCG hash on uint (Jarzynski & Olano 2020): unsigned arithmetic wraps mod 2^32 on every GPU, so the CPU
-// twin (colorings/hash.ts) matches bit for bit, unlike fract(sin(x) * 43758.5). Call: uint h = pcg(v);
+// CPU reference (colorings/hash.ts) matches bit for bit, unlike fract(sin(x) * 43758.5). Call: uint h = pcg(v);
 uint pcg(uint v) {
   uint state = v * 747796405u + 2891336453u;
   uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;

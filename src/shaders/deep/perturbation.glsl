@@ -1,5 +1,5 @@
 // Perturbation: z = Z_m + δ, Z from the reference orbit texture, δ a Delta: plain float32 pairs
-// (`deep/delta_plain`) or extended-exponent ones (`deep/delta_fe`), whichever the scene includes first.
+// (`deep/deltaPlain`) or extended-exponent ones (`deep/deltaFe`), whichever the scene includes first.
 // δ ← (Z + δ)^p − Z^p (+ δc on the parameter plane), or a bilinear-approximation step δ ← A·δ + B·δc where the BLA
 // table says it is valid (see `precision/bla/linearBla.ts`). Rebasing (Zhuoran): when |z| < |δ| or the reference ends,
 // continue from the rebase orbit's start with δ = z. Mirrored by `precision/kernels/pixelMirror.ts`.

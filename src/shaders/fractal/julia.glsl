@@ -26,6 +26,6 @@ Channels fractal(vec2 point) {
     ch.nu = -log(0.5 * log(r2) / f_logBailout) / log(f_power);
     return ch;
   }
-#include <fractal/escape_loop>
+#include <fractal/escapeLoop>
   return ch;
 }

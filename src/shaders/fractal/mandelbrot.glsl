@@ -21,6 +21,6 @@ Channels fractal(vec2 c) {
 #endif
   vec2 z = vec2(0.0);
 #slot orbit_init
-#include <fractal/escape_loop>
+#include <fractal/escapeLoop>
   return ch;
 }

@@ -90,14 +90,14 @@ describe('df64 scene programs', () => {
     for (const output of ['color', 'raw'] as const) {
       const program = assemble(chunkLibraries.glsl, { language: 'glsl', parts: spec.program![output] });
       expect(program.chunks).toContain('complex/df64');
-      expect(program.chunks).toContain('fractal/mandelbrot_df64');
+      expect(program.chunks).toContain('fractal/mandelbrotDf64');
       expect(program.chunks).toContain('method/complexPlotDf64');
-      for (const chunk of ['fractal/mandelbrot', 'fractal/escape_loop', 'method/complexPlot', 'complex/math'])
+      for (const chunk of ['fractal/mandelbrot', 'fractal/escapeLoop', 'method/complexPlot', 'complex/math'])
         expect(program.chunks).not.toContain(chunk);
       expect(program.chunks.filter((c) => c.startsWith('deep/'))).toEqual([]);
       // lines only the float32 loop has (declarations like `int escapedAt = 0;` are shared)
-      const df64Loop = new Set(codeLines('fractal/escape_df64'));
-      const f32Only = codeLines('fractal/escape_loop').filter((l) => l.length > 20 && !df64Loop.has(l));
+      const df64Loop = new Set(codeLines('fractal/escapeDf64'));
+      const f32Only = codeLines('fractal/escapeLoop').filter((l) => l.length > 20 && !df64Loop.has(l));
       expect(f32Only.length).toBeGreaterThan(5);
       for (const line of f32Only) expect(program.source).not.toContain(line);
       expect(program.source).not.toMatch(/perturb|orbitTexture|floatexp|texelFetch/i);
@@ -121,7 +121,7 @@ describe('df64 scene programs', () => {
   it('Julia with an orbit trap fills the trap slots inside the df64 loop', () => {
     const spec = seahorse({ type: 'julia', power: 3 }, 'orbitTrap');
     const program = assemble(chunkLibraries.glsl, { language: 'glsl', parts: spec.program!.color });
-    expect(program.chunks).toContain('fractal/julia_df64');
+    expect(program.chunks).toContain('fractal/juliaDf64');
     expect(program.source.match(/ch\.trap = min\(ch\.trap, sqrt\(r2\)\);/g)).toHaveLength(2);
     expect(program.source).toContain('#define F_POWER 3');
     expect(program.uniforms.f_cDf).toHaveLength(4);

@@ -366,25 +366,25 @@ describe('the row pool', () => {
   });
 });
 
-/** A Mandelbrot view: its orbit, pixel geometry, parameters and deep plan. */
-function deepCase(c: CaseView, engine: 'gpu' | 'cpu', power = 2) {
+/** A parameter-plane view (z^power + c): its orbit, pixel geometry, parameters and deep plan. */
+function deepCase(c: CaseView, mode: 'perturbation' | 'perturbation-f64', power = 2) {
   const { view, geometry: g, orbit, params } = caseOrbit(c, 0, power);
   const plan = deepPlan(
     { plane: 'parameter', power, iterations: c.maxiter, bailout: c.bailout },
     { ...view },
-    engine,
+    mode,
   );
   return { view, orbit, g, params, plan };
 }
 
 /** A Mandelbrot reference view at another size (`deepCase`). */
-function resizedCase(id: string, width: number, height: number, engine: 'gpu' | 'cpu') {
-  return deepCase({ ...referenceCase(id), width, height }, engine);
+function resizedCase(id: string, width: number, height: number, mode: 'perturbation' | 'perturbation-f64') {
+  return deepCase({ ...referenceCase(id), width, height }, mode);
 }
 
 describe('correctWithDoubles (the GPU pass’s correction)', () => {
   it('recomputes the pixels a float32 pass flagged with double deltas and clears their marks', async () => {
-    const { view, orbit, g, params, plan } = resizedCase('pub-m41-1e-50', 24, 14, 'gpu');
+    const { view, orbit, g, params, plan } = resizedCase('pub-m41-1e-50', 24, 14, 'perturbation');
     // the GPU pass's tables of the view, which the correction reuses
     const main = buildBla(orbit.main, true, maxOffsetLog2(24, 14, g), 2);
     // a stand-in for the GPU's channels: garbage counts on the flagged pixels
@@ -404,7 +404,7 @@ describe('correctWithDoubles (the GPU pass’s correction)', () => {
 
 describe('doubleDeltaChannels', () => {
   it('gives every stable sample of pub-seahorse-1e-14 at 64×36 the count of its own pixel', async () => {
-    const { view, orbit, g, params, plan } = resizedCase('pub-seahorse-1e-14', 64, 36, 'cpu');
+    const { view, orbit, g, params, plan } = resizedCase('pub-seahorse-1e-14', 64, 36, 'perturbation-f64');
     expect(plan.deltas).toBe('double');
     const result = await doubleDeltaChannels(view, plan, orbit, false);
     let same = 0;
@@ -434,7 +434,7 @@ describe('a multibrot (power 3) deep view', () => {
       maxiter: 2000,
       bailout: 2,
     };
-    const { view, g, orbit, params, plan } = deepCase(c, 'cpu', 3);
+    const { view, g, orbit, params, plan } = deepCase(c, 'perturbation-f64', 3);
     expect(buildBla(orbit.main, true, -30, 3).levels).toBe(0);
     expect(buildBla(orbit.main, true, -30, 2).levels).toBeGreaterThan(0);
     const result = await doubleDeltaChannels(view, plan, orbit, false);

@@ -1,6 +1,6 @@
 // The df64 escape-time loop shared by Mandelbrot and Julia, included inside `fractalDf64()`. Expects a
 // complex df64 `z`, `ch`, DF64_STEP(z), ESCAPE_LOG_POWER and the f_iterations / f_bailout2 / f_logBailout
-// uniforms. Same channels and conventions as `fractal/escape_loop`: count is the first n in 1..f_iterations
+// uniforms. Same channels and conventions as `fractal/escapeLoop`: count is the first n in 1..f_iterations
 // with |z_n| > bailout. |z|² is taken from the high parts: a relative 2^-23 on the bailout test only moves
 // an escape that grazes the bailout circle.
   int escapedAt = 0;

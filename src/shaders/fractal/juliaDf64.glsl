@@ -20,6 +20,6 @@ Channels fractalDf64(vec4 point) {
     ch.nu = -log(0.5 * log(r2) / f_logBailout) / ESCAPE_LOG_POWER;
     return ch;
   }
-#include <fractal/escape_df64>
+#include <fractal/escapeDf64>
   return ch;
 }

@@ -20,6 +20,6 @@ Channels fractalDf64(vec4 c) {
 #endif
   vec4 z = vec4(0.0);
 #slot orbit_init
-#include <fractal/escape_df64>
+#include <fractal/escapeDf64>
   return ch;
 }

@@ -1,5 +1,5 @@
 // Deltas as plain float32 pairs, for views whose pixels stay inside float32's range (≥ ~1e-31): no
-// renormalisation after every operation, unlike extended exponents. The same interface as `deep/delta_fe`.
+// renormalisation after every operation, unlike extended exponents. The same interface as `deep/deltaFe`.
 // D = dz/dc grows past float32's range, so it keeps a lazy exponent: a vec2 rescaled by 2^64 whenever its
 // mantissa leaves [2^-40, 2^64].
 #define Delta vec2

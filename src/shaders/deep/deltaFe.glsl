@@ -1,6 +1,6 @@
 // Deltas with an extended exponent (FE: float32 mantissa pair, int exponent), for views whose pixels or
 // deltas leave float32's range (below ~1e-31): the perturbation loop's arithmetic, one implementation of
-// the interface `deep/delta_plain` also provides. D = dz/dc is an FE too.
+// the interface `deep/deltaPlain` also provides. D = dz/dc is an FE too.
 #include <deep/floatexp>
 #define Delta FE
 #define Deriv FE
