@@ -3,7 +3,7 @@ import { splitDouble } from './scene.ts';
 
 /**
  * The df64 escape-time program on the CPU, operation by operation as `shaders/complex/df64.glsl`,
- * `shaders/fractal/escape_df64.glsl` and `shaders/method/complexPlotDf64.glsl` do it on the GPU: every
+ * `shaders/fractal/escapeDf64.glsl` and `shaders/method/complexPlotDf64.glsl` do it on the GPU: every
  * float32 operation is one Math.fround (rounding a double result to float32 gives the correctly rounded
  * float32 result for +, −, ×, so this is the GPU's arithmetic as long as the GPU fuses nothing). The tests
  * check the GPU algorithm with it, and the accuracy benchmark can score df64 at reference samples with it.
@@ -114,9 +114,9 @@ export interface Df64Params {
   readonly power: number;
   readonly maxiter: number;
   readonly bailout: number;
-  /** Julia parameter */
+  /** the fixed c of the dynamical plane */
   readonly c?: readonly [number, number];
-  /** Mandelbrot power 2: skip the main cardioid and period-2 bulb (the shader's F_INTERIOR_CHECK) */
+  /** parameter plane, power 2: skip the main cardioid and period-2 bulb (the shader's F_INTERIOR_CHECK) */
   readonly interiorCheck?: boolean;
   /** stop on an exact repetition of the orbit (F_PERIODICITY) */
   readonly periodicity?: boolean;

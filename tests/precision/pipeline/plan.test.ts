@@ -5,8 +5,8 @@ import { assemble } from '../../../src/shaders/assemble.ts';
 import { chunkLibraries } from '../../../src/shaders/library.ts';
 import { keyframeScene, type SceneSpec } from '../../../src/scene/sceneSpec.ts';
 import { decimalLog10 } from '../../../src/core/decimal.ts';
-import { choosePrecision } from '../../../src/precision/choose.ts';
-import { glDeviceProfile, type DeviceProfile } from '../../../src/scene/device.ts';
+import { choosePrecision, type DeviceProfile } from '../../../src/precision/choose.ts';
+import { glDeviceProfile } from '../../../src/renderers/webgl2/device.ts';
 import { SEAHORSE } from '../../support/referenceCases.ts';
 import { nagaAvailable, sceneNagaErrors } from '../../shaders/nagaGlsl.ts';
 
