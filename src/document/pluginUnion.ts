@@ -1,4 +1,4 @@
-import { z } from '../schema/zod.ts';
+import { z } from './zod.ts';
 
 interface SchemaPlugin {
   readonly id: string;

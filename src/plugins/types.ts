@@ -1,4 +1,4 @@
-import type { z } from '../schema/zod.ts';
+import type { z } from '../document/zod.ts';
 import type { LineSink, LineView } from '../fractals/line/primitives.ts';
 
 /**

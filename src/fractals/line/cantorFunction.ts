@@ -1,4 +1,4 @@
-import { z } from '../../schema/zod.ts';
+import { z } from '../../document/zod.ts';
 import type { LineFractalPlugin } from '../../plugins/types.ts';
 import { cantorRule, checkKeep, depthField, keptParts } from './fields.ts';
 import { parallelogramVisible, type LineSink, type LineView } from './primitives.ts';

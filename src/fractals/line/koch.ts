@@ -1,5 +1,5 @@
-import { z } from '../../schema/zod.ts';
-import { oneOf } from '../../schema/fields.ts';
+import { z } from '../../document/zod.ts';
+import { oneOf } from '../../document/fields.ts';
 import type { LineFractalPlugin } from '../../plugins/types.ts';
 import type { LineSink, LineView } from './primitives.ts';
 import { depthField } from './fields.ts';

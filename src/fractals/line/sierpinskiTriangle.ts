@@ -1,4 +1,4 @@
-import { z } from '../../schema/zod.ts';
+import { z } from '../../document/zod.ts';
 import type { LineFractalPlugin } from '../../plugins/types.ts';
 import { depthField } from './fields.ts';
 import type { LineSink, LineView } from './primitives.ts';

@@ -1,5 +1,5 @@
-import { z } from '../../schema/zod.ts';
-import { complexNumber, int, num } from '../../schema/fields.ts';
+import { z } from '../../document/zod.ts';
+import { complexNumber, int, num } from '../../document/fields.ts';
 import type { LineFractalPlugin } from '../../plugins/types.ts';
 import { depthField } from './fields.ts';
 import type { LineSink, LineView } from './primitives.ts';
