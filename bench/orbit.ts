@@ -13,16 +13,16 @@ import type { GMPFunctions } from 'gmp-wasm';
 import type { InlineConfig } from 'vite';
 import { pixelGeometry } from '../src/precision/pipeline/view.ts';
 import type { OrbitRequest } from '../src/precision/orbit/referenceOrbit.ts';
-import { referenceCase } from '../tests/referenceCases.ts';
+import { referenceCase } from '../tests/support/referenceCases.ts';
 import { withDevPage } from './devPage.ts';
 import { loadGmpTimed } from './orbitGmp.ts';
-import type { LoadResult } from './orbitPage.ts';
 import {
   agreement,
   computeOrbit,
   runTask,
   type Agreement,
   type Engine,
+  type LoadResult,
   type OrbitTask,
   type TaskResult,
 } from './orbitTask.ts';
@@ -378,7 +378,7 @@ async function main() {
     'instantiation per worker start. The app therefore keeps native BigInt fixed point',
     '(`precision/orbit/referenceOrbit.ts`): no wasm, no extra chunk, about the same speed. The gmp-wasm engines',
     'stay in the benchmark (`bench/orbitGmp.ts`, tested to give the same orbit in',
-    '`tests/bench/orbitGmp.test.ts`) so the comparison can be rerun as engines change.',
+    '`bench/orbitGmp.test.ts`) so the comparison can be rerun as engines change.',
   );
   lines.push('');
   writeFileSync(resolve(import.meta.dirname, 'orbit.md'), lines.join('\n'));

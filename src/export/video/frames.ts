@@ -1,4 +1,4 @@
-import { sampleFrame } from '../../animation/timeline.ts';
+import { sampleFrame } from '../../document/animation/timeline.ts';
 import type { ChaosDocument } from '../../document/schema.ts';
 import { offscreenDispatcher } from '../../renderers/dispatch.ts';
 import { awaitsDevice, keyframeScene } from '../../scene/sceneSpec.ts';

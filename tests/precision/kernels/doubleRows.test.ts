@@ -7,7 +7,7 @@ import {
   SEAHORSE,
   seahorseTarget,
   type CaseView,
-} from '../../referenceCases.ts';
+} from '../../support/referenceCases.ts';
 import { decimalToFixed, fixedToNumber, numberToFixed } from '../../../src/precision/numbers/bigFixed.ts';
 import { buildBla } from '../../../src/precision/bla/linearBla.ts';
 import { BACKWARD_LIMIT } from '../../../src/precision/pipeline/limits.ts';

@@ -4,10 +4,10 @@ import { parseDocument, serializeDocument, parseDocumentJson } from '../../../sr
 import { assemble } from '../../../src/shaders/assemble.ts';
 import { chunkLibraries } from '../../../src/shaders/library.ts';
 import { keyframeScene, type SceneSpec } from '../../../src/scene/sceneSpec.ts';
-import { choosePrecision, decimalLog10 } from '../../../src/precision/choose.ts';
-import type { DeviceProfile } from '../../../src/precision/choose.ts';
+import { decimalLog10 } from '../../../src/core/decimal.ts';
+import { choosePrecision, type DeviceProfile } from '../../../src/precision/choose.ts';
 import { glDeviceProfile } from '../../../src/renderers/webgl2/device.ts';
-import { SEAHORSE } from '../../referenceCases.ts';
+import { SEAHORSE } from '../../support/referenceCases.ts';
 import { nagaAvailable, sceneNagaErrors } from '../../shaders/nagaGlsl.ts';
 
 function scene(
