@@ -12,17 +12,17 @@ export default tseslint.config(
       '@typescript-eslint/no-explicit-any': 'error',
       '@typescript-eslint/no-non-null-assertion': 'off',
       '@typescript-eslint/no-unused-vars': ['error', { argsIgnorePattern: '^_' }],
-      // zod is set up once before any schema is built (src/document/zod.ts)
+      // zod is set up once before any schema is built (src/schema/zod.ts)
       'no-restricted-imports': [
         'error',
         {
           paths: [
-            { name: 'zod', message: "import { z } from 'src/document/zod.ts', which sets zod up first" },
+            { name: 'zod', message: "import { z } from 'src/schema/zod.ts', which sets zod up first" },
           ],
-          patterns: [{ group: ['zod/*'], message: "import { z } from 'src/document/zod.ts'" }],
+          patterns: [{ group: ['zod/*'], message: "import { z } from 'src/schema/zod.ts'" }],
         },
       ],
     },
   },
-  { files: ['src/document/zod.ts'], rules: { 'no-restricted-imports': 'off' } },
+  { files: ['src/schema/zod.ts'], rules: { 'no-restricted-imports': 'off' } },
 );

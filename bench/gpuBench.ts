@@ -1,5 +1,5 @@
 import { parseDocument } from '../src/document/document.ts';
-import { colorings, fractals } from '../src/plugins/registry.ts';
+import { colorings, fractals } from '../src/registry/registry.ts';
 import { GLRenderer } from '../src/renderers/webgl2/glRenderer.ts';
 import { keyframeScene } from '../src/scene/sceneSpec.ts';
 import { MinimalMandelbrot } from './minimalMandelbrot.ts';

@@ -1,6 +1,6 @@
 import { expect, test, type Page } from '@playwright/test';
 import { parseDocument } from '../src/document/document.ts';
-import { colorings, fractals } from '../src/plugins/registry.ts';
+import { colorings, fractals } from '../src/registry/registry.ts';
 import { keyframeScene } from '../src/scene/sceneSpec.ts';
 import { callRender, float32s, openRenderPage } from './renderPageClient.ts';
 

@@ -1,4 +1,4 @@
-import { oneOf } from '../document/fields.ts';
+import { oneOf } from '../schema/fields.ts';
 import type { EscapeChannels } from '../plugins/types.ts';
 import { clamp01, finiteOr } from './color.ts';
 

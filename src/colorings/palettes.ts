@@ -1,5 +1,5 @@
 import { hexToRgb } from '../core/color.ts';
-import { oneOf } from '../document/fields.ts';
+import { oneOf } from '../schema/fields.ts';
 
 /** Named cyclic gradients (sRGB stops); the palette chunk blends between neighbours and wraps. */
 export const PALETTES = {

@@ -1,5 +1,5 @@
-import { z } from '../document/zod.ts';
-import { color, flag, int, oneOf } from '../document/fields.ts';
+import { z } from '../schema/zod.ts';
+import { color, flag, int, oneOf } from '../schema/fields.ts';
 import type { ColoringPlugin } from '../plugins/types.ts';
 import { hexToRgb, type Rgb } from '../core/color.ts';
 import { pcg, pixelHash } from './hash.ts';

@@ -1,6 +1,6 @@
 import { hexToRgb } from '../core/color.ts';
-import { z } from '../document/zod.ts';
-import { color, flag, num } from '../document/fields.ts';
+import { z } from '../schema/zod.ts';
+import { color, flag, num } from '../schema/fields.ts';
 import type { ColoringPlugin } from '../plugins/types.ts';
 import { fract, hsvToRgb } from './color.ts';
 

@@ -1,5 +1,5 @@
-import { z } from '../document/zod.ts';
-import { color, num } from '../document/fields.ts';
+import { z } from '../schema/zod.ts';
+import { color, num } from '../schema/fields.ts';
 import type { ColoringPlugin } from '../plugins/types.ts';
 import { hexToRgb } from '../core/color.ts';
 import { paletteName, paletteStops, paletteUniforms, samplePalette } from './palettes.ts';

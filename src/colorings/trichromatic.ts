@@ -1,6 +1,6 @@
 import { hexToRgb } from '../core/color.ts';
-import { z } from '../document/zod.ts';
-import { color } from '../document/fields.ts';
+import { z } from '../schema/zod.ts';
+import { color } from '../schema/fields.ts';
 import type { ColoringPlugin } from '../plugins/types.ts';
 import { mixRgb } from './color.ts';
 import { curve, fractionUniforms, iterationFraction } from './fraction.ts';

@@ -1,4 +1,4 @@
-import type { z } from './zod.ts';
+import type { z } from '../schema/zod.ts';
 import { issueMessage } from './pluginUnion.ts';
 
 /** `keyframes[0].fractal.iterations` from zod's path array. */

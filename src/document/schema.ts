@@ -1,6 +1,6 @@
-import { z } from './zod.ts';
-import { colorings, fractals, renderMethods } from '../plugins/registry.ts';
-import { int, oneOf } from './fields.ts';
+import { z } from '../schema/zod.ts';
+import { colorings, fractals, renderMethods } from '../registry/registry.ts';
+import { int, oneOf } from '../schema/fields.ts';
 import { EASINGS, type Easing } from './animation/easing.ts';
 import { pluginUnion } from './pluginUnion.ts';
 

@@ -1,4 +1,4 @@
-import { z } from '../document/zod.ts';
+import { z } from '../schema/zod.ts';
 import { parseDocument } from '../document/document.ts';
 import type { ChaosDocument } from '../document/schema.ts';
 import { formatIssues } from '../document/errors.ts';

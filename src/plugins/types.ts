@@ -1,9 +1,9 @@
-import type { z } from '../document/zod.ts';
-import type { LineSink, LineView } from '../fractals/line/primitives.ts';
+import type { z } from '../schema/zod.ts';
+import type { LineSink, LineView } from './lineSink.ts';
 
 /**
  * The plugin API. Every fractal, render method and coloring is one object of these shapes, registered in
- * `plugins/registry.ts`. A plugin owns its parameter schema (zod, with defaults), how each parameter
+ * `registry/registry.ts`. A plugin owns its parameter schema (zod, with defaults), how each parameter
  * interpolates between keyframes, the shader chunks it contributes and a CPU reference the tests compare with.
  */
 

@@ -1,6 +1,6 @@
-import { z } from '../document/zod.ts';
-import { complexDecimalSchema, positiveDecimalSchema } from '../document/decimal.ts';
-import { num, oneOf } from '../document/fields.ts';
+import { z } from '../schema/zod.ts';
+import { complexDecimalSchema, positiveDecimalSchema } from '../schema/decimal.ts';
+import { num, oneOf } from '../schema/fields.ts';
 import type { RenderMethodPlugin } from '../plugins/types.ts';
 
 /** `auto` picks per view (see `precision/choose.ts`); the others force a mode. */

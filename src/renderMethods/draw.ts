@@ -1,6 +1,6 @@
-import { z } from '../document/zod.ts';
-import { complexDecimalSchema, positiveDecimalSchema } from '../document/decimal.ts';
-import { num } from '../document/fields.ts';
+import { z } from '../schema/zod.ts';
+import { complexDecimalSchema, positiveDecimalSchema } from '../schema/decimal.ts';
+import { num } from '../schema/fields.ts';
 import type { RenderMethodPlugin } from '../plugins/types.ts';
 
 /** The same 2D view as the complex plot, so navigation and the pixel contract are shared. */

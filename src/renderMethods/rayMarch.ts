@@ -1,6 +1,6 @@
-import { z } from '../document/zod.ts';
+import { z } from '../schema/zod.ts';
 import { cross, dot, normalize, sub, type Vec3 } from '../core/vector.ts';
-import { int, num, vec3Schema } from '../document/fields.ts';
+import { int, num, vec3Schema } from '../schema/fields.ts';
 import type { RenderMethodPlugin, ViewSize } from '../plugins/types.ts';
 
 /**

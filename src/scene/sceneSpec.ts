@@ -4,7 +4,7 @@ import { orbitShaderSlots } from '../fractals/escape/orbit.ts';
 import { choosePrecision, DF64_ITERATION_COST, type DeviceProfile } from '../precision/choose.ts';
 import { deepColorParts, deepPlan, deepRawPart, type DeepPlan } from '../precision/pipeline/plan.ts';
 import { df64MethodPart } from '../precision/df64/scene.ts';
-import { colorings, fractals, renderMethods } from '../plugins/registry.ts';
+import { colorings, fractals, renderMethods } from '../registry/registry.ts';
 import type {
   ColoringPlugin,
   DeepSupport,

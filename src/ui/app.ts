@@ -3,7 +3,7 @@ import { defaultDocument, parseDocument } from '../document/document.ts';
 import type { ChaosDocument } from '../document/schema.ts';
 import { decodeShareHash, hasSharedDocument } from '../document/shareUrl.ts';
 import { DocumentStore } from '../document/store.ts';
-import { renderMethods } from '../plugins/registry.ts';
+import { renderMethods } from '../registry/registry.ts';
 import type { RendererId } from '../plugins/types.ts';
 import type { AppContext } from './appContext.ts';
 import { el } from './dom.ts';

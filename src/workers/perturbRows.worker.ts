@@ -1,9 +1,9 @@
 /// <reference lib="webworker" />
 import {
   applyJobUpdate,
-  type JobUpdate,
   type RowsJob,
-  type RowsResult,
+  type RowsMessage,
+  type RowsReply,
 } from '../precision/kernels/rowsJob.ts';
 import { perturbRange } from '../precision/kernels/doubleRows.ts';
 
@@ -12,19 +12,6 @@ import { perturbRange } from '../precision/kernels/doubleRows.ts';
  * render sends its job once — the orbits and BLA tables only where they differ from the worker's last job —
  * then ranges of pixels; each comes back transferred.
  */
-export type RowsMessage =
-  | ({ readonly type: 'job'; readonly id: number } & JobUpdate)
-  | { readonly type: 'range'; readonly id: number; readonly start: number; readonly end: number };
-
-export type RowsReply =
-  | ({
-      readonly id: number;
-      readonly start: number;
-      readonly end: number;
-      readonly out: Float32Array;
-    } & RowsResult)
-  | { readonly id: number; readonly start: number; readonly error: string };
-
 const scope = self as unknown as DedicatedWorkerGlobalScope;
 let current: { id: number; job: RowsJob } | { id: number; error: string } | undefined;
 

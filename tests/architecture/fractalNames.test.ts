@@ -1,7 +1,7 @@
 import { readdirSync, readFileSync, statSync } from 'node:fs';
 import { join, relative, resolve } from 'node:path';
 import { describe, expect, it } from 'vitest';
-import { fractals } from '../../src/plugins/registry.ts';
+import { fractals } from '../../src/registry/registry.ts';
 
 const ROOT = resolve(import.meta.dirname, '../..');
 

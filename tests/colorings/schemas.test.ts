@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { parseDocument } from '../../src/document/document.ts';
 import { escapeColorings } from '../../src/colorings/index.ts';
-import { colorings } from '../../src/plugins/registry.ts';
+import { colorings } from '../../src/registry/registry.ts';
 
 const DEFAULTS: Record<string, Record<string, unknown>> = {
   smooth: { type: 'smooth', palette: 'classic', density: 1, offset: 0, interior: '#000000' },

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { colorings } from '../../src/plugins/registry.ts';
+import { colorings } from '../../src/registry/registry.ts';
 import { DEFINE_VARIANTS, gpuCombinations, programOf } from './scenePrograms.ts';
 
 /**

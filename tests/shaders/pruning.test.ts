@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { chunkLibraries } from '../../src/shaders/library.ts';
-import { colorings } from '../../src/plugins/registry.ts';
+import { colorings } from '../../src/registry/registry.ts';
 import { gpuCombinations, programOf } from './scenePrograms.ts';
 
 /** Code lines of a chunk (comments and blank lines dropped), to look for in a program. */

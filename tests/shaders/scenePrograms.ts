@@ -1,5 +1,5 @@
 import { parseDocument } from '../../src/document/document.ts';
-import { colorings, fractals } from '../../src/plugins/registry.ts';
+import { colorings, fractals } from '../../src/registry/registry.ts';
 import { assemble, type AssembledProgram } from '../../src/shaders/assemble.ts';
 import { chunkLibraries } from '../../src/shaders/library.ts';
 import { keyframeScene, type OutputMode } from '../../src/scene/sceneSpec.ts';

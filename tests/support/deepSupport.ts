@@ -1,4 +1,4 @@
-import { fractals } from '../../src/plugins/registry.ts';
+import { fractals } from '../../src/registry/registry.ts';
 import { deepSupport } from '../../src/scene/sceneSpec.ts';
 
 /** A fractal's own deep-zoom support at these document parameters (defaults filled in by its schema). */

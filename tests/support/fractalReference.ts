@@ -1,5 +1,5 @@
 import type { EscapeChannels } from '../../src/plugins/types.ts';
-import { fractals } from '../../src/plugins/registry.ts';
+import { fractals } from '../../src/registry/registry.ts';
 
 /**
  * The CPU reference of an escape-time fractal, looked up by its `type` in the plugin registry and given its

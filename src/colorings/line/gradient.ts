@@ -1,5 +1,5 @@
-import { z } from '../../document/zod.ts';
-import { num } from '../../document/fields.ts';
+import { z } from '../../schema/zod.ts';
+import { num } from '../../schema/fields.ts';
 import type { ColoringPlugin } from '../../plugins/types.ts';
 import { paletteName } from '../palettes.ts';
 import { background, packHex, paletteTable } from './lineColor.ts';

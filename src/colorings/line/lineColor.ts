@@ -1,4 +1,4 @@
-import { color } from '../../document/fields.ts';
+import { color } from '../../schema/fields.ts';
 import { paletteStops, samplePalette, type PaletteName } from '../palettes.ts';
 
 /** Shared pieces of the line colorings: colors travel as packed 0xRRGGBB so strokes can be batched by color. */

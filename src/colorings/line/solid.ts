@@ -1,5 +1,5 @@
-import { z } from '../../document/zod.ts';
-import { color } from '../../document/fields.ts';
+import { z } from '../../schema/zod.ts';
+import { color } from '../../schema/fields.ts';
 import type { ColoringPlugin } from '../../plugins/types.ts';
 import { background, packHex } from './lineColor.ts';
 

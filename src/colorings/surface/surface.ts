@@ -1,6 +1,6 @@
 import { hexToRgb } from '../../core/color.ts';
-import { z } from '../../document/zod.ts';
-import { color, num, oneOf, vec3Schema } from '../../document/fields.ts';
+import { z } from '../../schema/zod.ts';
+import { color, num, oneOf, vec3Schema } from '../../schema/fields.ts';
 import type { ColoringPlugin, ShaderPart } from '../../plugins/types.ts';
 import { paletteName, paletteUniforms } from '../palettes.ts';
 

@@ -1,6 +1,6 @@
 import { decimalLog10, formatLog10 } from '../../core/decimal.ts';
 import { HEX_COLOR, hexToRgb, oklabToSrgb, rgbToHex, srgbToOklab, type Rgb } from '../../core/color.ts';
-import { colorings, fractals, renderMethods } from '../../plugins/registry.ts';
+import { colorings, fractals, renderMethods } from '../../registry/registry.ts';
 import type { Interpolation, InterpolationKind } from '../../plugins/types.ts';
 import type { Keyframe } from '../schema.ts';
 import { blendAt, dot, type Blend } from './easing.ts';

@@ -1,5 +1,5 @@
-import { z } from '../../document/zod.ts';
-import { int, num, oneOf, vec3Schema } from '../../document/fields.ts';
+import { z } from '../../schema/zod.ts';
+import { int, num, oneOf, vec3Schema } from '../../schema/fields.ts';
 import type { DistanceFractalPlugin } from '../../plugins/types.ts';
 
 /**

@@ -1,5 +1,5 @@
-import { z } from '../../document/zod.ts';
-import { complexNumber, int, num } from '../../document/fields.ts';
+import { z } from '../../schema/zod.ts';
+import { complexNumber, int, num } from '../../schema/fields.ts';
 import { complexDf64Uniform } from '../../precision/df64/scene.ts';
 import type { EscapeChannels, EscapeFractalPlugin, FractalContext, ShaderPart } from '../../plugins/types.ts';
 import { cpow, smoothCount } from './complex.ts';

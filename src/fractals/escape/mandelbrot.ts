@@ -1,5 +1,5 @@
-import { z } from '../../document/zod.ts';
-import { int, num } from '../../document/fields.ts';
+import { z } from '../../schema/zod.ts';
+import { int, num } from '../../schema/fields.ts';
 import type { EscapeChannels, EscapeFractalPlugin, FractalContext, ShaderPart } from '../../plugins/types.ts';
 import { cpowi } from './complex.ts';
 import { escapeLoop, iterateEscape } from './escapeLoop.ts';

@@ -1,5 +1,5 @@
-import { z } from '../../document/zod.ts';
-import { complexNumber, int, num, oneOf } from '../../document/fields.ts';
+import { z } from '../../schema/zod.ts';
+import { complexNumber, int, num, oneOf } from '../../schema/fields.ts';
 import type { EscapeChannels, EscapeFractalPlugin, Uniforms } from '../../plugins/types.ts';
 import { cmul, cpowi, type Complex } from './complex.ts';
 import { powerRoots, rootSet, type RootSet } from './newtonRoots.ts';

@@ -1,9 +1,10 @@
-import { z } from '../../document/zod.ts';
-import { color, num } from '../../document/fields.ts';
+import { z } from '../../schema/zod.ts';
+import { color, num } from '../../schema/fields.ts';
 import type { LineFractalPlugin } from '../../plugins/types.ts';
 import { hexToRgb } from '../../core/color.ts';
 import { cantorRule, checkKeep, depthField, keptParts } from './fields.ts';
-import { parallelogramVisible, type LineSink, type LineView } from './primitives.ts';
+import { parallelogramVisible } from './primitives.ts';
+import { type LineSink, type LineView } from '../../plugins/lineSink.ts';
 
 export const cantorSchema = z
   .strictObject({

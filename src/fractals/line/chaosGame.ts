@@ -1,5 +1,5 @@
-import { z } from '../../document/zod.ts';
-import { int, num } from '../../document/fields.ts';
+import { z } from '../../schema/zod.ts';
+import { int, num } from '../../schema/fields.ts';
 import type { LineFractalPlugin } from '../../plugins/types.ts';
 
 export const chaosGameSchema = z.strictObject({

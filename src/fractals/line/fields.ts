@@ -1,5 +1,5 @@
-import { z } from '../../document/zod.ts';
-import { int } from '../../document/fields.ts';
+import { z } from '../../schema/zod.ts';
+import { int } from '../../schema/fields.ts';
 
 /**
  * Recursion depth of a line fractal. Drawing also stops where pieces shrink below about half a pixel, so the

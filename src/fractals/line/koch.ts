@@ -1,7 +1,7 @@
-import { z } from '../../document/zod.ts';
-import { oneOf } from '../../document/fields.ts';
+import { z } from '../../schema/zod.ts';
+import { oneOf } from '../../schema/fields.ts';
 import type { LineFractalPlugin } from '../../plugins/types.ts';
-import type { LineSink, LineView } from './primitives.ts';
+import type { LineSink, LineView } from '../../plugins/lineSink.ts';
 import { depthField } from './fields.ts';
 
 export const kochSchema = z.strictObject({

@@ -1,7 +1,8 @@
-import { z } from '../../document/zod.ts';
+import { z } from '../../schema/zod.ts';
 import type { LineFractalPlugin } from '../../plugins/types.ts';
 import { depthField } from './fields.ts';
-import { parallelogramVisible, type LineSink, type LineView } from './primitives.ts';
+import { parallelogramVisible } from './primitives.ts';
+import { type LineSink, type LineView } from '../../plugins/lineSink.ts';
 
 export const sierpinskiCarpetSchema = z.strictObject({
   type: z.literal('sierpinskiCarpet'),

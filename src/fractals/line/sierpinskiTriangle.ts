@@ -1,7 +1,7 @@
-import { z } from '../../document/zod.ts';
+import { z } from '../../schema/zod.ts';
 import type { LineFractalPlugin } from '../../plugins/types.ts';
 import { depthField } from './fields.ts';
-import type { LineSink, LineView } from './primitives.ts';
+import type { LineSink, LineView } from '../../plugins/lineSink.ts';
 
 export const sierpinskiTriangleSchema = z.strictObject({
   type: z.literal('sierpinskiTriangle'),

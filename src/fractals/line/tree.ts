@@ -1,8 +1,8 @@
-import { z } from '../../document/zod.ts';
-import { complexNumber, int, num } from '../../document/fields.ts';
+import { z } from '../../schema/zod.ts';
+import { complexNumber, int, num } from '../../schema/fields.ts';
 import type { LineFractalPlugin } from '../../plugins/types.ts';
 import { depthField } from './fields.ts';
-import type { LineSink, LineView } from './primitives.ts';
+import type { LineSink, LineView } from '../../plugins/lineSink.ts';
 
 export const treeSchema = z.strictObject({
   type: z.literal('tree'),

@@ -1,5 +1,5 @@
 import { isDecimal, parseDec } from '../../core/decimal.ts';
-import type { LineView } from './primitives.ts';
+import type { LineView } from '../../plugins/lineSink.ts';
 
 /** A decimal string as a double-double: hi = the nearest double, lo = the exact remainder, rounded. */
 export function decimalToDoubleDouble(text: string): [number, number] {

@@ -89,3 +89,17 @@ export interface RowsResult {
   /** of those, direct steps (z² + c) */
   readonly direct: number;
 }
+
+/** A message to a row worker: its job (see `JobUpdate`), then ranges of pixels. */
+export type RowsMessage =
+  | ({ readonly type: 'job'; readonly id: number } & JobUpdate)
+  | { readonly type: 'range'; readonly id: number; readonly start: number; readonly end: number };
+
+export type RowsReply =
+  | ({
+      readonly id: number;
+      readonly start: number;
+      readonly end: number;
+      readonly out: Float32Array;
+    } & RowsResult)
+  | { readonly id: number; readonly start: number; readonly error: string };

@@ -1,9 +1,10 @@
-import type { RowsMessage, RowsReply } from '../../workers/perturbRows.worker.ts';
 import {
   ORBIT_PARTS,
   type JobUpdate,
   type OrbitPart,
   type RowsJob,
+  type RowsMessage,
+  type RowsReply,
   type RowsResult,
 } from '../kernels/rowsJob.ts';
 import { perturbRange } from '../kernels/doubleRows.ts';

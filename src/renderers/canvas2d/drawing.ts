@@ -1,4 +1,4 @@
-import type { LineSink, LineView } from '../../fractals/line/primitives.ts';
+import type { LineSink, LineView } from '../../plugins/lineSink.ts';
 import type { LineStyle } from '../../plugins/types.ts';
 
 /** Strokes of one color and width, as flat [x0, y0, x1, y1, ...] in canvas pixels. */

@@ -1,5 +1,5 @@
 import { setView } from '../../document/commands.ts';
-import { renderMethods } from '../../plugins/registry.ts';
+import { renderMethods } from '../../registry/registry.ts';
 import type { Navigator, NavigatorContext, NavigatorFactory } from './types.ts';
 import { applyGesture, screenAngle, type Gesture, type PlaneView, type ScreenPoint } from './viewMath.ts';
 

@@ -1,5 +1,5 @@
 import { HEX_COLOR } from '../../core/color.ts';
-import { z } from '../../document/zod.ts';
+import { z } from '../../schema/zod.ts';
 
 /**
  * The editor a parameter gets, read from its plugin's zod schema through `z.toJSONSchema` (input side, so

@@ -1,7 +1,7 @@
 import { setParam, setPart, setSettings, type Command } from '../../document/commands.ts';
 import { DocumentError } from '../../document/errors.ts';
 import { settingsSchema, type Keyframe } from '../../document/schema.ts';
-import { colorings, fractals, renderMethods } from '../../plugins/registry.ts';
+import { colorings, fractals, renderMethods } from '../../registry/registry.ts';
 import type { FractalKind } from '../../plugins/types.ts';
 import type { AppContext } from '../appContext.ts';
 import { el } from '../dom.ts';

@@ -2,7 +2,7 @@ import { describe, expect, it } from 'vitest';
 import { triplexPower } from '../../../src/fractals/distance/bulb.ts';
 import { boxFold, sphereFoldFactor } from '../../../src/fractals/distance/mandelbox.ts';
 import { distanceFractals } from '../../../src/fractals/distance/index.ts';
-import { fractals } from '../../../src/plugins/registry.ts';
+import { fractals } from '../../../src/registry/registry.ts';
 
 describe('Mandelbox folds against their definitions', () => {
   it('box fold is the reflection at ±limit (not the paper’s product)', () => {

@@ -2,7 +2,7 @@ import { describe, expect, it } from 'vitest';
 import { parseDocument } from '../../../src/document/document.ts';
 import { keyframeSchema } from '../../../src/document/schema.ts';
 import { lineFractals } from '../../../src/fractals/line/index.ts';
-import { colorings, fractals } from '../../../src/plugins/registry.ts';
+import { colorings, fractals } from '../../../src/registry/registry.ts';
 import { keyframeScene } from '../../../src/scene/sceneSpec.ts';
 import { sceneDrawing } from '../../../src/renderers/canvas2d/sceneDrawing.ts';
 

@@ -1,4 +1,4 @@
-import type { LineSink, LineView } from '../../../src/fractals/line/primitives.ts';
+import type { LineSink, LineView } from '../../../src/plugins/lineSink.ts';
 import type { LineFractalPlugin } from '../../../src/plugins/types.ts';
 
 export interface Recorded {

@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { apollonian } from '../../../src/fractals/line/apollonian.ts';
 import { koch } from '../../../src/fractals/line/koch.ts';
-import type { LineView } from '../../../src/fractals/line/primitives.ts';
+import type { LineView } from '../../../src/plugins/lineSink.ts';
 import { sierpinskiTreePreset, tree } from '../../../src/fractals/line/tree.ts';
 import { createLineView, decimalToDoubleDouble } from '../../../src/fractals/line/view.ts';
 import type { LineFractalPlugin } from '../../../src/plugins/types.ts';

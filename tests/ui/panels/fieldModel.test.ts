@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { settingsSchema } from '../../../src/document/schema.ts';
-import { colorings, fractals, renderMethods } from '../../../src/plugins/registry.ts';
+import { colorings, fractals, renderMethods } from '../../../src/registry/registry.ts';
 import {
   fieldsOf,
   getIn,

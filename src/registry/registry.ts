@@ -7,7 +7,7 @@ import { lineFractals } from '../fractals/line/index.ts';
 import { complexPlot } from '../renderMethods/complexPlot.ts';
 import { draw } from '../renderMethods/draw.ts';
 import { rayMarch } from '../renderMethods/rayMarch.ts';
-import type { ColoringPlugin, FractalPlugin, RenderMethodPlugin } from './types.ts';
+import type { ColoringPlugin, FractalPlugin, RenderMethodPlugin } from '../plugins/types.ts';
 
 /**
  * The one place plugins are registered. The document schema looks plugins up here when it parses, so a

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { parseDocument } from '../../src/document/document.ts';
-import { z } from '../../src/document/zod.ts';
+import { z } from '../../src/schema/zod.ts';
 
 describe('zod as the schemas use it', () => {
   it('generates no code: the setting is on before the first schema is built', async () => {
