@@ -16,9 +16,7 @@ export default tseslint.config(
       'no-restricted-imports': [
         'error',
         {
-          paths: [
-            { name: 'zod', message: "import { z } from 'src/schema/zod.ts', which sets zod up first" },
-          ],
+          paths: [{ name: 'zod', message: "import { z } from 'src/schema/zod.ts', which sets zod up first" }],
           patterns: [{ group: ['zod/*'], message: "import { z } from 'src/schema/zod.ts'" }],
         },
       ],
