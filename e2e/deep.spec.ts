@@ -26,7 +26,9 @@ function scripts(page: Page): string[] {
   return urls;
 }
 
-const DEEP_CODE = /deepRenderer|referenceOrbit|orbitClient|bigFixed|perturb/;
+// the deep pipeline's chunks: the WebGL2 passes, the backend-neutral frame, orbits, tables, kernels
+const DEEP_CODE =
+  /deepRenderer|deepFrame|referenceOrbit|orbitClient|bigFixed|perturb|doubleDeltas|linearBla|quadBla/;
 
 test('shallow views load no deep-zoom code; a 1e-300 view loads it and renders without NaN', async ({
   page,
@@ -57,6 +59,7 @@ test('shallow views load no deep-zoom code; a 1e-300 view loads it and renders w
   if (!out.ok) throw new Error(out.error);
   expect(out.precision).toBe('perturbation');
   expect(loaded.some((u) => /deepRenderer/.test(u))).toBe(true);
+  expect(loaded.some((u) => /deepFrame/.test(u))).toBe(true);
   expect(loaded.some((u) => /referenceOrbit\.worker/.test(u))).toBe(true);
   const ch = float32s(out.base64);
   const counts = new Set<number>();

@@ -1,5 +1,5 @@
 import { expect, test } from '@playwright/test';
-import { pixelToPoint } from '../src/scene/pixelContract.ts';
+import { pixelToPoint } from '../src/core/pixelContract.ts';
 import { fractalReference } from '../tests/support/fractalReference.ts';
 import { callRender, float32s, openRenderPage } from './renderPageClient.ts';
 

@@ -1,6 +1,6 @@
 import { expect, test } from '@playwright/test';
 import { newton } from '../src/fractals/escape/newton.ts';
-import { pixelToPoint } from '../src/scene/pixelContract.ts';
+import { pixelToPoint } from '../src/core/pixelContract.ts';
 import { callRender, float32s, openRenderPage } from './renderPageClient.ts';
 
 /**

@@ -3,7 +3,7 @@ import { newton, newtonSchema, newtonSetup } from '../../src/fractals/escape/new
 import { argument, powerRoots, rootSet } from '../../src/fractals/escape/newtonRoots.ts';
 import { cpowi, type Complex } from '../../src/fractals/escape/complex.ts';
 import type { EscapeChannels } from '../../src/plugins/types.ts';
-import { pixelToPoint } from '../../src/scene/pixelContract.ts';
+import { pixelToPoint } from '../../src/core/pixelContract.ts';
 
 const noNeeds = { needs: [] } as const;
 

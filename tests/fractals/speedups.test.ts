@@ -2,7 +2,7 @@ import { describe, expect, it } from 'vitest';
 import { julia, juliaSchema } from '../../src/fractals/escape/julia.ts';
 import { inMainComponents, mandelbrot, mandelbrotSchema } from '../../src/fractals/escape/mandelbrot.ts';
 import type { EscapeChannels } from '../../src/plugins/types.ts';
-import { pixelToPoint } from '../../src/scene/pixelContract.ts';
+import { pixelToPoint } from '../../src/core/pixelContract.ts';
 
 const noNeeds = { needs: [] } as const;
 

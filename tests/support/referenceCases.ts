@@ -4,7 +4,7 @@ import type { DeepPlane } from '../../src/plugins/types.ts';
 import { pixelGeometry, type DeepView } from '../../src/precision/pipeline/view.ts';
 import type { PerturbParams } from '../../src/precision/kernels/pixelMirror.ts';
 import { referenceOrbit } from '../../src/precision/orbit/referenceOrbit.ts';
-import { pixelToPoint } from '../../src/scene/pixelContract.ts';
+import { pixelToPoint } from '../../src/core/pixelContract.ts';
 import { fractalReference } from './fractalReference.ts';
 
 /**

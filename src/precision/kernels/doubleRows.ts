@@ -1,3 +1,4 @@
+import { pixelOffsetUnits } from '../../core/pixelContract.ts';
 import { trailingZeros } from '../bla/linearBla.ts';
 import { BACKWARD_LIMIT, BLA_MIN_LEVEL, REBASE_ROUNDINGS, STEP_ROUNDINGS } from '../pipeline/limits.ts';
 import { binomials } from './pixelMirror.ts';
@@ -77,9 +78,8 @@ function plainOffset(job: RowsJob, q: number): [number, number] {
   const index = job.only === undefined ? q : job.only[q]!;
   const j = Math.floor(index / width);
   const i = index - j * width;
-  const v = (height / 2 - j - 0.5) * pixel;
-  const u = (i + 0.5 - width / 2) * pixel;
-  return [u * cos - v * sin, u * sin + v * cos];
+  const [x, y] = pixelOffsetUnits(i, j, width, height, cos, sin);
+  return [x * pixel, y * pixel];
 }
 
 /** Writes each pixel's channels and sums the range's statistics. */

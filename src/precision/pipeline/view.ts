@@ -1,3 +1,4 @@
+import { pixelOffsetUnits } from '../../core/pixelContract.ts';
 import { decimalToFloatExp } from '../numbers/bigFixed.ts';
 import { offsetOf, type PixelOffset } from '../kernels/pixelMirror.ts';
 import { orbitBits } from '../orbit/referenceOrbit.ts';
@@ -46,7 +47,6 @@ export function maxOffsetLog2(width: number, height: number, g: PixelGeometry): 
 
 /** δc of pixel (i, j): its point minus the view center. */
 export function pixelOffset(view: DeepView, g: PixelGeometry, i: number, j: number): PixelOffset {
-  const u = (i + 0.5 - view.width / 2) * g.mant;
-  const v = (view.height / 2 - j - 0.5) * g.mant;
-  return offsetOf(u * g.cos - v * g.sin, u * g.sin + v * g.cos, g.exp);
+  const [x, y] = pixelOffsetUnits(i, j, view.width, view.height, g.cos, g.sin);
+  return offsetOf(x * g.mant, y * g.mant, g.exp);
 }

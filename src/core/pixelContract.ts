@@ -3,6 +3,23 @@
  * pixel (i, j) of a W×H image, i from the left, j from the top, s = scale / H,
  * u = (i + 0.5 − W/2)·s, v = (H/2 − j − 0.5)·s, point = center + rotate(u, v) by r counter-clockwise.
  */
+/**
+ * Pixel (i, j)'s offset from the view center in rotated pixel units (u, v rotated by r, before the scale):
+ * multiplied by the pixel size it is the point minus the center.
+ */
+export function pixelOffsetUnits(
+  i: number,
+  j: number,
+  width: number,
+  height: number,
+  cos: number,
+  sin: number,
+): [number, number] {
+  const u = i + 0.5 - width / 2;
+  const v = height / 2 - j - 0.5;
+  return [u * cos - v * sin, u * sin + v * cos];
+}
+
 export function pixelToPoint(
   i: number,
   j: number,
