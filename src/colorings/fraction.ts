@@ -3,7 +3,7 @@ import type { EscapeChannels } from '../plugins/types.ts';
 import { clamp01, finiteOr } from './color.ts';
 
 /**
- * The seed's "iteration percent" (§5.1): how far through the iteration budget a pixel escaped. The curve
+ * The paper's "iteration percent" (§5.1): how far through the iteration budget a pixel escaped. The curve
  * spreads low counts, which the linear fraction crushes into black at high iteration caps.
  */
 export const CURVES = ['linear', 'sqrt', 'log'] as const;

@@ -1,6 +1,6 @@
 /**
  * PCG hash (Jarzynski & Olano, "Hash Functions for GPU Rendering", JCGT 2020) on 32-bit unsigned integers.
- * The seed's `fract(sin(dot) * 43758.5453)` depends on each GPU's sin precision; integer arithmetic wraps
+ * The paper's `fract(sin(dot) * 43758.5453)` depends on each GPU's sin precision; integer arithmetic wraps
  * identically everywhere, so this CPU reference of `coloring/pcg.glsl` agrees with the GPU bit for bit.
  */
 export function pcg(v: number): number {

@@ -8,7 +8,7 @@ import { curve, fractionUniforms, iterationFraction } from './fraction.ts';
 export const iterativeSchema = z.strictObject({
   type: z.literal('iterative'),
   color: color.default('#ffb347'),
-  /** only 0 or 1: escaped black, bounded the full color (the seed's Rorschach inkblot) */
+  /** only 0 or 1: escaped black, bounded the full color (the paper's Rorschach inkblot) */
   inkblot: flag.default(false),
   curve: curve.default('linear'),
 });
@@ -16,7 +16,7 @@ export const iterativeSchema = z.strictObject({
 export const iterative: ColoringPlugin<typeof iterativeSchema> = {
   id: 'iterative',
   label: 'Iterative',
-  description: 'The color times the fraction of the iteration budget used to escape (the seed’s §5.1).',
+  description: 'The color times the fraction of the iteration budget used to escape (the paper’s §5.1).',
   schema: iterativeSchema,
   interpolation: { color: 'color', inkblot: 'step', curve: 'step' },
   appliesTo: ['escape'],

@@ -15,7 +15,7 @@ export const orbitTrap: ColoringPlugin<typeof orbitTrapSchema> = {
   id: 'orbitTrap',
   label: 'Orbit trap',
   description:
-    'The orbit’s minimum distance to the origin through a palette (the seed’s minimum-distance shader).',
+    'The orbit’s minimum distance to the origin through a palette (the paper’s minimum-distance shader).',
   schema: orbitTrapSchema,
   interpolation: { palette: 'step', density: 'log', offset: 'linear' },
   appliesTo: ['escape'],

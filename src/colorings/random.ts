@@ -7,7 +7,7 @@ import { pcg, pixelHash } from './hash.ts';
 export const randomSchema = z.strictObject({
   type: z.literal('random'),
   seed: int(0, 2147483647).default(1),
-  /** per pixel: television static (the seed); per count: one random color per iteration band */
+  /** per pixel: television static (the paper); per count: one random color per iteration band */
   by: oneOf(['pixel', 'count']).default('pixel'),
   grayscale: flag.default(false),
   interior: color.default('#000000'),

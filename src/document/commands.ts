@@ -2,7 +2,7 @@ import type { ChaosDocument, Keyframe, Settings } from './schema.ts';
 import { keyframeSchema, documentSchema } from './schema.ts';
 import { formatIssues, DocumentError } from './errors.ts';
 
-/** A command is a named, pure change of the document (the seed's command pattern). */
+/** A command is a named, pure change of the document (the paper's command pattern). */
 export interface Command {
   readonly label: string;
   apply(doc: ChaosDocument): ChaosDocument;

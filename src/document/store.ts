@@ -12,7 +12,7 @@ export interface ChangeOptions {
   readonly history?: HistoryMode;
   /** Steps with the same key coalesce (one drag = one step). */
   readonly coalesceKey?: string;
-  /** Who sent the change; observers can skip their own echo (the seed's observer feedback, §7.2). */
+  /** Who sent the change; observers can skip their own echo (the paper's observer feedback, §7.2). */
   readonly origin?: unknown;
 }
 

@@ -31,7 +31,7 @@ export type RenderMethodId = 'complexPlot' | 'rayMarch' | 'draw';
 export type RendererId = 'webgl2' | 'canvas2d';
 export type FractalKind = 'escape' | 'distance' | 'line';
 
-/** Channels a complex-plot fractal writes per pixel; colorings read only these (the seed's section 7.4). */
+/** Channels a complex-plot fractal writes per pixel; colorings read only these (the paper's section 7.4). */
 export interface EscapeChannels {
   /** iterations to escape (or to converge, for Newton); -1 when it did not */
   count: number;

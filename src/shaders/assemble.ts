@@ -3,7 +3,7 @@ import type { ChunkLibrary, ShaderLanguage } from './library.ts';
 
 /**
  * Builds one program from the chunks a scene names, and nothing else (three.js's `#include` resolver, the
- * seed's concatenated program fragments). Pure: the same parts give the same source, which is the cache key.
+ * paper's concatenated program fragments). Pure: the same parts give the same source, which is the cache key.
  *
  * - `#include <name>` inside a chunk pulls another chunk in, once per program.
  * - `#slot name` is replaced by the chunks the parts contribute to that slot, or by nothing.

@@ -12,7 +12,7 @@ export const solidSchema = z.strictObject({
 export const solid: ColoringPlugin<typeof solidSchema> = {
   id: 'solid',
   label: 'Solid',
-  description: 'One color for every line, the way the drawing method of the seed paints.',
+  description: 'One color for every line, the way the drawing method of the paper paints.',
   schema: solidSchema,
   interpolation: { color: 'color', background: 'color' },
   appliesTo: ['line'],

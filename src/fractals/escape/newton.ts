@@ -7,7 +7,7 @@ import { orbitShaderSlots } from './orbit.ts';
 
 /**
  * Newton basin: z ← z − a·f(z)/f′(z) from z = the point, for f(z) = z^p + C (mode "power") or for a polynomial
- * given by its roots (mode "roots"; a repeated root is a multiple root). The seed prints the power step as
+ * given by its roots (mode "roots"; a repeated root is a multiple root). The paper prints the power step as
  * a·(z^p + C)/(p·z^(p−1)), leaving out the leading "z −"; this is the Newton step it means.
  *
  * Channels: count = iterations to converge (−1 if none), cls = index of the root (roots ordered by argument

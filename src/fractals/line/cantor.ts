@@ -11,9 +11,9 @@ export const cantorSchema = z
     type: z.literal('cantor'),
     ...cantorRule,
     depth: depthField(6),
-    /** the seed's threshold: segments this short (world units) are not split further */
+    /** the paper's threshold: segments this short (world units) are not split further */
     threshold: num(0).default(0),
-    /** distance between rows, in world units (the seed's y + 1) */
+    /** distance between rows, in world units (the paper's y + 1) */
     rowGap: num(0, 100).default(0.25),
     /** height of each bar in world units (0: hairlines) */
     thickness: num(0, 100).default(0.08),

@@ -8,7 +8,7 @@ import { int } from '../../schema/fields.ts';
 export const MAX_DEPTH = 64;
 export const depthField = (fallback: number) => int(0, MAX_DEPTH).default(fallback);
 
-/** Which of the `denominator` equal parts a Cantor-like construction keeps (the seed's variants). */
+/** Which of the `denominator` equal parts a Cantor-like construction keeps (the paper's variants). */
 export const cantorRule = {
   denominator: int(2, 16).default(3),
   keep: z.array(int(0, 15), { error: 'expected a list of part indices' }).default([0, 2]),

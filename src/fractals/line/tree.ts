@@ -7,9 +7,9 @@ import type { LineSink, LineView } from '../../plugins/lineSink.ts';
 export const treeSchema = z.strictObject({
   type: z.literal('tree'),
   branches: int(2, 8).default(2),
-  /** radians between the parent and its outermost branches (the seed's ±angle); siblings spread evenly */
+  /** radians between the parent and its outermost branches (the paper's ±angle); siblings spread evenly */
   angle: num(0, Math.PI).default(0.45),
-  /** length of a branch over its parent's (the seed's step) */
+  /** length of a branch over its parent's (the paper's step) */
   ratio: num(0.05, 0.95).default(0.68),
   /** world position of the root and the length of the first branches */
   base: complexNumber.default([0, -1.15]),
@@ -20,7 +20,7 @@ export const treeSchema = z.strictObject({
   width: num(0, 1e6).default(0.05),
   taper: num(0, 1).default(0.68),
   depth: depthField(12),
-  /** the seed's threshold: branches this short (world units) have no children */
+  /** the paper's threshold: branches this short (world units) have no children */
   threshold: num(0).default(0),
   /** 0 a regular tree; up to 1 angles vary by ±50 % and lengths by ±30 % */
   randomness: num(0, 1).default(0),

@@ -1,4 +1,4 @@
-// Iteration fraction, the seed's "percent" (§5.1): count / iterations through a curve, in [0, 1].
+// Iteration fraction, the paper's "percent" (§5.1): count / iterations through a curve, in [0, 1].
 // Bounded pixels (count < 0, NaN included) give 1. Call: float t = iterationFraction(ch);
 uniform float c_iterations; // the fractal's iteration cap, >= 1
 uniform int c_curve;        // 0 linear, 1 sqrt, 2 log

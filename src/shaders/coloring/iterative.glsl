@@ -1,4 +1,4 @@
-// Iterative (the seed's §5.1): the color times the iteration fraction; "inkblot" keeps only 0 or 1
+// Iterative (the paper's §5.1): the color times the iteration fraction; "inkblot" keeps only 0 or 1
 // (escaped black, bounded the full color), a Rorschach-like silhouette.
 #include <coloring/fraction>
 uniform vec3 c_color;

@@ -1,4 +1,4 @@
-// Orbit trap (the seed's "minimum distance"): the orbit's closest approach to the origin, ch.trap, through a
+// Orbit trap (the paper's "minimum distance"): the orbit's closest approach to the origin, ch.trap, through a
 // cyclic palette. The fractal fills ch.trap only because this coloring needs it (channel/trap_*).
 #include <coloring/palette>
 uniform float c_density; // palette cycles per unit of distance

@@ -1,4 +1,4 @@
-// Random (the seed's §5.1 television static): a color per pixel, or per iteration count, from an integer
+// Random (the paper's §5.1 television static): a color per pixel, or per iteration count, from an integer
 // hash; bounded pixels take the interior color.
 #include <coloring/pcg>
 uniform int c_seed;

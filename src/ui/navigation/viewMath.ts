@@ -71,7 +71,7 @@ export function screenToPlane(view: PlaneView, size: ViewportSize, p: ScreenPoin
 
 /**
  * Applies a gesture so the plane point under `from` ends up under `to`, for any rotation and aspect ratio
- * (the seed's bug 7.5 came from rotating before correcting for aspect). The offset is computed in units of
+ * (the paper's bug 7.5 came from rotating before correcting for aspect). The offset is computed in units of
  * the view height as a double and added to the decimal center exactly, so deep views stay exact.
  */
 export function applyGesture(view: PlaneView, size: ViewportSize, gesture: Gesture): PlaneView {

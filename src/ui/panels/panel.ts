@@ -29,7 +29,7 @@ function errorText(error: unknown): string {
 }
 
 /**
- * The three tabs of the seed's rollout (Fractal, Shader, Render + document settings). Each tab is a picker
+ * The three tabs of the paper's rollout (Fractal, Shader, Render + document settings). Each tab is a picker
  * for the plugin and a form generated from that plugin's schema. The panel observes the store: any change
  * (navigation, undo, a link, a file) shows up here, and the control that sent a change is not echoed.
  */

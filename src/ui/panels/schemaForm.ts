@@ -16,7 +16,7 @@ export type FormWriter = (
 
 export interface SchemaForm {
   readonly element: HTMLElement;
-  /** Shows the values of `params`, skipping the control that sent the change (no echo, seed §7.2). */
+  /** Shows the values of `params`, skipping the control that sent the change (no echo, the paper's §7.2). */
   update(params: unknown, origin: unknown): void;
 }
 

@@ -31,7 +31,7 @@ describe('Cantor set', () => {
     expect(sum(row.map(segmentLength))).toBeCloseTo(CANTOR_ROOT.length * (3 / 5) ** n, 12);
   });
 
-  it('stops at the seed threshold and fills the gaps when asked', () => {
+  it('stops at the paper threshold and fills the gaps when asked', () => {
     const cut = drawExact(cantor, { depth: 20, thickness: 0, threshold: 3 / 27 });
     // bars of length 3/27 are drawn but not split: rows 0..3
     expect(Math.max(...cut.segments.map((s) => s.depth))).toBe(3);
