@@ -1,5 +1,5 @@
-import { z } from '../document/zod.ts';
-import { num } from '../document/fields.ts';
+import { z } from '../schema/zod.ts';
+import { num } from '../schema/fields.ts';
 import type { ColoringPlugin } from '../plugins/types.ts';
 import { paletteName, paletteStops, paletteUniforms, samplePalette } from './palettes.ts';
 
@@ -15,7 +15,7 @@ export const orbitTrap: ColoringPlugin<typeof orbitTrapSchema> = {
   id: 'orbitTrap',
   label: 'Orbit trap',
   description:
-    'The orbit’s minimum distance to the origin through a palette (the seed’s minimum-distance shader).',
+    'The orbit’s minimum distance to the origin through a palette (the paper’s minimum-distance shader).',
   schema: orbitTrapSchema,
   interpolation: { palette: 'step', density: 'log', offset: 'linear' },
   appliesTo: ['escape'],

@@ -1,5 +1,5 @@
-import { z } from '../document/zod.ts';
-import { color, flag, int, oneOf } from '../document/fields.ts';
+import { z } from '../schema/zod.ts';
+import { color, flag, int, oneOf } from '../schema/fields.ts';
 import type { ColoringPlugin } from '../plugins/types.ts';
 import { hexToRgb, type Rgb } from '../core/color.ts';
 import { pcg, pixelHash } from './hash.ts';
@@ -7,7 +7,7 @@ import { pcg, pixelHash } from './hash.ts';
 export const randomSchema = z.strictObject({
   type: z.literal('random'),
   seed: int(0, 2147483647).default(1),
-  /** per pixel: television static (the seed); per count: one random color per iteration band */
+  /** per pixel: television static (the paper); per count: one random color per iteration band */
   by: oneOf(['pixel', 'count']).default('pixel'),
   grayscale: flag.default(false),
   interior: color.default('#000000'),

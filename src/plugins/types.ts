@@ -1,9 +1,9 @@
-import type { z } from '../document/zod.ts';
-import type { LineSink, LineView } from '../fractals/line/primitives.ts';
+import type { z } from '../schema/zod.ts';
+import type { LineSink, LineView } from './lineSink.ts';
 
 /**
  * The plugin API. Every fractal, render method and coloring is one object of these shapes, registered in
- * `plugins/registry.ts`. A plugin owns its parameter schema (zod, with defaults), how each parameter
+ * `registry/registry.ts`. A plugin owns its parameter schema (zod, with defaults), how each parameter
  * interpolates between keyframes, the shader chunks it contributes and a CPU reference the tests compare with.
  */
 
@@ -31,7 +31,7 @@ export type RenderMethodId = 'complexPlot' | 'rayMarch' | 'draw';
 export type RendererId = 'webgl2' | 'canvas2d';
 export type FractalKind = 'escape' | 'distance' | 'line';
 
-/** Channels a complex-plot fractal writes per pixel; colorings read only these (the seed's section 7.4). */
+/** Channels a complex-plot fractal writes per pixel; colorings read only these (the paper's section 7.4). */
 export interface EscapeChannels {
   /** iterations to escape (or to converge, for Newton); -1 when it did not */
   count: number;

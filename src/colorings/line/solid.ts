@@ -1,5 +1,5 @@
-import { z } from '../../document/zod.ts';
-import { color } from '../../document/fields.ts';
+import { z } from '../../schema/zod.ts';
+import { color } from '../../schema/fields.ts';
 import type { ColoringPlugin } from '../../plugins/types.ts';
 import { background, packHex } from './lineColor.ts';
 
@@ -12,7 +12,7 @@ export const solidSchema = z.strictObject({
 export const solid: ColoringPlugin<typeof solidSchema> = {
   id: 'solid',
   label: 'Solid',
-  description: 'One color for every line, the way the drawing method of the seed paints.',
+  description: 'One color for every line, the way the drawing method of the paper paints.',
   schema: solidSchema,
   interpolation: { color: 'color', background: 'color' },
   appliesTo: ['line'],

@@ -1,5 +1,5 @@
-import { z } from '../../document/zod.ts';
-import { complexNumber, int, num, oneOf } from '../../document/fields.ts';
+import { z } from '../../schema/zod.ts';
+import { complexNumber, int, num, oneOf } from '../../schema/fields.ts';
 import type { EscapeChannels, EscapeFractalPlugin, Uniforms } from '../../plugins/types.ts';
 import { cmul, cpowi, type Complex } from './complex.ts';
 import { powerRoots, rootSet, type RootSet } from './newtonRoots.ts';
@@ -7,7 +7,7 @@ import { orbitShaderSlots } from './orbit.ts';
 
 /**
  * Newton basin: z ← z − a·f(z)/f′(z) from z = the point, for f(z) = z^p + C (mode "power") or for a polynomial
- * given by its roots (mode "roots"; a repeated root is a multiple root). The seed prints the power step as
+ * given by its roots (mode "roots"; a repeated root is a multiple root). The paper prints the power step as
  * a·(z^p + C)/(p·z^(p−1)), leaving out the leading "z −"; this is the Newton step it means.
  *
  * Channels: count = iterations to converge (−1 if none), cls = index of the root (roots ordered by argument

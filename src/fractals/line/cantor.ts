@@ -1,18 +1,19 @@
-import { z } from '../../document/zod.ts';
-import { color, num } from '../../document/fields.ts';
+import { z } from '../../schema/zod.ts';
+import { color, num } from '../../schema/fields.ts';
 import type { LineFractalPlugin } from '../../plugins/types.ts';
 import { hexToRgb } from '../../core/color.ts';
 import { cantorRule, checkKeep, depthField, keptParts } from './fields.ts';
-import { parallelogramVisible, type LineSink, type LineView } from './primitives.ts';
+import { parallelogramVisible } from './primitives.ts';
+import { type LineSink, type LineView } from '../../plugins/lineSink.ts';
 
 export const cantorSchema = z
   .strictObject({
     type: z.literal('cantor'),
     ...cantorRule,
     depth: depthField(6),
-    /** the seed's threshold: segments this short (world units) are not split further */
+    /** the paper's threshold: segments this short (world units) are not split further */
     threshold: num(0).default(0),
-    /** distance between rows, in world units (the seed's y + 1) */
+    /** distance between rows, in world units (the paper's y + 1) */
     rowGap: num(0, 100).default(0.25),
     /** height of each bar in world units (0: hairlines) */
     thickness: num(0, 100).default(0.08),
