@@ -7,8 +7,8 @@ import type { PlainBla, PlainOrbit } from './plain.ts';
  * of δ ← 2Zδ + δ² + b·δc from reference index s collapse into
  *   δ ← A·δ + B·δc + C·δ² + E·δ·δc + F·δc²,
  * with a bound on what that drops. The linear BLA (`precision/bla/linearBla.ts`) is valid only while δ² is below ε·|2Zδ|, i.e.
- * |δ| < 2^-24·|Z|; past it, in the seahorse valley's slow crawl, pixels spent most of their single steps
- * (measured at 1e-12: 430 of 530 a pixel with 2^-24 < |δ|/|Z| < 2^-12). Keeping the quadratic terms moves
+ * |δ| < 2^-24·|Z|; past it, in a slow crawl such as the seahorse valley's, pixels spend most of their
+ * steps single. Keeping the quadratic terms moves
  * the limit to where the dropped cubic terms reach QUAD_EPS: |δ| ~ 2^-17·|Z| for a four-step skip.
  *
  * The error is bounded, not estimated. For |δ| ≤ r ≤ R and |δc| ≤ s (the image's largest offset), an entry's
@@ -45,9 +45,9 @@ export const QUAD_MIN_LOG_DC = -300;
 
 /**
  * The truncation allowed a skip, relative to its linear terms. The bound is a worst case (every magnitude at
- * once, the image's largest offset), so it weighs in β far above the truncation itself: at 2^-24 (the loose
- * linear table's ε) it flagged 7 % of seahorse 1e-14's pixels and raised the frame's largest backward error
- * 15×; at 2^-32 that error is the linear table's or less, and the 1e-12 target still takes 0.63× its steps.
+ * once, the image's largest offset), so it weighs in β far above the truncation itself: at the loose linear
+ * table's ε (2^-24) it flags many pixels of a deep seahorse view and raises the frame's largest backward
+ * error; at 2^-32 that error is the linear table's or less, and skips still save many steps.
  */
 const QUAD_EPS = 2 ** -32;
 

@@ -12,32 +12,27 @@ import type { QuadBla } from '../bla/quadBla.ts';
  *
  * The algorithm is `perturbPixel`'s (rebasing, aligned BLA steps, backward error) with plain doubles in place
  * of mantissa-exponent pairs; scaling by powers of two is exact, so with the same BLA table and no direct phase
- * (below) both round alike and give the same counts (a test holds them to it). What it saves is the per-operation bookkeeping of the
- * mirror: ~10 ns a loop step here against ~300 ns.
+ * (below) both round alike and give the same counts (a test holds them to it). What it saves is the
+ * mirror's per-operation bookkeeping (`npm run bench:accuracy` times both).
  *
  * BLA radius: the table's float32 radii R = 2^-24·|Z| (`BlaRadius` 'loose'), not the double ones (2^-53·|Z|),
- * under which a skip is valid only while δ < 1e-16 and which at 1e-12 skip nothing (measured: 2116 loop
- * steps a pixel for 2114 iterations). A skip then drops terms up to 2^-24 of its linear terms, and the
+ * under which a skip is valid only while δ < 1e-16, so at moderate depths they skip almost nothing. A skip then drops terms up to 2^-24 of its linear terms, and the
  * backward error counts them: a skip of l iterations drops, at each constituent step k, at most ε·|2Z_k δ_k|,
  * which the rest of the skip multiplies to ε·|A·δ| (A_{k+1→end} · 2Z_k · A_{s→k} = A), so the whole skip
  * errs by ε·√l·|A·δ + B·δc| with the constituent errors added in quadrature like roundings. A pixel whose β
  * passes `BACKWARD_LIMIT` is flagged (class + 2) and the correction pass recomputes it with the strict table.
- * (Measured on the 1e-12 and 1e-30 targets: 2^-22 saves 13–17 % of the steps but quadruples the backward
- * error, to 1.3e-2 px at 1e-30; 2^-20 flags most pixels there.)
+ * Looser radii save few steps and multiply the backward error, until most pixels are flagged.
  *
  * Quadratic skips (z² + c, `precision/bla/quadBla.ts`): where the job has a quadratic table for the orbit, lookups read it
  * instead of the linear one. Its skips keep δ², δ·δc and δc², reach |δ| ~ 2^-17·|Z| over four steps, and add
  * their bounded truncation (a cubic in |δ|) to β with the model's roundings. D goes through the model's
- * derivative (A + 2Cδ + E·δc)·D + B + E·δ + 2F·δc. (Measured on the 1e-12 target in one Chromium worker:
- * 803 loop steps a pixel against 1277 with the linear table, 1.8 s against 2.9 s, and the same largest
- * backward error, 9.5e-4 px.)
+ * derivative (A + 2Cδ + E·δc)·D + B + E·δ + 2F·δc. They take fewer loop steps than the linear table
+ * for the same largest backward error.
  *
  * Direct phase (z² + c): once δ is as large as z within a few bits (|δ| > |Z|/16), a delta buys no accuracy,
  * since its roundings are those of z itself, and the loop iterates z ← z² + c directly, with c = hi + (lo + δc)
- * so the pixel's c is exact to ~2^-106. A step then has no orbit loads and no rebase test (measured on the
- * 1e-12 target in one Chromium worker: 620 of 1277 loop steps a pixel direct, 2.6 s against 3.3–4.2 s, the
- * same largest backward error, 9.5e-4 px; entering at |Z|/128 tripled it at 1e-30, and at |Z|/1024 flagged
- * pixels there).
+ * so the pixel's c is exact to ~2^-106. A step then has no orbit loads and no rebase test. Entering the
+ * phase earlier (smaller |δ|/|Z|) would let z's roundings outweigh the delta's and grow the backward error.
  * It stays accounted: β adds each direct step's roundings, ≤ 6u(|z|² + |z'|) a component, over the pixel's
  * own derivative. Where the derivative is small, z's absolute roundings would weigh more than a delta's
  * relative ones: a direct step may add at most a quarter of the β² budget over maxiter, and one that would
@@ -173,8 +168,8 @@ function lookup(quadTable: QuadBla | null | undefined, linear: PlainBla | null) 
 
 /**
  * z² + c (either plane): skips at the lookup points (reference index ≡ 1 mod 4), single steps between
- * them, and the direct phase. Its own loop, apart from the general power's: V8 keeps this one's state in
- * registers (measured: 20 % faster than one loop for every power).
+ * them, and the direct phase. Its own loop, apart from the general power's, so V8 keeps its state in
+ * registers.
  */
 function quadratic(job: RowsJob, start: number, end: number, totals: Totals): void {
   const { maxiter } = job;

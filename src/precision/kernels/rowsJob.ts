@@ -35,7 +35,7 @@ export interface RowsJob {
 }
 
 /**
- * The parts of a job that come with its reference orbit: large (about 80 MB at 10⁶ iterations) and often
+ * The parts of a job that come with its reference orbit: large (tens of bytes per iteration) and often
  * the same from one render to the next (a recoloring, a resize; the correction of flagged pixels keeps the
  * orbits). A worker keeps the last ones it was sent, so these are sent again only when they change.
  */

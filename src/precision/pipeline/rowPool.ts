@@ -36,8 +36,8 @@ const BATCH_PIXELS = 4096;
 const MAX_WORKERS = 8;
 
 /**
- * Bytes of job copies (one per worker: orbits and BLA tables, ~50 MB at 10⁶ iterations) the pool may hold
- * at once; a phone with 8 cores gets fewer workers for a long orbit rather than 400 MB of copies.
+ * Bytes of job copies (one per worker: orbits and BLA tables, tens of bytes per iteration) the pool may hold
+ * at once; a phone with many cores gets fewer workers for a long orbit rather than a copy for each.
  */
 const JOB_COPIES_BUDGET = 256 * 2 ** 20;
 
@@ -215,7 +215,7 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
       };
       worker.onerror = (event) => finish(new Error(`perturbation worker failed: ${event.message}`));
       // The job is copied to each worker once; its batches then cost a few numbers each. Each copy is a task
-      // of its own (at 10⁶ iterations one takes ~140 ms), so the page gets turns between them; orbits and
+      // of its own (a long orbit's is a long structured clone), so the page gets turns between them; orbits and
       // tables a worker holds from its last job are not copied again.
       const start = (): void => {
         if (settled || queue.length === 0) return;

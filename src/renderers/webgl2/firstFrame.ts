@@ -211,9 +211,8 @@ export async function drawFirstFrame(
     // The tiles and the pacing of GLRenderer.renderToCanvas: each tile one draw, two in flight at most.
     const tiles = planTiles(width, height, spec.pixelCost, { maxSide: MAX_TILE_SIDE });
     // A quick frame is shown whole: while the canvas is on screen, each frame the compositor presents waits
-    // for the tiles in flight and, headless or in software, reads the page back (measured on SwiftShader:
-    // 40 ms less of a ~250 ms first frame). With nothing to show between them, its tiles go in one batch
-    // (16 ms less). A long one keeps the pacing and shows its tiles as they finish.
+    // for the tiles in flight and, headless or in software, reads the page back. With nothing to show
+    // between them, its tiles go in one batch. A long one keeps the pacing and shows its tiles as they finish.
     const quick = tiles.length <= QUICK_TILES;
     if (quick) setVisibility(gl, 'hidden');
     const start = performance.now();
