@@ -1,4 +1,5 @@
-import { Autosaver, autosaveSlot } from '../document/autosave.ts';
+import { autosaveStore } from '../document/autosave.ts';
+import type { OpeningChoice } from '../document/opening.ts';
 import { defaultDocument, parseDocument } from '../document/document.ts';
 import type { ChaosDocument } from '../document/schema.ts';
 import { decodeShareHash, hasSharedDocument } from '../document/shareUrl.ts';
@@ -6,14 +7,17 @@ import { DocumentStore } from '../document/store.ts';
 import { renderMethods } from '../plugins/registry.ts';
 import type { RendererId } from '../plugins/types.ts';
 import type { AppContext } from './appContext.ts';
+import { AutosaveSession, chooseAtStart, hasTabSlot } from './autosaveSession.ts';
 import { el } from './dom.ts';
 import { acceptDroppedFiles, filePicker, saveDocumentFile } from './files.ts';
 import { Messages } from './messages.ts';
+import { recentDocuments } from './recentDocuments.ts';
 import { RenderView } from './renderView.ts';
 import { KeyframeSelection } from './selection.ts';
 import { shareLink, syncShareHash } from './shareSync.ts';
 import { installShortcuts } from './shortcuts.ts';
 import { statusBar } from './statusBar.ts';
+import { tabLocks } from './tabLocks.ts';
 import { toolbar } from './toolbar.ts';
 
 /** The scripting and testing surface (issue 3): the document as JSON, replacing it, and render completion. */
@@ -56,22 +60,26 @@ function linkedDocument(messages: Messages): { readonly doc?: ChaosDocument; rea
   return { badLink: true };
 }
 
-/** The autosaved document; undefined when there is none or it cannot be read (a damaged one is reported). */
-async function autosavedDocument(
-  messages: Messages,
-  autosave: ReturnType<typeof autosaveSlot>,
-): Promise<ChaosDocument | undefined> {
+/** The start's choice, or undefined when the autosave does not answer in time (it is taken up later). */
+function inTime(choosing: Promise<OpeningChoice>): Promise<OpeningChoice | undefined> {
+  return Promise.race([
+    choosing,
+    new Promise<undefined>((resolve) => setTimeout(() => resolve(undefined), AUTOSAVE_WAIT_MS)),
+  ]);
+}
+
+/** A reload (or a return through history) carries the tab's own address, not a link someone sent. */
+function reloaded(): boolean {
+  const entry = performance.getEntriesByType('navigation')[0] as PerformanceNavigationTiming | undefined;
+  return entry?.type === 'reload' || entry?.type === 'back_forward';
+}
+
+function sessionStore(): Storage | undefined {
   try {
-    const saved = await Promise.race([
-      autosave.load(),
-      new Promise<undefined>((resolve) => setTimeout(() => resolve(undefined), AUTOSAVE_WAIT_MS)),
-    ]);
-    if (saved?.ok) return saved.doc;
-    if (saved) messages.show('error', 'The autosaved document could not be restored.', saved.errors);
-  } catch (error) {
-    console.warn('autosave unavailable', error);
+    return sessionStorage;
+  } catch {
+    return undefined; // storage disabled
   }
-  return undefined;
 }
 
 /**
@@ -118,25 +126,38 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
   root.classList.add('app');
   performance.mark('chaos:app-start');
   const messages = new Messages();
-  const slot = autosaveSlot();
+  const autosave = autosaveStore();
+  const locks = tabLocks();
+  const tabStorage = sessionStore();
   // A drawing loads no three.js (issue 5): fetch it early only for a document that renders with WebGL2 —
   // the linked one when the URL carries one, else the autosaved one as the hint says (no hint: the default).
   const linked = linkedDocument(messages);
   const hint = (writtenHint = readRendererHint());
   if (linked.doc ? rendererOf(linked.doc) === 'webgl2' : (hint ?? 'webgl2') === 'webgl2') prefetchWebgl();
-  // With no hint the autosave is still read, in the background, and opens if nothing else did meanwhile.
-  const late = !linked.doc && hint === null ? autosavedDocument(messages, slot) : undefined;
+  const choosing = chooseAtStart(
+    { autosave, locks, tabStorage },
+    { linked: linked.doc, reloaded: reloaded() },
+  );
+  // A link opens at once, unless this tab was reloaded (its own address: its autosave is newer). With no hint
+  // the autosave is still read, in the background, and opens if nothing else did meanwhile.
+  const wait = linked.doc ? reloaded() && hasTabSlot(tabStorage) : hint !== null;
+  const chosen = wait ? await inTime(choosing) : undefined;
   const opening: Opening = {
-    doc: linked.doc ?? (late ? undefined : await autosavedDocument(messages, slot)) ?? defaultDocument(),
+    doc: chosen?.doc ?? linked.doc ?? defaultDocument(),
     badLink: linked.badLink,
   };
   performance.mark('chaos:document-open');
   const store = new DocumentStore(opening.doc);
-  void late?.then((saved) => {
-    if (saved && store.document === opening.doc && !store.canUndo) store.load(saved, 'autosave');
+  const session = new AutosaveSession({
+    store,
+    messages,
+    autosave,
+    locks,
+    tabStorage,
+    channel: typeof BroadcastChannel === 'function' ? new BroadcastChannel('chaos:documents') : undefined,
   });
+  void choosing.then((choice) => session.adopt(choice, opening.doc));
   const selection = new KeyframeSelection(store);
-  const autosaver = new Autosaver(slot);
 
   const viewHost = el('div', {
     class: 'view',
@@ -161,14 +182,11 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
       store.load(parsed.doc, 'script');
     },
     whenRendered: () => view.whenRendered(),
-    flushAutosave: () => autosaver.flush(),
+    flushAutosave: () => session.flush(),
   };
 
-  store.subscribe(({ doc }) => {
-    autosaver.schedule(doc);
-    writeRendererHint(rendererOf(doc));
-  });
-  const flush = () => void autosaver.flush();
+  store.subscribe(({ doc }) => writeRendererHint(rendererOf(doc)));
+  const flush = () => void session.flush();
   window.addEventListener('pagehide', flush);
   document.addEventListener('visibilitychange', () => document.visibilityState === 'hidden' && flush());
   syncShareHash(store, messages, { keepHash: opening.badLink, firstWriteAfter: firstFrame });
@@ -204,6 +222,7 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
   root.append(messages.element, picker.element);
   // The toolbar and the dock join the page with the first frame: on a software GPU drawing the page's
   // controls for the first time (each kind of shape a shader to compile) competes with the first frame.
+  bar.append(recentDocuments(session));
   void firstFrame.then(() => messages.element.before(bar, dock));
   installShortcuts(store, { save, open: picker.open });
   acceptDroppedFiles(document.body, store, messages);

@@ -1,6 +1,7 @@
 import { el } from './dom.ts';
 
-export type MessageKind = 'error' | 'info';
+/** `notice`: news the user should not miss (where their work went); it stays until dismissed, like an error. */
+export type MessageKind = 'error' | 'info' | 'notice';
 
 /**
  * The message area: problems with a link or a file, confirmations like "link copied". Errors stay until

@@ -1,0 +1,67 @@
+import { expect, test, type Page } from '@playwright/test';
+import { waitRendered } from '../appHelpers.ts';
+import { launchKillable, newProfile } from './killableBrowser.ts';
+
+/**
+ * The browser dies (a crash, a phone killing it, a power cut) 0–200 ms after an edit: no unload handler runs.
+ * Each trial edits the iterations field, kills the whole browser after a delay, starts it again on the same
+ * profile and looks for the edit. The delays are stratified, one per 10 ms step, so the first milliseconds
+ * after an edit are always tried.
+ */
+const TRIALS = 20;
+
+/** A fixed-seed generator (mulberry32): the same delays on every run. */
+function random(seed: number): () => number {
+  let a = seed >>> 0;
+  return () => {
+    a = (a + 0x6d2b79f5) >>> 0;
+    let t = Math.imul(a ^ (a >>> 15), 1 | a);
+    t = (t + Math.imul(t ^ (t >>> 7), 61 | t)) ^ t;
+    return ((t ^ (t >>> 14)) >>> 0) / 2 ** 32;
+  };
+}
+
+async function openApp(page: Page, baseURL: string): Promise<void> {
+  await page.setViewportSize({ width: 320, height: 200 });
+  await page.goto(baseURL);
+  await waitRendered(page);
+  await expect(page.locator('#fractal-iterations')).toBeVisible();
+}
+
+const iterationsOf = (page: Page) =>
+  page.evaluate(() => window.chaos!.getDocument().keyframes[0]!.fractal.iterations);
+
+test('an edit survives the browser being killed 0–200 ms after it, 20 trials', async ({ baseURL }) => {
+  test.setTimeout(TRIALS * 12_000);
+  const profile = newProfile();
+  const next = random(20);
+  const lost: string[] = [];
+  try {
+    let expected: number | undefined;
+    let delay = 0;
+    for (let trial = 0; trial <= TRIALS; trial++) {
+      const run = await launchKillable(profile.dir);
+      try {
+        const page = run.context.pages()[0] ?? (await run.context.newPage());
+        await openApp(page, baseURL!);
+        if (expected !== undefined) {
+          const got = await iterationsOf(page);
+          if (got !== expected)
+            lost.push(`killed ${delay.toFixed(0)} ms after the edit: ${got}, not ${expected}`);
+        }
+        if (trial === TRIALS) break;
+        expected = 101 + trial * 7;
+        delay = (trial + next()) * (200 / TRIALS);
+        const field = page.locator('#fractal-iterations');
+        await field.fill(String(expected));
+        await field.press('Enter');
+        await new Promise((resolve) => setTimeout(resolve, delay));
+      } finally {
+        await run.kill();
+      }
+    }
+  } finally {
+    profile.remove();
+  }
+  expect(lost, `${lost.length} of ${TRIALS} edits lost`).toEqual([]);
+});
