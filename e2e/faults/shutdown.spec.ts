@@ -1,6 +1,6 @@
-import { expect, test, type Page } from '@playwright/test';
-import { waitRendered } from '../appHelpers.ts';
+import { expect, test } from '@playwright/test';
 import { launchKillable, newProfile } from './killableBrowser.ts';
+import { iterationsOf, openApp, setIterations } from './steps.ts';
 
 /**
  * The browser dies (a crash, a phone killing it, a power cut) 0–200 ms after an edit: no unload handler runs.
@@ -20,16 +20,6 @@ function random(seed: number): () => number {
     return ((t ^ (t >>> 14)) >>> 0) / 2 ** 32;
   };
 }
-
-async function openApp(page: Page, baseURL: string): Promise<void> {
-  await page.setViewportSize({ width: 320, height: 200 });
-  await page.goto(baseURL);
-  await waitRendered(page);
-  await expect(page.locator('#fractal-iterations')).toBeVisible();
-}
-
-const iterationsOf = (page: Page) =>
-  page.evaluate(() => window.chaos!.getDocument().keyframes[0]!.fractal.iterations);
 
 test('an edit survives the browser being killed 0–200 ms after it, 20 trials', async ({ baseURL }) => {
   test.setTimeout(TRIALS * 12_000);
@@ -52,9 +42,7 @@ test('an edit survives the browser being killed 0–200 ms after it, 20 trials',
         if (trial === TRIALS) break;
         expected = 101 + trial * 7;
         delay = (trial + next()) * (200 / TRIALS);
-        const field = page.locator('#fractal-iterations');
-        await field.fill(String(expected));
-        await field.press('Enter');
+        await setIterations(page, expected);
         await new Promise((resolve) => setTimeout(resolve, delay));
       } finally {
         await run.kill();

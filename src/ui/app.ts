@@ -219,10 +219,11 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
     open: picker.open,
     togglePanel: () => root.classList.toggle('panel-collapsed'),
   });
-  root.append(messages.element, picker.element);
+  const recent = recentDocuments(session);
+  bar.append(recent.button);
+  root.append(messages.element, recent.panel, picker.element);
   // The toolbar and the dock join the page with the first frame: on a software GPU drawing the page's
   // controls for the first time (each kind of shape a shader to compile) competes with the first frame.
-  bar.append(recentDocuments(session));
   void firstFrame.then(() => messages.element.before(bar, dock));
   installShortcuts(store, { save, open: picker.open });
   acceptDroppedFiles(document.body, store, messages);

@@ -24,7 +24,7 @@ function describe(entry: RecentEntry): { title: string; detail: string } {
  * The Recent button and its list: every autosaved document, the most recent first; choosing one opens it in
  * this tab (the open one stays saved where it is).
  */
-export function recentDocuments(session: AutosaveSession): HTMLElement {
+export function recentDocuments(session: AutosaveSession): { button: HTMLElement; panel: HTMLElement } {
   const button = el('button', {
     type: 'button',
     'data-action': 'recent',
@@ -47,7 +47,6 @@ export function recentDocuments(session: AutosaveSession): HTMLElement {
     },
     [el('h2', { text: 'Recent documents' }), list],
   );
-  const wrap = el('div', { class: 'recent' }, [button, panel]);
 
   const render = async () => {
     let entries: RecentEntry[];
@@ -105,8 +104,9 @@ export function recentDocuments(session: AutosaveSession): HTMLElement {
     button.focus();
   });
   document.addEventListener('pointerdown', (event) => {
-    if (!panel.hidden && !wrap.contains(event.target as Node)) show(false);
+    const target = event.target as Node;
+    if (!panel.hidden && !panel.contains(target) && !button.contains(target)) show(false);
   });
   session.onOthersSaved(() => panel.hidden || void render());
-  return wrap;
+  return { button, panel };
 }
