@@ -21,29 +21,26 @@ function random(seed: number): () => number {
   };
 }
 
-test('an edit survives the browser being killed 0–200 ms after it, 20 trials', async ({ baseURL }) => {
-  test.setTimeout(TRIALS * 12_000);
+/** Kills and restarts one profile `trials` times, an edit before each kill; returns the edits lost. */
+async function chain(baseURL: string, delays: readonly number[], first: number): Promise<string[]> {
   const profile = newProfile();
-  const next = random(20);
   const lost: string[] = [];
   try {
     let expected: number | undefined;
-    let delay = 0;
-    for (let trial = 0; trial <= TRIALS; trial++) {
+    for (let trial = 0; trial <= delays.length; trial++) {
       const run = await launchKillable(profile.dir);
       try {
         const page = run.context.pages()[0] ?? (await run.context.newPage());
-        await openApp(page, baseURL!);
+        await openApp(page, baseURL);
         if (expected !== undefined) {
           const got = await iterationsOf(page);
-          if (got !== expected)
-            lost.push(`killed ${delay.toFixed(0)} ms after the edit: ${got}, not ${expected}`);
+          const delay = delays[trial - 1]!.toFixed(0);
+          if (got !== expected) lost.push(`killed ${delay} ms after the edit: ${got}, not ${expected}`);
         }
-        if (trial === TRIALS) break;
-        expected = 101 + trial * 7;
-        delay = (trial + next()) * (200 / TRIALS);
+        if (trial === delays.length) break;
+        expected = first + trial * 7;
         await setIterations(page, expected);
-        await new Promise((resolve) => setTimeout(resolve, delay));
+        await new Promise((resolve) => setTimeout(resolve, delays[trial]));
       } finally {
         await run.kill();
       }
@@ -51,5 +48,24 @@ test('an edit survives the browser being killed 0–200 ms after it, 20 trials',
   } finally {
     profile.remove();
   }
+  return lost;
+}
+
+test('an edit survives the browser being killed 0–200 ms after it, 20 trials', async ({ baseURL }) => {
+  test.setTimeout(TRIALS * 10_000);
+  const next = random(20);
+  const delays = Array.from({ length: TRIALS }, (_, i) => (i + next()) * (200 / TRIALS));
+  // two browsers at a time, each on its own profile, taking every other delay
+  const lost = (
+    await Promise.all(
+      [0, 1].map((k) =>
+        chain(
+          baseURL!,
+          delays.filter((_, i) => i % 2 === k),
+          101 + k * 3,
+        ),
+      ),
+    )
+  ).flat();
   expect(lost, `${lost.length} of ${TRIALS} edits lost`).toEqual([]);
 });
