@@ -156,10 +156,14 @@ export function autosaveStore(dbName = DB_NAME): AutosaveStore {
   };
 }
 
+/** Of the main thread's time during a long drag, at most about this share goes to writing a large document. */
+const SERIALIZE_SHARE = 0.2;
+
 /**
  * Writes each change at once, so a crash a moment after an edit finds it on disk: a write starts as soon
  * as the one before it is stored, with the newest document of each slot (a drag writes as fast as the disk
- * allows, never a queue of stale frames). Writes never overlap.
+ * allows, never a queue of stale frames). Writes never overlap. A document slow to serialize (thousands of
+ * keyframes) waits a little between writes, so a drag still gets most of the main thread.
  */
 export class Autosaver {
   readonly #pending = new Map<string, () => SlotRecord>();
@@ -197,13 +201,17 @@ export class Autosaver {
         if (next.done) return;
         const [id, make] = next.value;
         this.#pending.delete(id);
+        const started = performance.now();
         const record = make();
+        const spent = performance.now() - started;
         try {
           await this.#save(record);
           this.#onSaved(record);
         } catch (error) {
           this.#onError(error);
         }
+        const pause = spent / SERIALIZE_SHARE - spent;
+        if (pause >= 1 && this.#pending.size) await new Promise((resolve) => setTimeout(resolve, pause));
       }
     } finally {
       this.#writing = undefined;
