@@ -51,6 +51,13 @@ export async function launchKillable(profileDir: string): Promise<KillableBrowse
       '--remote-debugging-port=0',
       '--no-default-browser-check',
       '--disable-session-crashed-bubble',
+      // what a browser does at start that the app does not need: each one costs a start on a busy machine
+      '--disable-extensions',
+      '--disable-component-extensions-with-background-pages',
+      '--disable-default-apps',
+      '--no-service-autorun',
+      '--password-store=basic',
+      '--disable-features=Translate,OptimizationHints,MediaRouter',
       'about:blank',
     ],
     // its own process group, so one signal reaches the renderers, the GPU and the storage processes too

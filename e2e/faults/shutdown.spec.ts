@@ -31,7 +31,7 @@ async function chain(baseURL: string, delays: readonly number[], first: number):
       const run = await launchKillable(profile.dir);
       try {
         const page = run.context.pages()[0] ?? (await run.context.newPage());
-        await openApp(page, baseURL);
+        await openApp(page, baseURL, { width: 320, height: 240 });
         if (expected !== undefined) {
           const got = await iterationsOf(page);
           const delay = delays[trial - 1]!.toFixed(0);

@@ -1,8 +1,11 @@
 import { expect, type Page } from '@playwright/test';
 
-/** Opens the app at `url` (a small view: these tests are about documents, not pixels) and waits for the panel. */
-export async function openApp(page: Page, url = '/'): Promise<void> {
-  await page.setViewportSize({ width: 800, height: 500 });
+/**
+ * Opens the app at `url` and waits for the panel. The view is small (these tests are about documents, not
+ * pixels), wide enough by default for the desktop layout.
+ */
+export async function openApp(page: Page, url = '/', size = { width: 800, height: 500 }): Promise<void> {
+  await page.setViewportSize(size);
   await page.goto(url);
   await expect(page.locator('#fractal-iterations')).toBeVisible();
 }
