@@ -47,3 +47,21 @@ test('a share link opened over autosaved work keeps that work in Recent document
   await again.nth(2).click();
   await expect.poll(() => iterationsOf(linked)).toBe(41);
 });
+
+test('a reload right after an edit keeps the edit, though the address bar has not caught up', async ({
+  context,
+}) => {
+  const page = await context.newPage();
+  await openApp(page);
+  await expect.poll(() => page.evaluate(() => location.hash)).toMatch(/^#doc=/);
+  const before = await page.evaluate(() => location.hash);
+  await setIterations(page, 77);
+  await page.evaluate(() => window.chaos!.flushAutosave());
+  // the address bar follows the document a moment later: a reload within that moment carries the old one
+  await expect.poll(() => page.evaluate(() => location.hash)).not.toBe(before);
+  await page.evaluate((hash) => history.replaceState(history.state, '', hash), before);
+  await page.reload();
+  await expect(page.locator('#fractal-iterations')).toBeVisible();
+  expect(await iterationsOf(page)).toBe(77);
+  await expect(page.locator(kept)).toHaveCount(0);
+});
