@@ -43,13 +43,20 @@ export function newSlotId(): string {
   return crypto.randomUUID();
 }
 
+/** A stored slot; its document is parsed when first asked for (a start looks at one or two of them). */
 export function readSlot(record: SlotRecord): SavedSlot {
-  const parsed = parseDocumentJson(record.text);
+  let parsed: ParseResult | undefined;
+  const parse = (): ParseResult => {
+    const result = parseDocumentJson(record.text);
+    return result.ok ? result : { ok: false, errors: result.errors.map((m) => `autosave: ${m}`) };
+  };
   return {
     id: record.id,
     lineage: record.lineage,
     savedAt: record.savedAt,
-    parsed: parsed.ok ? parsed : { ok: false, errors: parsed.errors.map((m) => `autosave: ${m}`) },
+    get parsed() {
+      return (parsed ??= parse());
+    },
   };
 }
 

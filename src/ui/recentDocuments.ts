@@ -3,6 +3,7 @@ import type { AutosaveSession, RecentEntry } from './autosaveSession.ts';
 import { el } from './dom.ts';
 import './recentDocuments.css';
 
+const REFRESH_MS = 400;
 const time = new Intl.DateTimeFormat(undefined, { dateStyle: 'medium', timeStyle: 'medium' });
 
 /** One line of the list: what the document is, when it was saved, and who has it open. */
@@ -95,7 +96,8 @@ export function recentDocuments(session: AutosaveSession): { button: HTMLElement
   const show = (open: boolean) => {
     panel.hidden = !open;
     button.setAttribute('aria-expanded', String(open));
-    if (open) void render();
+    // keyboard users land on the first document they can open
+    if (open) void render().then(() => list.querySelector<HTMLButtonElement>('button:enabled')?.focus());
   };
   button.addEventListener('click', () => show(panel.hidden));
   panel.addEventListener('keydown', (event) => {
@@ -107,6 +109,14 @@ export function recentDocuments(session: AutosaveSession): { button: HTMLElement
     const target = event.target as Node;
     if (!panel.hidden && !panel.contains(target) && !button.contains(target)) show(false);
   });
-  session.onOthersSaved(() => panel.hidden || void render());
+  // another tab saving as it drags: the open list follows, a few times a second at most
+  let refresh: ReturnType<typeof setTimeout> | undefined;
+  session.onOthersSaved(() => {
+    if (panel.hidden || refresh !== undefined) return;
+    refresh = setTimeout(() => {
+      refresh = undefined;
+      if (!panel.hidden) void render();
+    }, REFRESH_MS);
+  });
   return { button, panel };
 }
