@@ -57,8 +57,8 @@ export function chooseOpening(input: OpeningInput): OpeningChoice {
   });
   if (input.linked) {
     // a reload carries the tab's own address, which can trail its last edit by a moment: the slot wins
-    if (ownDoc && (input.reloaded || serializeDocument(ownDoc) === serializeDocument(input.linked)))
-      return reload(ownDoc);
+    if (ownDoc && serializeDocument(ownDoc) === serializeDocument(input.linked)) return reload(input.linked);
+    if (ownDoc && input.reloaded) return reload(ownDoc);
     const previous = input.slots.find((s) => s.parsed.ok);
     return { ...freshChoice('link', input.linked), previous };
   }

@@ -58,8 +58,10 @@ describe('what a tab opens', () => {
   });
 
   it("a link equal to the tab's own document: the same slot", () => {
-    const c = chooseOpening({ linked: withIterations(10), reloaded: false, tabSlot: 'a', slots, held: none });
+    const linked = withIterations(10);
+    const c = chooseOpening({ linked, reloaded: false, tabSlot: 'a', slots, held: none });
     expect(c).toMatchObject({ kind: 'reload', slot: 'a' });
+    expect(c.doc).toBe(linked); // already open: nothing to load again
   });
 
   it('nothing saved: the default document in a new slot', () => {
