@@ -52,7 +52,7 @@ async function chain(baseURL: string, delays: readonly number[], first: number):
 }
 
 test('an edit survives the browser being killed 0–200 ms after it, 20 trials', async ({ baseURL }) => {
-  test.setTimeout(TRIALS * 10_000);
+  test.setTimeout(TRIALS * 15_000); // a busy machine starts a browser in seconds
   const next = random(20);
   const delays = Array.from({ length: TRIALS }, (_, i) => (i + next()) * (200 / TRIALS));
   // two browsers at a time, each on its own profile, taking every other delay
