@@ -3,7 +3,7 @@ import { spawn, type ChildProcess } from 'node:child_process';
 import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { CHROMIUM_ARGS, CHROMIUM_PATH } from '../browser.ts';
+import { CHROMIUM_ARGS, CHROMIUM_PATH } from '../../cli/browser.ts';
 
 /**
  * A Chromium with a profile on disk that a test can kill like a crash or a power cut: the whole process

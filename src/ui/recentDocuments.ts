@@ -1,4 +1,4 @@
-import { fractals } from '../plugins/registry.ts';
+import { fractals } from '../registry/registry.ts';
 import type { AutosaveSession, RecentEntry } from './autosaveSession.ts';
 import { el } from './dom.ts';
 import './recentDocuments.css';
