@@ -1,9 +1,10 @@
-import { mkdir, writeFile } from 'node:fs/promises';
-import { dirname, resolve } from 'node:path';
+import { writeFile } from 'node:fs/promises';
+import { resolve } from 'node:path';
 import type { Page } from '@playwright/test';
 import { prepareRender } from '../src/export/prepare.ts';
 import type { RenderRequestOptions } from '../src/export/renderApi.ts';
 import { parseCliArgs, USAGE, type CliArgs } from './args.ts';
+import { prepareOutput } from './output.ts';
 import { loadDocument } from './source.ts';
 
 /**
@@ -39,6 +40,10 @@ async function render(args: CliArgs): Promise<Outcome> {
       `--raw: raw data needs an escape-time scene; render method ${prepared.spec.method.id} draws lines`,
     );
   }
+  for (const [flag, file] of [['--out', args.out] as const, ['--raw', args.raw] as const]) {
+    const problem = file === undefined ? undefined : await prepareOutput(flag, file);
+    if (problem) throw new CliError(problem);
+  }
 
   // Loaded only now: vite and Playwright take seconds to import, and bad input needs neither.
   const { withRenderPage, RenderPageError } = await import('./app.ts');
@@ -61,7 +66,6 @@ async function renderOnPage(
       : await page.evaluate(([d, o]) => window.chaosRender!.png(d, o), [doc, options] as const);
   if (!image.ok) throw new CliError(image.error);
   const out = resolve(args.out);
-  await mkdir(dirname(out), { recursive: true });
   await writeFile(out, 'svg' in image ? image.svg : Buffer.from(image.base64, 'base64'));
   const outcome: Outcome = {
     ok: true,
@@ -76,7 +80,6 @@ async function renderOnPage(
     const raw = await page.evaluate(([d, o]) => window.chaosRender!.raw(d, o), [doc, options] as const);
     if (!raw.ok) throw new CliError(`--raw: ${raw.error}`);
     const rawPath = resolve(args.raw);
-    await mkdir(dirname(rawPath), { recursive: true });
     await writeFile(rawPath, Buffer.from(raw.base64, 'base64'));
     outcome.raw = rawPath;
     outcome.rawRenderMs = Math.round(raw.renderMs * 10) / 10;

@@ -1,11 +1,13 @@
-import { mkdir, writeFile } from 'node:fs/promises';
-import { dirname, resolve } from 'node:path';
+import { writeFile } from 'node:fs/promises';
+import { resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 import { timeline } from '../src/animation/timeline.ts';
 import type { EncoderChoice } from '../src/export/video/exportVideo.ts';
 import type { VideoFormat } from '../src/export/video/videoConfig.ts';
 import type { VideoRequestOptions } from '../src/export/video/videoRequest.ts';
 import { RenderPageError, withRenderPage } from './app.ts';
+import { attachDashValues, describeArgsError } from './args.ts';
+import { prepareOutput } from './output.ts';
 import { loadDocument } from './source.ts';
 
 /**
@@ -24,24 +26,26 @@ export interface VideoCliArgs {
 
 const ENCODERS: readonly EncoderChoice[] = ['auto', 'webcodecs', 'ffmpeg'];
 
+const VIDEO_OPTIONS = {
+  video: { type: 'string' },
+  encoder: { type: 'string' },
+  width: { type: 'string' },
+  height: { type: 'string' },
+} as const;
+
 export function parseVideoArgs(
   argv: readonly string[],
 ): { ok: true; args: VideoCliArgs } | { ok: false; error: string } {
   let parsed;
   try {
     parsed = parseArgs({
-      args: [...argv],
+      args: attachDashValues(argv, VIDEO_OPTIONS),
       allowPositionals: true,
       strict: true,
-      options: {
-        video: { type: 'string' },
-        encoder: { type: 'string' },
-        width: { type: 'string' },
-        height: { type: 'string' },
-      },
+      options: VIDEO_OPTIONS,
     });
   } catch (error) {
-    return { ok: false, error: `${(error as Error).message}; ${VIDEO_USAGE}` };
+    return { ok: false, error: describeArgsError(error, VIDEO_USAGE) };
   }
   const { values, positionals } = parsed;
   if (positionals.length !== 1)
@@ -87,6 +91,8 @@ type Outcome = Record<string, unknown> & { ok: boolean };
 async function exportClip(args: VideoCliArgs): Promise<Outcome> {
   const loaded = await loadDocument(args.doc);
   if (!loaded.ok) return { ok: false, error: loaded.error };
+  const problem = await prepareOutput('--video', args.out);
+  if (problem) return { ok: false, error: problem };
   const start = performance.now();
   try {
     return await withRenderPage(async (page) => {
@@ -96,7 +102,6 @@ async function exportClip(args: VideoCliArgs): Promise<Outcome> {
       ] as const);
       if (!video.ok) return { ok: false, error: video.error };
       const out = resolve(args.out);
-      await mkdir(dirname(out), { recursive: true });
       await writeFile(out, Buffer.from(video.base64, 'base64'));
       const round = (ms: number) => Math.round(ms * 10) / 10;
       return {

@@ -78,6 +78,6 @@ test.describe('command line', () => {
 
     const flag = await cli([bad, '--out', join(dir, 'x.png'), '--width', 'wide']);
     expect(flag.code).toBe(1);
-    expect(flag.json.error).toBe('--width: expected an integer ≥ 1, got "wide"');
+    expect(flag.json.error).toBe('--width: expected an integer from 1 to 65536, got "wide"');
   });
 });

@@ -2,6 +2,7 @@ import { z } from './zod.ts';
 import { colorings, fractals, renderMethods } from '../plugins/registry.ts';
 import { int, oneOf } from './fields.ts';
 import { EASINGS, type Easing } from './interpolate.ts';
+import { MAX_IMAGE_SIDE, MAX_KEYFRAMES } from './limits.ts';
 import { pluginUnion } from './pluginUnion.ts';
 
 export const FORMAT = 'chaos';
@@ -13,8 +14,8 @@ export type VideoCodecId = (typeof VIDEO_CODECS)[number];
 export type Backend = (typeof BACKENDS)[number];
 
 export const settingsSchema = z.strictObject({
-  width: int(1, 65536).default(1280),
-  height: int(1, 65536).default(720),
+  width: int(1, MAX_IMAGE_SIDE).default(1280),
+  height: int(1, MAX_IMAGE_SIDE).default(720),
   fps: int(1, 240).default(30),
   framesPerKeyframe: int(1, 100000).default(60),
   backend: oneOf(BACKENDS).default('auto'),
@@ -63,6 +64,17 @@ export const keyframeSchema = z.unknown().transform((value, ctx) => {
   }
   const fractal = fractalParams.safeParse(record.fractal);
   const plugin = fractal.success ? fractals.require(fractal.data.type as string) : undefined;
+  // A method the fractal cannot use is the problem to report, not the fields that method does not know.
+  const asked = (record.render as { method?: unknown } | null | undefined)?.method;
+  if (
+    plugin &&
+    typeof asked === 'string' &&
+    renderMethods.get(asked) &&
+    !plugin.methods.includes(asked as never)
+  ) {
+    ctx.addIssue({ code: 'custom', path: ['render', 'method'], message: methodMismatch(plugin, asked) });
+    return z.NEVER;
+  }
   const render = renderParams.safeParse(
     record.render ??
       (plugin
@@ -81,7 +93,7 @@ export const keyframeSchema = z.unknown().transform((value, ctx) => {
     ctx.addIssue({
       code: 'custom',
       path: ['render', 'method'],
-      message: `${plugin.id} cannot be rendered with ${method}; use ${plugin.methods.join(' or ')}`,
+      message: methodMismatch(plugin, method),
     });
     return z.NEVER;
   }
@@ -109,6 +121,10 @@ export const keyframeSchema = z.unknown().transform((value, ctx) => {
 });
 export type Keyframe = z.output<typeof keyframeSchema>;
 
+function methodMismatch(plugin: { id: string; methods: readonly string[] }, method: string): string {
+  return `${plugin.id} cannot be rendered with ${method}; use ${plugin.methods.join(' or ')}`;
+}
+
 function forward(ctx: z.RefinementCtx, key: string, error: z.ZodError): void {
   for (const issue of error.issues)
     ctx.addIssue({ code: 'custom', path: [key, ...issue.path], message: issue.message });
@@ -119,8 +135,14 @@ export const documentSchema = z.strictObject({
   version: z.literal(VERSION, { error: `expected ${VERSION}` }).default(VERSION),
   settings: settingsSchema.default(() => settingsSchema.parse({})),
   keyframes: z
-    .array(keyframeSchema, { error: 'expected a list of keyframes' })
+    .array(z.unknown(), { error: 'expected a list of keyframes' })
     .min(1, { error: 'expected at least one keyframe' })
+    // counted before any keyframe is parsed, so a huge list is refused at once
+    .max(MAX_KEYFRAMES, {
+      error: (issue) =>
+        `expected at most ${MAX_KEYFRAMES} keyframes, got ${(issue.input as unknown[]).length}`,
+    })
+    .pipe(z.array(keyframeSchema))
     .default(() => [keyframeSchema.parse({})]),
 });
 export type ChaosDocument = z.output<typeof documentSchema>;

@@ -35,12 +35,19 @@ export function hasSharedDocument(hashOrUrl: string): boolean {
 export function decodeShareHash(hashOrUrl: string): ParseResult {
   const payload = sharePayload(hashOrUrl);
   if (payload === undefined) return fail(`the link carries no document (expected #${SHARE_PARAM}=…)`);
-  if (payload.length > MAX_PAYLOAD) return fail('the document in the link is too long');
+  if (payload.length > MAX_PAYLOAD)
+    return fail(`the document in the link is too long (over ${MAX_PAYLOAD >> 20} MiB of text)`);
   const bytes = fromBase64Url(payload);
   if (!bytes || bytes.length === 0) return fail('the document in the link is damaged (not base64url text)');
-  const json = inflateCapped(bytes);
-  if (json === undefined)
+  const unpacked = inflateCapped(bytes);
+  if (unpacked === 'too large')
+    return fail(`the document in the link is too large (over ${MAX_JSON >> 20} MiB unpacked)`);
+  if (unpacked === undefined)
     return fail('the document in the link is damaged (its compressed data does not unpack)');
+  // Deflate data ends itself: if it still unpacks without its last byte, that byte was never part of it.
+  if (bytes.length > 1 && inflateCapped(bytes.subarray(0, bytes.length - 1)) !== undefined)
+    return fail('the document in the link is damaged (extra data follows its end)');
+  const json = unpacked;
   let text: string;
   try {
     text = strFromU8(json);
@@ -62,21 +69,22 @@ function fail(message: string): ParseResult {
   return { ok: false, errors: [`link: ${message}`] };
 }
 
-function inflateCapped(bytes: Uint8Array): Uint8Array | undefined {
+/** The inflated bytes; 'too large' past MAX_JSON (stopping there, so a bomb costs little); else undefined. */
+function inflateCapped(bytes: Uint8Array): Uint8Array | 'too large' | undefined {
   const chunks: Uint8Array[] = [];
   let total = 0;
-  let tooBig = false;
+  const tooLarge = new Error('too large');
   const inflate = new Inflate((chunk) => {
     total += chunk.length;
-    if (total > MAX_JSON) tooBig = true;
-    else chunks.push(chunk);
+    if (total > MAX_JSON) throw tooLarge;
+    chunks.push(chunk);
   });
   try {
     inflate.push(bytes, true);
-  } catch {
-    return undefined;
+  } catch (error) {
+    return error === tooLarge ? 'too large' : undefined;
   }
-  if (tooBig || total === 0) return undefined;
+  if (total === 0) return undefined;
   const out = new Uint8Array(total);
   let at = 0;
   for (const chunk of chunks) {

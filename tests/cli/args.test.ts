@@ -62,13 +62,13 @@ describe('command line arguments', () => {
       '--out: expected a file name ending in .png or .svg, got "x.jpg"',
     );
     expect(error(['a.json', '--out', 'x.png', '--width', '0'])).toBe(
-      '--width: expected an integer ≥ 1, got "0"',
+      '--width: expected an integer from 1 to 65536, got "0"',
     );
     expect(error(['a.json', '--out', 'x.png', '--height', '12.5'])).toBe(
-      '--height: expected an integer ≥ 1, got "12.5"',
+      '--height: expected an integer from 1 to 65536, got "12.5"',
     );
     expect(error(['a.json', '--out', 'x.png', '--width', 'wide'])).toBe(
-      '--width: expected an integer ≥ 1, got "wide"',
+      '--width: expected an integer from 1 to 65536, got "wide"',
     );
     expect(error(['a.json', '--out', 'x.png', '--keyframe', '-1'])).toMatch(/--keyframe/);
     expect(error(['a.json', '--out', 'x.png', '--backend', 'metal'])).toBe(
@@ -77,7 +77,9 @@ describe('command line arguments', () => {
     expect(error(['a.json', '--out', 'x.png', '--raw', 'x.png'])).toBe(
       '--raw: must be a different file from --out',
     );
-    expect(error(['a.json', '--out', 'x.png', '--colour', 'red'])).toMatch(/^Unknown option '--colour'/);
+    expect(error(['a.json', '--out', 'x.png', '--colour', 'red'])).toMatch(
+      /^--colour: unknown option; usage:/,
+    );
     expect(error(['a.json', '--out'])).toMatch(/--out/);
   });
 });
