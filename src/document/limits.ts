@@ -29,8 +29,5 @@ export const MAX_DECIMAL_EXPONENT = 300;
 /** The longest decimal text: its digits, a sign, a point, an exponent and some leading zeros or spaces. */
 export const MAX_DECIMAL_LENGTH = MAX_DECIMAL_DIGITS + 64;
 
-/** Escape-time iterations per pixel (Mandelbrot, Julia); other fractals state their own in their schema. */
-export const MAX_ESCAPE_ITERATIONS = 10_000_000;
-
 /** The supported decimal range, as messages quote it. */
 export const DECIMAL_RANGE = `0 or a magnitude from 1e${MIN_DECIMAL_EXPONENT} to below 1e${MAX_DECIMAL_EXPONENT}, at most ${MAX_DECIMAL_DIGITS} digits`;

@@ -82,4 +82,19 @@ describe('command line arguments', () => {
     );
     expect(error(['a.json', '--out'])).toMatch(/--out/);
   });
+
+  it('quotes the supported range and answers in its own words', () => {
+    expect(error(['a.json', '--out', 'x.png', '--width', '1e9'])).toBe(
+      '--width: expected an integer from 1 to 65536, got "1e9"',
+    );
+    expect(error(['a.json', '--out', 'x.png', '--width', '-5'])).toBe(
+      '--width: expected an integer from 1 to 65536, got "-5"',
+    );
+    expect(error(['a.json', '--out', 'x.png', '--height', '65537'])).toBe(
+      '--height: expected an integer from 1 to 65536, got "65537"',
+    );
+    expect(error(['a.json', '--out'])).toMatch(/^--out: expected a value after it; usage:/);
+    expect(error(['a.json', '--out', 'x.png', '--help=yes'])).toMatch(/^--help: takes no value; usage:/);
+    expect(error(['a.json', '--out', 'x.png', '-q'])).toMatch(/^-q: unknown option; usage:/);
+  });
 });

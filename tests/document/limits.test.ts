@@ -1,0 +1,113 @@
+import { deflateSync, strToU8 } from 'fflate';
+import { describe, expect, it } from 'vitest';
+import { defaultDocument, parseDocument } from '../../src/document/document.ts';
+import {
+  MAX_DECIMAL_DIGITS,
+  MAX_DECIMAL_EXPONENT,
+  MAX_KEYFRAMES,
+  MIN_DECIMAL_EXPONENT,
+} from '../../src/document/limits.ts';
+import { decodeShareHash, encodeShareHash, toBase64Url } from '../../src/document/shareUrl.ts';
+import { pixelGeometry } from '../../src/precision/deepView.ts';
+
+function errorsOf(input: unknown): string[] {
+  const result = parseDocument(input);
+  if (result.ok) throw new Error('expected the document to be rejected');
+  return result.errors;
+}
+
+const withCenter = (center: unknown, scale: unknown = '2.5') => ({
+  keyframes: [{ render: { method: 'complexPlot', center, scale } }],
+});
+
+const hashOfBytes = (bytes: Uint8Array) => `#doc=${toBase64Url(bytes)}`;
+
+describe('stated limits at the door', () => {
+  it('refuses a coordinate too large for the renderers, naming the field and the supported range', () => {
+    const [message] = errorsOf(withCenter(['1e999999', '0']));
+    expect(message).toMatch(/^keyframes\[0\]\.render\.center\[0\]: "1e999999" is too large; supported: /);
+    expect(message).toContain(`1e${MIN_DECIMAL_EXPONENT} to below 1e${MAX_DECIMAL_EXPONENT}`);
+    expect(errorsOf(withCenter(['0', `-1e${MAX_DECIMAL_EXPONENT}`]))[0]).toMatch(
+      /^keyframes\[0\]\.render\.center\[1\]: .* is too large/,
+    );
+    expect(errorsOf(withCenter(['0', '0'], `1e${MIN_DECIMAL_EXPONENT - 1}`))[0]).toMatch(
+      /^keyframes\[0\]\.render\.scale: .* is too small/,
+    );
+  });
+
+  it('refuses megabytes of digits at once, and more significant digits than stated', () => {
+    const [huge] = errorsOf(withCenter(['1'.repeat(5_000_000), '0']));
+    expect(huge).toBe(
+      `keyframes[0].render.center[0]: expected at most ${MAX_DECIMAL_DIGITS} digits, got a text of 5000000 characters`,
+    );
+    const [many] = errorsOf(withCenter([`0.${'7'.repeat(MAX_DECIMAL_DIGITS + 1)}`, '0']));
+    expect(many).toMatch(
+      new RegExp(
+        `^keyframes\\[0\\]\\.render\\.center\\[0\\]: expected at most ${MAX_DECIMAL_DIGITS} significant digits`,
+      ),
+    );
+  });
+
+  it('accepts the edges of the range, and the deep view there has a finite orbit precision', () => {
+    const center = [`-1.${'7'.repeat(MAX_DECIMAL_DIGITS - 1)}`, `9.9e${MAX_DECIMAL_EXPONENT - 1}`];
+    const scale = `1e${MIN_DECIMAL_EXPONENT}`;
+    const parsed = parseDocument(withCenter(center, scale));
+    expect(parsed.ok).toBe(true);
+    const g = pixelGeometry({ center: center as [string, string], scale, rotation: 0, width: 8, height: 8 });
+    expect(Number.isFinite(g.bits)).toBe(true);
+    expect(Number.isFinite(g.exp)).toBe(true);
+    expect(parseDocument(withCenter(['0e999999', '-0.000'])).ok).toBe(true);
+  });
+
+  it('states the keyframe limit and counts before parsing any keyframe', () => {
+    const keyframe = defaultDocument().keyframes[0]!;
+    const many = Array.from({ length: 20_000 }, () => ({ ...keyframe, shader: 'not even a shader' }));
+    expect(errorsOf({ keyframes: many })).toEqual([
+      `keyframes: expected at most ${MAX_KEYFRAMES} keyframes, got 20000`,
+    ]);
+    const most = Array.from({ length: MAX_KEYFRAMES }, () => keyframe);
+    const parsed = parseDocument({ keyframes: most });
+    expect(parsed.ok && parsed.doc.keyframes.length).toBe(MAX_KEYFRAMES);
+  });
+
+  it('names a render method the fractal cannot use rather than its unknown fields', () => {
+    expect(
+      errorsOf({
+        keyframes: [
+          {
+            fractal: { type: 'mandelbrot' },
+            render: { method: 'rayMarch', center: ['0', '0'], scale: '2' },
+          },
+        ],
+      }),
+    ).toEqual(['keyframes[0].render.method: mandelbrot cannot be rendered with rayMarch; use complexPlot']);
+    // an unknown method is still named as unknown
+    expect(errorsOf({ keyframes: [{ render: { method: 'paint' } }] })[0]).toMatch(
+      /^keyframes\[0\]\.render\.method: unknown render method "paint"/,
+    );
+  });
+});
+
+describe('share link payloads', () => {
+  it('refuses data after the end of the compressed document', () => {
+    const good = deflateSync(strToU8(JSON.stringify(defaultDocument())));
+    expect(decodeShareHash(hashOfBytes(good)).ok).toBe(true);
+    for (const junk of [[0], [1, 2, 3], [...good]]) {
+      expect(decodeShareHash(hashOfBytes(Uint8Array.from([...good, ...junk])))).toEqual({
+        ok: false,
+        errors: ['link: the document in the link is damaged (extra data follows its end)'],
+      });
+    }
+    const hash = encodeShareHash(defaultDocument());
+    expect(decodeShareHash(hash).ok).toBe(true);
+  });
+
+  it('calls a compression bomb too large, not damaged', () => {
+    const bomb = deflateSync(new Uint8Array(16 << 20).fill(32), { level: 1 });
+    expect(bomb.length).toBeLessThan(1 << 20);
+    expect(decodeShareHash(hashOfBytes(bomb))).toEqual({
+      ok: false,
+      errors: ['link: the document in the link is too large (over 8 MiB unpacked)'],
+    });
+  });
+});
