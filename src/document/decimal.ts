@@ -25,7 +25,13 @@ export const decimalSchema = z
         ctx.addIssue({ code: 'custom', message: 'expected a finite decimal number' });
         return z.NEVER;
       }
-      return String(value);
+      const text = String(value);
+      const problem = outOfRange(text);
+      if (problem) {
+        ctx.addIssue({ code: 'custom', message: `${problem}; supported: ${DECIMAL_RANGE}` });
+        return z.NEVER;
+      }
+      return text;
     }
     // Before any parsing, so a megabyte of digits costs nothing.
     if (value.length > MAX_DECIMAL_LENGTH) {

@@ -30,6 +30,10 @@ describe('stated limits at the door', () => {
     expect(errorsOf(withCenter(['0', `-1e${MAX_DECIMAL_EXPONENT}`]))[0]).toMatch(
       /^keyframes\[0\]\.render\.center\[1\]: .* is too large/,
     );
+    // a number is held to the same range as a string (1e308 is a finite double, yet past the range)
+    expect(errorsOf(withCenter([1e308, '0']))[0]).toMatch(
+      /^keyframes\[0\]\.render\.center\[0\]: "1e\+308" is too large/,
+    );
     expect(errorsOf(withCenter(['0', '0'], `1e${MIN_DECIMAL_EXPONENT - 1}`))[0]).toMatch(
       /^keyframes\[0\]\.render\.scale: .* is too small/,
     );
