@@ -220,7 +220,8 @@ export class RenderView {
         await task();
       } finally {
         this.#running = false;
-        void this.#pump();
+        // a task (a thumbnail) may finish in microtasks alone: yield, or a long queue of them is one long task
+        setTimeout(() => void this.#pump(), 0);
       }
       return;
     }

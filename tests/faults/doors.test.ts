@@ -65,12 +65,14 @@ function pathsOf(value: unknown, at: (string | number)[] = []): (string | number
 function setAt(root: unknown, path: readonly (string | number)[], leaf: unknown): unknown {
   if (path.length === 0) return leaf;
   const [head, ...rest] = path;
-  const copy: Record<string | number, unknown> = Array.isArray(root)
-    ? [...(root as unknown[])]
-    : typeof root === 'object' && root !== null
-      ? { ...(root as Record<string, unknown>) }
-      : {};
-  copy[head!] = setAt(copy[head!], rest, leaf);
+  if (Array.isArray(root)) {
+    const copy: unknown[] = [...(root as unknown[])];
+    copy[Number(head)] = setAt(copy[Number(head)], rest, leaf);
+    return copy;
+  }
+  const copy: Record<string, unknown> =
+    typeof root === 'object' && root !== null ? { ...(root as Record<string, unknown>) } : {};
+  copy[String(head)] = setAt(copy[String(head)], rest, leaf);
   return copy;
 }
 
@@ -132,6 +134,8 @@ function checkAnswer(result: ParseResult, prefix = ''): void {
   }
 }
 
+type ValueOf<A> = A extends fc.Arbitrary<infer T> ? T : never;
+
 const hashOfJson = (value: unknown) => `#doc=${toBase64Url(deflateSync(strToU8(JSON.stringify(value))))}`;
 
 describe('fault suite: share links', () => {
@@ -155,7 +159,7 @@ describe('fault suite: share links', () => {
       at: fc.nat(),
       text: fc.string({ maxLength: 12 }),
     });
-    const c = counted(({ payload, kind, at, text }: fc.RecordValue<typeof damage>) => {
+    const c = counted(({ payload, kind, at, text }: ValueOf<typeof damage>) => {
       const i = at % (payload.length + 1);
       const damaged =
         kind === 'cut'
@@ -189,7 +193,7 @@ describe('fault suite: files', () => {
       cut: fc.option(fc.nat(), { nil: undefined }),
       noise: fc.option(fc.string({ maxLength: 8 }), { nil: undefined }),
     });
-    const c = counted(({ doc, cut, noise }: fc.RecordValue<typeof file>) => {
+    const c = counted(({ doc, cut, noise }: ValueOf<typeof file>) => {
       let text = JSON.stringify(doc, null, 2);
       if (cut !== undefined) text = text.slice(0, cut % (text.length + 1));
       if (noise !== undefined) text = noise + text;
