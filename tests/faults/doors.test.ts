@@ -1,120 +1,28 @@
 import fc from 'fast-check';
-import { deflateSync, strToU8 } from 'fflate';
 import { describe, expect, it } from 'vitest';
 import { parseCliArgs } from '../../cli/args.ts';
 import { parseVideoArgs } from '../../cli/video.ts';
-import {
-  parseDocument,
-  parseDocumentJson,
-  serializeDocument,
-  type ParseResult,
-} from '../../src/document/document.ts';
+import { parseDocumentJson, serializeDocument, type ParseResult } from '../../src/document/document.ts';
 import { MAX_IMAGE_SIDE } from '../../src/document/limits.ts';
-import type { ChaosDocument } from '../../src/document/schema.ts';
-import { decodeShareHash, encodeShareHash, toBase64Url } from '../../src/document/shareUrl.ts';
+import { decodeShareHash, encodeShareHash } from '../../src/document/shareUrl.ts';
 import { prepareRender } from '../../src/export/prepare.ts';
-import { fractals } from '../../src/plugins/registry.ts';
 import { counted, recordFaultCounts } from '../support/faultCounts.ts';
+import {
+  bases,
+  damagedDocument,
+  EXCEPTION,
+  hashOfJson,
+  INJECTED,
+  NAMED,
+  SEED,
+  type ValueOf,
+} from '../support/faultInputs.ts';
 
 /**
  * The doors, fuzzed: share links, files and command lines as a hostile or unlucky user makes them. Every
  * input is either opened as a valid document or refused with messages that name the field, without an
  * exception's own text; nothing throws. Fixed seeds: a failure reproduces.
  */
-const SEED = 20;
-
-/** HTML and script a string field might smuggle into the page. */
-export const INJECTED = [
-  '<img src=x onerror="globalThis.__pwned=1">',
-  '<script>globalThis.__pwned=1</script>',
-  '"><svg onload="globalThis.__pwned=1">',
-  'javascript:globalThis.__pwned=1',
-];
-
-/**
- * A message that names a field (`keyframes[0].render.center[0]: …`, `unknown field "x"`), the document as a
- * whole, or for a link, the link's own layers (base64url, deflate, JSON).
- */
-const NAMED =
-  /^(?:[A-Za-z_$][\w$]*(?:\[\d+\])*(?:\.[\w$]+|\[\d+\])*: |unknown fields? "|expected a Chaos document|not valid JSON|the link |the document in the link )/;
-/** The words of an exception rather than of the app. */
-const EXCEPTION =
-  /TypeError|RangeError|ReferenceError|SyntaxError|Cannot read|is not a function|cannot be converted|Maximum call stack|\bat [\w.]+ \(/;
-
-const bases: ChaosDocument[] = [
-  ...fractals.ids().map((type) => {
-    const parsed = parseDocument({ keyframes: [{ fractal: { type } }] });
-    if (!parsed.ok) throw new Error(parsed.errors.join('; '));
-    return parsed.doc;
-  }),
-];
-{
-  const three = parseDocument({ keyframes: [{}, { fractal: { type: 'julia' } }, {}] });
-  if (three.ok) bases.push(three.doc);
-}
-
-/** Every path to a leaf or a container of a JSON value. */
-function pathsOf(value: unknown, at: (string | number)[] = []): (string | number)[][] {
-  const out = [at];
-  if (Array.isArray(value)) value.forEach((v, i) => out.push(...pathsOf(v, [...at, i])));
-  else if (typeof value === 'object' && value !== null)
-    for (const [k, v] of Object.entries(value)) out.push(...pathsOf(v, [...at, k]));
-  return out;
-}
-
-function setAt(root: unknown, path: readonly (string | number)[], leaf: unknown): unknown {
-  if (path.length === 0) return leaf;
-  const [head, ...rest] = path;
-  if (Array.isArray(root)) {
-    const copy: unknown[] = [...(root as unknown[])];
-    copy[Number(head)] = setAt(copy[Number(head)], rest, leaf);
-    return copy;
-  }
-  const copy: Record<string, unknown> =
-    typeof root === 'object' && root !== null ? { ...(root as Record<string, unknown>) } : {};
-  copy[String(head)] = setAt(copy[String(head)], rest, leaf);
-  return copy;
-}
-
-const hostileString = fc.oneof(
-  fc.constantFrom(...INJECTED),
-  fc.constantFrom('1e999999', '-1e-999999', '1e300', '9e299', 'NaN', 'Infinity', '0x10', '', ' ', '1e', '.'),
-  fc.string({ maxLength: 40 }),
-  fc.string({ unit: fc.constantFrom('0', '1', '9', '.', 'e', 'E', '-', '+', ' '), maxLength: 30 }),
-  fc.constantFrom('mandelbrot', 'julia', 'complexPlot', 'rayMarch', 'draw', 'smooth', 'auto', 'h264'),
-);
-
-const hostileValue: fc.Arbitrary<unknown> = fc.oneof(
-  { weight: 3, arbitrary: hostileString },
-  { weight: 2, arbitrary: fc.double() },
-  { weight: 2, arbitrary: fc.integer() },
-  {
-    weight: 2,
-    arbitrary: fc.constantFrom(null, true, false, 0, -1, 1e308, -0, 2 ** 53, 65537, 1e9, 10_000_001),
-  },
-  { weight: 1, arbitrary: fc.array(hostileString, { maxLength: 3 }) },
-  { weight: 1, arbitrary: fc.dictionary(hostileString, hostileString, { maxKeys: 2 }) },
-  { weight: 1, arbitrary: fc.jsonValue({ maxDepth: 2 }) },
-);
-
-/** A document with one to three fields replaced (or added) by hostile values. */
-const damagedDocument = fc
-  .record({
-    base: fc.constantFrom(...bases),
-    edits: fc.array(fc.tuple(fc.nat(), hostileValue, fc.option(hostileString, { nil: undefined })), {
-      minLength: 1,
-      maxLength: 3,
-    }),
-  })
-  .map(({ base, edits }) => {
-    let doc: unknown = base;
-    for (const [pick, value, newKey] of edits) {
-      const paths = pathsOf(doc);
-      const path = paths[pick % paths.length]!;
-      doc = setAt(doc, newKey === undefined ? path : [...path, newKey], value);
-    }
-    return doc;
-  });
 
 /** What every door must answer: a usable document, or field-named messages with no exception text. */
 function checkAnswer(result: ParseResult, prefix = ''): void {
@@ -133,10 +41,6 @@ function checkAnswer(result: ParseResult, prefix = ''): void {
     expect(message).not.toMatch(EXCEPTION);
   }
 }
-
-type ValueOf<A> = A extends fc.Arbitrary<infer T> ? T : never;
-
-const hashOfJson = (value: unknown) => `#doc=${toBase64Url(deflateSync(strToU8(JSON.stringify(value))))}`;
 
 describe('fault suite: share links', () => {
   it('a damaged document in a link opens or is refused by field', () => {
