@@ -43,13 +43,27 @@ export function parseDocument(input: unknown): ParseResult {
 }
 
 export function parseDocumentJson(text: string): ParseResult {
-  let json: unknown;
+  const json = parseJson(text);
+  return json.ok ? parseDocument(json.value) : { ok: false, errors: [json.error] };
+}
+
+/**
+ * JSON.parse with its failure in the app's words: where the text stops being JSON (line and column, where
+ * the engine gives a position), not the engine's own message.
+ */
+export function parseJson(text: string): { ok: true; value: unknown } | { ok: false; error: string } {
   try {
-    json = JSON.parse(text);
+    return { ok: true, value: JSON.parse(text) };
   } catch (error) {
-    return { ok: false, errors: [`not valid JSON: ${(error as Error).message}`] };
+    if (text.trim() === '') return { ok: false, error: 'not valid JSON: the text is empty' };
+    const at = /position (\d+)/.exec(error instanceof Error ? error.message : '')?.[1];
+    if (at === undefined || Number(at) >= text.length)
+      return { ok: false, error: 'not valid JSON: the text is damaged or cut short' };
+    const before = text.slice(0, Number(at));
+    const line = before.split('\n').length;
+    const column = Number(at) - before.lastIndexOf('\n');
+    return { ok: false, error: `not valid JSON: unexpected text at line ${line}, column ${column}` };
   }
-  return parseDocument(json);
 }
 
 export function defaultDocument(): ChaosDocument {

@@ -1,5 +1,5 @@
 import { z } from '../document/zod.ts';
-import { parseDocument } from '../document/document.ts';
+import { parseDocument, parseJson } from '../document/document.ts';
 import type { ChaosDocument } from '../document/schema.ts';
 import { formatIssues } from '../document/errors.ts';
 import type { RendererId } from '../plugins/types.ts';
@@ -35,11 +35,9 @@ export function prepareRender(
 ): PreparedRender | RenderFailure {
   let json = input;
   if (typeof input === 'string') {
-    try {
-      json = JSON.parse(input);
-    } catch (error) {
-      return fail(`not valid JSON: ${(error as Error).message}`);
-    }
+    const parsed = parseJson(input);
+    if (!parsed.ok) return fail(parsed.error);
+    json = parsed.value;
   }
   const opts = optionsSchema.safeParse(options ?? {});
   if (!opts.success) return fail(formatIssues(opts.error).join('; '));

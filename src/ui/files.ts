@@ -29,12 +29,14 @@ export async function openDocumentFile(
     return false;
   };
   if (file.size > MAX_FILE_BYTES)
-    return problem([`the file is ${(file.size / 2 ** 20).toFixed(1)} MiB; documents are far smaller`]);
+    return problem([
+      `the file is ${(file.size / 2 ** 20).toFixed(1)} MiB; a document is at most ${MAX_FILE_BYTES >> 20} MiB`,
+    ]);
   let text: string;
   try {
     text = await file.text();
-  } catch (error) {
-    return problem([`the file could not be read: ${(error as Error).message}`]);
+  } catch {
+    return problem(['the file could not be read (moved, deleted or not permitted since it was chosen)']);
   }
   const parsed = parseDocumentJson(text);
   if (!parsed.ok) return problem(parsed.errors);

@@ -1,6 +1,6 @@
 import { deflateSync, strToU8 } from 'fflate';
 import { describe, expect, it } from 'vitest';
-import { defaultDocument, parseDocument } from '../../src/document/document.ts';
+import { defaultDocument, parseDocument, parseDocumentJson } from '../../src/document/document.ts';
 import {
   MAX_DECIMAL_DIGITS,
   MAX_DECIMAL_EXPONENT,
@@ -89,6 +89,24 @@ describe('stated limits at the door', () => {
     expect(errorsOf({ keyframes: [{ render: { method: 'paint' } }] })[0]).toMatch(
       /^keyframes\[0\]\.render\.method: unknown render method "paint"/,
     );
+  });
+});
+
+describe('messages in the words of the app', () => {
+  it('says where a file stops being JSON, not what the engine threw', () => {
+    expect(parseDocumentJson('{oops')).toEqual({
+      ok: false,
+      errors: ['not valid JSON: unexpected text at line 1, column 2'],
+    });
+    expect(parseDocumentJson('{\n  "keyframes" 1}')).toEqual({
+      ok: false,
+      errors: ['not valid JSON: unexpected text at line 2, column 14'],
+    });
+    expect(parseDocumentJson('{"a":')).toEqual({
+      ok: false,
+      errors: ['not valid JSON: the text is damaged or cut short'],
+    });
+    expect(parseDocumentJson('  ')).toEqual({ ok: false, errors: ['not valid JSON: the text is empty'] });
   });
 });
 

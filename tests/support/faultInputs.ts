@@ -27,7 +27,7 @@ export const NAMED =
   /^(?:[A-Za-z_$][\w$]*(?:\[\d+\])*(?:\.[\w$]+|\[\d+\])*: |unknown fields? "|expected a Chaos document|not valid JSON|the link |the document in the link )/;
 /** The words of an exception rather than of the app. */
 export const EXCEPTION =
-  /TypeError|RangeError|ReferenceError|SyntaxError|Cannot read|is not a function|cannot be converted|Maximum call stack|\bat [\w.]+ \(/;
+  /TypeError|RangeError|ReferenceError|SyntaxError|Cannot read|is not a function|cannot be converted|Maximum call stack|\bat [\w.]+ \(|Unexpected (?:token|end|non-whitespace)|in JSON at position/;
 
 export const bases: ChaosDocument[] = [
   ...fractals.ids().map((type) => {

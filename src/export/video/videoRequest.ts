@@ -1,4 +1,4 @@
-import { parseDocument } from '../../document/document.ts';
+import { parseDocument, parseJson } from '../../document/document.ts';
 import { blobToBase64 } from '../base64.ts';
 import type { RenderFailure } from '../renderApi.ts';
 import type { EncoderChoice, EncoderName, VideoProgress } from './exportVideo.ts';
@@ -94,11 +94,9 @@ export async function videoRequest(doc: unknown, opts: VideoRequestOptions = {})
   if (problem) return { ok: false, error: problem };
   let json = doc;
   if (typeof doc === 'string') {
-    try {
-      json = JSON.parse(doc);
-    } catch (error) {
-      return { ok: false, error: `not valid JSON: ${(error as Error).message}` };
-    }
+    const parsed = parseJson(doc);
+    if (!parsed.ok) return { ok: false, error: parsed.error };
+    json = parsed.value;
   }
   const parsed = parseDocument(json);
   if (!parsed.ok) return { ok: false, error: parsed.errors.join('; ') };
