@@ -100,7 +100,7 @@ describe('messages in the words of the app', () => {
     });
     expect(parseDocumentJson('{\n  "keyframes" 1}')).toEqual({
       ok: false,
-      errors: ['not valid JSON: unexpected text at line 2, column 14'],
+      errors: ['not valid JSON: unexpected text at line 2, column 15'],
     });
     expect(parseDocumentJson('{"a":')).toEqual({
       ok: false,
