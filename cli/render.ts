@@ -28,7 +28,7 @@ async function render(args: CliArgs): Promise<Outcome> {
   };
   // The same checks the page makes, here first so bad input costs no build and no browser.
   const prepared = prepareRender(loaded.doc, options);
-  if (!prepared.ok) throw new CliError(prepared.error);
+  if (!prepared.ok) throw new CliError(blameFlag(loaded.doc, options, prepared.error));
   const drawsLines = prepared.spec.renderer === 'canvas2d';
   if (args.format === 'svg' && !drawsLines) {
     throw new CliError(
@@ -52,6 +52,18 @@ async function render(args: CliArgs): Promise<Outcome> {
   } catch (error) {
     throw error instanceof RenderPageError ? new CliError(error.message) : error;
   }
+}
+
+/**
+ * The document itself was valid when loaded, so a refusal here comes from a flag: the message names the
+ * first flag refused on its own, in place of the document field it was checked as.
+ */
+function blameFlag(doc: unknown, options: RenderRequestOptions, error: string): string {
+  for (const [key, value] of Object.entries(options)) {
+    const alone = prepareRender(doc, { [key]: value });
+    if (!alone.ok) return `--${key}: ${alone.error.replace(/^[\w.[\]]+: /, '')}`;
+  }
+  return error;
 }
 
 async function renderOnPage(
