@@ -1,6 +1,7 @@
 import type { ChaosDocument, Keyframe, Settings } from './schema.ts';
 import { keyframeSchema, documentSchema } from './schema.ts';
 import { formatIssues, DocumentError } from './errors.ts';
+import { MAX_KEYFRAMES } from './limits.ts';
 
 /** A command is a named, pure change of the document (the seed's command pattern). */
 export interface Command {
@@ -12,6 +13,12 @@ function checkIndex(doc: ChaosDocument, index: number): void {
   if (!Number.isInteger(index) || index < 0 || index >= doc.keyframes.length) {
     throw new DocumentError([`keyframes[${index}]: no such keyframe`]);
   }
+}
+
+/** The keyframe limit holds for edits as for documents opened: a longer one could not be opened again. */
+function checkRoom(doc: ChaosDocument): void {
+  if (doc.keyframes.length >= MAX_KEYFRAMES)
+    throw new DocumentError([`keyframes: a document holds at most ${MAX_KEYFRAMES} keyframes`]);
 }
 
 /** Validates a keyframe edit with the schema; the message names the field relative to the document. */
@@ -99,6 +106,7 @@ export function addKeyframe(at: number, keyframe: unknown): Command {
   return {
     label: 'add keyframe',
     apply(doc) {
+      checkRoom(doc);
       const keyframes = doc.keyframes.slice();
       const index = Math.max(0, Math.min(at, keyframes.length));
       keyframes.splice(index, 0, validKeyframe(keyframe, index));
@@ -112,6 +120,7 @@ export function duplicateKeyframe(index: number): Command {
     label: 'duplicate keyframe',
     apply(doc) {
       checkIndex(doc, index);
+      checkRoom(doc);
       const keyframes = doc.keyframes.slice();
       keyframes.splice(index + 1, 0, structuredClone(doc.keyframes[index]!));
       return { ...doc, keyframes };

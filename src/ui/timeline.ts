@@ -1,4 +1,5 @@
 import { addKeyframe, deleteKeyframe, duplicateKeyframe, moveKeyframe } from '../document/commands.ts';
+import { MAX_KEYFRAMES } from '../document/limits.ts';
 import type { Keyframe } from '../document/schema.ts';
 import { keyframeScene } from '../scene/sceneSpec.ts';
 import type { AppContext } from './appContext.ts';
@@ -77,54 +78,54 @@ export function mountTimeline(app: AppContext, host: HTMLElement): void {
     return shown;
   };
 
-  // List items by keyframe content, reused across renders: a selection or an edit touches the items that
-  // changed, not every thumbnail (a long timeline would otherwise rebuild hundreds of canvases per change).
-  // Handlers read the item's current index, so an item stays valid when keyframes before it move.
-  let items = new Map<string, HTMLElement[]>();
-  const indexOf = (item: HTMLElement) => Number(item.dataset.index);
-  const makeItem = (keyframe: Keyframe, key: string): HTMLElement => {
-    const item = el('li', { class: 'keyframe', draggable: 'true' });
-    const pick = el('button', { type: 'button' }, [thumbnail(keyframe, key), el('span')]);
-    pick.addEventListener('click', () => selection.set(indexOf(item)));
-    item.append(pick);
-    item.addEventListener('dragstart', (e) =>
-      e.dataTransfer?.setData('text/x-chaos-keyframe', String(indexOf(item))),
-    );
-    item.addEventListener('dragover', (e) => {
-      if ([...(e.dataTransfer?.types ?? [])].includes('text/x-chaos-keyframe')) e.preventDefault();
-    });
-    item.addEventListener('drop', (e) => {
-      const from = Number(e.dataTransfer?.getData('text/x-chaos-keyframe'));
-      if (!Number.isInteger(from)) return;
-      e.preventDefault();
-      e.stopPropagation();
-      move(from, indexOf(item));
-    });
-    return item;
-  };
+  // Shown thumbnail canvases by keyframe content, reused across rebuilds: an edit creates canvases only for
+  // the keyframes it changed (a long timeline would otherwise redraw hundreds of them per change), and a
+  // selection alone touches no element but the pressed states.
+  let shownCanvases = new Map<string, HTMLCanvasElement[]>();
+  let shownKeyframes: readonly Keyframe[] | undefined;
+  const picks: HTMLElement[] = [];
 
   const render = () => {
     const keyframes = store.document.keyframes;
-    const next = new Map<string, HTMLElement[]>();
-    const shown = keyframes.map((keyframe, i) => {
-      const key = JSON.stringify(keyframe);
-      const item = items.get(key)?.shift() ?? makeItem(keyframe, key);
-      next.set(key, [...(next.get(key) ?? []), item]);
-      if (item.dataset.index !== String(i)) {
-        item.dataset.index = String(i);
-        const pick = item.firstElementChild!;
-        pick.setAttribute('aria-label', `Keyframe ${i + 1}`);
-        pick.lastElementChild!.textContent = String(i + 1);
-      }
-      item.firstElementChild!.setAttribute('aria-pressed', String(i === selection.index));
-      return item;
-    });
-    items = next;
-    const current = strip.children;
-    if (current.length !== shown.length || shown.some((item, i) => current[i] !== item))
-      strip.replaceChildren(...shown);
-    for (const key of thumbnails.keys()) if (!next.has(key)) thumbnails.delete(key);
+    if (keyframes !== shownKeyframes) {
+      shownKeyframes = keyframes;
+      const next = new Map<string, HTMLCanvasElement[]>();
+      picks.length = 0;
+      strip.replaceChildren(
+        ...keyframes.map((keyframe, i) => {
+          const key = JSON.stringify(keyframe);
+          const canvas = shownCanvases.get(key)?.shift() ?? thumbnail(keyframe, key);
+          next.set(key, [...(next.get(key) ?? []), canvas]);
+          const item = el('li', { class: 'keyframe', draggable: 'true', 'data-index': i });
+          const pick = el('button', { type: 'button', 'aria-label': `Keyframe ${i + 1}` }, [
+            canvas,
+            el('span', { text: String(i + 1) }),
+          ]);
+          picks.push(pick);
+          pick.addEventListener('click', () => selection.set(i));
+          item.append(pick);
+          item.addEventListener('dragstart', (e) =>
+            e.dataTransfer?.setData('text/x-chaos-keyframe', String(i)),
+          );
+          item.addEventListener('dragover', (e) => {
+            if ([...(e.dataTransfer?.types ?? [])].includes('text/x-chaos-keyframe')) e.preventDefault();
+          });
+          item.addEventListener('drop', (e) => {
+            const from = Number(e.dataTransfer?.getData('text/x-chaos-keyframe'));
+            if (!Number.isInteger(from)) return;
+            e.preventDefault();
+            e.stopPropagation();
+            move(from, i);
+          });
+          return item;
+        }),
+      );
+      shownCanvases = next;
+      for (const key of thumbnails.keys()) if (!next.has(key)) thumbnails.delete(key);
+    }
+    picks.forEach((pick, i) => pick.setAttribute('aria-pressed', String(i === selection.index)));
     remove.disabled = keyframes.length <= 1;
+    add.disabled = duplicate.disabled = keyframes.length >= MAX_KEYFRAMES;
     earlier.disabled = selection.index === 0;
     later.disabled = selection.index >= keyframes.length - 1;
   };

@@ -1,5 +1,6 @@
 import { deflateSync, strToU8 } from 'fflate';
 import { describe, expect, it } from 'vitest';
+import { addKeyframe, deleteKeyframe, duplicateKeyframe } from '../../src/document/commands.ts';
 import { defaultDocument, parseDocument, parseDocumentJson } from '../../src/document/document.ts';
 import {
   MAX_DECIMAL_DIGITS,
@@ -72,6 +73,16 @@ describe('stated limits at the door', () => {
     const most = Array.from({ length: MAX_KEYFRAMES }, () => keyframe);
     const parsed = parseDocument({ keyframes: most });
     expect(parsed.ok && parsed.doc.keyframes.length).toBe(MAX_KEYFRAMES);
+  });
+
+  it('holds edits to the keyframe limit, so the autosave can always be opened again', () => {
+    const most = parseDocument({ keyframes: Array.from({ length: MAX_KEYFRAMES }, () => ({})) });
+    if (!most.ok) throw new Error(most.errors.join('; '));
+    const full = `keyframes: a document holds at most ${MAX_KEYFRAMES} keyframes`;
+    expect(() => duplicateKeyframe(3).apply(most.doc)).toThrow(full);
+    expect(() => addKeyframe(0, {}).apply(most.doc)).toThrow(full);
+    const fewer = deleteKeyframe(0).apply(most.doc);
+    expect(duplicateKeyframe(0).apply(fewer).keyframes).toHaveLength(MAX_KEYFRAMES);
   });
 
   it('names a render method the fractal cannot use rather than its unknown fields', () => {
