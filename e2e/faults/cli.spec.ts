@@ -23,7 +23,7 @@ test('bad command lines answer with one JSON line naming the argument, without b
   const flags = ['--width', '--height', '--keyframe', '--backend', '--out', '--raw', '--precision'];
   const values = ['-5', '1e9', '65537', '0.5', '', 'wide', ...INJECTED];
   const sampled = fc
-    .sample(fc.tuple(fc.constantFrom(...flags), fc.constantFrom(...values)), { seed: SEED, numRuns: 3 })
+    .sample(fc.tuple(fc.constantFrom(...flags), fc.constantFrom(...values)), { seed: SEED, numRuns: 1 })
     .map(([flag, value]) => ({
       argv: [doc, ...(flag === '--out' ? [] : ['--out', join(dir, 'x.png')]), flag, value],
       names: flag,

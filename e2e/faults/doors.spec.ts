@@ -177,3 +177,25 @@ test('bad files through the Open button are refused by field; nothing is lost or
     seed: SEED,
   });
 });
+
+test('the panel holds values to the same limits, naming the field and the range', async ({ page }) => {
+  test.setTimeout(60_000);
+  await page.goto('/');
+  await waitRendered(page);
+  const before = await page.evaluate(() => JSON.stringify(window.chaos!.getDocument()));
+  await page.locator('[data-tab="render"]').click();
+  const centerX = page.locator('#render-center');
+  await centerX.fill('1e999999');
+  await centerX.press('Enter');
+  await expect(page.locator('[data-field="center"] .field-error')).toContainText(
+    '"1e999999" is too large; supported: 0 or a magnitude from 1e-5000 to below 1e300',
+  );
+  await page.locator('[data-tab="fractal"]').click();
+  const iterations = page.locator('#fractal-iterations');
+  await iterations.fill('10000001');
+  await iterations.press('Enter');
+  await expect(page.locator('[data-field="iterations"] .field-error')).toContainText(
+    'expected an integer ≤ 10000000',
+  );
+  expect(await page.evaluate(() => JSON.stringify(window.chaos!.getDocument()))).toBe(before);
+});
