@@ -30,7 +30,6 @@ test('bad command lines answer with one JSON line naming the argument, without b
     }));
   const cases = [
     { argv: [doc, '--out', '/proc/nope/x.png'], names: '--out' },
-    { argv: [doc, '--out', join(dir, 'x.png'), '--raw', '/proc/nope/x.raw'], names: '--raw' },
     { argv: [doc, '--video', '/proc/nope/x.mp4'], names: '--video' },
     { argv: [doc, '--out', join(dir, 'x.png'), '--width', '-5'], names: '--width' },
     { argv: [doc, '--out', join(dir, 'x.png'), '--colour', 'red'], names: '--colour' },

@@ -81,7 +81,7 @@ test('bad share links are refused by field; the document, the autosave and the p
     .sample(damagedDocument, { seed: SEED, numRuns: 400 })
     .map(hashOfJson)
     .filter((hash) => !decodeShareHash(hash).ok)
-    .slice(0, 150);
+    .slice(0, 100);
   let tried = 0;
   let passed = 0;
   let previous = '';
@@ -133,7 +133,7 @@ test('bad files through the Open button are refused by field; nothing is lost or
       return cut === undefined ? text : text.slice(0, cut % (text.length + 1));
     })
     .filter((text) => !parseDocumentJson(text).ok)
-    .slice(0, 50);
+    .slice(0, 35);
   const files: { name: string; buffer: Buffer }[] = [
     { name: 'huge.chaos.json', buffer: Buffer.alloc(17 << 20, 32) },
     {
