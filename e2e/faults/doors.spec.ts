@@ -188,7 +188,7 @@ test('the panel holds values to the same limits, naming the field and the range'
   await centerX.fill('1e999999');
   await centerX.press('Enter');
   await expect(page.locator('[data-field="center"] .field-error')).toContainText(
-    '"1e999999" is too large; supported: 0 or a magnitude from 1e-5000 to below 1e300',
+    '"1e999999" is too large; supported: a magnitude below 1e300',
   );
   await page.locator('[data-tab="fractal"]').click();
   const iterations = page.locator('#fractal-iterations');

@@ -5,6 +5,7 @@ import {
   MAX_DECIMAL_EXPONENT,
   MAX_DECIMAL_LENGTH,
   MIN_DECIMAL_EXPONENT,
+  MIN_DIGIT_EXPONENT,
 } from './limits.ts';
 
 /**
@@ -54,7 +55,20 @@ export const decimalSchema = z
     return text;
   });
 
-/** Why a well-formed decimal is outside the supported range, or undefined when it is inside. */
+/** The decimal exponent of the leading digit of a well-formed, nonzero decimal. */
+function magnitudeOf(text: string): number {
+  const [mantissa = '', exponent = '0'] = text.replace(/^[+-]/, '').split(/[eE]/);
+  const [whole = '', fraction = ''] = mantissa.split('.');
+  const wholeDigits = whole.replace(/^0+/, '').length;
+  const leadingZeros = fraction.length - fraction.replace(/^0+/, '').length;
+  return Number(exponent) + (wholeDigits > 0 ? wholeDigits - 1 : -leadingZeros - 1);
+}
+
+/**
+ * Why a well-formed decimal is outside the supported range, or undefined when it is inside. No lower bound
+ * on the magnitude: a coordinate between two keyframes may come as close to 0 as it likes, its digits stay
+ * as coarse as theirs; view heights have their own lower bound (`positiveDecimalSchema`).
+ */
 function outOfRange(text: string): string | undefined {
   const [mantissa = '', exponent = '0'] = text.replace(/^[+-]/, '').split(/[eE]/);
   const [whole = '', fraction = ''] = mantissa.split('.');
@@ -62,22 +76,24 @@ function outOfRange(text: string): string | undefined {
   if (digits.length > MAX_DECIMAL_DIGITS)
     return `expected at most ${MAX_DECIMAL_DIGITS} significant digits, got ${digits.length}`;
   if (digits.length === 0) return undefined;
-  const wholeDigits = whole.replace(/^0+/, '').length;
-  const lead = wholeDigits > 0 ? wholeDigits - 1 : -(fraction.length - digits.length) - 1;
-  const magnitude = Number(exponent) + lead;
+  const magnitude = magnitudeOf(text);
   const shown = `"${text.slice(0, 40)}${text.length > 40 ? '…' : ''}"`;
   if (magnitude >= MAX_DECIMAL_EXPONENT) return `${shown} is too large`;
-  if (magnitude < MIN_DECIMAL_EXPONENT) return `${shown} is too small`;
+  const finest = Number(exponent) - fraction.replace(/0+$/, '').length;
+  if (finest < MIN_DIGIT_EXPONENT) return `${shown} has digits finer than 1e${MIN_DIGIT_EXPONENT}`;
   return undefined;
 }
 
-/** A decimal that must be strictly positive (a view height, say). */
-export const positiveDecimalSchema = decimalSchema.refine(
-  (text) => !/^-/.test(text) && /[1-9]/.test(text.split(/[eE]/)[0]!),
-  {
+/** A decimal that must be strictly positive (a view height, say), and no smaller than the deepest view. */
+export const positiveDecimalSchema = decimalSchema
+  .refine((text) => !/^-/.test(text) && /[1-9]/.test(text.split(/[eE]/)[0]!), {
     message: 'expected a positive decimal number',
-  },
-);
+    abort: true,
+  })
+  .refine((text) => magnitudeOf(text) >= MIN_DECIMAL_EXPONENT, {
+    error: (issue) =>
+      `"${String(issue.input).slice(0, 40)}" is too small; supported: from 1e${MIN_DECIMAL_EXPONENT} to below 1e${MAX_DECIMAL_EXPONENT}`,
+  });
 
 export const complexDecimalSchema = z.tuple([decimalSchema, decimalSchema], {
   error: 'expected a pair [re, im] of decimal numbers',

@@ -7,7 +7,9 @@ import {
   MAX_DECIMAL_EXPONENT,
   MAX_KEYFRAMES,
   MIN_DECIMAL_EXPONENT,
+  MIN_DIGIT_EXPONENT,
 } from '../../src/document/limits.ts';
+import { interpolateKeyframes } from '../../src/document/interpolate.ts';
 import { decodeShareHash, encodeShareHash, toBase64Url } from '../../src/document/shareUrl.ts';
 import { pixelGeometry } from '../../src/precision/deepView.ts';
 
@@ -27,7 +29,7 @@ describe('stated limits at the door', () => {
   it('refuses a coordinate too large for the renderers, naming the field and the supported range', () => {
     const [message] = errorsOf(withCenter(['1e999999', '0']));
     expect(message).toMatch(/^keyframes\[0\]\.render\.center\[0\]: "1e999999" is too large; supported: /);
-    expect(message).toContain(`1e${MIN_DECIMAL_EXPONENT} to below 1e${MAX_DECIMAL_EXPONENT}`);
+    expect(message).toContain(`a magnitude below 1e${MAX_DECIMAL_EXPONENT}`);
     expect(errorsOf(withCenter(['0', `-1e${MAX_DECIMAL_EXPONENT}`]))[0]).toMatch(
       /^keyframes\[0\]\.render\.center\[1\]: .* is too large/,
     );
@@ -36,7 +38,7 @@ describe('stated limits at the door', () => {
       /^keyframes\[0\]\.render\.center\[0\]: "1e\+308" is too large/,
     );
     expect(errorsOf(withCenter(['0', '0'], `1e${MIN_DECIMAL_EXPONENT - 1}`))[0]).toMatch(
-      /^keyframes\[0\]\.render\.scale: .* is too small/,
+      /^keyframes\[0\]\.render\.scale: "1e-5001" is too small; supported: from 1e-5000 to below 1e300$/,
     );
   });
 
@@ -54,7 +56,10 @@ describe('stated limits at the door', () => {
   });
 
   it('accepts the edges of the range, and the deep view there has a finite orbit precision', () => {
-    const center = [`-1.${'7'.repeat(MAX_DECIMAL_DIGITS - 1)}`, `9.9e${MAX_DECIMAL_EXPONENT - 1}`];
+    const center = [
+      `-1.${'7'.repeat(-MIN_DIGIT_EXPONENT)}`,
+      `9.${'9'.repeat(MAX_DECIMAL_DIGITS - 1)}e${MAX_DECIMAL_EXPONENT - 1}`,
+    ];
     const scale = `1e${MIN_DECIMAL_EXPONENT}`;
     const parsed = parseDocument(withCenter(center, scale));
     expect(parsed.ok).toBe(true);
@@ -62,6 +67,38 @@ describe('stated limits at the door', () => {
     expect(Number.isFinite(g.bits)).toBe(true);
     expect(Number.isFinite(g.exp)).toBe(true);
     expect(parseDocument(withCenter(['0e999999', '-0.000'])).ok).toBe(true);
+    expect(errorsOf(withCenter([`1.${'0'.repeat(-MIN_DIGIT_EXPONENT)}1`, '0']))[0]).toMatch(
+      new RegExp(
+        `^keyframes\\[0\\]\\.render\\.center\\[0\\]: .* has digits finer than 1e${MIN_DIGIT_EXPONENT}`,
+      ),
+    );
+  });
+
+  it('keeps every frame between two keyframes at the edges inside the range', () => {
+    const edge = parseDocument({
+      keyframes: [
+        {
+          render: {
+            method: 'complexPlot',
+            center: [`-1.${'3'.repeat(-MIN_DIGIT_EXPONENT)}`, '0'],
+            scale: `1e${MIN_DECIMAL_EXPONENT}`,
+          },
+        },
+        {
+          render: {
+            method: 'complexPlot',
+            center: [`9.${'9'.repeat(MAX_DECIMAL_DIGITS - 1)}e${MAX_DECIMAL_EXPONENT - 1}`, '-7e-4990'],
+            scale: '3e-4990',
+          },
+        },
+      ],
+    });
+    if (!edge.ok) throw new Error(edge.errors.join('; '));
+    for (const position of [0.001, 0.37, 0.5, 0.999]) {
+      const frame = interpolateKeyframes(edge.doc.keyframes, position);
+      const again = parseDocument({ keyframes: [frame] });
+      expect(again.ok ? [] : again.errors.map((m) => m.slice(0, 200))).toEqual([]);
+    }
   });
 
   it('states the keyframe limit and counts before parsing any keyframe', () => {
