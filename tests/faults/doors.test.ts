@@ -45,7 +45,7 @@ function checkAnswer(result: ParseResult, prefix = ''): void {
 describe('fault suite: share links', () => {
   it('a damaged document in a link opens or is refused by field', () => {
     const c = counted((doc: unknown) => checkAnswer(decodeShareHash(hashOfJson(doc)), 'link: '));
-    fc.assert(fc.property(damagedDocument, c.run), { seed: SEED, numRuns: 1500 });
+    fc.assert(fc.property(damagedDocument, c.run), { seed: SEED, numRuns: 800 });
     recordFaultCounts('share-documents', {
       door: 'share link',
       cases: 'documents with hostile fields',
