@@ -1,5 +1,5 @@
 import { z } from '../schema/zod.ts';
-import { parseDocument } from '../document/document.ts';
+import { parseDocument, parseJson } from '../document/document.ts';
 import type { ChaosDocument } from '../document/schema.ts';
 import { formatIssues } from '../document/errors.ts';
 import type { RendererId } from '../plugins/types.ts';
@@ -38,11 +38,9 @@ export function prepareRender(
 ): PreparedRender | RenderFailure {
   let json = input;
   if (typeof input === 'string') {
-    try {
-      json = JSON.parse(input);
-    } catch (error) {
-      return fail(`not valid JSON: ${(error as Error).message}`);
-    }
+    const parsed = parseJson(input);
+    if (!parsed.ok) return fail(parsed.error);
+    json = parsed.value;
   }
   const opts = optionsSchema.safeParse(options ?? {});
   if (!opts.success) return fail(formatIssues(opts.error).join('; '));
