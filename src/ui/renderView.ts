@@ -6,6 +6,7 @@ import { RenderDispatcher } from '../renderers/dispatch.ts';
 import type { Renderer, RenderStats } from '../renderers/renderer.ts';
 import { rayMarchSchema } from '../renderMethods/rayMarch.ts';
 import { awaitsDevice, keyframeScene, type SceneSpec } from '../scene/sceneSpec.ts';
+import { PreviewSize } from './previewSize.ts';
 import type { KeyframeSelection } from './selection.ts';
 
 export type Quality = 'preview' | 'full';
@@ -26,11 +27,6 @@ export interface RenderStatus {
   /** the measured error of the last finished perturbation frame of `spec` */
   readonly deep: DeepStats | undefined;
 }
-
-/** Preview frames aim at this draw time, so a moving view stays above 20 frames per second. */
-const PREVIEW_TARGET_MS = 30;
-/** Preview resolution divisors, finest first. */
-const PREVIEW_LEVELS = [1, 1.5, 2, 3, 4, 6, 8, 12, 16];
 
 type Waiter = { resolve: (v: { ms: number }) => void; reject: (e: Error) => void };
 
@@ -62,7 +58,7 @@ export class RenderView {
   #runningQuality: Quality = 'full';
   #moving = false;
   #drawn = false;
-  #previewFactor = 4;
+  readonly #preview = new PreviewSize();
   #override: Keyframe | undefined;
   #overrideSize: { width: number; height: number } | undefined;
   #status: RenderStatus = {
@@ -224,9 +220,7 @@ export class RenderView {
     const ratio = Math.min(window.devicePixelRatio || 1, 2);
     const width = Math.max(1, Math.round(this.element.clientWidth * ratio));
     const height = Math.max(1, Math.round(this.element.clientHeight * ratio));
-    if (quality === 'full') return { width, height };
-    const f = this.#previewFactor;
-    return { width: Math.max(1, Math.round(width / f)), height: Math.max(1, Math.round(height / f)) };
+    return quality === 'full' ? { width, height } : this.#preview.of({ width, height });
   }
 
   async #pump(): Promise<void> {
@@ -271,16 +265,7 @@ export class RenderView {
         performance.mark('chaos:first-frame'); // for measuring the time to first picture
       }
       if (quality === 'preview') {
-        // pixel cost goes with the square of the factor
-        // Sized by the whole frame's wall time (draw, GPU sync, yields), which is what limits the rate. The
-        // factor moves one level at a time with a dead band: resizing the canvas every frame costs more
-        // than the frame itself on a software GPU.
-        const wall = performance.now() - started;
-        const level = PREVIEW_LEVELS.indexOf(this.#previewFactor);
-        if (wall > PREVIEW_TARGET_MS * 1.4 && level < PREVIEW_LEVELS.length - 1)
-          this.#previewFactor = PREVIEW_LEVELS[level + 1]!;
-        else if (wall < PREVIEW_TARGET_MS * 0.45 && level > 0)
-          this.#previewFactor = PREVIEW_LEVELS[level - 1]!;
+        this.#preview.record(performance.now() - started);
         if (!this.#moving && this.#pending === undefined) this.#pending = 'full';
         return;
       }
