@@ -1,6 +1,7 @@
 import { z } from '../document/zod.ts';
 import { color, num } from '../document/fields.ts';
 import type { ColoringPlugin } from '../plugins/types.ts';
+import { fitLevel, fitted, fitUniforms, paletteFit } from './fit.ts';
 import { hexToRgb, paletteName, paletteStops, paletteUniforms, samplePalette } from './palettes.ts';
 
 export const smoothSchema = z.strictObject({
@@ -8,6 +9,8 @@ export const smoothSchema = z.strictObject({
   palette: paletteName.default('classic'),
   /** palette cycles per e-fold of the continuous count */
   density: num(0, 1000, { exclusiveMin: true }).default(1),
+  /** `view`: the view's counts spread over the palette (density cycles from its lowest to its highest) */
+  fit: paletteFit.default('view'),
   offset: num(0, 1).default(0),
   interior: color.default('#000000'),
 });
@@ -17,25 +20,28 @@ export const smooth: ColoringPlugin<typeof smoothSchema> = {
   label: 'Smooth',
   description: 'Normalized iteration count through a palette: no bands.',
   schema: smoothSchema,
-  interpolation: { palette: 'step', density: 'log', offset: 'linear', interior: 'color' },
+  interpolation: { palette: 'step', density: 'log', fit: 'step', offset: 'linear', interior: 'color' },
   appliesTo: ['escape'],
   needs: [],
-  shader: (p) => ({
-    chunks: ['coloring/palette', 'coloring/smooth'],
+  fitsView: (p) => p.fit === 'view',
+  shader: (p, ctx) => ({
+    chunks: ['coloring/palette', 'coloring/fit', 'coloring/smooth'],
     uniforms: {
       ...paletteUniforms(p.palette),
+      ...fitUniforms(p.fit, ctx.viewLevels),
       c_density: p.density,
       c_offset: p.offset,
       c_interior: hexToRgb(p.interior),
     },
   }),
-  reference: (p) => {
+  reference: (p, ctx) => {
     const stops = paletteStops(p.palette);
     const interior = hexToRgb(p.interior);
+    const levels = p.fit === 'view' ? ctx.viewLevels : undefined;
     return (ch) => {
       if (!(ch.count >= 0)) return interior;
-      const nu = ch.nu >= 0 ? Math.min(ch.nu, 1e30) : 0;
-      return samplePalette(stops, p.offset + p.density * 0.25 * Math.log(nu + 1));
+      const level = fitLevel(ch.nu);
+      return samplePalette(stops, p.offset + p.density * (levels ? fitted(levels, level) : 0.25 * level));
     };
   },
 };

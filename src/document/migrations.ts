@@ -2,6 +2,9 @@
  * Numbered migrations: migration k turns a version k−1 document into version k. The list must grow by one
  * each time the format changes; an old file always loads by running the steps after its version.
  */
+import { colorings, fractals } from '../plugins/registry.ts';
+import { DEFAULT_FRACTAL } from './defaults.ts';
+
 type Json = Record<string, unknown>;
 
 export interface Migration {
@@ -43,6 +46,37 @@ export const MIGRATIONS: readonly Migration[] = [
             out.shader = name === undefined ? rest : { type: name, ...rest };
           }
           return out;
+        }),
+      };
+    },
+  },
+  {
+    version: 2,
+    description:
+      'Version 2 adds `fit` to the colorings that map counts through a palette: `view` (the default for new ' +
+      'keyframes) spreads the view’s own counts over the palette, `cycle` is the fixed mapping of version 1, ' +
+      'which version 1 keyframes keep.',
+    up(doc) {
+      const keyframes = Array.isArray(doc.keyframes) ? doc.keyframes : [];
+      return {
+        ...doc,
+        version: 2,
+        keyframes: keyframes.map((raw) => {
+          // anything but an object (or a missing keyframe, all defaults) is left for the schema to report
+          if (raw !== undefined && object(raw) !== raw) return raw;
+          const keyframe = object(raw);
+          const shader = keyframe.shader === undefined ? undefined : object(keyframe.shader);
+          if (shader !== undefined && shader !== keyframe.shader) return raw;
+          // a keyframe without a shader takes its fractal's default coloring, as the schema does
+          const fractal = object(keyframe.fractal).type ?? DEFAULT_FRACTAL;
+          const type = shader
+            ? shader.type
+            : typeof fractal === 'string'
+              ? fractals.get(fractal)?.defaultColoring
+              : undefined;
+          const coloring = typeof type === 'string' ? colorings.get(type) : undefined;
+          if (!coloring?.fitsView || shader?.fit !== undefined) return raw;
+          return { ...keyframe, shader: { ...shader, type, fit: 'cycle' } };
         }),
       };
     },

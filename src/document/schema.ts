@@ -1,11 +1,12 @@
 import { z } from './zod.ts';
 import { colorings, fractals, renderMethods } from '../plugins/registry.ts';
+import { DEFAULT_FRACTAL } from './defaults.ts';
 import { int, oneOf } from './fields.ts';
 import { EASINGS, type Easing } from './interpolate.ts';
 import { pluginUnion } from './pluginUnion.ts';
 
 export const FORMAT = 'chaos';
-export const VERSION = 1;
+export const VERSION = 2;
 
 export const BACKENDS = ['auto', 'webgl2', 'webgpu'] as const;
 export const VIDEO_CODECS = ['h264', 'vp9', 'gif'] as const;
@@ -38,7 +39,7 @@ export type FractalParams = { readonly type: string; readonly [key: string]: unk
 export type RenderParams = { readonly method: string; readonly [key: string]: unknown };
 export type ShaderParams = { readonly type: string; readonly [key: string]: unknown };
 
-const fractalParams = pluginUnion('type', 'fractal', fractals, () => 'mandelbrot');
+const fractalParams = pluginUnion('type', 'fractal', fractals, () => DEFAULT_FRACTAL);
 const renderParams = pluginUnion('method', 'render method', renderMethods, () => 'complexPlot');
 const shaderParams = pluginUnion('type', 'coloring', colorings, () => 'smooth');
 

@@ -102,11 +102,18 @@ export type FractalPlugin = EscapeFractalPlugin | DistanceFractalPlugin | LineFr
 export interface ColoringContext {
   /** iteration cap of the fractal, to normalize counts */
   readonly iterations: number;
+  /**
+   * For a coloring that fits its palette to the view (`fitsView`): quantiles of `fitLevel` over the view's
+   * escaped pixels, lowest first (`colorings/fit.ts`); undefined when nothing in the view escapes.
+   */
+  readonly viewLevels?: readonly number[];
 }
 
 export interface ColoringPlugin<S extends z.ZodType = z.ZodType> extends PluginBase<S> {
   readonly appliesTo: readonly FractalKind[];
   readonly needs: readonly ChannelNeed[];
+  /** Whether these parameters map counts by the view's own range, so the scene samples it first. */
+  fitsView?(params: z.output<S>): boolean;
   /** Defines `vec3 coloring(Channels ch, vec2 pixel)` for GPU render methods. */
   shader?(params: z.output<S>, ctx: ColoringContext): ShaderPart;
   /** CPU reference of the same mapping: channels and pixel (i, j) to linear RGB in [0, 1]. */

@@ -10,6 +10,7 @@ import {
 import { deepColorParts, deepPlan, deepRawPart, type DeepPlan } from '../precision/deepScene.ts';
 import { df64Parts, type Df64View } from '../precision/df64Scene.ts';
 import { colorings, fractals, renderMethods } from '../plugins/registry.ts';
+import { viewLevels } from './viewLevels.ts';
 import { deviceProfile, deviceRecorded, type DeviceProfile } from './device.ts';
 import type {
   ColoringPlugin,
@@ -49,6 +50,8 @@ export interface SceneSpec {
   readonly precision: string;
   /** Present when the view renders by perturbation (`renderers/webgl2/deepRenderer.ts`). */
   readonly deep?: DeepPlan;
+  /** The view's count quantiles, when the coloring fits its palette to them (`scene/viewLevels.ts`). */
+  readonly viewLevels?: readonly number[];
 }
 
 /** float32 carries 24 significant bits. */
@@ -87,6 +90,7 @@ export function keyframeScene(
   let precision = 'f32';
   let deep: DeepPlan | undefined;
   let df64: { readonly cap: DeepCapability; readonly view: Df64View } | undefined;
+  let levels: readonly number[] | undefined;
 
   // Plugins parse their own parameter types: the keyframe was validated with these very schemas.
   const fractalParams = fractal.schema.parse(keyframe.fractal);
@@ -127,6 +131,17 @@ export function keyframeScene(
         },
       };
     }
+    if (fractal.kind === 'escape' && coloring.fitsView?.(coloringParams)) {
+      levels = viewLevels(
+        fractal,
+        fractalParams,
+        { needs: coloring.needs },
+        {
+          ...render,
+          aspect: size.width / size.height,
+        },
+      );
+    }
     const margin = float32Margin(render.center, render.scale, size.height);
     // choosePrecision already reported an inadequate float32; this older notice covers the rest
     if (margin < 2 && choice.precision === 'f32' && choice.notices.length === 0) {
@@ -141,7 +156,10 @@ export function keyframeScene(
   let program: SceneSpec['program'];
   if (method.renderer === 'webgl2' && fractal.kind !== 'line' && method.shader && coloring.shader) {
     const needs = coloring.needs;
-    const coloringPart = coloring.shader(coloringParams, { iterations });
+    const coloringPart = coloring.shader(coloringParams, {
+      iterations,
+      ...(levels ? { viewLevels: levels } : {}),
+    });
     const outputs = {
       color: method.outputChunks?.color ?? 'output/color',
       raw: method.outputChunks?.raw ?? 'output/raw',
@@ -175,6 +193,7 @@ export function keyframeScene(
     notices,
     precision,
     ...(deep ? { deep } : {}),
+    ...(levels ? { viewLevels: levels } : {}),
   };
 }
 

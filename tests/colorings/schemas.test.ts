@@ -4,7 +4,7 @@ import { escapeColorings } from '../../src/colorings/index.ts';
 import { colorings } from '../../src/plugins/registry.ts';
 
 const DEFAULTS: Record<string, Record<string, unknown>> = {
-  smooth: { type: 'smooth', palette: 'classic', density: 1, offset: 0, interior: '#000000' },
+  smooth: { type: 'smooth', palette: 'classic', density: 1, fit: 'view', offset: 0, interior: '#000000' },
   iterative: { type: 'iterative', color: '#ffb347', inkblot: false, curve: 'linear' },
   monochromatic: { type: 'monochromatic', color: '#2f7dd1', interior: '#000000', curve: 'sqrt' },
   dichromatic: { type: 'dichromatic', from: '#0b1d51', to: '#ffd166', interior: '#000000', curve: 'sqrt' },

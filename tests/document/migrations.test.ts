@@ -1,6 +1,6 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { parseDocumentJson } from '../../src/document/document.ts';
+import { parseDocument, parseDocumentJson } from '../../src/document/document.ts';
 import { MIGRATIONS } from '../../src/document/migrations.ts';
 import { VERSION } from '../../src/document/schema.ts';
 
@@ -21,5 +21,46 @@ describe('migrations', () => {
     expect(keyframe!.fractal).toMatchObject({ type: 'julia', c: [-0.4, 0.6], iterations: 300 });
     expect(keyframe!.render).toMatchObject({ center: ['0.1', '-0.2'], scale: '1.25' });
     expect(keyframe!.shader).toMatchObject({ type: 'smooth', palette: 'fire' });
+  });
+});
+
+describe('migration 2 (palette fit)', () => {
+  it('keeps the cycling mapping of version 1 keyframes, explicit or defaulted, and leaves others alone', () => {
+    const result = parseDocument({
+      version: 1,
+      keyframes: [
+        { shader: { type: 'smooth', palette: 'fire' } },
+        { fractal: { type: 'julia' } },
+        undefined,
+        { shader: { type: 'iterative' } },
+        { fractal: { type: 'koch' } },
+      ],
+    });
+    expect(result.ok).toBe(true);
+    if (!result.ok) return;
+    expect(result.migratedFrom).toBe(1);
+    const shaders = result.doc.keyframes.map((k) => k.shader as Record<string, unknown>);
+    expect(shaders[0]).toMatchObject({ type: 'smooth', palette: 'fire', fit: 'cycle' });
+    expect(shaders[1]).toMatchObject({ type: 'smooth', fit: 'cycle' });
+    expect(shaders[2]).toMatchObject({ type: 'smooth', fit: 'cycle' });
+    expect(shaders[3]).toEqual(expect.not.objectContaining({ fit: expect.anything() }));
+    expect(shaders[4]!.type).not.toBe('smooth');
+  });
+
+  it('gives new documents the fitted palette and round-trips both mappings', () => {
+    const fresh = parseDocument({ keyframes: [{}, { shader: { type: 'smooth', fit: 'cycle' } }] });
+    expect(fresh.ok).toBe(true);
+    if (!fresh.ok) return;
+    expect(fresh.doc.version).toBe(VERSION);
+    expect(fresh.doc.keyframes.map((k) => (k.shader as { fit?: string }).fit)).toEqual(['view', 'cycle']);
+    const again = parseDocumentJson(JSON.stringify(fresh.doc));
+    expect(again.ok && again.doc).toEqual(fresh.doc);
+  });
+
+  it('rejects an unknown fit by field', () => {
+    const bad = parseDocument({ keyframes: [{ shader: { type: 'smooth', fit: 'histogram' } }] });
+    expect(bad.ok).toBe(false);
+    if (bad.ok) return;
+    expect(bad.errors.join('\n')).toMatch(/keyframes\[0\]\.shader\.fit: expected one of/);
   });
 });

@@ -5,6 +5,7 @@ import {
   parseDocumentJson,
   serializeDocument,
 } from '../../src/document/document.ts';
+import { VERSION } from '../../src/document/schema.ts';
 
 function errorsOf(input: unknown): string[] {
   const result = parseDocument(input);
@@ -16,7 +17,7 @@ describe('document schema', () => {
   it('fills every default from an empty object', () => {
     const doc = defaultDocument();
     expect(doc.format).toBe('chaos');
-    expect(doc.version).toBe(1);
+    expect(doc.version).toBe(VERSION);
     expect(doc.settings).toEqual({
       width: 1280,
       height: 720,
@@ -136,7 +137,7 @@ describe('document schema', () => {
 
   it('refuses documents from a newer version and other formats', () => {
     expect(errorsOf({ version: 9 })[0]).toBe(
-      'version: this document was made by a newer Chaos (version 9); this app reads up to version 1',
+      `version: this document was made by a newer Chaos (version 9); this app reads up to version ${VERSION}`,
     );
     expect(errorsOf({ format: 'frc2' })[0]).toBe('format: expected "chaos", got "frc2"');
     expect(errorsOf([1, 2])[0]).toBe('expected a Chaos document (a JSON object)');

@@ -33,6 +33,7 @@ describe('shader pruning', () => {
       'fractal/escape_loop',
       'fractal/julia',
       'coloring/palette',
+      'coloring/fit',
       'coloring/smooth',
       'method/complexPlot',
     ]);
@@ -87,7 +88,7 @@ describe('shader pruning', () => {
 
   it('each coloring brings its own chunk and helpers, and the raw program brings no coloring at all', () => {
     const helpers: Record<string, string[]> = {
-      smooth: ['coloring/palette'],
+      smooth: ['coloring/palette', 'coloring/fit'],
       orbitTrap: ['coloring/palette'],
       iterative: ['coloring/fraction'],
       monochromatic: ['coloring/fraction'],

@@ -6,6 +6,7 @@ uniform vec3 c_interior;
 vec3 coloring(Channels ch, vec2 pixel) {
   if (!(ch.count >= 0.0)) return c_interior;
   // NaN fails the comparison and infinity is capped, so bad channels never reach log() or fract().
-  float nu = ch.nu >= 0.0 ? min(ch.nu, 1.0e30) : 0.0;
-  return palette(c_offset + c_density * 0.25 * log(nu + 1.0));
+  float level = fitLevel(ch.nu);
+  if (c_fit == 1) return palette(c_offset + c_density * fitted(level));
+  return palette(c_offset + c_density * 0.25 * level);
 }

@@ -1,0 +1,53 @@
+import { oneOf } from '../document/fields.ts';
+
+/**
+ * Fitting a palette to the view. `cycle` maps the continuous count to the palette by a fixed rule (a cycle
+ * per so many e-folds), the same for every view; `view` equalizes the view's own counts over the palette,
+ * so a deep view whose counts all lie in a narrow band still spans every color.
+ */
+export const paletteFit = oneOf(['cycle', 'view']);
+export type PaletteFit = 'cycle' | 'view';
+
+/** How many equal shares of the view's pixels the fitted mapping distinguishes (its histogram bins). */
+export const FIT_BINS = 16;
+
+/** The quantity fitted: the log of the continuous count, which grows slowly enough to sample coarsely. */
+export function fitLevel(nu: number): number {
+  return Math.log((nu >= 0 ? Math.min(nu, 1e30) : 0) + 1);
+}
+
+/**
+ * CPU twin of `fitted(level)` in `coloring/fit.glsl`: the share of the view's escaped pixels below `level`,
+ * interpolated between the FIT_BINS + 1 quantiles `levels` (lowest first); 0 below the lowest, 1 above.
+ */
+export function fitted(levels: readonly number[], level: number): number {
+  if (!(level > levels[0]!)) return 0;
+  for (let k = 0; k < FIT_BINS; k++) {
+    const a = levels[k]!;
+    const b = levels[k + 1]!;
+    if (level < b) return (k + (b > a ? (level - a) / (b - a) : 0)) / FIT_BINS;
+  }
+  return 1;
+}
+
+/** Quantiles 0, 1/FIT_BINS, …, 1 of the levels (sorted in place); undefined when there are none. */
+export function levelQuantiles(levels: number[]): number[] | undefined {
+  if (levels.length === 0) return undefined;
+  levels.sort((a, b) => a - b);
+  const last = levels.length - 1;
+  return Array.from({ length: FIT_BINS + 1 }, (_, k) => {
+    const at = (k / FIT_BINS) * last;
+    const i = Math.floor(at);
+    const j = Math.min(last, i + 1);
+    return levels[i]! + (levels[j]! - levels[i]!) * (at - i);
+  });
+}
+
+/** The fit's uniforms: `c_fit` 1 when the view's quantiles are known (else the chunk falls back to cycling). */
+export function fitUniforms(
+  fit: PaletteFit,
+  levels: readonly number[] | undefined,
+): { c_fit: number; c_fitLevels: number[] } {
+  const on = fit === 'view' && levels !== undefined;
+  return { c_fit: on ? 1 : 0, c_fitLevels: on ? [...levels] : new Array<number>(FIT_BINS + 1).fill(0) };
+}
