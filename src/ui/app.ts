@@ -9,6 +9,7 @@ import type { AppContext } from './appContext.ts';
 import { el } from './dom.ts';
 import { acceptDroppedFiles, filePicker, saveDocumentFile } from './files.ts';
 import { Messages } from './messages.ts';
+import { registerOffline } from './offline.ts';
 import { RenderView } from './renderView.ts';
 import { KeyframeSelection } from './selection.ts';
 import { shareLink, syncShareHash } from './shareSync.ts';
@@ -244,6 +245,7 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
       }),
     );
   }
+  registerOffline();
   root.dataset.ready = 'true';
   return ctx;
 }

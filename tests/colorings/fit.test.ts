@@ -4,6 +4,7 @@ import { parseDocument } from '../../src/document/document.ts';
 import type { Keyframe } from '../../src/document/schema.ts';
 import { colorings, fractals } from '../../src/plugins/registry.ts';
 import type { EscapeFractalPlugin } from '../../src/plugins/types.ts';
+import { complexPlotSchema } from '../../src/renderMethods/complexPlot.ts';
 import { pixelToPoint } from '../../src/scene/pixelContract.ts';
 import { keyframeScene } from '../../src/scene/sceneSpec.ts';
 import { SEAHORSE } from '../referenceCases.ts';
@@ -35,7 +36,7 @@ function referenceImage(keyframe: Keyframe): [number, number, number][] {
     iterations: spec.iterations,
     ...(spec.viewLevels ? { viewLevels: spec.viewLevels } : {}),
   });
-  const render = keyframe.render as { center: [string, string]; scale: string };
+  const render = complexPlotSchema.parse(keyframe.render);
   const center: [number, number] = [Number(render.center[0]), Number(render.center[1])];
   const out: [number, number, number][] = [];
   for (let j = 0; j < HEIGHT; j++)
