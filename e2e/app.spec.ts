@@ -129,25 +129,36 @@ test('the view redraws after the GPU context is lost and restored', async ({ pag
 
 test.describe('phone', () => {
   test.use({ viewport: { width: 375, height: 667 }, hasTouch: true });
-  test('at 375×667 the panel is a bottom sheet with finger-sized controls', async ({ page }) => {
+  test('at 375×667 the panel is a sheet that peeks, opens by its handle and has finger-sized controls', async ({
+    page,
+  }) => {
     await page.goto('/');
     await waitRendered(page);
+    // first open: a peek bar at the bottom edge, far narrower than the screen
+    const peek = await page.locator('.panel').boundingBox();
+    expect(peek!.y + peek!.height).toBeCloseTo(667, 0);
+    expect(peek!.height).toBeGreaterThanOrEqual(44);
+    expect(peek!.width).toBeLessThan(375 / 2);
+    await expect(page.locator('[data-tab-body="fractal"]')).toBeHidden();
+    // a tap on the handle opens it to half height, full width
+    await page.locator('.sheet-handle').tap();
+    await expect.poll(async () => (await page.locator('.panel').boundingBox())!.width).toBe(375);
     const sheet = await page.locator('.panel').boundingBox();
-    expect(sheet).not.toBeNull();
     expect(sheet!.x).toBe(0);
-    expect(sheet!.width).toBe(375);
     expect(sheet!.y + sheet!.height).toBeCloseTo(667, 0);
     expect(sheet!.y).toBeGreaterThan(667 / 3);
     const tab = await page.locator('[data-tab="shader"]').boundingBox();
     expect(tab!.height).toBeGreaterThanOrEqual(44);
     const input = await page.locator('#fractal-iterations').boundingBox();
     expect(input!.height).toBeGreaterThanOrEqual(44);
-    // the handle folds the sheet down to its tabs, so the fractal can be seen whole
-    await page.locator('.sheet-handle').tap();
-    const folded = await page.locator('.panel').boundingBox();
-    expect(folded!.height).toBeLessThan(sheet!.height / 2);
     await page.locator('[data-tab="render"]').tap();
     await expect(page.locator('[data-tab-body="render"]')).toBeVisible();
+    // it remembers: a reload opens it as it was left
+    await page.reload();
+    await waitRendered(page);
+    await expect.poll(async () => (await page.locator('.panel').boundingBox())!.width).toBe(375);
+    await page.locator('.sheet-handle').tap();
+    await expect.poll(async () => (await page.locator('.panel').boundingBox())!.height).toBeLessThan(100);
   });
 });
 
@@ -155,6 +166,9 @@ test('the timeline adds, duplicates, reorders, selects and deletes keyframes', a
   await page.goto('/');
   await waitRendered(page);
   const count = () => page.evaluate(() => window.chaos!.getDocument().keyframes.length);
+  // one keyframe: the timeline waits behind its toolbar button
+  await expect(page.locator('.timeline')).toBeHidden();
+  await page.locator('[data-action="timeline"]').click();
   await page.locator('[data-action="add-keyframe"]').click();
   await expect.poll(count).toBe(2);
   // the new keyframe is selected: editing it leaves the first alone

@@ -2,8 +2,10 @@ import { oneOf } from '../document/fields.ts';
 
 /**
  * Fitting a palette to the view. `cycle` maps the continuous count to the palette by a fixed rule (a cycle
- * per so many e-folds), the same for every view; `view` equalizes the view's own counts over the palette,
- * so a deep view whose counts all lie in a narrow band still spans every color.
+ * per so many e-folds), the same for every view; `view` spreads the view's own counts over the palette, so
+ * a deep view whose counts all lie in a narrow band still spans every color. The spread is half histogram
+ * (equal shares of pixels get equal shares of the palette) and half log range (the view's lowest to highest
+ * count, linearly in the log): the histogram alone turns a shallow view's few low counts into broad rings.
  */
 export const paletteFit = oneOf(['cycle', 'view']);
 export type PaletteFit = 'cycle' | 'view';
@@ -17,17 +19,25 @@ export function fitLevel(nu: number): number {
 }
 
 /**
- * CPU twin of `fitted(level)` in `coloring/fit.glsl`: the share of the view's escaped pixels below `level`,
- * interpolated between the FIT_BINS + 1 quantiles `levels` (lowest first); 0 below the lowest, 1 above.
+ * CPU twin of `fitted(level)` in `coloring/fit.glsl`, from the FIT_BINS + 1 quantiles `levels` (lowest
+ * first): the mean of the share of the view's escaped pixels below `level` (interpolated between the
+ * quantiles) and the level's place between the lowest and the highest; 0 below the lowest, 1 above.
  */
 export function fitted(levels: readonly number[], level: number): number {
-  if (!(level > levels[0]!)) return 0;
+  const lo = levels[0]!;
+  const hi = levels[FIT_BINS]!;
+  if (!(level > lo)) return 0;
+  if (!(level < hi)) return 1;
+  let share = 1;
   for (let k = 0; k < FIT_BINS; k++) {
     const a = levels[k]!;
     const b = levels[k + 1]!;
-    if (level < b) return (k + (b > a ? (level - a) / (b - a) : 0)) / FIT_BINS;
+    if (level < b) {
+      share = (k + (b > a ? (level - a) / (b - a) : 0)) / FIT_BINS;
+      break;
+    }
   }
-  return 1;
+  return 0.5 * share + 0.5 * ((level - lo) / (hi - lo));
 }
 
 /** Quantiles 0, 1/FIT_BINS, …, 1 of the levels (sorted in place); undefined when there are none. */

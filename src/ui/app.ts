@@ -1,5 +1,6 @@
 import { Autosaver, autosaveSlot } from '../document/autosave.ts';
 import { defaultDocument, parseDocument } from '../document/document.ts';
+import { setView } from '../document/commands.ts';
 import type { ChaosDocument } from '../document/schema.ts';
 import { decodeShareHash, hasSharedDocument } from '../document/shareUrl.ts';
 import { DocumentStore } from '../document/store.ts';
@@ -8,7 +9,10 @@ import type { RendererId } from '../plugins/types.ts';
 import type { AppContext } from './appContext.ts';
 import { el } from './dom.ts';
 import { acceptDroppedFiles, filePicker, saveDocumentFile } from './files.ts';
+import { fittedView } from './framing.ts';
+import { Layout } from './layout.ts';
 import { Messages } from './messages.ts';
+import { planeViewOf } from './navigation/viewMath.ts';
 import { registerOffline } from './offline.ts';
 import { RenderView } from './renderView.ts';
 import { KeyframeSelection } from './selection.ts';
@@ -115,6 +119,15 @@ function prefetchWebgl(): void {
   void import('../renderers/webgl2/firstFrame.ts').catch(() => undefined);
 }
 
+/** The default document, its view widened where the free area is narrower than the document's frame. */
+function framedDefault(layout: Layout): ChaosDocument {
+  const doc = defaultDocument();
+  const view = planeViewOf(doc.keyframes[0]!.render);
+  if (!view) return doc;
+  const fitted = fittedView(view, layout.framing.free, doc.settings.width / doc.settings.height);
+  return fitted === view ? doc : setView(0, fitted).apply(doc);
+}
+
 export async function startApp(root: HTMLElement): Promise<AppContext> {
   root.classList.add('app');
   performance.mark('chaos:app-start');
@@ -127,18 +140,6 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
   if (linked.doc ? rendererOf(linked.doc) === 'webgl2' : (hint ?? 'webgl2') === 'webgl2') prefetchWebgl();
   // With no hint the autosave is still read, in the background, and opens if nothing else did meanwhile.
   const late = !linked.doc && hint === null ? autosavedDocument(messages, slot) : undefined;
-  const opening: Opening = {
-    doc: linked.doc ?? (late ? undefined : await autosavedDocument(messages, slot)) ?? defaultDocument(),
-    badLink: linked.badLink,
-  };
-  performance.mark('chaos:document-open');
-  const store = new DocumentStore(opening.doc);
-  void late?.then((saved) => {
-    if (saved && store.document === opening.doc && !store.canUndo) store.load(saved, 'autosave');
-  });
-  const selection = new KeyframeSelection(store);
-  const autosaver = new Autosaver(slot);
-
   const viewHost = el('div', {
     class: 'view',
     'data-role': 'view',
@@ -146,7 +147,24 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
     'aria-label': 'Fractal view',
   });
   root.append(viewHost);
+  // the layout state is on the page before the first frame, so that frame is framed as every later one
+  const layout = new Layout(root, viewHost);
+  const opening: Opening = {
+    doc: linked.doc ?? (late ? undefined : await autosavedDocument(messages, slot)) ?? framedDefault(layout),
+    badLink: linked.badLink,
+  };
+  performance.mark('chaos:document-open');
+  const store = new DocumentStore(opening.doc);
+  layout.follow(store);
+  void late?.then((saved) => {
+    if (saved && store.document === opening.doc && !store.canUndo) store.load(saved, 'autosave');
+  });
+  const selection = new KeyframeSelection(store);
+  const autosaver = new Autosaver(slot);
+
   const view = new RenderView(viewHost, store, selection);
+  view.setFraming(layout.framing);
+  layout.onFraming((framing) => view.setFraming(framing));
   view.request('full'); // compile and context creation dominate the first frame: a preview first would only add a draw
   // the controls join the page once it is on screen (or after a while, for a slow scene): they would compete with it
   const firstFrame = Promise.race([
@@ -200,7 +218,8 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
     copyLink: () => void copyLink(),
     save,
     open: picker.open,
-    togglePanel: () => root.classList.toggle('panel-collapsed'),
+    togglePanel: () => layout.togglePanel(),
+    toggleTimeline: () => layout.toggleTimeline(),
   });
   root.append(messages.element, picker.element);
   // The toolbar and the dock join the page with the first frame: on a software GPU drawing the page's
@@ -214,6 +233,7 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
     selection,
     view,
     messages,
+    layout,
     slot: (name) => root.querySelector<HTMLElement>(`[data-slot="${CSS.escape(name)}"]`) ?? undefined,
   };
 

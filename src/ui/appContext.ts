@@ -1,4 +1,5 @@
 import type { DocumentStore } from '../document/store.ts';
+import type { Layout } from './layout.ts';
 import type { Messages } from './messages.ts';
 import type { RenderView } from './renderView.ts';
 import type { KeyframeSelection } from './selection.ts';
@@ -12,6 +13,7 @@ export interface AppContext {
   readonly selection: KeyframeSelection;
   readonly view: RenderView;
   readonly messages: Messages;
+  readonly layout: Layout;
   /** the empty element a feature fills, by its `data-slot` name */
   slot(name: string): HTMLElement | undefined;
 }

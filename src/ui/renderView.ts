@@ -4,6 +4,7 @@ import type { Accumulator } from '../renderers/webgl2/accumulate.ts';
 import type { GLRenderer } from '../renderers/webgl2/glRenderer.ts';
 import { rayMarchSchema } from '../renderMethods/rayMarch.ts';
 import { awaitsDevice, keyframeScene, type SceneSpec } from '../scene/sceneSpec.ts';
+import { framedKeyframe, sameFraming, UNFRAMED, type Framing } from './framing.ts';
 import type { KeyframeSelection } from './selection.ts';
 
 export type Quality = 'preview' | 'full';
@@ -54,6 +55,7 @@ export class RenderView {
   #drawn = false;
   #previewFactor = 4;
   #override: Keyframe | undefined;
+  #framing: Framing = UNFRAMED;
   #overrideSize: { width: number; height: number } | undefined;
   #status: RenderStatus = {
     state: 'rendering',
@@ -135,6 +137,24 @@ export class RenderView {
     this.#overrideSize = keyframe ? size : undefined;
     this.request('full');
     return this.whenRendered().then(() => undefined);
+  }
+
+  /** Where panels leave the canvas free: the selected keyframe is drawn centered there. */
+  setFraming(framing: Framing): void {
+    if (sameFraming(framing, this.#framing)) return;
+    this.#framing = framing;
+    if (!this.#override) this.request();
+  }
+
+  /**
+   * The keyframe as drawn: the shown one, framed in the free area. A playback frame is not framed: it is
+   * the animation's own picture, at the size the export has.
+   */
+  #drawnKeyframe(): Keyframe {
+    const shown = this.shownKeyframe();
+    if (this.#override) return shown;
+    const size = { width: this.element.clientWidth, height: this.element.clientHeight };
+    return framedKeyframe(shown, size, this.#framing);
   }
 
   setMoving(moving: boolean): void {
@@ -234,10 +254,10 @@ export class RenderView {
     try {
       const size = this.#size(quality);
       if (quality === 'full') this.#fullSize = size;
-      spec = keyframeScene(this.shownKeyframe(), size);
+      spec = keyframeScene(this.#drawnKeyframe(), size);
       if (awaitsDevice(spec)) {
         await this.#renderer();
-        spec = keyframeScene(this.shownKeyframe(), size);
+        spec = keyframeScene(this.#drawnKeyframe(), size);
       }
       this.#emit({ quality, progress: [0, 0], spec, error: undefined, samples: undefined });
       const ms = await this.#draw(spec, quality, controller.signal);

@@ -1,5 +1,5 @@
-// The palette fitted to the view: the share of the view's escaped pixels below a level (see colorings/fit.ts,
-// whose FIT_BINS is the 16 here).
+// The palette fitted to the view (see colorings/fit.ts, whose FIT_BINS is the 16 here): the mean of the
+// share of the view's escaped pixels below a level and the level's place in the view's range.
 uniform int c_fit;
 uniform float c_fitLevels[17];
 
@@ -8,11 +8,18 @@ float fitLevel(float nu) {
 }
 
 float fitted(float level) {
-  if (!(level > c_fitLevels[0])) return 0.0;
+  float lo = c_fitLevels[0];
+  float hi = c_fitLevels[16];
+  if (!(level > lo)) return 0.0;
+  if (!(level < hi)) return 1.0;
+  float share = 1.0;
   for (int k = 0; k < 16; k++) {
     float a = c_fitLevels[k];
     float b = c_fitLevels[k + 1];
-    if (level < b) return (float(k) + (b > a ? (level - a) / (b - a) : 0.0)) / 16.0;
+    if (level < b) {
+      share = (float(k) + (b > a ? (level - a) / (b - a) : 0.0)) / 16.0;
+      break;
+    }
   }
-  return 1.0;
+  return 0.5 * share + 0.5 * (level - lo) / (hi - lo);
 }

@@ -15,6 +15,7 @@ export function mountNavigation(app: AppContext, element: HTMLElement): () => vo
     store: app.store,
     keyframeIndex: () => app.selection.index,
     viewSize: () => ({ width: element.clientWidth, height: element.clientHeight }),
+    framing: () => app.layout.framing,
     moving: () => app.view.setMoving(true),
     settled: () => app.view.setMoving(false),
   };

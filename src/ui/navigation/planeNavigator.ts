@@ -1,7 +1,15 @@
 import { setView } from '../../document/commands.ts';
 import { renderMethods } from '../../plugins/registry.ts';
+import { fittedView } from '../framing.ts';
 import type { Navigator, NavigatorContext, NavigatorFactory } from './types.ts';
-import { applyGesture, screenAngle, type Gesture, type PlaneView, type ScreenPoint } from './viewMath.ts';
+import {
+  applyGesture,
+  planeViewOf,
+  screenAngle,
+  type Gesture,
+  type PlaneView,
+  type ScreenPoint,
+} from './viewMath.ts';
 
 /**
  * Navigation of 2D views (complex plots and drawings). Drag pans, a wheel zooms about the cursor, two fingers
@@ -23,16 +31,6 @@ const TAP_SLOP = 8;
 function planeView(ctx: NavigatorContext): PlaneView | undefined {
   const render = ctx.store.document.keyframes[ctx.keyframeIndex()]?.render;
   return render ? planeViewOf(render) : undefined;
-}
-
-/** The 2D view of render parameters that have one (center, scale, rotation). */
-export function planeViewOf(render: Readonly<Record<string, unknown>>): PlaneView | undefined {
-  if (!Array.isArray(render.center) || typeof render.scale !== 'string') return undefined;
-  return {
-    center: render.center as [string, string],
-    scale: render.scale as string,
-    rotation: typeof render.rotation === 'number' ? render.rotation : 0,
-  };
 }
 
 interface Anchor {
@@ -83,9 +81,11 @@ class PlaneNavigator implements Navigator {
     this.#remove.push(() => target.removeEventListener(type, handler, opts));
   }
 
+  /** A pointer's position where the document's view puts it: the view is drawn framed in the free area. */
   #point(e: { clientX: number; clientY: number }): ScreenPoint {
     const rect = this.#ctx.element.getBoundingClientRect();
-    return { x: e.clientX - rect.left, y: e.clientY - rect.top };
+    const { offset } = this.#ctx.framing();
+    return { x: e.clientX - rect.left - offset.x, y: e.clientY - rect.top - offset.y };
   }
 
   #down(e: PointerEvent): void {
@@ -248,7 +248,10 @@ class PlaneNavigator implements Navigator {
     // the render method's own defaults, so a new plane method resets without a table here
     const defaults = renderMethods.get(render.method)?.schema.safeParse({ method: render.method });
     const view = defaults?.success ? planeViewOf(defaults.data as Record<string, unknown>) : undefined;
-    if (view) this.#ctx.store.dispatch(setView(index, view), { origin: this });
+    if (!view) return;
+    const { width, height } = this.#ctx.store.document.settings;
+    const fitted = fittedView(view, this.#ctx.framing().free, width / height);
+    this.#ctx.store.dispatch(setView(index, fitted), { origin: this });
   }
 
   #send(view: PlaneView, gesture: Gesture, key: string): void {

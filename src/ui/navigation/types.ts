@@ -1,4 +1,5 @@
 import type { DocumentStore } from '../../document/store.ts';
+import type { Framing } from '../framing.ts';
 
 /**
  * A navigator turns pointer, touch, wheel and key input on the view into document commands. The app picks
@@ -12,6 +13,8 @@ export interface NavigatorContext {
   keyframeIndex(): number;
   /** size in CSS pixels of the view the image fills */
   viewSize(): { width: number; height: number };
+  /** the view is drawn centered in the free area: its offset from the element's center, and its size */
+  framing(): Framing;
   /** the view is moving (drag, pinch, fly): the app renders a fast preview until `settled()` */
   moving(): void;
   settled(): void;

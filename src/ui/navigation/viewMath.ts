@@ -16,6 +16,16 @@ export interface PlaneView {
   readonly rotation: number;
 }
 
+/** The 2D view of render parameters that have one (center, scale, rotation). */
+export function planeViewOf(render: Readonly<Record<string, unknown>>): PlaneView | undefined {
+  if (!Array.isArray(render.center) || typeof render.scale !== 'string') return undefined;
+  return {
+    center: render.center as [string, string],
+    scale: render.scale as string,
+    rotation: typeof render.rotation === 'number' ? render.rotation : 0,
+  };
+}
+
 export interface ScreenPoint {
   readonly x: number;
   readonly y: number;

@@ -5,6 +5,7 @@ import { colorings, fractals, renderMethods } from '../../plugins/registry.ts';
 import type { FractalKind } from '../../plugins/types.ts';
 import type { AppContext } from '../appContext.ts';
 import { el } from '../dom.ts';
+import { attachSheetHandle } from '../layout.ts';
 import { fieldsOf, setIn } from './fieldModel.ts';
 import { schemaForm, type FormWriter, type SchemaForm } from './schemaForm.ts';
 
@@ -40,9 +41,11 @@ export function mountPanel(app: AppContext, panel: HTMLElement): void {
   const handle = el('button', {
     class: 'sheet-handle',
     type: 'button',
-    'aria-label': 'Show or hide the panel',
+    'aria-label': 'Show or hide the parameters',
+    'data-action': 'sheet',
   });
-  handle.addEventListener('click', () => document.getElementById('app')?.classList.toggle('panel-collapsed'));
+  handle.append(el('span', { class: 'sheet-label', text: 'Parameters' }));
+  attachSheetHandle(app.layout, handle, panel);
   let active: Part = 'fractal';
   const select = (part: Part) => {
     active = part;
@@ -60,7 +63,7 @@ export function mountPanel(app: AppContext, panel: HTMLElement): void {
     });
     button.addEventListener('click', () => {
       select(tab.id);
-      document.getElementById('app')?.classList.remove('panel-collapsed');
+      if (app.layout.panel === 'peek') app.layout.setPanel('half');
     });
     tabList.append(button);
     const body = el('div', {
