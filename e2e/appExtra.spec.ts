@@ -2,7 +2,7 @@ import { expect, test, type Page } from '@playwright/test';
 import { deflateSync, strToU8 } from 'fflate';
 import { toBase64Url } from '../src/document/shareUrl.ts';
 import { screenToPlane, type PlaneView } from '../src/ui/navigation/viewMath.ts';
-import { canvasPixels, distinctColors, MAIN, waitRendered, type Pixels } from './appHelpers.ts';
+import { canvasPixels, distinctColors, foldPanel, MAIN, waitRendered, type Pixels } from './appHelpers.ts';
 
 /** The app with line-fractal documents: share links, navigation on a drawing, dropped files, thumbnails. */
 
@@ -33,7 +33,7 @@ async function view(page: Page): Promise<PlaneView> {
 async function openLink(page: Page, doc: unknown): Promise<void> {
   await page.goto(shareUrl(doc));
   await waitRendered(page);
-  await page.locator('[data-action="panel"]').click();
+  await foldPanel(page);
 }
 
 /** Summed channel distance of a pixel from the background (the top-left corner). */

@@ -8,6 +8,18 @@ export async function waitRendered(page: Page): Promise<{ ms: number }> {
   return page.evaluate(() => window.chaos!.whenRendered());
 }
 
+/**
+ * Folds the parameter panel away so pointer input lands on the view, and waits for the view, now framed in
+ * the whole canvas, to be drawn again. On a phone-sized layout the panel already starts folded (a peek bar).
+ */
+export async function foldPanel(page: Page): Promise<void> {
+  await page.waitForFunction(() => document.getElementById('app')?.dataset.ready === 'true');
+  const panel = page.locator('[data-action="panel"]');
+  if ((await page.locator('#app').getAttribute('data-panel')) !== 'peek' && (await panel.isVisible()))
+    await panel.click();
+  await waitRendered(page);
+}
+
 /** RGBA of the main canvas as drawn (WebGL canvases keep their buffer: preserveDrawingBuffer). */
 export interface Pixels {
   width: number;

@@ -1,6 +1,6 @@
 import { expect, test, type Page } from '@playwright/test';
 import { screenToPlane, type PlaneView } from '../src/ui/navigation/viewMath.ts';
-import { canvasPixels, crop, differingFraction, waitRendered } from './appHelpers.ts';
+import { canvasPixels, crop, differingFraction, foldPanel, waitRendered } from './appHelpers.ts';
 
 const size = { width: 640, height: 400 };
 test.use({ viewport: size });
@@ -24,7 +24,7 @@ async function open(page: Page, rotation: number): Promise<void> {
   }, rotation);
   await waitRendered(page);
   // the panel and toolbar float over the canvas: collapse the panel so drags land on the view
-  await page.locator('[data-action="panel"]').click();
+  await foldPanel(page);
 }
 
 function expectSamePoint(a: [number, number], b: [number, number], scale: number) {

@@ -1,5 +1,12 @@
 import { expect, test, type Page } from '@playwright/test';
-import { canvasPixels, distinctColors, differingFraction, waitRendered, type Pixels } from './appHelpers.ts';
+import {
+  canvasPixels,
+  distinctColors,
+  differingFraction,
+  foldPanel,
+  waitRendered,
+  type Pixels,
+} from './appHelpers.ts';
 
 /*
  * 3D scenes through the app itself: a Mandelbulb document opens lit, the camera orbits with the mouse and
@@ -38,7 +45,7 @@ async function openBulb(page: Page, samples: number, camera?: CameraJson): Promi
   await page.goto('/');
   await waitRendered(page);
   // the panel floats over the canvas: collapse it so drags land on the view
-  await page.locator('[data-action="panel"]').click();
+  await foldPanel(page);
   await setBulb(page, samples, camera);
 }
 
