@@ -99,7 +99,7 @@ export function overflowingText(page: Page): Promise<string[]> {
 /** The free area by the panels' boxes: the canvas less a panel or timeline that spans a side of it. */
 export function freeArea(page: Page): Promise<Box> {
   return page.evaluate(() => {
-    let left = 0;
+    const left = 0;
     let top = 0;
     let right = innerWidth;
     let bottom = innerHeight;

@@ -20,6 +20,9 @@ async function open(page: Page, rotation: number): Promise<void> {
   await page.evaluate((rotation) => {
     const doc = window.chaos!.getDocument();
     doc.keyframes[0]!.render = { ...doc.keyframes[0]!.render, rotation, center: ['-0.6', '0.1'], scale: '2' };
+    // the fixed palette mapping: a palette fitted to the view recolors a moved picture, which would hide
+    // whether its pixels moved by the dragged distance
+    doc.keyframes[0]!.shader = { ...doc.keyframes[0]!.shader, fit: 'cycle' };
     window.chaos!.setDocument(doc);
   }, rotation);
   await waitRendered(page);
@@ -99,7 +102,10 @@ test('keys pan, zoom, rotate and reset the view', async ({ page }) => {
   await page.keyboard.press(']');
   expect((await view(page)).rotation).not.toBe(0);
   await page.keyboard.press('0');
-  expect(await view(page)).toEqual({ center: ['-0.5', '0'], scale: '2.5', rotation: 0 });
+  // the method's default view, widened to show the document's 16:9 frame whole in the 640×400 view
+  const reset = await view(page);
+  expect({ center: reset.center, rotation: reset.rotation }).toEqual({ center: ['-0.5', '0'], rotation: 0 });
+  expect(Number(reset.scale)).toBeCloseTo((2.5 * (16 / 9)) / (640 / 400), 12);
 });
 
 test.describe('touch', () => {
