@@ -1,5 +1,5 @@
 import { expect, test, type BrowserContextOptions } from '@playwright/test';
-import { waitRendered } from './appHelpers.ts';
+import { canvasPixels, crop, differingFraction, waitRendered } from './appHelpers.ts';
 import {
   freeArea,
   interiorBox,
@@ -61,3 +61,38 @@ for (const size of SIZES) {
     await context.close();
   });
 }
+
+test('opening and closing the panel keeps the point under the free area’s center where it is', async ({
+  page,
+}) => {
+  await page.setViewportSize({ width: 1280, height: 800 });
+  await page.goto('/');
+  await waitRendered(page);
+  await page.waitForFunction(() => document.getElementById('app')?.dataset.ready === 'true');
+  // the fixed palette mapping, so colors depend on the plane point alone, not on what else is in view
+  await page.evaluate(() => {
+    const doc = window.chaos!.getDocument();
+    doc.keyframes[0]!.shader = { ...doc.keyframes[0]!.shader, fit: 'cycle' };
+    window.chaos!.setDocument(doc);
+  });
+  await waitRendered(page);
+  const doc = await page.evaluate(() => window.chaos!.getDocument());
+  const patchAtFreeCenter = async () => {
+    const free = await freeArea(page);
+    const center = { x: Math.round(free.x + free.width / 2), y: Math.round(free.y + free.height / 2) };
+    return { center, patch: crop(await canvasPixels(page), center.x - 40, center.y - 40, 80, 80) };
+  };
+  const open = await patchAtFreeCenter();
+  await page.locator('[data-action="panel"]').click();
+  await waitRendered(page);
+  const closed = await patchAtFreeCenter();
+  expect(closed.center.x).toBeGreaterThan(open.center.x + 100); // the free area did grow
+  expect(differingFraction(open.patch, closed.patch, 2)).toBeLessThan(0.01);
+  await page.locator('[data-action="panel"]').click();
+  await waitRendered(page);
+  const reopened = await patchAtFreeCenter();
+  expect(reopened.center).toEqual(open.center);
+  expect(differingFraction(open.patch, reopened.patch, 2)).toBeLessThan(0.01);
+  // only the screen was framed: the document's view did not change
+  expect(await page.evaluate(() => window.chaos!.getDocument())).toEqual(doc);
+});
