@@ -1,7 +1,7 @@
 import { expect, test, type Page } from '@playwright/test';
 import { parseDocument } from '../src/document/document.ts';
 import { colorings, fractals } from '../src/plugins/registry.ts';
-import { keyframeScene } from '../src/scene/sceneSpec.ts';
+import { coloringContext, keyframeScene } from '../src/scene/sceneSpec.ts';
 import { callRender, float32s, openRenderPage } from './renderPageClient.ts';
 
 /**
@@ -49,9 +49,7 @@ function referenceImage(doc: unknown, channels: Float32Array): Uint8Array {
   if (!parsed.ok) throw new Error(parsed.errors.join('; '));
   const keyframe = parsed.doc.keyframes[0]!;
   const spec = keyframeScene(keyframe, { width: WIDTH, height: HEIGHT });
-  const color = spec.coloring.reference!(spec.coloring.schema.parse(keyframe.shader), {
-    iterations: spec.iterations,
-  });
+  const color = spec.coloring.reference!(spec.coloring.schema.parse(keyframe.shader), coloringContext(spec));
   const out = new Uint8Array(WIDTH * HEIGHT * 4);
   for (let j = 0; j < HEIGHT; j++) {
     for (let i = 0; i < WIDTH; i++) {

@@ -13,6 +13,7 @@ import { colorings, fractals, renderMethods } from '../plugins/registry.ts';
 import { viewLevels } from './viewLevels.ts';
 import { deviceProfile, deviceRecorded, type DeviceProfile } from './device.ts';
 import type {
+  ColoringContext,
   ColoringPlugin,
   FractalPlugin,
   RendererId,
@@ -75,6 +76,11 @@ function passProgram(
     color: [parts.fractal, coloring, parts.method, output(outputs.color)],
     raw: [parts.fractal, parts.method, output(outputs.raw)],
   };
+}
+
+/** What a coloring's shader and CPU reference know of the scene: the iteration cap and the view's counts. */
+export function coloringContext(spec: Pick<SceneSpec, 'iterations' | 'viewLevels'>): ColoringContext {
+  return { iterations: spec.iterations, ...(spec.viewLevels ? { viewLevels: spec.viewLevels } : {}) };
 }
 
 /** `device`: where deep deltas run best depends on the GPU (see `choosePrecision`). */
@@ -156,10 +162,7 @@ export function keyframeScene(
   let program: SceneSpec['program'];
   if (method.renderer === 'webgl2' && fractal.kind !== 'line' && method.shader && coloring.shader) {
     const needs = coloring.needs;
-    const coloringPart = coloring.shader(coloringParams, {
-      iterations,
-      ...(levels ? { viewLevels: levels } : {}),
-    });
+    const coloringPart = coloring.shader(coloringParams, coloringContext({ iterations, viewLevels: levels }));
     const outputs = {
       color: method.outputChunks?.color ?? 'output/color',
       raw: method.outputChunks?.raw ?? 'output/raw',

@@ -6,7 +6,7 @@ import { colorings, fractals } from '../../src/plugins/registry.ts';
 import type { EscapeFractalPlugin } from '../../src/plugins/types.ts';
 import { complexPlotSchema } from '../../src/renderMethods/complexPlot.ts';
 import { pixelToPoint } from '../../src/scene/pixelContract.ts';
-import { keyframeScene } from '../../src/scene/sceneSpec.ts';
+import { coloringContext, keyframeScene } from '../../src/scene/sceneSpec.ts';
 import { SEAHORSE } from '../referenceCases.ts';
 
 const WIDTH = 64;
@@ -32,10 +32,7 @@ function referenceImage(keyframe: Keyframe): [number, number, number][] {
   const fractal = spec.fractal as EscapeFractalPlugin;
   const at = fractal.reference(fractal.schema.parse(keyframe.fractal), { needs: [] });
   const coloring = colorings.require(keyframe.shader.type);
-  const color = coloring.reference!(coloring.schema.parse(keyframe.shader), {
-    iterations: spec.iterations,
-    ...(spec.viewLevels ? { viewLevels: spec.viewLevels } : {}),
-  });
+  const color = coloring.reference!(coloring.schema.parse(keyframe.shader), coloringContext(spec));
   const render = complexPlotSchema.parse(keyframe.render);
   const center: [number, number] = [Number(render.center[0]), Number(render.center[1])];
   const out: [number, number, number][] = [];
