@@ -83,11 +83,16 @@ export function coloringContext(spec: Pick<SceneSpec, 'iterations' | 'viewLevels
   return { iterations: spec.iterations, ...(spec.viewLevels ? { viewLevels: spec.viewLevels } : {}) };
 }
 
-/** `device`: where deep deltas run best depends on the GPU (see `choosePrecision`). */
+/**
+ * `device`: where deep deltas run best depends on the GPU (see `choosePrecision`). `heldLevels`: count
+ * levels to use instead of sampling the view (a moving view keeps those of its last settled frame, so its
+ * colors hold still and its previews sample nothing).
+ */
 export function keyframeScene(
   keyframe: Keyframe,
   size: ViewSize,
   device: DeviceProfile = deviceProfile(),
+  heldLevels?: readonly number[],
 ): SceneSpec {
   const fractal = fractals.require(keyframe.fractal.type);
   const coloring = colorings.require(keyframe.shader.type);
@@ -138,15 +143,17 @@ export function keyframeScene(
       };
     }
     if (fractal.kind === 'escape' && coloring.fitsView?.(coloringParams)) {
-      levels = viewLevels(
-        fractal,
-        fractalParams,
-        { needs: coloring.needs },
-        {
-          ...render,
-          aspect: size.width / size.height,
-        },
-      );
+      levels =
+        heldLevels ??
+        viewLevels(
+          fractal,
+          fractalParams,
+          { needs: coloring.needs },
+          {
+            ...render,
+            aspect: size.width / size.height,
+          },
+        );
     }
     const margin = float32Margin(render.center, render.scale, size.height);
     // choosePrecision already reported an inadequate float32; this older notice covers the rest

@@ -11,8 +11,8 @@ import { pixelToPoint } from './pixelContract.ts';
  */
 
 /** Grid rows over the view's height; columns follow the aspect ratio. */
-const ROWS = 32;
-const MAX_COLUMNS = 96;
+const ROWS = 16;
+const MAX_COLUMNS = 48;
 /** Recent views: a settling view asks again at full size, a playing animation revisits none. */
 const CACHE_SIZE = 8;
 const cache = new Map<string, readonly number[] | undefined>();

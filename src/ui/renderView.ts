@@ -56,6 +56,8 @@ export class RenderView {
   #previewFactor = 4;
   #override: Keyframe | undefined;
   #framing: Framing = UNFRAMED;
+  /** the count levels of the last full frame, held while the view moves (see `keyframeScene`) */
+  #levels: readonly number[] | undefined;
   #overrideSize: { width: number; height: number } | undefined;
   #status: RenderStatus = {
     state: 'rendering',
@@ -254,11 +256,13 @@ export class RenderView {
     try {
       const size = this.#size(quality);
       if (quality === 'full') this.#fullSize = size;
-      spec = keyframeScene(this.#drawnKeyframe(), size);
+      const held = quality === 'preview' ? this.#levels : undefined;
+      spec = keyframeScene(this.#drawnKeyframe(), size, undefined, held);
       if (awaitsDevice(spec)) {
         await this.#renderer();
-        spec = keyframeScene(this.#drawnKeyframe(), size);
+        spec = keyframeScene(this.#drawnKeyframe(), size, undefined, held);
       }
+      if (quality === 'full') this.#levels = spec.viewLevels;
       this.#emit({ quality, progress: [0, 0], spec, error: undefined, samples: undefined });
       const ms = await this.#draw(spec, quality, controller.signal);
       if (ms === undefined) return; // cancelled, or the GPU context is gone until it returns
