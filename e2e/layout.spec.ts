@@ -58,6 +58,16 @@ for (const size of SIZES) {
     expect(set!.y + set!.height).toBeLessThanOrEqual(free.y + free.height);
     // the page itself neither scrolls nor zooms
     expect(await page.evaluate(() => [scrollX, scrollY, visualViewport?.scale ?? 1])).toEqual([0, 0, 1]);
+
+    // the timeline, opened from its button, and the sheet, opened from its handle: still nothing overlaps
+    await page.locator('[data-action="timeline"]').click();
+    await expect(page.locator('.timeline')).toBeVisible();
+    await expect(page.locator('[data-action="play"], [aria-label="Play animation"]').first()).toBeVisible();
+    if (size.touch) await page.locator('.sheet-handle').click();
+    await waitRendered(page);
+    await page.screenshot({ path: testInfo.outputPath(`layout-${size.width}x${size.height}-open.png`) });
+    expect(overlaps(await visibleControls(page))).toEqual([]);
+    expect(await overflowingText(page)).toEqual([]);
     await context.close();
   });
 }
