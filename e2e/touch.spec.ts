@@ -119,11 +119,13 @@ test('the sheet opens and closes by dragging its handle, and the page stays put'
   const cdp = await open(page);
   const app = page.locator('#app');
   await expect(app).toHaveAttribute('data-panel', 'peek');
+  await expect(page.locator('.sheet-handle')).toHaveAttribute('aria-expanded', 'false');
   const handle = (await page.locator('.sheet-handle').boundingBox())!;
   const grip = { x: handle.x + handle.width / 2, y: handle.y + handle.height / 2 };
   // up a little past half the screen: half height
   await gesture(cdp, [grip], [{ x: grip.x, y: grip.y - size.height * 0.45 }]);
   await expect(app).toHaveAttribute('data-panel', 'half');
+  await expect(page.locator('.sheet-handle')).toHaveAttribute('aria-expanded', 'true');
   await expect(page.locator('[data-tab-body="fractal"]')).toBeVisible();
   const half = (await page.locator('.panel').boundingBox())!;
   expect(half.width).toBe(size.width);

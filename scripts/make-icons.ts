@@ -16,7 +16,10 @@ for (const [name, size, inset] of [
   await page.setContent(
     `<body style="margin:0;background:#0b1020"><div style="padding:${pad}px;width:${size - 2 * pad}px;height:${size - 2 * pad}px">${svg.replace('<svg ', '<svg width="100%" height="100%" ')}</div></body>`,
   );
-  await page.screenshot({ path: new URL(`../public/icons/${name}`, import.meta.url).pathname, omitBackground: inset === 0 });
+  await page.screenshot({
+    path: new URL(`../public/icons/${name}`, import.meta.url).pathname,
+    omitBackground: inset === 0,
+  });
   await page.close();
 }
 await browser.close();

@@ -248,6 +248,7 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
   bar.after(panel);
   mountPanel(ctx, panel);
   mountTimeline(ctx, timelineHost);
+  layout.reflect();
   performance.mark('chaos:panels-mounted');
   const playbackSlot = ctx.slot('playback');
   if (playbackSlot) {

@@ -105,7 +105,16 @@ export class Layout {
     }
   }
 
+  /** Tells assistive technology whether the buttons that open the panel and the timeline have them open. */
+  reflect(): void {
+    const open = { panel: this.panel !== 'peek', sheet: this.panel !== 'peek', timeline: this.timelineOpen };
+    for (const [action, expanded] of Object.entries(open))
+      for (const button of this.root.querySelectorAll(`[data-action="${action}"]`))
+        button.setAttribute('aria-expanded', String(expanded));
+  }
+
   #update(): void {
+    this.reflect();
     const next = measureFraming(this.view, this.probe);
     if (sameFraming(next, this.#framing)) return;
     this.#framing = next;
