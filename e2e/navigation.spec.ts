@@ -1,6 +1,6 @@
 import { expect, test, type Page } from '@playwright/test';
 import { screenToPlane, type PlaneView } from '../src/ui/navigation/viewMath.ts';
-import { canvasPixels, crop, differingFraction, waitRendered } from './appHelpers.ts';
+import { canvasPixels, crop, differingFraction, foldPanel, waitRendered } from './appHelpers.ts';
 
 const size = { width: 640, height: 400 };
 test.use({ viewport: size });
@@ -20,11 +20,14 @@ async function open(page: Page, rotation: number): Promise<void> {
   await page.evaluate((rotation) => {
     const doc = window.chaos!.getDocument();
     doc.keyframes[0]!.render = { ...doc.keyframes[0]!.render, rotation, center: ['-0.6', '0.1'], scale: '2' };
+    // the fixed palette mapping: a palette fitted to the view recolors a moved picture, which would hide
+    // whether its pixels moved by the dragged distance
+    doc.keyframes[0]!.shader = { ...doc.keyframes[0]!.shader, fit: 'cycle' };
     window.chaos!.setDocument(doc);
   }, rotation);
   await waitRendered(page);
   // the panel and toolbar float over the canvas: collapse the panel so drags land on the view
-  await page.locator('[data-action="panel"]').click();
+  await foldPanel(page);
 }
 
 function expectSamePoint(a: [number, number], b: [number, number], scale: number) {
@@ -99,7 +102,10 @@ test('keys pan, zoom, rotate and reset the view', async ({ page }) => {
   await page.keyboard.press(']');
   expect((await view(page)).rotation).not.toBe(0);
   await page.keyboard.press('0');
-  expect(await view(page)).toEqual({ center: ['-0.5', '0'], scale: '2.5', rotation: 0 });
+  // the method's default view, widened to show the document's 16:9 frame whole in the 640×400 view
+  const reset = await view(page);
+  expect({ center: reset.center, rotation: reset.rotation }).toEqual({ center: ['-0.5', '0'], rotation: 0 });
+  expect(Number(reset.scale)).toBeCloseTo((2.5 * (16 / 9)) / (640 / 400), 12);
 });
 
 test.describe('touch', () => {

@@ -5,7 +5,9 @@ import { choosePrecision, DF64_ITERATION_COST, type DeviceProfile } from '../pre
 import { deepColorParts, deepPlan, deepRawPart, type DeepPlan } from '../precision/pipeline/plan.ts';
 import { df64MethodPart } from '../precision/df64/scene.ts';
 import { colorings, fractals, renderMethods } from '../registry/registry.ts';
+import { viewLevels } from './viewLevels.ts';
 import type {
+  ColoringContext,
   ColoringPlugin,
   DeepSupport,
   FractalPlugin,
@@ -46,6 +48,8 @@ export interface SceneSpec {
   readonly deep?: DeepPlan;
   /** The device the precision was chosen for; absent while no renderer has reported one. */
   readonly device?: DeviceProfile;
+  /** The view's count quantiles, when the coloring fits its palette to them (`scene/viewLevels.ts`). */
+  readonly viewLevels?: readonly number[];
 }
 
 /** What a fractal offers past float32 at these (parsed) parameters, or why it offers nothing. */
@@ -68,11 +72,23 @@ function passProgram(
   };
 }
 
+/** What a coloring's shader and CPU reference know of the scene: the iteration cap and the view's counts. */
+export function coloringContext(spec: Pick<SceneSpec, 'iterations' | 'viewLevels'>): ColoringContext {
+  return { iterations: spec.iterations, ...(spec.viewLevels ? { viewLevels: spec.viewLevels } : {}) };
+}
+
 /**
  * `device`: where deep deltas run best depends on the GPU (see `choosePrecision`); undefined until a renderer
- * has reported one, when the GPU is taken as hardware (see `awaitsDevice`).
+ * has reported one, when the GPU is taken as hardware (see `awaitsDevice`). `heldLevels`: count levels to
+ * use instead of sampling the view (a moving view keeps those of its last settled frame, so its colors hold
+ * still and its previews sample nothing).
  */
-export function keyframeScene(keyframe: Keyframe, size: ViewSize, device?: DeviceProfile): SceneSpec {
+export function keyframeScene(
+  keyframe: Keyframe,
+  size: ViewSize,
+  device?: DeviceProfile,
+  heldLevels?: readonly number[],
+): SceneSpec {
   const fractal = fractals.require(keyframe.fractal.type);
   const coloring = colorings.require(keyframe.shader.type);
   const method = renderMethods.require(keyframe.render.method);
@@ -80,6 +96,7 @@ export function keyframeScene(keyframe: Keyframe, size: ViewSize, device?: Devic
   let precision = 'f32';
   let deep: DeepPlan | undefined;
   let df64: ShaderPart | undefined;
+  let levels: readonly number[] | undefined;
 
   // Plugins parse their own parameter types: the keyframe was validated with these very schemas.
   const fractalParams = fractal.schema.parse(keyframe.fractal);
@@ -107,12 +124,21 @@ export function keyframeScene(keyframe: Keyframe, size: ViewSize, device?: Devic
       deep = deepPlan(support.map, { ...render, height: size.height }, mode);
     if (choice.precision === 'df64' && typeof support !== 'string' && support.df64)
       df64 = support.df64({ needs: coloring.needs });
+    if (coloring.fitsView?.(coloringParams))
+      levels =
+        heldLevels ??
+        viewLevels(
+          fractal,
+          fractalParams,
+          { needs: coloring.needs },
+          { ...render, aspect: size.width / size.height },
+        );
   }
 
   let program: SceneSpec['program'];
   if (method.renderer === 'webgl2' && fractal.kind !== 'line' && method.shader && coloring.shader) {
     const needs = coloring.needs;
-    const coloringPart = coloring.shader(coloringParams, { iterations });
+    const coloringPart = coloring.shader(coloringParams, coloringContext({ iterations, viewLevels: levels }));
     const outputs = {
       color: method.outputChunks?.color ?? 'output/color',
       raw: method.outputChunks?.raw ?? 'output/raw',
@@ -147,6 +173,7 @@ export function keyframeScene(keyframe: Keyframe, size: ViewSize, device?: Devic
     precision,
     ...(deep ? { deep } : {}),
     ...(device ? { device } : {}),
+    ...(levels ? { viewLevels: levels } : {}),
   };
 }
 

@@ -1,6 +1,7 @@
 import { autosaveStore } from '../document/autosave.ts';
 import type { OpeningChoice } from '../document/opening.ts';
 import { defaultDocument, parseDocument } from '../document/document.ts';
+import { setView } from '../document/commands.ts';
 import type { ChaosDocument } from '../document/schema.ts';
 import { decodeShareHash, hasSharedDocument } from '../document/shareUrl.ts';
 import { DocumentStore } from '../document/store.ts';
@@ -10,7 +11,11 @@ import type { AppContext } from './appContext.ts';
 import { AutosaveSession, chooseAtStart, hasTabSlot } from './autosaveSession.ts';
 import { el } from './dom.ts';
 import { acceptDroppedFiles, filePicker, saveDocumentFile } from './files.ts';
+import { fittedView } from './framing.ts';
+import { Layout } from './layout.ts';
 import { Messages } from './messages.ts';
+import { planeViewOf } from './navigation/viewMath.ts';
+import { registerOffline } from './offline.ts';
 import { recentDocuments } from './recentDocuments.ts';
 import { RenderView } from './renderView.ts';
 import { KeyframeSelection } from './selection.ts';
@@ -122,6 +127,15 @@ function prefetchWebgl(): void {
   void import('../renderers/webgl2/firstFrame.ts').catch(() => undefined);
 }
 
+/** The default document, its view widened where the free area is narrower than the document's frame. */
+function framedDefault(layout: Layout): ChaosDocument {
+  const doc = defaultDocument();
+  const view = planeViewOf(doc.keyframes[0]!.render);
+  if (!view) return doc;
+  const fitted = fittedView(view, layout.framing.free, doc.settings.width / doc.settings.height);
+  return fitted === view ? doc : setView(0, fitted).apply(doc);
+}
+
 export async function startApp(root: HTMLElement): Promise<AppContext> {
   root.classList.add('app');
   performance.mark('chaos:app-start');
@@ -142,12 +156,22 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
   // the autosave is still read, in the background, and opens if nothing else did meanwhile.
   const wait = linked.doc ? reloaded() && hasTabSlot(tabStorage) : hint !== null;
   const chosen = wait ? await inTime(choosing) : undefined;
+  const viewHost = el('div', {
+    class: 'view',
+    'data-role': 'view',
+    tabindex: 0,
+    'aria-label': 'Fractal view',
+  });
+  root.append(viewHost);
+  // the layout state is on the page before the first frame, so that frame is framed as every later one
+  const layout = new Layout(root, viewHost);
   const opening: Opening = {
-    doc: chosen?.doc ?? linked.doc ?? defaultDocument(),
+    doc: chosen?.doc ?? linked.doc ?? framedDefault(layout),
     badLink: linked.badLink,
   };
   performance.mark('chaos:document-open');
   const store = new DocumentStore(opening.doc);
+  layout.follow(store);
   const session = new AutosaveSession({
     store,
     messages,
@@ -159,14 +183,9 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
   void choosing.then((choice) => session.adopt(choice, opening.doc));
   const selection = new KeyframeSelection(store);
 
-  const viewHost = el('div', {
-    class: 'view',
-    'data-role': 'view',
-    tabindex: 0,
-    'aria-label': 'Fractal view',
-  });
-  root.append(viewHost);
   const view = new RenderView(viewHost, store, selection);
+  view.setFraming(layout.framing);
+  layout.onFraming((framing) => view.setFraming(framing));
   view.request('full'); // compile and context creation dominate the first frame: a preview first would only add a draw
   // the controls join the page once it is on screen (or after a while, for a slow scene): they would compete with it
   const firstFrame = Promise.race([
@@ -217,7 +236,8 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
     copyLink: () => void copyLink(),
     save,
     open: picker.open,
-    togglePanel: () => root.classList.toggle('panel-collapsed'),
+    togglePanel: () => layout.togglePanel(),
+    toggleTimeline: () => layout.toggleTimeline(),
   });
   const recent = recentDocuments(session);
   bar.append(recent.button);
@@ -233,6 +253,7 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
     selection,
     view,
     messages,
+    layout,
     slot: (name) => root.querySelector<HTMLElement>(`[data-slot="${CSS.escape(name)}"]`) ?? undefined,
   };
 
@@ -247,6 +268,7 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
   bar.after(panel);
   mountPanel(ctx, panel);
   mountTimeline(ctx, timelineHost);
+  layout.reflect();
   performance.mark('chaos:panels-mounted');
   const playbackSlot = ctx.slot('playback');
   if (playbackSlot) {
@@ -264,6 +286,7 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
       }),
     );
   }
+  registerOffline();
   root.dataset.ready = 'true';
   return ctx;
 }

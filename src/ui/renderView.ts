@@ -7,6 +7,7 @@ import type { Renderer, RenderStats } from '../renderers/renderer.ts';
 import { rayMarchSchema } from '../renderMethods/rayMarch.ts';
 import { awaitsDevice, keyframeScene, type SceneSpec } from '../scene/sceneSpec.ts';
 import { PreviewSize } from './previewSize.ts';
+import { framedKeyframe, sameFraming, UNFRAMED, type Framing } from './framing.ts';
 import type { KeyframeSelection } from './selection.ts';
 
 export type Quality = 'preview' | 'full';
@@ -60,6 +61,9 @@ export class RenderView {
   #drawn = false;
   readonly #preview = new PreviewSize();
   #override: Keyframe | undefined;
+  #framing: Framing = UNFRAMED;
+  /** the count levels of the last full frame, held while the view moves (see `keyframeScene`) */
+  #levels: readonly number[] | undefined;
   #overrideSize: { width: number; height: number } | undefined;
   #status: RenderStatus = {
     state: 'rendering',
@@ -147,6 +151,24 @@ export class RenderView {
     this.#overrideSize = keyframe ? size : undefined;
     this.request('full');
     return this.whenRendered().then(() => undefined);
+  }
+
+  /** Where panels leave the canvas free: the selected keyframe is drawn centered there. */
+  setFraming(framing: Framing): void {
+    if (sameFraming(framing, this.#framing)) return;
+    this.#framing = framing;
+    if (!this.#override) this.request();
+  }
+
+  /**
+   * The keyframe as drawn: the shown one, framed in the free area. A playback frame is not framed: it is
+   * the animation's own picture, at the size the export has.
+   */
+  #drawnKeyframe(): Keyframe {
+    const shown = this.shownKeyframe();
+    if (this.#override) return shown;
+    const size = { width: this.element.clientWidth, height: this.element.clientHeight };
+    return framedKeyframe(shown, size, this.#framing);
   }
 
   setMoving(moving: boolean): void {
@@ -251,9 +273,11 @@ export class RenderView {
     try {
       const size = this.#size(quality);
       if (quality === 'full') this.#fullSize = size;
-      spec = keyframeScene(this.shownKeyframe(), size, this.#dispatcher.device);
+      const held = quality === 'preview' ? this.#levels : undefined;
+      spec = keyframeScene(this.#drawnKeyframe(), size, this.#dispatcher.device, held);
       if (awaitsDevice(spec))
-        spec = keyframeScene(this.shownKeyframe(), size, (await this.#renderer()).device);
+        spec = keyframeScene(this.#drawnKeyframe(), size, (await this.#renderer()).device, held);
+      if (quality === 'full') this.#levels = spec.viewLevels;
       this.#emit({ quality, progress: [0, 0], spec, error: undefined, samples: undefined, deep: undefined });
       const stats = await this.#draw(spec, quality, controller.signal);
       if (stats === undefined) return; // cancelled, or the GPU context is gone until it returns
