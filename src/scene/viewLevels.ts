@@ -13,6 +13,11 @@ import { pixelToPoint } from '../core/pixelContract.ts';
 /** Grid rows over the view's height; columns follow the aspect ratio. */
 const ROWS = 16;
 const MAX_COLUMNS = 48;
+/**
+ * Pixel-iterations one sampling may cost at most: it runs on the main thread with a full frame, so a view
+ * with a high iteration cap gets a coarser grid (never under 2 rows) instead of a stalled page.
+ */
+const MAX_WORK = 4e6;
 /** Recent views: a settling view asks again at full size, a playing animation revisits none. */
 const CACHE_SIZE = 8;
 const cache = new Map<string, readonly number[] | undefined>();
@@ -24,13 +29,16 @@ export interface PlaneFrame {
   readonly aspect: number;
 }
 
-export function viewLevels<P>(
+export function viewLevels(
   fractal: EscapeFractalPlugin,
-  params: P,
+  params: unknown,
   ctx: FractalContext,
   frame: PlaneFrame,
 ): readonly number[] | undefined {
-  const columns = Math.max(1, Math.min(MAX_COLUMNS, Math.round(ROWS * frame.aspect)));
+  const iterations = Math.max(1, fractal.iterations(params));
+  const fit = Math.floor(Math.sqrt(MAX_WORK / (iterations * frame.aspect)));
+  const rows = Math.max(2, Math.min(ROWS, fit));
+  const columns = Math.max(1, Math.min(MAX_COLUMNS, Math.round(rows * frame.aspect)));
   const key = JSON.stringify([
     fractal.id,
     params,
@@ -38,6 +46,7 @@ export function viewLevels<P>(
     frame.center,
     frame.scale,
     frame.rotation,
+    rows,
     columns,
   ]);
   if (cache.has(key)) {
@@ -46,13 +55,13 @@ export function viewLevels<P>(
     cache.set(key, hit);
     return hit;
   }
-  const at = fractal.reference(params as never, ctx);
+  const at = fractal.reference(params, ctx);
   const center: [number, number] = [Number(frame.center[0]), Number(frame.center[1])];
   const scale = Number(frame.scale);
   const levels: number[] = [];
-  for (let j = 0; j < ROWS; j++) {
+  for (let j = 0; j < rows; j++) {
     for (let i = 0; i < columns; i++) {
-      const [x, y] = pixelToPoint(i, j, columns, ROWS, center, scale, frame.rotation);
+      const [x, y] = pixelToPoint(i, j, columns, rows, center, scale, frame.rotation);
       const ch = at(x, y);
       if (ch.count >= 0) levels.push(fitLevel(ch.nu));
     }
