@@ -15,6 +15,8 @@ export interface TilePlanOptions {
   readonly maxSide?: number;
   /** pixel-iterations one draw may cost */
   readonly budget?: number;
+  /** tallest tile (bounds a row of tiles that a consumer assembles into a band) */
+  readonly maxHeight?: number;
 }
 
 /** ~40 ms on a mid-range GPU, under half a second on a phone; the worst case assumes every pixel runs to the cap. */
@@ -30,7 +32,7 @@ export function planTiles(
   const budget = opts.budget ?? DEFAULT_TILE_BUDGET;
   const maxPixels = Math.max(64 * 64, Math.floor(budget / Math.max(1, costPerPixel)));
   let tileW = Math.min(width, maxSide);
-  let tileH = Math.min(height, maxSide);
+  let tileH = Math.min(height, maxSide, Math.max(1, Math.floor(opts.maxHeight ?? maxSide)));
   // Halve the longer side until the tile fits the budget; keeps tiles close to square.
   while (tileW * tileH > maxPixels && (tileW > 1 || tileH > 1)) {
     if (tileW >= tileH) tileW = Math.ceil(tileW / 2);

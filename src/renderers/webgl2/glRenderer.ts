@@ -12,7 +12,12 @@ export interface RenderOptions {
   readonly onProgress?: (done: number, total: number) => void;
   /** pixel-iterations per draw (see `planTiles`) */
   readonly tileBudget?: number;
+  /** tallest tile of an off-screen render (see `planTiles`) */
+  readonly maxTileHeight?: number;
 }
+
+/** Tile consumer of an off-screen render; a promise holds the next draw back until it settles. */
+export type TileSink = (tile: TileRect, rgbaTopDown: Uint8Array) => void | Promise<void>;
 
 export interface RenderStats {
   /** wall time from the first draw to the finished last tile */
@@ -26,6 +31,14 @@ export class RenderAborted extends Error {
   override name = 'AbortError';
   constructor() {
     super('render cancelled');
+  }
+}
+
+/** The GPU context went away under a render; its result would be incomplete. */
+export class ContextLostError extends Error {
+  override name = 'ContextLostError';
+  constructor() {
+    super('the GPU context was lost during the render (the GPU was reset or is busy); nothing was written');
   }
 }
 
@@ -157,7 +170,7 @@ export class GLRenderer {
   /** Renders off screen and returns RGBA8 rows from the top, tile by tile (`onTile` may consume them). */
   async renderPixels(
     spec: SceneSpec,
-    opts: RenderOptions & { onTile?: (tile: TileRect, rgbaTopDown: Uint8Array) => void } = {},
+    opts: RenderOptions & { onTile?: TileSink } = {},
   ): Promise<{ pixels: Uint8Array | undefined; stats: RenderStats }> {
     return this.#renderOffscreen(spec, 'color', THREE.UnsignedByteType, opts) as Promise<{
       pixels: Uint8Array | undefined;
@@ -178,7 +191,7 @@ export class GLRenderer {
     spec: SceneSpec,
     output: OutputMode,
     type: THREE.TextureDataType,
-    opts: RenderOptions & { onTile?: (tile: TileRect, data: Uint8Array) => void },
+    opts: RenderOptions & { onTile?: TileSink },
   ): Promise<{ pixels: Uint8Array | Float32Array | undefined; stats: RenderStats }> {
     if (spec.deep) {
       const deep = await import('./deepRenderer.ts');
@@ -186,7 +199,7 @@ export class GLRenderer {
       const out = await deep.renderDeepPixels(this, spec, opts);
       if (!opts.onTile) return out;
       // the correction pass needs the whole image, so a deep render arrives as one tile
-      opts.onTile({ x: 0, y: 0, width: spec.width, height: spec.height }, out.pixels);
+      await opts.onTile({ x: 0, y: 0, width: spec.width, height: spec.height }, out.pixels);
       return { pixels: undefined, stats: out.stats };
     }
     const program = GLRenderer.program(spec, output);
@@ -195,6 +208,7 @@ export class GLRenderer {
     const tiles = planTiles(spec.width, spec.height, spec.pixelCost, {
       budget: opts.tileBudget,
       maxSide,
+      ...(opts.maxTileHeight !== undefined ? { maxHeight: opts.maxTileHeight } : {}),
     });
     const tileW = Math.max(...tiles.map((t) => t.width));
     const tileH = Math.max(...tiles.map((t) => t.height));
@@ -219,6 +233,8 @@ export class GLRenderer {
           ? new Float32Array(tile.width * tile.height * 4)
           : new Uint8Array(tile.width * tile.height * 4);
         this.three.readRenderTargetPixels(target, 0, 0, tile.width, tile.height, data);
+        // a lost context reads back zeros: a picture with holes must not pass for the render
+        if (this.#lost || this.three.getContext().isContextLost()) throw new ContextLostError();
         const flipped = flipRows(data, tile.width, tile.height);
         if (all) {
           const top = spec.height - tile.y - tile.height;
@@ -229,7 +245,7 @@ export class GLRenderer {
             );
           }
         } else {
-          opts.onTile!(tile, flipped as Uint8Array);
+          await opts.onTile!(tile, flipped as Uint8Array);
         }
         opts.onProgress?.(k + 1, tiles.length);
         if (k + 1 < tiles.length) await yieldToBrowser();
