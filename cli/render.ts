@@ -1,4 +1,4 @@
-import { mkdir, writeFile } from 'node:fs/promises';
+import { mkdir, open, rename, rm, writeFile } from 'node:fs/promises';
 import { dirname, resolve } from 'node:path';
 import type { Page } from '@playwright/test';
 import { prepareRender } from '../src/export/prepare.ts';
@@ -55,14 +55,16 @@ async function renderOnPage(
   doc: unknown,
   options: RenderRequestOptions,
 ): Promise<Outcome> {
+  const out = resolve(args.out);
   const image =
     args.format === 'svg'
       ? await page.evaluate(([d, o]) => window.chaosRender!.svg(d, o), [doc, options] as const)
-      : await page.evaluate(([d, o]) => window.chaosRender!.png(d, o), [doc, options] as const);
+      : await streamPng(page, out, doc, options);
   if (!image.ok) throw new CliError(image.error);
-  const out = resolve(args.out);
-  await mkdir(dirname(out), { recursive: true });
-  await writeFile(out, 'svg' in image ? image.svg : Buffer.from(image.base64, 'base64'));
+  if ('svg' in image) {
+    await mkdir(dirname(out), { recursive: true });
+    await writeFile(out, image.svg);
+  }
   const outcome: Outcome = {
     ok: true,
     out,
@@ -83,6 +85,31 @@ async function renderOnPage(
   }
   if (image.notices.length) outcome.notices = image.notices;
   return outcome;
+}
+
+/**
+ * The PNG streamed from the page into `out` piece by piece (any size, bounded memory): written to a `.part`
+ * file beside it and renamed once complete, so a failed render leaves no truncated image.
+ */
+async function streamPng(page: Page, out: string, doc: unknown, options: RenderRequestOptions) {
+  await mkdir(dirname(out), { recursive: true });
+  const part = `${out}.part`;
+  const file = await open(part, 'w');
+  let result;
+  try {
+    await page.exposeFunction('chaosPngSink', async (base64: string) => {
+      await file.write(Buffer.from(base64, 'base64'));
+    });
+    result = await page.evaluate(([d, o]) => window.chaosRender!.pngTo(d, 'chaosPngSink', o), [
+      doc,
+      options,
+    ] as const);
+  } finally {
+    await file.close();
+    if (!result?.ok) await rm(part, { force: true });
+  }
+  if (result.ok) await rename(part, out);
+  return result;
 }
 
 async function main(argv: readonly string[]): Promise<number> {

@@ -69,6 +69,15 @@ export interface ChaosRenderApi {
   readonly version: 1;
   /** PNG file bytes at the document's resolution (or the overrides'). */
   png(doc: unknown, opts?: RenderRequestOptions): Promise<RenderResult<Base64Payload>>;
+  /**
+   * The same PNG streamed: its bytes go, base64 in pieces of a few MB and in order, to `window[sink]`, which
+   * is awaited before the next piece, so memory stays bounded at any size. `bytes`: the file's length.
+   */
+  pngTo(
+    doc: unknown,
+    sink: string,
+    opts?: RenderRequestOptions,
+  ): Promise<RenderResult<{ readonly bytes: number }>>;
   /** "Export data": little-endian float32, W×H×2 interleaved `[count, class]`, rows from the top. */
   raw(doc: unknown, opts?: RenderRequestOptions): Promise<RenderResult<Base64Payload>>;
   /** RGBA8 pixels, rows from the top (what the PNG holds, undecoded). */

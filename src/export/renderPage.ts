@@ -1,5 +1,6 @@
 import type { GLRenderer, RenderStats } from '../renderers/webgl2/glRenderer.ts';
 import { awaitsDevice, type SceneSpec } from '../scene/sceneSpec.ts';
+import { yieldToBrowser } from '../renderers/webgl2/fullScreen.ts';
 import { blobToBase64, bytesToBase64 } from './base64.ts';
 import { prepareRender, type PreparedRender } from './prepare.ts';
 import { exportRaw, float32LE } from './raw.ts';
@@ -29,13 +30,14 @@ interface DrawingModule {
 // A glob instead of an import: the drawing renderer is optional and loaded only by drawing scenes.
 const drawingModules = import.meta.glob<DrawingModule>('../renderers/canvas2d/index.ts');
 
-let glRenderer: Promise<GLRenderer> | undefined;
+let glRenderer: GLRenderer | undefined;
 
-function webgl(): Promise<GLRenderer> {
-  glRenderer ??= import('../renderers/webgl2/glRenderer.ts').then(({ GLRenderer }) => {
-    // The canvas only hosts the context: every export draws into render targets of the scene's size.
-    return new GLRenderer(new OffscreenCanvas(1, 1));
-  });
+/** The page's renderer; a new one (and context) when the last one's context was lost and not restored. */
+async function webgl(): Promise<GLRenderer> {
+  if (glRenderer && !glRenderer.three.getContext().isContextLost()) return glRenderer;
+  const { GLRenderer } = await import('../renderers/webgl2/glRenderer.ts');
+  // The canvas only hosts the context: every export draws into render targets of the scene's size.
+  glRenderer = new GLRenderer(new OffscreenCanvas(1, 1));
   return glRenderer;
 }
 
@@ -94,8 +96,40 @@ async function png(prepared: PreparedRender): Promise<RenderResult<Base64Payload
     return { ...info(prepared, { ms, compileMs: 0, tiles: 1 }), base64: await blobToBase64(blob) };
   }
   const { renderPng } = await import('./png.ts');
-  const { blob, stats } = await renderPng(await webgl(), prepared.spec);
+  const { blob, stats } = await renderPng(await webgl(), prepared.spec, { pause: yieldToBrowser });
   return { ...info(prepared, stats), base64: await blobToBase64(blob) };
+}
+
+/** The PNG's bytes, base64 in pieces of this size, to the page's function `sink` (a streaming export). */
+const SINK_BYTES = 4 << 20;
+
+type Sink = (base64: string) => Promise<unknown>;
+
+async function pngTo(
+  prepared: PreparedRender,
+  sinkName: string,
+): Promise<RenderResult<{ readonly bytes: number }>> {
+  const sink = (window as unknown as Record<string, unknown>)[sinkName];
+  if (typeof sink !== 'function') return { ok: false, error: `sink: the page has no function ${sinkName}` };
+  let bytes = 0;
+  const send = async (piece: Uint8Array) => {
+    bytes += piece.length;
+    await (sink as Sink)(await bytesToBase64(piece));
+  };
+  if (prepared.spec.renderer === 'canvas2d') {
+    const module = await drawing();
+    const start = performance.now();
+    const blob = await module.renderDrawingPng(prepared.spec);
+    const ms = performance.now() - start;
+    await send(new Uint8Array(await blob.arrayBuffer()));
+    return { ...info(prepared, { ms, compileMs: 0, tiles: 1 }), bytes };
+  }
+  const { renderPngStream } = await import('./png.ts');
+  const stats = await renderPngStream(await webgl(), prepared.spec, send, {
+    chunkBytes: SINK_BYTES,
+    pause: yieldToBrowser,
+  });
+  return { ...info(prepared, stats), bytes };
 }
 
 async function rgba(prepared: PreparedRender): Promise<RenderResult<Base64Payload>> {
@@ -172,6 +206,7 @@ function request<T>(run: (prepared: PreparedRender) => Promise<RenderResult<T>>)
 const api: ChaosRenderApi = {
   version: 1,
   png: request(png),
+  pngTo: (doc, sink, opts) => request((prepared) => pngTo(prepared, sink))(doc, opts),
   raw: request(raw),
   rgba: request(rgba),
   channels: request(channels),

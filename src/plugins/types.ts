@@ -135,4 +135,9 @@ export interface RenderMethodPlugin<S extends z.ZodType = z.ZodType> extends Plu
   shader?(params: z.output<S>, size: ViewSize): ShaderPart;
   /** Chunks for `main()`'s output slot per output mode, when not `output/color` and `output/raw`. */
   readonly outputChunks?: { readonly color: string; readonly raw: string };
+  /**
+   * Worst-case work per pixel in plain float32 iterations, for sizing watchdog-safe tiles, when a pixel
+   * costs more than the fractal's iteration cap (a ray runs many estimates).
+   */
+  pixelCost?(params: z.output<S>, iterations: number): number;
 }

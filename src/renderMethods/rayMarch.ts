@@ -118,6 +118,14 @@ export function marchSettings(params: RayMarchParams, size: ViewSize, bound: num
   };
 }
 
+/**
+ * One iteration of a 3D distance estimate (powers, trigonometry or folds of a 3-vector, and its running
+ * derivative) in plain z² + c iterations, for sizing tiles.
+ */
+export const DE_ITERATION_COST = 8;
+/** Estimates shading may add to a hit: the normal (4), ambient occlusion (5), the shadow ray (up to 128). */
+export const SHADING_ESTIMATES = 137;
+
 /** Smallest hit threshold: keeps a camera on the surface (distance 0) from stalling. */
 export const MIN_THRESHOLD = 1e-6;
 
@@ -165,6 +173,9 @@ export const rayMarch: RenderMethodPlugin<typeof rayMarchSchema> = {
   renderer: 'webgl2',
   fractalKinds: ['distance'],
   outputChunks: { color: 'raymarch/output_color', raw: 'raymarch/output_raw' },
+  // every ray may run out of steps and then be shaded: the worst case, as the 2D tiles assume
+  pixelCost: (p, iterations) =>
+    Math.max(1, iterations) * (p.maxSteps + SHADING_ESTIMATES) * DE_ITERATION_COST,
   shader: (p, size) => {
     const basis = cameraBasis(p.camera);
     return {

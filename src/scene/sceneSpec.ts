@@ -170,7 +170,9 @@ export function keyframeScene(
     method,
     renderer: method.renderer,
     iterations,
-    pixelCost: Math.max(1, iterations) * (precision === 'df64' ? DF64_ITERATION_COST : 1),
+    pixelCost:
+      (method.pixelCost?.(methodParams, iterations) ?? Math.max(1, iterations)) *
+      (precision === 'df64' ? DF64_ITERATION_COST : 1),
     ...(program ? { program } : {}),
     notices,
     precision,

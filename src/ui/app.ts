@@ -8,6 +8,7 @@ import type { RendererId } from '../plugins/types.ts';
 import type { AppContext } from './appContext.ts';
 import { el } from './dom.ts';
 import { acceptDroppedFiles, filePicker, saveDocumentFile } from './files.ts';
+import { mountGpuNotice } from './gpuNotice.ts';
 import { Messages } from './messages.ts';
 import { RenderView } from './renderView.ts';
 import { KeyframeSelection } from './selection.ts';
@@ -146,6 +147,7 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
   });
   root.append(viewHost);
   const view = new RenderView(viewHost, store, selection);
+  mountGpuNotice(view, messages);
   view.request('full'); // compile and context creation dominate the first frame: a preview first would only add a draw
   // the controls join the page once it is on screen (or after a while, for a slow scene): they would compete with it
   const firstFrame = Promise.race([

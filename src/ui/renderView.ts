@@ -21,7 +21,15 @@ export interface RenderStatus {
   readonly error: string | undefined;
   /** anti-aliasing samples shown / planned while a ray-marched view refines; undefined otherwise */
   readonly samples: readonly [number, number] | undefined;
+  /** the GPU context was lost and did not come back: nothing draws until `retryGpu()` */
+  readonly gpuLost: boolean;
 }
+
+/** How long a lost GPU context may take to come back before the view says so (a GPU reset takes ~1 s). */
+export const CONTEXT_RESTORE_WAIT_MS = 4000;
+export const GPU_LOST_MESSAGE =
+  'the GPU context was lost and has not come back (the GPU was reset, or the browser took it away); ' +
+  'the document is unchanged';
 
 /** Preview frames aim at this draw time, so a moving view stays above 20 frames per second. */
 const PREVIEW_TARGET_MS = 30;
@@ -38,7 +46,7 @@ type Waiter = { resolve: (v: { ms: number }) => void; reject: (e: Error) => void
  */
 export class RenderView {
   readonly element: HTMLElement;
-  readonly glCanvas: HTMLCanvasElement;
+  #glCanvas: HTMLCanvasElement;
   readonly drawCanvas: HTMLCanvasElement;
   #gl: Promise<GLRenderer> | undefined;
   /** the main canvas's WebGL2 context when the first frame created it; the three.js renderer adopts it */
@@ -63,7 +71,9 @@ export class RenderView {
     spec: undefined,
     error: undefined,
     samples: undefined,
+    gpuLost: false,
   };
+  #lostTimer: ReturnType<typeof setTimeout> | undefined;
   readonly #statusListeners = new Set<(status: RenderStatus) => void>();
   #waiters: Waiter[] = [];
   /** size of the latest full-resolution frame, drawn or in flight */
@@ -76,24 +86,12 @@ export class RenderView {
     readonly selection: KeyframeSelection,
   ) {
     this.element = host;
-    this.glCanvas = document.createElement('canvas');
+    this.#glCanvas = this.#newGlCanvas();
     this.drawCanvas = document.createElement('canvas');
-    for (const canvas of [this.glCanvas, this.drawCanvas]) {
-      canvas.className = 'view-canvas';
-      host.append(canvas);
-    }
-    this.glCanvas.dataset.role = 'main';
+    this.drawCanvas.className = 'view-canvas';
+    host.append(this.#glCanvas, this.drawCanvas);
+    this.#glCanvas.dataset.role = 'main';
     this.drawCanvas.hidden = true;
-    this.glCanvas.addEventListener('webglcontextlost', (event) => {
-      // Without preventDefault the browser never restores the context.
-      event.preventDefault();
-      this.#controller?.abort();
-      this.#setState('rendering'); // the picture is gone until the context returns and redraws
-    });
-    // Once three.js runs the context, its renderer asks for the redraw (after recompiling its programs).
-    this.glCanvas.addEventListener('webglcontextrestored', () => {
-      if (!this.#threeReady) this.request('full');
-    });
     this.#setState('rendering');
     store.subscribe(() => this.request());
     selection.subscribe(() => this.request());
@@ -106,9 +104,64 @@ export class RenderView {
     }).observe(host);
   }
 
+  /** The WebGL2 canvas (a new one after `retryGpu()`). */
+  get glCanvas(): HTMLCanvasElement {
+    return this.#glCanvas;
+  }
+
+  #newGlCanvas(): HTMLCanvasElement {
+    const canvas = document.createElement('canvas');
+    canvas.className = 'view-canvas';
+    canvas.addEventListener('webglcontextlost', (event) => {
+      // Without preventDefault the browser never restores the context.
+      event.preventDefault();
+      this.#controller?.abort();
+      this.#setState('rendering'); // the picture is gone until the context returns and redraws
+      clearTimeout(this.#lostTimer);
+      this.#lostTimer = setTimeout(() => this.#contextStayedLost(canvas), CONTEXT_RESTORE_WAIT_MS);
+    });
+    canvas.addEventListener('webglcontextrestored', () => {
+      clearTimeout(this.#lostTimer);
+      if (this.#status.gpuLost) this.#emit({ gpuLost: false, error: undefined });
+      // Once three.js runs the context, its renderer asks for the redraw (after recompiling its programs).
+      if (!this.#threeReady) this.request('full');
+    });
+    return canvas;
+  }
+
+  /** The context did not come back: say so, and fail whoever waits for a frame (the document is untouched). */
+  #contextStayedLost(canvas: HTMLCanvasElement): void {
+    if (canvas !== this.#glCanvas) return;
+    this.#emit({ gpuLost: true, error: GPU_LOST_MESSAGE });
+    if (!this.#running && this.#pending === undefined) this.#fail(GPU_LOST_MESSAGE);
+  }
+
+  /**
+   * Starts over on a new canvas and context after a context that stayed lost (a lost context cannot be
+   * recreated on its canvas); the document and the view's state are kept.
+   */
+  retryGpu(): void {
+    clearTimeout(this.#lostTimer);
+    this.#controller?.abort();
+    const old = this.#glCanvas;
+    const fresh = this.#newGlCanvas();
+    fresh.hidden = old.hidden;
+    if (old.dataset.role) fresh.dataset.role = old.dataset.role;
+    old.replaceWith(fresh);
+    this.#glCanvas = fresh;
+    // the old renderer's objects belong to the lost context: nothing to free, nothing to reuse
+    this.#gl = undefined;
+    this.#context = undefined;
+    this.#threeReady = false;
+    this.#accumulator = undefined;
+    this.#fullSize = undefined;
+    this.#emit({ gpuLost: false, error: undefined });
+    this.request('full');
+  }
+
   /** The canvas showing the current scene (it carries `data-render-state`). */
   get canvas(): HTMLCanvasElement {
-    return this.drawCanvas.hidden ? this.glCanvas : this.drawCanvas;
+    return this.drawCanvas.hidden ? this.#glCanvas : this.drawCanvas;
   }
 
   get status(): RenderStatus {
@@ -183,10 +236,10 @@ export class RenderView {
       const context = this.#context;
       if (context?.isContextLost()) {
         await new Promise((resolve) =>
-          this.glCanvas.addEventListener('webglcontextrestored', resolve, { once: true }),
+          this.#glCanvas.addEventListener('webglcontextrestored', resolve, { once: true }),
         );
       }
-      const renderer = new GLRenderer(this.glCanvas, context);
+      const renderer = new GLRenderer(this.#glCanvas, context);
       performance.mark('chaos:renderer-ready');
       this.#threeReady = true;
       renderer.onContextRestored(() => this.request('full'));
@@ -241,7 +294,11 @@ export class RenderView {
       }
       this.#emit({ quality, progress: [0, 0], spec, error: undefined, samples: undefined });
       const ms = await this.#draw(spec, quality, controller.signal);
-      if (ms === undefined) return; // cancelled, or the GPU context is gone until it returns
+      if (ms === undefined) {
+        // cancelled, or the GPU context is gone until it returns (or, past the wait, for good)
+        if (this.#status.gpuLost && this.#pending === undefined) this.#fail(GPU_LOST_MESSAGE);
+        return;
+      }
       // User Timing entries: frame rate while moving and time to first picture can be read in devtools or tests
       performance.measure(`chaos:${quality}`, { start: started });
       if (!this.#drawn) {
@@ -273,12 +330,7 @@ export class RenderView {
       const message = error instanceof Error ? error.message : String(error);
       console.error('render failed', error);
       this.#emit({ error: message, ...(spec ? { spec } : {}) });
-      if (this.#pending === undefined) {
-        this.#setState('error');
-        const waiters = this.#waiters;
-        this.#waiters = [];
-        for (const waiter of waiters) waiter.reject(new Error(message));
-      }
+      if (this.#pending === undefined) this.#fail(message);
     } finally {
       this.#running = false;
       void this.#pump();
@@ -306,7 +358,7 @@ export class RenderView {
       const samples = quality === 'full' ? accumulatedSamples(spec) : 1;
       if (samples > 1) return await this.#accumulate(gl, spec, samples, signal);
       const stats = await gl.renderToCanvas(spec, { signal, onProgress });
-      this.#show(this.glCanvas);
+      this.#show(this.#glCanvas);
       return stats.ms - stats.compileMs;
     } catch (error) {
       if (signal.aborted || gl.contextLost) return undefined;
@@ -328,7 +380,7 @@ export class RenderView {
     if (!first.drawsFirstFrame(spec)) return 'three';
     if (signal.aborted || this.#gl) return this.#gl ? 'three' : undefined;
     if (!this.#context) {
-      this.#context = first.firstFrameContext(this.glCanvas, spec) ?? undefined;
+      this.#context = first.firstFrameContext(this.#glCanvas, spec) ?? undefined;
       performance.mark('chaos:context-ready');
     }
     if (!this.#context) return 'three'; // three.js reports the missing WebGL2
@@ -336,7 +388,7 @@ export class RenderView {
     const stats = await first.drawFirstFrame(this.#context, spec, { signal, onProgress });
     if (stats === 'unsupported') return 'three';
     if (stats === 'aborted') return undefined;
-    this.#show(this.glCanvas);
+    this.#show(this.#glCanvas);
     // three.js loads and takes the context over now that the picture is up, before the next frame needs it
     void this.#renderer().catch(() => undefined);
     return stats.ms;
@@ -352,20 +404,22 @@ export class RenderView {
     );
     const accumulator = await this.#accumulator;
     const start = performance.now();
-    this.#emit({ samples: [0, samples], progress: [0, samples] });
+    this.#emit({ samples: [0, samples], progress: [0, 0] });
     await accumulator.render(spec, {
       samples,
       signal,
-      onSample: (done) => {
-        this.#show(this.glCanvas);
-        this.#emit({ samples: [done, samples], progress: [done, samples] });
+      onTile: (done, total) => {
+        this.#show(this.#glCanvas);
+        const sample = this.#status.samples?.[0] ?? 0;
+        this.#emit({ progress: [sample * total + done, samples * total] });
       },
+      onSample: (done) => this.#emit({ samples: [done, samples] }),
     });
     return performance.now() - start;
   }
 
   #show(canvas: HTMLCanvasElement): void {
-    const other = canvas === this.glCanvas ? this.drawCanvas : this.glCanvas;
+    const other = canvas === this.#glCanvas ? this.drawCanvas : this.#glCanvas;
     if (!canvas.hidden && other.hidden) return;
     canvas.hidden = false;
     other.hidden = true;
@@ -373,6 +427,13 @@ export class RenderView {
     delete other.dataset.role;
     canvas.dataset.renderState = this.#status.state;
     delete other.dataset.renderState;
+  }
+
+  #fail(message: string): void {
+    this.#setState('error');
+    const waiters = this.#waiters;
+    this.#waiters = [];
+    for (const waiter of waiters) waiter.reject(new Error(message));
   }
 
   #setState(state: RenderState): void {

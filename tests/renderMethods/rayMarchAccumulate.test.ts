@@ -1,6 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { keyframeSchema } from '../../src/document/schema.ts';
-import { jitteredScene, sampleJitter } from '../../src/renderers/webgl2/accumulate.ts';
+import { jitteredScene, sampleJitter, sampleTiles } from '../../src/renderers/webgl2/accumulate.ts';
+import { DEFAULT_TILE_BUDGET } from '../../src/renderers/tiles.ts';
 import { keyframeScene } from '../../src/scene/sceneSpec.ts';
 
 describe('ray-march anti-aliasing samples', () => {
@@ -29,5 +30,24 @@ describe('ray-march anti-aliasing samples', () => {
     expect(uniforms(moved).r_jitter).toEqual([0.25, -0.125]);
     expect(moved.program!.color.map((p) => p.chunks)).toEqual(spec.program!.color.map((p) => p.chunks));
     expect(moved.program!.raw).toBe(spec.program!.raw);
+  });
+
+  it('are drawn in tiles of the 2D renders’ budget that cover the image once, each ray at its worst case', () => {
+    const keyframe = keyframeSchema.parse({
+      fractal: { type: 'mandelbulb' },
+      render: { method: 'rayMarch' },
+    });
+    const spec = keyframeScene(keyframe, { width: 1280, height: 800 });
+    // every ray may march all its steps and then be shaded: far more than the fractal's iteration cap
+    expect(spec.pixelCost).toBeGreaterThanOrEqual(spec.iterations * 300);
+    const tiles = sampleTiles(spec);
+    expect(tiles.length).toBeGreaterThan(20);
+    const covered = new Uint8Array(1280 * 800);
+    for (const t of tiles) {
+      expect(t.width * t.height * spec.pixelCost).toBeLessThanOrEqual(DEFAULT_TILE_BUDGET);
+      for (let y = t.y; y < t.y + t.height; y++)
+        for (let x = t.x; x < t.x + t.width; x++) covered[y * 1280 + x]!++;
+    }
+    expect(covered.every((n) => n === 1)).toBe(true);
   });
 });

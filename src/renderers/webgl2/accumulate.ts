@@ -1,15 +1,18 @@
 import * as THREE from 'three';
 import type { ShaderPart } from '../../plugins/types.ts';
 import type { SceneSpec } from '../../scene/sceneSpec.ts';
+import { planTiles, type TileRect } from '../tiles.ts';
 import { passTarget, RenderAborted, type GLRenderer } from './glRenderer.ts';
 import { FULL_SCREEN_TRIANGLE } from './fullScreen.ts';
 
 /**
  * Progressive anti-aliasing for ray-marched scenes: the first sample is the pixel centre (the fast preview
  * while the camera moves), then jittered samples (R2 low-discrepancy sequence) are averaged on the GPU in
- * float targets, running mean mix(mean, sample, 1/(k+1)), and the mean is shown after each sample. Each
- * sample is its own draw and the loop waits for the GPU between samples, so a cancel (the view moved) takes
- * effect after at most one sample and never leaves queued work in front of the next preview.
+ * float targets, running mean mix(mean, sample, 1/(k+1)). Each sample is drawn in the 2D renders' tiles, sized
+ * by the scene's worst-case pixel cost against the same budget, so no draw runs long enough to trip a GPU
+ * watchdog; each tile is blended and shown as it lands, and the loop waits for the GPU (giving the page its
+ * turn) after every tile, so the page paints and answers throughout and a cancel (the view moved) takes
+ * effect after at most one tile, never leaving queued work in front of the next preview.
  */
 
 const VERTEX = `in vec2 position;
@@ -61,6 +64,15 @@ export interface AccumulateOptions {
   readonly signal?: AbortSignal;
   /** after each sample is shown: samples done so far */
   readonly onSample?: (done: number) => void;
+  /** after each tile of a sample is shown: tiles of this sample done, tiles per sample */
+  readonly onTile?: (done: number, total: number) => void;
+  /** pixel-iterations per draw (see `planTiles`) */
+  readonly tileBudget?: number;
+}
+
+/** The tiles each sample is drawn in: the 2D renders' plan for the scene's pixel cost. */
+export function sampleTiles(spec: SceneSpec, budget?: number): TileRect[] {
+  return planTiles(spec.width, spec.height, spec.pixelCost, { maxSide: 4096, budget });
 }
 
 export class Accumulator {
@@ -106,29 +118,45 @@ export class Accumulator {
     // Resizing clears the canvas even to the same size: only resize when it differs (no black flash).
     const size = three.getSize(new THREE.Vector2());
     if (size.x !== spec.width || size.y !== spec.height) three.setSize(spec.width, spec.height, false);
+    const tiles = sampleTiles(spec, opts.tileBudget);
     for (let k = 0; k < opts.samples; k++) {
-      if (opts.signal?.aborted) throw new RenderAborted();
-      this.#gl.drawToTarget(jitteredScene(spec, sampleJitter(k)), sample!);
-      this.#blend.uniforms.u_mean!.value = mean.texture;
-      this.#blend.uniforms.u_sample!.value = sample!.texture;
-      this.#blend.uniforms.u_weight!.value = 1 / (k + 1);
-      this.#pass(this.#blend, spare, spec);
+      const jittered = jitteredScene(spec, sampleJitter(k));
+      // The new mean is written tile by tile into `spare` (the old one is read whole from `mean`), and the
+      // canvas shows each finished tile of it: old mean elsewhere, so the picture never goes back a sample.
+      for (let t = 0; t < tiles.length; t++) {
+        if (opts.signal?.aborted) throw new RenderAborted();
+        const tile = tiles[t]!;
+        this.#gl.drawToTarget(jittered, sample!, tile);
+        this.#blend.uniforms.u_mean!.value = mean.texture;
+        this.#blend.uniforms.u_sample!.value = sample!.texture;
+        this.#blend.uniforms.u_weight!.value = 1 / (k + 1);
+        this.#pass(this.#blend, spare, spec, tile);
+        this.#copy.uniforms.u_image!.value = spare.texture;
+        this.#pass(this.#copy, null, spec, tile);
+        await this.#gl.finish();
+        if (this.#gl.contextLost) throw new RenderAborted();
+        opts.onTile?.(t + 1, tiles.length);
+      }
       [mean, spare] = [spare, mean];
-      this.#copy.uniforms.u_image!.value = mean.texture;
-      this.#pass(this.#copy, null, spec);
-      await this.#gl.finish();
-      if (this.#gl.contextLost) throw new RenderAborted();
       opts.onSample?.(k + 1);
     }
     return opts.samples;
   }
 
-  #pass(material: THREE.RawShaderMaterial, target: THREE.WebGLRenderTarget | null, spec: SceneSpec): void {
+  #pass(
+    material: THREE.RawShaderMaterial,
+    target: THREE.WebGLRenderTarget | null,
+    spec: SceneSpec,
+    tile: TileRect,
+  ): void {
     const three = this.#gl.three;
     this.#mesh.material = material;
     three.setRenderTarget(target);
     three.setViewport(0, 0, spec.width, spec.height);
+    three.setScissorTest(true);
+    three.setScissor(tile.x, tile.y, tile.width, tile.height);
     three.render(this.#scene, this.#camera);
+    three.setScissorTest(false);
   }
 
   #ensureTargets(width: number, height: number): THREE.WebGLRenderTarget[] {

@@ -257,14 +257,20 @@ export class GLRenderer {
     }
   }
 
-  /** Draws a scene's color program once, untiled, into `target` of the scene's size (accumulation passes). */
-  drawToTarget(spec: SceneSpec, target: THREE.WebGLRenderTarget): void {
+  /**
+   * Draws a scene's color program into `target` of the scene's size (accumulation passes): the whole
+   * target, or only `tile` of it.
+   */
+  drawToTarget(spec: SceneSpec, target: THREE.WebGLRenderTarget, tile?: TileRect): void {
     const program = GLRenderer.program(spec, 'color');
     this.three.setRenderTarget(target);
     this.#prepare(program, spec);
     this.three.setRenderTarget(target);
     this.three.setViewport(0, 0, spec.width, spec.height);
+    this.three.setScissorTest(tile !== undefined);
+    if (tile) this.three.setScissor(tile.x, tile.y, tile.width, tile.height);
     this.#draw(program, spec, { x: 0, y: 0 });
+    this.three.setScissorTest(false);
   }
 
   /** Resolves once the GPU has finished every draw issued so far (without a stalling readPixels). */
