@@ -2,7 +2,7 @@
  * Fault benchmarks (the whole runs the fault suite samples): PNG exports of 8000², 16000² and 32000² pixels
  * streamed from render.html to a file, each checked as a valid PNG afterwards, with wall time and the peak
  * memory of the browser's processes and of this one; and the responsiveness of the app page during whole
- * renders (longest animation-frame gap, long animation frame and task, key-press latency). Writes
+ * renders (longest animation-frame gap, long animation frame and task, pointer-move latency). Writes
  * bench/results.md's `faults` section. `npm run bench:faults [-- --sizes 8000,16000]`.
  */
 import { mkdtempSync, readdirSync, readFileSync, rmSync, statSync } from 'node:fs';
@@ -17,7 +17,7 @@ import {
   deepDocument,
   median,
   planeDocument,
-  pressKeys,
+  moveInput,
   startProbe,
   stopProbe,
 } from '../e2e/faults/faultKit.ts';
@@ -145,7 +145,7 @@ async function responsivenessRow(
   const done = page.evaluate(() => window.chaos!.whenRendered());
   let finished = false;
   void done.then(() => (finished = true));
-  while (!finished) await pressKeys(page, 1000);
+  while (!finished) await moveInput(page, 1000);
   const ms = performance.now() - start;
   const r = await stopProbe(page);
   return {
@@ -214,9 +214,9 @@ async function main(): Promise<void> {
   if (responsiveness.length) {
     lines.push(
       '',
-      'Whole renders in the app page at a 1280×800 viewport, a key press every 250 ms: the longest gap between ' +
+      'Whole renders in the app page at a 1280×800 viewport, a pointer move every 250 ms: the longest gap between ' +
         'animation frames, the longest long-animation-frame and longtask entries, and the median time from a ' +
-        'key press to the next frame.',
+        'pointer move to the next frame.',
       '',
       '| render | time | longest frame gap | longest animation frame | longest task | input median (presses) |',
       '|---|---|---|---|---|---|',

@@ -46,7 +46,7 @@ export interface Responsiveness {
   /** longest 'long-animation-frame' and 'longtask' entries, ms (0: none over 50 ms) */
   readonly longestLoaf: number;
   readonly longestTask: number;
-  /** per key press: from the event's time stamp to the next animation frame after its handler, ms */
+  /** per pointer move: from the event's time stamp to the next animation frame after its handler, ms */
   readonly inputMs: readonly number[];
   readonly frames: number;
 }
@@ -95,9 +95,9 @@ export async function startProbe(page: Page): Promise<void> {
       }
     }
     window.addEventListener(
-      'keydown',
+      'pointermove',
       (event) => {
-        if (event.key !== 'Shift' || !state.running) return;
+        if (!state.running) return;
         const at = event.timeStamp;
         requestAnimationFrame(() => state.inputs.push(performance.now() - at));
       },
@@ -106,11 +106,14 @@ export async function startProbe(page: Page): Promise<void> {
   });
 }
 
-/** Presses a harmless key every `everyMs` for `ms`, while the probe runs. */
-export async function pressKeys(page: Page, ms: number, everyMs = 250): Promise<void> {
+/**
+ * Moves the pointer every `everyMs` for `ms`, while the probe runs: in the page's top-left corner, over no
+ * control and off the view, so it answers only the probe (keys and the view would start navigation).
+ */
+export async function moveInput(page: Page, ms: number, everyMs = 250): Promise<void> {
   const end = Date.now() + ms;
-  while (Date.now() < end) {
-    await page.keyboard.press('Shift');
+  for (let k = 0; Date.now() < end; k++) {
+    await page.mouse.move(2 + (k % 2), 2);
     await page.waitForTimeout(everyMs);
   }
 }

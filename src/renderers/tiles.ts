@@ -22,6 +22,9 @@ export interface TilePlanOptions {
 /** ~40 ms on a mid-range GPU, under half a second on a phone; the worst case assumes every pixel runs to the cap. */
 export const DEFAULT_TILE_BUDGET = 4e8;
 
+/** Smallest tile: below this, per-draw overhead outweighs the draw. */
+export const MIN_TILE_PIXELS = 32 * 32;
+
 export function planTiles(
   width: number,
   height: number,
@@ -30,7 +33,7 @@ export function planTiles(
 ): TileRect[] {
   const maxSide = Math.max(1, Math.floor(opts.maxSide ?? 4096));
   const budget = opts.budget ?? DEFAULT_TILE_BUDGET;
-  const maxPixels = Math.max(64 * 64, Math.floor(budget / Math.max(1, costPerPixel)));
+  const maxPixels = Math.max(MIN_TILE_PIXELS, Math.floor(budget / Math.max(1, costPerPixel)));
   let tileW = Math.min(width, maxSide);
   let tileH = Math.min(height, maxSide, Math.max(1, Math.floor(opts.maxHeight ?? maxSide)));
   // Halve the longer side until the tile fits the budget; keeps tiles close to square.

@@ -1,7 +1,8 @@
 import * as THREE from 'three';
 import type { ShaderPart } from '../../plugins/types.ts';
 import type { SceneSpec } from '../../scene/sceneSpec.ts';
-import { planTiles, type TileRect } from '../tiles.ts';
+import { pacedTileBudget, recordTileTime } from '../tilePace.ts';
+import { DEFAULT_TILE_BUDGET, planTiles, type TileRect } from '../tiles.ts';
 import { passTarget, RenderAborted, type GLRenderer } from './glRenderer.ts';
 import { FULL_SCREEN_TRIANGLE } from './fullScreen.ts';
 
@@ -71,7 +72,7 @@ export interface AccumulateOptions {
 }
 
 /** The tiles each sample is drawn in: the 2D renders' plan for the scene's pixel cost. */
-export function sampleTiles(spec: SceneSpec, budget?: number): TileRect[] {
+export function sampleTiles(spec: SceneSpec, budget = DEFAULT_TILE_BUDGET): TileRect[] {
   return planTiles(spec.width, spec.height, spec.pixelCost, { maxSide: 4096, budget });
 }
 
@@ -118,8 +119,10 @@ export class Accumulator {
     // Resizing clears the canvas even to the same size: only resize when it differs (no black flash).
     const size = three.getSize(new THREE.Vector2());
     if (size.x !== spec.width || size.y !== spec.height) three.setSize(spec.width, spec.height, false);
-    const tiles = sampleTiles(spec, opts.tileBudget);
+    await this.#gl.precompile(spec);
     for (let k = 0; k < opts.samples; k++) {
+      // planned again each sample: the pace measured on the last one sizes the next
+      const tiles = sampleTiles(spec, opts.tileBudget ?? pacedTileBudget());
       const jittered = jitteredScene(spec, sampleJitter(k));
       // The new mean is written tile by tile into `spare` (the old one is read whole from `mean`), and the
       // canvas shows each finished tile of it: old mean elsewhere, so the picture never goes back a sample.
@@ -133,7 +136,9 @@ export class Accumulator {
         this.#pass(this.#blend, spare, spec, tile);
         this.#copy.uniforms.u_image!.value = spare.texture;
         this.#pass(this.#copy, null, spec, tile);
+        const drawn = performance.now();
         await this.#gl.finish();
+        recordTileTime(tile.width * tile.height * spec.pixelCost, performance.now() - drawn);
         if (this.#gl.contextLost) throw new RenderAborted();
         opts.onTile?.(t + 1, tiles.length);
       }

@@ -3,6 +3,7 @@ import type { UniformValue } from '../../plugins/types.ts';
 import type { AssembledProgram } from '../../shaders/assemble.ts';
 import { recordDevice } from '../../scene/device.ts';
 import type { OutputMode, SceneSpec } from '../../scene/sceneSpec.ts';
+import { pacedTileBudget, recordTileTime } from '../tilePace.ts';
 import { planTiles, type TileRect } from '../tiles.ts';
 import { fencePassed, FULL_SCREEN_TRIANGLE, FULL_SCREEN_VERTEX, yieldToBrowser } from './fullScreen.ts';
 import { sceneProgram } from './sceneProgram.ts';
@@ -132,15 +133,16 @@ export class GLRenderer {
     this.three.setRenderTarget(null);
     this.three.setViewport(0, 0, spec.width, spec.height);
     const tiles = planTiles(spec.width, spec.height, spec.pixelCost, {
-      budget: opts.tileBudget,
+      budget: opts.tileBudget ?? pacedTileBudget(),
       maxSide: 4096,
     });
     const start = performance.now();
-    const compileMs = this.#prepare(program, spec);
+    const compileMs = (await this.precompile(spec)) + this.#prepare(program, spec);
     this.three.setScissorTest(true);
     // Each tile is its own draw (what a watchdog times); up to two are in flight so the GPU never waits
     // for the page, and fences tell when they finish without a stalling readPixels.
     const fences: (WebGLSync | null)[] = [];
+    let lastDone = performance.now();
     try {
       for (let k = 0; k < tiles.length; k++) {
         if (opts.signal?.aborted) throw new RenderAborted();
@@ -154,10 +156,12 @@ export class GLRenderer {
         fences.push(this.#fence());
         if (k >= 1) {
           await this.#waitFence(fences[k - 1]!);
+          lastDone = this.#timeTile(tiles[k - 1]!, spec, lastDone);
           opts.onProgress?.(k, tiles.length);
         }
       }
       await this.#waitFence(fences[fences.length - 1]!);
+      this.#timeTile(tiles[tiles.length - 1]!, spec, lastDone);
       opts.onProgress?.(tiles.length, tiles.length);
     } finally {
       this.three.setScissorTest(false);
@@ -206,7 +210,7 @@ export class GLRenderer {
     const float = type === THREE.FloatType;
     const maxSide = Math.min(this.maxTextureSize, 4096);
     const tiles = planTiles(spec.width, spec.height, spec.pixelCost, {
-      budget: opts.tileBudget,
+      budget: opts.tileBudget ?? pacedTileBudget(),
       maxSide,
       ...(opts.maxTileHeight !== undefined ? { maxHeight: opts.maxTileHeight } : {}),
     });
@@ -229,6 +233,10 @@ export class GLRenderer {
         this.three.setRenderTarget(target);
         this.three.setViewport(0, 0, tile.width, tile.height);
         this.#draw(program, spec, tile);
+        // wait for the GPU between tasks: a read-back right away would block the page for the whole draw
+        const drawn = performance.now();
+        await this.finish();
+        recordTileTime(tile.width * tile.height * spec.pixelCost, performance.now() - drawn);
         const data = float
           ? new Float32Array(tile.width * tile.height * 4)
           : new Uint8Array(tile.width * tile.height * 4);
@@ -255,6 +263,26 @@ export class GLRenderer {
       this.three.setRenderTarget(null);
       target.dispose();
     }
+  }
+
+  /** Records how long a finished tile took (since the one before it finished) for the tile pace. */
+  #timeTile(tile: TileRect, spec: SceneSpec, since: number): number {
+    const now = performance.now();
+    recordTileTime(tile.width * tile.height * spec.pixelCost, now - since);
+    return now;
+  }
+
+  /**
+   * Compiles a scene's color program without blocking the page (KHR_parallel_shader_compile, polled): a
+   * ray-marching program takes seconds to link on a software GPU. The ms waited; 0 when it was compiled.
+   */
+  async precompile(spec: SceneSpec): Promise<number> {
+    const cached = this.#material(GLRenderer.program(spec, 'color'));
+    if (cached.compiled) return 0;
+    const start = performance.now();
+    this.#mesh.material = cached.material;
+    await this.three.compileAsync(this.#scene, this.#camera);
+    return performance.now() - start;
   }
 
   /**

@@ -1,0 +1,38 @@
+import { deviceProfile } from '../scene/device.ts';
+import { DEFAULT_TILE_BUDGET } from './tiles.ts';
+
+/**
+ * Sizes on-screen tiles to the GPU's measured speed. The pixel-cost budget (`DEFAULT_TILE_BUDGET`) bounds a
+ * draw for the watchdog; where the GPU is slower than that budget assumes (a software rasterizer, a phone,
+ * a busy machine), the measured speed shrinks the tiles so each takes about `TILE_TARGET_MS` and the page
+ * paints and answers between them. Speed is counted in planned (worst-case) pixel-iterations per
+ * millisecond; it falls at once when a tile is slow and rises gently when tiles are quick.
+ */
+
+export const TILE_TARGET_MS = 25;
+/** Before any tile is timed, a software rasterizer is taken as this many times slower than the budget's GPU. */
+const SOFTWARE_GL_SLOWDOWN = 32;
+/** Smallest budget: a draw of a few pixels at the iteration cap still has to fit. */
+const MIN_BUDGET = DEFAULT_TILE_BUDGET / 1e5;
+
+let rate: number | undefined;
+
+/** Pixel-iterations the next on-screen tile may cost. */
+export function pacedTileBudget(): number {
+  if (rate === undefined)
+    return DEFAULT_TILE_BUDGET / (deviceProfile().softwareGl ? SOFTWARE_GL_SLOWDOWN : 1);
+  return Math.min(DEFAULT_TILE_BUDGET, Math.max(MIN_BUDGET, rate * TILE_TARGET_MS));
+}
+
+/** A finished tile: its planned cost (pixels × pixel cost) and how long the GPU took, ms. */
+export function recordTileTime(cost: number, ms: number): void {
+  // below a few milliseconds the timer and the fence polling dominate
+  if (!(cost > 0) || !(ms > 4)) return;
+  const measured = cost / ms;
+  rate = rate === undefined || measured < rate ? measured : rate + 0.25 * (measured - rate);
+}
+
+/** Forgets the measured speed (a new context, or tests). */
+export function resetTilePace(): void {
+  rate = undefined;
+}
