@@ -200,8 +200,9 @@ async function main(): Promise<void> {
     '',
     `Run ${new Date().toISOString()}, headless Chromium with SwiftShader, on a machine shared with other jobs (timings noisy). ` +
       'Exports: the default scene as a PNG streamed band by band from render.html into a file (`pngTo`), then read back ' +
-      'and checked (every CRC, every row) by an independent decoder; peak memory is the resident size of all the ' +
-      'browser\u2019s processes (shared pages counted in each) and, apart, of the Node process writing the file.',
+      'and checked (every CRC, every row) by an independent decoder; peak memory is the proportional set size ' +
+      '(PSS: shared pages divided among the processes sharing them) of all the browser\u2019s processes and, apart, ' +
+      'of the Node process writing the file.',
     '',
     '| export | result | wall time | render time | peak memory, browser | peak memory, Node | file |',
     '|---|---|---|---|---|---|---|',
