@@ -6,6 +6,9 @@ import type { RendererId } from '../plugins/types.ts';
 import { documentScene, type SceneSpec } from '../scene/sceneSpec.ts';
 import type { RenderFailure, RenderRequestOptions } from './renderApi.ts';
 
+/** Largest side of a line drawing's canvas that every current browser allocates (their area limit is its square). */
+export const DRAWING_MAX_SIDE = 16384;
+
 /** A validated request: the scene to draw and the backend that will draw it. */
 export interface PreparedRender {
   readonly ok: true;
@@ -78,6 +81,14 @@ export function prepareRender(
     spec = documentScene(doc, index);
   } catch (error) {
     return fail((error as Error).message);
+  }
+  // Pixel scenes stream band by band at any size; a line drawing is drawn whole on one canvas.
+  if (spec.renderer === 'canvas2d' && Math.max(spec.width, spec.height) > DRAWING_MAX_SIDE) {
+    const field = spec.width > DRAWING_MAX_SIDE ? 'width' : 'height';
+    return fail(
+      `settings.${field}: a line drawing is drawn on one canvas, at most ${DRAWING_MAX_SIDE} pixels a side; ` +
+        `got ${spec.width}×${spec.height}`,
+    );
   }
   const notices = [...spec.notices];
   const requested = doc.settings.backend;

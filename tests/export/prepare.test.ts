@@ -79,3 +79,15 @@ describe('prepareRender', () => {
     expect(error(doc, { colour: 'red' } as never)).toMatch(/colour/);
   });
 });
+
+describe('export sizes', () => {
+  it('accepts any side the schema allows for pixel scenes, and refuses a line drawing past one canvas', () => {
+    expect(prepareRender(doc, { width: 65536, height: 65536 }).ok).toBe(true);
+    const tree = { keyframes: [{ fractal: { type: 'tree' } }] };
+    expect(prepareRender(tree, { width: 16384, height: 100 }).ok).toBe(true);
+    expect(error(tree, { width: 40000, height: 100 })).toBe(
+      'settings.width: a line drawing is drawn on one canvas, at most 16384 pixels a side; got 40000×100',
+    );
+    expect(error(tree, { width: 100, height: 20000 })).toMatch(/^settings\.height: /);
+  });
+});
