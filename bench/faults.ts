@@ -3,7 +3,8 @@
  * streamed from render.html to a file, each checked as a valid PNG afterwards, with wall time and the peak
  * memory of the browser's processes and of this one; and the responsiveness of the app page during whole
  * renders (longest animation-frame gap, long animation frame and task, pointer-move latency). Writes
- * bench/results.md's `faults` section. `npm run bench:faults [-- --sizes 8000,16000]`.
+ * bench/results.md's `faults` section (a part run, `--exports-only` or `--renders-only`, writes its own
+ * section). `npm run bench:faults [-- --sizes 8000,16000]`.
  */
 import { mkdtempSync, readdirSync, readFileSync, rmSync, statSync } from 'node:fs';
 import { open } from 'node:fs/promises';
@@ -28,6 +29,7 @@ const args = process.argv.slice(2);
 const sizesArg = args[args.indexOf('--sizes') + 1];
 const SIZES = args.includes('--sizes') && sizesArg ? sizesArg.split(',').map(Number) : [8000, 16000, 32000];
 const SKIP_RESPONSIVENESS = args.includes('--exports-only');
+const SKIP_EXPORTS = args.includes('--renders-only');
 
 /** Proportional set size of one process, bytes (0 once it is gone). */
 function pss(pid: number): number {
@@ -170,7 +172,7 @@ async function main(): Promise<void> {
   const exports: ExportRow[] = [];
   const responsiveness: ResponsivenessRow[] = [];
   try {
-    for (const size of SIZES) {
+    for (const size of SKIP_EXPORTS ? [] : SIZES) {
       const row = await exportRow(browser, app.url, size, work);
       console.log(JSON.stringify(row));
       exports.push(row);
@@ -196,22 +198,29 @@ async function main(): Promise<void> {
     rmSync(work, { recursive: true, force: true });
   }
   const lines = [
-    '## Faults: huge exports and long renders (`npm run bench:faults`)',
+    SKIP_EXPORTS
+      ? '## Faults: long renders (`npm run bench:faults -- --renders-only`)'
+      : '## Faults: huge exports and long renders (`npm run bench:faults`)',
     '',
-    `Run ${new Date().toISOString()}, headless Chromium with SwiftShader, on a machine shared with other jobs (timings noisy). ` +
-      'Exports: the default scene as a PNG streamed band by band from render.html into a file (`pngTo`), then read back ' +
-      'and checked (every CRC, every row) by an independent decoder; peak memory is the proportional set size ' +
-      '(PSS: shared pages divided among the processes sharing them) of all the browser\u2019s processes and, apart, ' +
-      'of the Node process writing the file.',
-    '',
-    '| export | result | wall time | render time | peak memory, browser | peak memory, Node | file |',
-    '|---|---|---|---|---|---|---|',
-    ...exports.map(
-      (r) =>
-        `| ${r.size}×${r.size} | ${r.ok ? 'ok' : 'FAILED'}: ${r.note} | ${(r.ms / 1000).toFixed(1)} s | ` +
-        `${(r.renderMs / 1000).toFixed(1)} s | ${mb(r.browserPeak)} | ${mb(r.nodePeak)} | ${mb(r.fileBytes)} |`,
-    ),
+    `Run ${new Date().toISOString()}, headless Chromium with SwiftShader, on a machine shared with other jobs (timings noisy).`,
   ];
+  if (exports.length) {
+    lines.push(
+      '',
+      'Exports: the default scene as a PNG streamed band by band from render.html into a file (`pngTo`), then read ' +
+        'back and checked (every CRC, every row) by an independent decoder; peak memory is the proportional set ' +
+        'size (PSS: shared pages divided among the processes sharing them) of all the browser\u2019s processes and, ' +
+        'apart, of the Node process writing the file.',
+      '',
+      '| export | result | wall time | render time | peak memory, browser | peak memory, Node | file |',
+      '|---|---|---|---|---|---|---|',
+      ...exports.map(
+        (r) =>
+          `| ${r.size}×${r.size} | ${r.ok ? 'ok' : 'FAILED'}: ${r.note} | ${(r.ms / 1000).toFixed(1)} s | ` +
+          `${(r.renderMs / 1000).toFixed(1)} s | ${mb(r.browserPeak)} | ${mb(r.nodePeak)} | ${mb(r.fileBytes)} |`,
+      ),
+    );
+  }
   if (responsiveness.length) {
     lines.push(
       '',
@@ -228,7 +237,8 @@ async function main(): Promise<void> {
       ),
     );
   }
-  writeSection(join(import.meta.dirname, 'results.md'), 'faults', lines.join('\n'));
+  const section = SKIP_EXPORTS ? 'faults-renders' : 'faults';
+  writeSection(join(import.meta.dirname, 'results.md'), section, lines.join('\n'));
 }
 
 await main();

@@ -1,7 +1,9 @@
-import { mkdtempSync, rmSync } from 'node:fs';
+import { execFile } from 'node:child_process';
+import { existsSync, mkdtempSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
 import { open } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
-import { join } from 'node:path';
+import { join, resolve } from 'node:path';
+import { promisify } from 'node:util';
 import { expect, test, type Page } from '@playwright/test';
 import { readPngFile } from '../../tests/support/pngFile.ts';
 import { openRenderPage } from '../renderPageClient.ts';
@@ -92,4 +94,30 @@ test('a 40000×1000 export streams in several bands and pieces, and the page pai
   expect([info.width, info.height]).toEqual([40_000, 1000]);
   expect(colors.size).toBeGreaterThan(20);
   expect(probe.maxFrameGap).toBeLessThanOrEqual(1000);
+});
+
+test('the command line streams a 40000-wide PNG into its file, and a refused document writes nothing', async () => {
+  test.setTimeout(180_000);
+  const run = promisify(execFile);
+  const cli = (args: string[]) =>
+    // CHAOS_OUT_DIR passes through, so the CLI uses the build these tests run against
+    run('npx', ['tsx', 'cli/render.ts', ...args], {
+      cwd: resolve(import.meta.dirname, '../..'),
+      env: process.env,
+    }).then(
+      (r) => JSON.parse(r.stdout.trim()) as Record<string, unknown>,
+      (error: { stdout: string }) => JSON.parse(error.stdout.trim()) as Record<string, unknown>,
+    );
+  const docPath = join(dir, 'cli-doc.json');
+  writeFileSync(docPath, wide(40_000, 12));
+  const out = join(dir, 'cli', 'wide.png');
+  expect(await cli([docPath, '--out', out])).toMatchObject({ ok: true, out, width: 40_000, height: 12 });
+  const info = await readPngFile(out);
+  expect([info.width, info.height]).toEqual([40_000, 12]);
+  // a document the page refuses: no image and no partial file
+  writeFileSync(docPath, JSON.stringify({ keyframes: [{ fractal: { type: 'mandelbrot', iterations: 0 } }] }));
+  const bad = join(dir, 'cli-bad', 'bad.png');
+  expect(await cli([docPath, '--out', bad])).toMatchObject({ ok: false });
+  expect(existsSync(bad)).toBe(false);
+  expect(readdirSync(join(dir, 'cli')).filter((name) => name.endsWith('.part'))).toEqual([]);
 });
