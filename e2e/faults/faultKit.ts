@@ -63,6 +63,8 @@ interface ProbeState {
 
 /** Starts measuring in the page: animation-frame gaps, long frames and tasks, and latency of key presses. */
 export async function startProbe(page: Page): Promise<void> {
+  // run from tsx (the benchmark), the function below names its helpers with esbuild's __name
+  await page.evaluate('globalThis.__name ??= (fn) => fn');
   await page.evaluate(() => {
     const state: ProbeState = {
       maxGap: 0,
