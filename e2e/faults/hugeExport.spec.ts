@@ -10,10 +10,11 @@ import { openRenderPage } from '../renderPageClient.ts';
 import { median, moveInput, startProbe, stopProbe } from './faultKit.ts';
 
 /*
- * Exports the browser's canvas could not hold, written whole by the streaming encoder: a 40000-pixel-wide
- * PNG (past Chromium's canvas side limit, so the old canvas-based export failed) read back row by row and
- * compared with the raw pixels, and a 40000×1000 one that takes several bands, with the render page
- * painting meanwhile. The 8000², 16000² and 32000² runs are `npm run bench:faults`.
+ * The streaming encoder end to end, at sizes CI can afford: a 40000-pixel-wide PNG read back row by row and
+ * compared with the raw pixels, a 40000×1000 one that takes several bands while the render page keeps
+ * painting, and the command line writing a streamed file. Chromium's canvas stops at 16384² pixels of area,
+ * which is what the old canvas-based export hit; the sizes past it (8000², 16000², 32000²) are
+ * `npm run bench:faults`.
  */
 
 const dir = mkdtempSync(join(tmpdir(), 'chaos-huge-export-'));
@@ -46,9 +47,7 @@ async function exportToFile(page: Page, doc: string, name: string) {
   return { path, pieces, result };
 }
 
-test('a PNG wider than a canvas can be is written, and holds exactly the rendered pixels', async ({
-  page,
-}) => {
+test('a 40000-wide PNG holds exactly the rendered pixels', async ({ page }) => {
   test.setTimeout(120_000);
   await openRenderPage(page);
   const [width, height] = [40_000, 16];
