@@ -1,3 +1,4 @@
+import { yieldToBrowser } from '../core/work.ts';
 import { offscreenDispatcher } from '../renderers/dispatch.ts';
 import type { RenderStats } from '../renderers/renderer.ts';
 import { awaitsDevice } from '../scene/sceneSpec.ts';
@@ -20,7 +21,8 @@ import type {
  * from the window.
  */
 
-const dispatcher = offscreenDispatcher();
+// a renderer whose context was lost and not restored is replaced by a new one (and context) on the next request
+const dispatcher = offscreenDispatcher({ replaceLost: true });
 
 function info(prepared: PreparedRender, stats: RenderStats): RenderInfo {
   const deep = stats.deep;
@@ -61,8 +63,34 @@ function gpuOnly(prepared: PreparedRender, what: string): RenderFailure | undefi
 
 async function png(prepared: PreparedRender): Promise<RenderResult<Base64Payload>> {
   const { renderPng } = await import('./png.ts');
-  const { blob, stats } = await renderPng(await dispatcher.rendererFor(prepared.spec), prepared.spec);
+  const { blob, stats } = await renderPng(await dispatcher.rendererFor(prepared.spec), prepared.spec, {
+    pause: yieldToBrowser,
+  });
   return { ...info(prepared, stats), base64: await blobToBase64(blob) };
+}
+
+/** The PNG's bytes, base64 in pieces of this size, to the page's function `sink` (a streaming export). */
+const SINK_BYTES = 4 << 20;
+
+type Sink = (base64: string) => Promise<unknown>;
+
+async function pngTo(
+  prepared: PreparedRender,
+  sinkName: string,
+): Promise<RenderResult<{ readonly bytes: number }>> {
+  const sink = (window as unknown as Record<string, unknown>)[sinkName];
+  if (typeof sink !== 'function') return { ok: false, error: `sink: the page has no function ${sinkName}` };
+  let bytes = 0;
+  const send = async (piece: Uint8Array) => {
+    bytes += piece.length;
+    await (sink as Sink)(await bytesToBase64(piece));
+  };
+  const { renderPngStream } = await import('./png.ts');
+  const stats = await renderPngStream(await dispatcher.rendererFor(prepared.spec), prepared.spec, send, {
+    chunkBytes: SINK_BYTES,
+    pause: yieldToBrowser,
+  });
+  return { ...info(prepared, stats), bytes };
 }
 
 async function rgba(prepared: PreparedRender): Promise<RenderResult<Base64Payload>> {
@@ -124,6 +152,7 @@ function request<T>(run: (prepared: PreparedRender) => Promise<RenderResult<T>>)
 const api: ChaosRenderApi = {
   version: 1,
   png: request(png),
+  pngTo: (doc, sink, opts) => request((prepared) => pngTo(prepared, sink))(doc, opts),
   raw: request(raw),
   rgba: request(rgba),
   channels: request(channels),

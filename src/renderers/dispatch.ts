@@ -15,13 +15,23 @@ export interface Surfaces {
   readonly context?: () => WebGL2RenderingContext | undefined;
 }
 
+export interface DispatchOptions {
+  /**
+   * Replace a renderer whose context is lost with a new one (and context) at the next request, instead of
+   * waiting for the browser to restore it: for off-screen work, which has no view to redraw on restore.
+   */
+  readonly replaceLost?: boolean;
+}
+
 export class RenderDispatcher {
   readonly #surfaces: Surfaces;
+  readonly #options: DispatchOptions;
   readonly #renderers = new Map<BackendId, Promise<Renderer>>();
   readonly #ready = new Map<BackendId, Renderer>();
 
-  constructor(surfaces: Surfaces) {
+  constructor(surfaces: Surfaces, options: DispatchOptions = {}) {
     this.#surfaces = surfaces;
+    this.#options = options;
   }
 
   /** The renderer that draws `spec` (its backend started on first use). */
@@ -30,6 +40,12 @@ export class RenderDispatcher {
   }
 
   renderer(backend: BackendId): Promise<Renderer> {
+    const ready = this.#ready.get(backend);
+    if (this.#options.replaceLost && ready?.contextLost) {
+      ready.dispose();
+      this.#ready.delete(backend);
+      this.#renderers.delete(backend);
+    }
     let renderer = this.#renderers.get(backend);
     if (!renderer) {
       renderer = this.#start(backend).then(
@@ -67,6 +83,15 @@ export class RenderDispatcher {
     return new GLRenderer(this.#surfaces.webgl2(), this.#surfaces.context?.());
   }
 
+  /**
+   * Drops a backend's renderer without freeing it (its objects belong to a context that is gone), so the
+   * next request starts a new one on a new surface.
+   */
+  forget(backend: BackendId): void {
+    this.#ready.delete(backend);
+    this.#renderers.delete(backend);
+  }
+
   dispose(): void {
     for (const renderer of this.#ready.values()) renderer.dispose();
     this.#ready.clear();
@@ -75,10 +100,10 @@ export class RenderDispatcher {
 }
 
 /** A dispatcher for off-screen work (exports, video frames): every surface its own OffscreenCanvas. */
-export function offscreenDispatcher(): RenderDispatcher {
+export function offscreenDispatcher(options: DispatchOptions = {}): RenderDispatcher {
   // the canvas only hosts the context: every export draws into render targets of the scene's size
-  return new RenderDispatcher({
-    webgl2: () => new OffscreenCanvas(1, 1),
-    canvas2d: () => new OffscreenCanvas(1, 1),
-  });
+  return new RenderDispatcher(
+    { webgl2: () => new OffscreenCanvas(1, 1), canvas2d: () => new OffscreenCanvas(1, 1) },
+    options,
+  );
 }

@@ -20,9 +20,12 @@ export interface RenderOptions {
 export interface PixelOptions extends RenderOptions {
   /**
    * Takes each tile as it lands (GL orientation: `tile.y` from the bottom; rows of `rgba` from the top), so
-   * a large export never holds the whole image; the result's `pixels` is undefined then.
+   * a large export never holds the whole image; the result's `pixels` is undefined then. A promise holds
+   * the next draw back until it settles (a streaming encoder's back-pressure).
    */
-  readonly onTile?: (tile: TileRect, rgba: Uint8Array) => void;
+  readonly onTile?: (tile: TileRect, rgba: Uint8Array) => void | Promise<void>;
+  /** tallest tile of the render (see `planTiles`): bands of a streamed export */
+  readonly maxTileHeight?: number;
 }
 
 export interface RenderStats {
@@ -40,6 +43,16 @@ export interface AccumulateOptions extends RenderOptions {
   readonly samples: number;
   /** after each sample is shown: samples done so far */
   readonly onSample?: (done: number) => void;
+  /** after each tile of a sample is shown: tiles of this sample done, tiles per sample */
+  readonly onTile?: (done: number, total: number) => void;
+}
+
+/** The GPU context went away under a render; its result would be incomplete. */
+export class ContextLostError extends Error {
+  override name = 'ContextLostError';
+  constructor() {
+    super('the GPU context was lost during the render (the GPU was reset or is busy); nothing was written');
+  }
 }
 
 export interface Renderer {

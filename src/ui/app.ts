@@ -13,6 +13,7 @@ import { el } from './dom.ts';
 import { acceptDroppedFiles, filePicker, saveDocumentFile } from './files.ts';
 import { fittedView } from './framing.ts';
 import { Layout } from './layout.ts';
+import { mountGpuNotice } from './gpuNotice.ts';
 import { Messages } from './messages.ts';
 import { planeViewOf } from './navigation/viewMath.ts';
 import { registerOffline } from './offline.ts';
@@ -186,6 +187,7 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
   const view = new RenderView(viewHost, store, selection);
   view.setFraming(layout.framing);
   layout.onFraming((framing) => view.setFraming(framing));
+  mountGpuNotice(view, messages);
   view.request('full'); // compile and context creation dominate the first frame: a preview first would only add a draw
   // the controls join the page once it is on screen (or after a while, for a slow scene): they would compete with it
   const firstFrame = Promise.race([

@@ -27,7 +27,15 @@ export interface RenderStatus {
   readonly samples: readonly [number, number] | undefined;
   /** the measured error of the last finished perturbation frame of `spec` */
   readonly deep: DeepStats | undefined;
+  /** the GPU context was lost and did not come back: nothing draws until `retryGpu()` */
+  readonly gpuLost: boolean;
 }
+
+/** How long a lost GPU context may take to come back before the view says so (a GPU reset takes ~1 s). */
+export const CONTEXT_RESTORE_WAIT_MS = 4000;
+export const GPU_LOST_MESSAGE =
+  'the GPU context was lost and has not come back (the GPU was reset, or the browser took it away); ' +
+  'the document is unchanged';
 
 type Waiter = { resolve: (v: { ms: number }) => void; reject: (e: Error) => void };
 
@@ -45,7 +53,7 @@ export interface IdleRenderers {
  */
 export class RenderView {
   readonly element: HTMLElement;
-  readonly glCanvas: HTMLCanvasElement;
+  #glCanvas: HTMLCanvasElement;
   readonly drawCanvas: HTMLCanvasElement;
   readonly #dispatcher: RenderDispatcher;
   #gpu: Promise<Renderer> | undefined;
@@ -74,7 +82,9 @@ export class RenderView {
     error: undefined,
     samples: undefined,
     deep: undefined,
+    gpuLost: false,
   };
+  #lostTimer: ReturnType<typeof setTimeout> | undefined;
   readonly #statusListeners = new Set<(status: RenderStatus) => void>();
   #waiters: Waiter[] = [];
   /** size of the latest full-resolution frame, drawn or in flight */
@@ -87,28 +97,16 @@ export class RenderView {
     readonly selection: KeyframeSelection,
   ) {
     this.element = host;
-    this.glCanvas = document.createElement('canvas');
+    this.#glCanvas = this.#newGlCanvas();
     this.drawCanvas = document.createElement('canvas');
-    for (const canvas of [this.glCanvas, this.drawCanvas]) {
-      canvas.className = 'view-canvas';
-      host.append(canvas);
-    }
-    this.glCanvas.dataset.role = 'main';
+    this.drawCanvas.className = 'view-canvas';
+    host.append(this.#glCanvas, this.drawCanvas);
+    this.#glCanvas.dataset.role = 'main';
     this.drawCanvas.hidden = true;
     this.#dispatcher = new RenderDispatcher({
-      webgl2: () => this.glCanvas,
+      webgl2: () => this.#glCanvas,
       canvas2d: () => this.drawCanvas,
       context: () => this.#context,
-    });
-    this.glCanvas.addEventListener('webglcontextlost', (event) => {
-      // Without preventDefault the browser never restores the context.
-      event.preventDefault();
-      this.#controller?.abort();
-      this.#setState('rendering'); // the picture is gone until the context returns and redraws
-    });
-    // Once three.js runs the context, its renderer asks for the redraw (after recompiling its programs).
-    this.glCanvas.addEventListener('webglcontextrestored', () => {
-      if (!this.#threeReady) this.request('full');
     });
     this.#setState('rendering');
     store.subscribe(() => this.request());
@@ -122,9 +120,64 @@ export class RenderView {
     }).observe(host);
   }
 
+  /** The WebGL2 canvas (a new one after `retryGpu()`). */
+  get glCanvas(): HTMLCanvasElement {
+    return this.#glCanvas;
+  }
+
+  #newGlCanvas(): HTMLCanvasElement {
+    const canvas = document.createElement('canvas');
+    canvas.className = 'view-canvas';
+    canvas.addEventListener('webglcontextlost', (event) => {
+      // Without preventDefault the browser never restores the context.
+      event.preventDefault();
+      this.#controller?.abort();
+      this.#setState('rendering'); // the picture is gone until the context returns and redraws
+      clearTimeout(this.#lostTimer);
+      this.#lostTimer = setTimeout(() => this.#contextStayedLost(canvas), CONTEXT_RESTORE_WAIT_MS);
+    });
+    canvas.addEventListener('webglcontextrestored', () => {
+      clearTimeout(this.#lostTimer);
+      if (this.#status.gpuLost) this.#emit({ gpuLost: false, error: undefined });
+      // Once three.js runs the context, its renderer asks for the redraw (after recompiling its programs).
+      if (!this.#threeReady) this.request('full');
+    });
+    return canvas;
+  }
+
+  /** The context did not come back: say so, and fail whoever waits for a frame (the document is untouched). */
+  #contextStayedLost(canvas: HTMLCanvasElement): void {
+    if (canvas !== this.#glCanvas) return;
+    this.#emit({ gpuLost: true, error: GPU_LOST_MESSAGE });
+    if (!this.#running && this.#pending === undefined) this.#fail(GPU_LOST_MESSAGE);
+  }
+
+  /**
+   * Starts over on a new canvas and context after a context that stayed lost (a lost context cannot be
+   * recreated on its canvas); the document and the view's state are kept.
+   */
+  retryGpu(): void {
+    clearTimeout(this.#lostTimer);
+    this.#controller?.abort();
+    const old = this.#glCanvas;
+    const fresh = this.#newGlCanvas();
+    fresh.hidden = old.hidden;
+    if (old.dataset.role) fresh.dataset.role = old.dataset.role;
+    old.replaceWith(fresh);
+    this.#glCanvas = fresh;
+    // the old renderer's objects belong to the lost context: nothing to free, nothing to reuse
+    this.#dispatcher.forget('webgl2');
+    this.#gpu = undefined;
+    this.#context = undefined;
+    this.#threeReady = false;
+    this.#fullSize = undefined;
+    this.#emit({ gpuLost: false, error: undefined });
+    this.request('full');
+  }
+
   /** The canvas showing the current scene (it carries `data-render-state`). */
   get canvas(): HTMLCanvasElement {
-    return this.drawCanvas.hidden ? this.glCanvas : this.drawCanvas;
+    return this.drawCanvas.hidden ? this.#glCanvas : this.drawCanvas;
   }
 
   get status(): RenderStatus {
@@ -223,7 +276,7 @@ export class RenderView {
       const context = this.#context;
       if (context?.isContextLost()) {
         await new Promise((resolve) =>
-          this.glCanvas.addEventListener('webglcontextrestored', resolve, { once: true }),
+          this.#glCanvas.addEventListener('webglcontextrestored', resolve, { once: true }),
         );
       }
       const renderer = await this.#dispatcher.renderer('webgl2');
@@ -280,7 +333,11 @@ export class RenderView {
       if (quality === 'full') this.#levels = spec.viewLevels;
       this.#emit({ quality, progress: [0, 0], spec, error: undefined, samples: undefined, deep: undefined });
       const stats = await this.#draw(spec, quality, controller.signal);
-      if (stats === undefined) return; // cancelled, or the GPU context is gone until it returns
+      if (stats === undefined) {
+        // cancelled, or the GPU context is gone until it returns (or, past the wait, for good)
+        if (this.#status.gpuLost && this.#pending === undefined) this.#fail(GPU_LOST_MESSAGE);
+        return;
+      }
       const { ms } = stats;
       // User Timing entries: frame rate while moving and time to first picture can be read in devtools or tests
       performance.measure(`chaos:${quality}`, { start: started });
@@ -304,12 +361,7 @@ export class RenderView {
       const message = error instanceof Error ? error.message : String(error);
       console.error('render failed', error);
       this.#emit({ error: message, ...(spec ? { spec } : {}) });
-      if (this.#pending === undefined) {
-        this.#setState('error');
-        const waiters = this.#waiters;
-        this.#waiters = [];
-        for (const waiter of waiters) waiter.reject(new Error(message));
-      }
+      if (this.#pending === undefined) this.#fail(message);
     } finally {
       this.#running = false;
       void this.#pump();
@@ -340,7 +392,7 @@ export class RenderView {
       const samples = quality === 'full' ? accumulatedSamples(spec) : 1;
       if (samples > 1) return { ms: await this.#accumulate(gl, spec, samples, signal) };
       const stats = await gl.renderToCanvas(spec, { signal, onProgress });
-      this.#show(this.glCanvas);
+      this.#show(this.#glCanvas);
       return { ms: stats.ms - stats.compileMs, ...(stats.deep ? { deep: stats.deep } : {}) };
     } catch (error) {
       if (signal.aborted || gl.contextLost) return undefined;
@@ -362,7 +414,7 @@ export class RenderView {
     if (!first.drawsFirstFrame(spec)) return 'three';
     if (signal.aborted || this.#gpu) return this.#gpu ? 'three' : undefined;
     if (!this.#context) {
-      this.#context = first.firstFrameContext(this.glCanvas, spec) ?? undefined;
+      this.#context = first.firstFrameContext(this.#glCanvas, spec) ?? undefined;
       performance.mark('chaos:context-ready');
     }
     if (!this.#context) return 'three'; // three.js reports the missing WebGL2
@@ -370,7 +422,7 @@ export class RenderView {
     const stats = await first.drawFirstFrame(this.#context, spec, { signal, onProgress });
     if (stats === 'unsupported') return 'three';
     if (stats === 'aborted') return undefined;
-    this.#show(this.glCanvas);
+    this.#show(this.#glCanvas);
     // three.js loads and takes the context over now that the picture is up, before the next frame needs it
     void this.#renderer().catch(() => undefined);
     return stats.ms;
@@ -386,16 +438,18 @@ export class RenderView {
     await gl.accumulate(spec, {
       samples,
       signal,
-      onSample: (done) => {
-        this.#show(this.glCanvas);
-        this.#emit({ samples: [done, samples], progress: [done, samples] });
+      onTile: (done, total) => {
+        this.#show(this.#glCanvas);
+        const sample = this.#status.samples?.[0] ?? 0;
+        this.#emit({ progress: [sample * total + done, samples * total] });
       },
+      onSample: (done) => this.#emit({ samples: [done, samples] }),
     });
     return performance.now() - start;
   }
 
   #show(canvas: HTMLCanvasElement): void {
-    const other = canvas === this.glCanvas ? this.drawCanvas : this.glCanvas;
+    const other = canvas === this.#glCanvas ? this.drawCanvas : this.#glCanvas;
     if (!canvas.hidden && other.hidden) return;
     canvas.hidden = false;
     other.hidden = true;
@@ -403,6 +457,13 @@ export class RenderView {
     delete other.dataset.role;
     canvas.dataset.renderState = this.#status.state;
     delete other.dataset.renderState;
+  }
+
+  #fail(message: string): void {
+    this.#setState('error');
+    const waiters = this.#waiters;
+    this.#waiters = [];
+    for (const waiter of waiters) waiter.reject(new Error(message));
   }
 
   #setState(state: RenderState): void {

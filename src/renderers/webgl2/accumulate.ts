@@ -3,15 +3,18 @@ import { RenderAborted, throwIfAborted } from '../../core/work.ts';
 import type { ShaderPart } from '../../plugins/types.ts';
 import type { SceneSpec } from '../../scene/sceneSpec.ts';
 import type { AccumulateOptions } from '../renderer.ts';
+import { DEFAULT_TILE_BUDGET, MAX_TILE_SIDE, planTiles, type TileRect } from '../tiles.ts';
 import { fitCanvas, passTarget, type PassHost } from './passes.ts';
 import { sceneProgram } from './sceneProgram.ts';
 
 /**
  * Progressive anti-aliasing for ray-marched scenes: the first sample is the pixel centre (the fast preview
  * while the camera moves), then jittered samples (R2 low-discrepancy sequence) are averaged on the GPU in
- * float targets, running mean mix(mean, sample, 1/(k+1)), and the mean is shown after each sample. Each
- * sample is its own draw and the loop waits for the GPU between samples, so a cancel (the view moved) takes
- * effect after at most one sample and never leaves queued work in front of the next preview.
+ * float targets, running mean mix(mean, sample, 1/(k+1)). Each sample is drawn in the 2D renders' tiles, sized
+ * by the scene's worst-case pixel cost against the same budget, so no draw runs long enough to trip a GPU
+ * watchdog; each tile is blended and shown as it lands, and the loop waits for the GPU (giving the page its
+ * turn) after every tile, so the page paints and answers throughout and a cancel (the view moved) takes
+ * effect after at most one tile, never leaving queued work in front of the next preview.
  */
 
 const VERTEX = `in vec2 position;
@@ -58,6 +61,11 @@ export function jitteredScene(spec: SceneSpec, jitter: readonly [number, number]
   return { ...spec, program: { color: withJitter(spec.program.color), raw: spec.program.raw } };
 }
 
+/** The tiles each sample is drawn in: the 2D renders' plan for the scene's pixel cost. */
+export function sampleTiles(spec: SceneSpec, budget = DEFAULT_TILE_BUDGET): TileRect[] {
+  return planTiles(spec.width, spec.height, spec.pixelCost, { maxSide: MAX_TILE_SIDE, budget });
+}
+
 export class Accumulator {
   readonly #gl: PassHost;
   readonly #blend: THREE.RawShaderMaterial;
@@ -89,25 +97,42 @@ export class Accumulator {
     let mean = meanA!;
     let spare = meanB!;
     fitCanvas(this.#gl.three, spec.width, spec.height);
+    await this.#gl.precompile(spec);
     for (let k = 0; k < opts.samples; k++) {
-      throwIfAborted(opts.signal);
-      this.#gl.drawScene(spec, sceneProgram(jitteredScene(spec, sampleJitter(k)), 'color'), sample!);
-      this.#blend.uniforms.u_mean!.value = mean.texture;
-      this.#blend.uniforms.u_sample!.value = sample!.texture;
-      this.#blend.uniforms.u_weight!.value = 1 / (k + 1);
-      this.#pass(this.#blend, spare, spec);
+      // planned again each sample: the pace measured on the last one sizes the next
+      const tiles = sampleTiles(spec, opts.tileBudget ?? this.#gl.pace.budget());
+      const program = sceneProgram(jitteredScene(spec, sampleJitter(k)), 'color');
+      // The new mean is written tile by tile into `spare` (the old one is read whole from `mean`), and the
+      // canvas shows each finished tile of it: old mean elsewhere, so the picture never goes back a sample.
+      for (let t = 0; t < tiles.length; t++) {
+        throwIfAborted(opts.signal);
+        const tile = tiles[t]!;
+        this.#gl.drawScene(spec, program, sample!, tile);
+        this.#blend.uniforms.u_mean!.value = mean.texture;
+        this.#blend.uniforms.u_sample!.value = sample!.texture;
+        this.#blend.uniforms.u_weight!.value = 1 / (k + 1);
+        this.#pass(this.#blend, spare, spec, tile);
+        this.#copy.uniforms.u_image!.value = spare.texture;
+        this.#pass(this.#copy, null, spec, tile);
+        const drawn = performance.now();
+        await this.#gl.finish();
+        this.#gl.pace.record(tile.width * tile.height * spec.pixelCost, performance.now() - drawn);
+        if (this.#gl.contextLost) throw new RenderAborted();
+        opts.onTile?.(t + 1, tiles.length);
+      }
       [mean, spare] = [spare, mean];
-      this.#copy.uniforms.u_image!.value = mean.texture;
-      this.#pass(this.#copy, null, spec);
-      await this.#gl.finish();
-      if (this.#gl.contextLost) throw new RenderAborted();
       opts.onSample?.(k + 1);
     }
     return opts.samples;
   }
 
-  #pass(material: THREE.RawShaderMaterial, target: THREE.WebGLRenderTarget | null, spec: SceneSpec): void {
-    this.#gl.drawPass(material, target, { x: 0, y: 0, width: spec.width, height: spec.height });
+  #pass(
+    material: THREE.RawShaderMaterial,
+    target: THREE.WebGLRenderTarget | null,
+    spec: SceneSpec,
+    tile: TileRect,
+  ): void {
+    this.#gl.drawPass(material, target, { x: 0, y: 0, width: spec.width, height: spec.height }, tile);
   }
 
   #ensureTargets(width: number, height: number): THREE.WebGLRenderTarget[] {

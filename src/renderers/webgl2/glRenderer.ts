@@ -5,7 +5,15 @@ import type { DeepChannels } from '../../precision/pipeline/deepFrame.ts';
 import type { UniformValue } from '../../plugins/types.ts';
 import type { AssembledProgram } from '../../shaders/assemble.ts';
 import type { OutputMode, SceneSpec } from '../../scene/sceneSpec.ts';
-import type { AccumulateOptions, PixelOptions, Renderer, RenderOptions, RenderStats } from '../renderer.ts';
+import {
+  ContextLostError,
+  type AccumulateOptions,
+  type PixelOptions,
+  type Renderer,
+  type RenderOptions,
+  type RenderStats,
+} from '../renderer.ts';
+import { TilePace } from '../tilePace.ts';
 import { MAX_TILE_SIDE, planTiles, type TileRect } from '../tiles.ts';
 import type { Accumulator } from './accumulate.ts';
 import { glDeviceProfile } from './device.ts';
@@ -26,6 +34,8 @@ interface CachedProgram {
 export class GLRenderer implements Renderer, PassHost {
   readonly backend = 'webgl2';
   readonly device: DeviceProfile;
+  /** this GPU's measured speed, which sizes on-screen tiles */
+  readonly pace: TilePace;
   readonly three: THREE.WebGLRenderer;
   readonly canvas: HTMLCanvasElement | OffscreenCanvas;
   readonly #scene = new THREE.Scene();
@@ -53,6 +63,7 @@ export class GLRenderer implements Renderer, PassHost {
     });
     if (context) this.three.resetState(); // whoever drew before left state three.js does not track
     this.device = glDeviceProfile(this.three.getContext() as WebGL2RenderingContext);
+    this.pace = new TilePace(this.device.softwareGl);
     this.three.autoClear = false;
     this.three.setPixelRatio(1);
     this.three.debug.checkShaderErrors = true;
@@ -80,7 +91,7 @@ export class GLRenderer implements Renderer, PassHost {
   }
 
   get contextLost(): boolean {
-    return this.#lost;
+    return this.#lost || (this.three.getContext() as WebGL2RenderingContext).isContextLost();
   }
 
   /** Called after the GPU context comes back; the app re-renders then. */
@@ -112,15 +123,16 @@ export class GLRenderer implements Renderer, PassHost {
     this.three.setRenderTarget(null);
     this.three.setViewport(0, 0, spec.width, spec.height);
     const tiles = planTiles(spec.width, spec.height, spec.pixelCost, {
-      budget: opts.tileBudget,
+      budget: opts.tileBudget ?? this.pace.budget(),
       maxSide: MAX_TILE_SIDE,
     });
     const start = performance.now();
-    const compileMs = this.#prepare(program, spec);
+    const compileMs = (await this.precompile(spec)) + this.#prepare(program, spec);
     this.three.setScissorTest(true);
     // Each tile is its own draw (what a watchdog times); up to two are in flight so the GPU never waits
     // for the page, and fences tell when they finish without a stalling readPixels.
     const fences: (WebGLSync | null)[] = [];
+    let lastDone = performance.now();
     try {
       for (let k = 0; k < tiles.length; k++) {
         throwIfAborted(opts.signal);
@@ -134,10 +146,12 @@ export class GLRenderer implements Renderer, PassHost {
         fences.push(this.#fence());
         if (k >= 1) {
           await this.#waitFence(fences[k - 1]!);
+          lastDone = this.#timeTile(tiles[k - 1]!, spec, lastDone);
           opts.onProgress?.(k, tiles.length);
         }
       }
       await this.#waitFence(fences[fences.length - 1]!);
+      this.#timeTile(tiles[tiles.length - 1]!, spec, lastDone);
       opts.onProgress?.(tiles.length, tiles.length);
     } finally {
       this.three.setScissorTest(false);
@@ -176,7 +190,7 @@ export class GLRenderer implements Renderer, PassHost {
     spec: SceneSpec,
     output: OutputMode,
     type: THREE.TextureDataType,
-    opts: RenderOptions & { onTile?: (tile: TileRect, data: Uint8Array) => void },
+    opts: PixelOptions,
   ): Promise<{ pixels: Uint8Array | Float32Array | undefined; stats: RenderStats }> {
     if (spec.deep) {
       const { channels, colorize } = await this.#deep(spec, opts);
@@ -195,15 +209,16 @@ export class GLRenderer implements Renderer, PassHost {
       const stats = deepStats(channels, performance.now() - start);
       if (!opts.onTile) return { pixels, stats };
       // the correction pass needs the whole image, so a deep render arrives as one tile
-      opts.onTile({ x: 0, y: 0, width: spec.width, height: spec.height }, pixels);
+      await opts.onTile({ x: 0, y: 0, width: spec.width, height: spec.height }, pixels);
       return { pixels: undefined, stats };
     }
     const program = GLRenderer.program(spec, output);
     const float = type === THREE.FloatType;
     const maxSide = Math.min(this.maxTextureSize, MAX_TILE_SIDE);
     const tiles = planTiles(spec.width, spec.height, spec.pixelCost, {
-      budget: opts.tileBudget,
+      budget: opts.tileBudget ?? this.pace.budget(),
       maxSide,
+      ...(opts.maxTileHeight !== undefined ? { maxHeight: opts.maxTileHeight } : {}),
     });
     const tileW = Math.max(...tiles.map((t) => t.width));
     const tileH = Math.max(...tiles.map((t) => t.height));
@@ -224,10 +239,16 @@ export class GLRenderer implements Renderer, PassHost {
         this.three.setRenderTarget(target);
         this.three.setViewport(0, 0, tile.width, tile.height);
         this.#draw(program, spec, tile);
+        // wait for the GPU between tasks: a read-back right away would block the page for the whole draw
+        const drawn = performance.now();
+        await this.finish();
+        this.pace.record(tile.width * tile.height * spec.pixelCost, performance.now() - drawn);
         const data = float
           ? new Float32Array(tile.width * tile.height * 4)
           : new Uint8Array(tile.width * tile.height * 4);
         this.three.readRenderTargetPixels(target, 0, 0, tile.width, tile.height, data);
+        // a lost context reads back zeros: a picture with holes must not pass for the render
+        if (this.#lost || this.three.getContext().isContextLost()) throw new ContextLostError();
         const flipped = flipRows(data, tile.width, tile.height);
         if (all) {
           const top = spec.height - tile.y - tile.height;
@@ -238,7 +259,7 @@ export class GLRenderer implements Renderer, PassHost {
             );
           }
         } else {
-          opts.onTile!(tile, flipped as Uint8Array);
+          await opts.onTile!(tile, flipped as Uint8Array);
         }
         opts.onProgress?.(k + 1, tiles.length);
         if (k + 1 < tiles.length) await yieldToBrowser();
@@ -275,23 +296,55 @@ export class GLRenderer implements Renderer, PassHost {
     return { channels, colorize: (target) => colorizeChannels(this, color, spec, channels.pixels, target) };
   }
 
-  drawPass(material: THREE.Material, target: THREE.WebGLRenderTarget | null, viewport: Viewport): void {
+  drawPass(
+    material: THREE.Material,
+    target: THREE.WebGLRenderTarget | null,
+    viewport: Viewport,
+    scissor?: Viewport,
+  ): void {
     this.#mesh.material = material;
     this.three.setRenderTarget(target);
     this.three.setViewport(viewport.x, viewport.y, viewport.width, viewport.height);
+    this.three.setScissorTest(scissor !== undefined);
+    if (scissor) this.three.setScissor(scissor.x, scissor.y, scissor.width, scissor.height);
     this.three.render(this.#scene, this.#camera);
+    this.three.setScissorTest(false);
+  }
+
+  /** Records how long a finished tile took (since the one before it finished) for the tile pace. */
+  #timeTile(tile: TileRect, spec: SceneSpec, since: number): number {
+    const now = performance.now();
+    this.pace.record(tile.width * tile.height * spec.pixelCost, now - since);
+    return now;
+  }
+
+  /**
+   * Compiles a scene's color program without blocking the page (KHR_parallel_shader_compile, polled): a
+   * ray-marching program takes seconds to link on a software GPU. The ms waited; 0 when it was compiled.
+   */
+  async precompile(spec: SceneSpec): Promise<number> {
+    const cached = this.#material(GLRenderer.program(spec, 'color'));
+    if (cached.compiled) return 0;
+    const start = performance.now();
+    this.#mesh.material = cached.material;
+    await this.three.compileAsync(this.#scene, this.#camera);
+    return performance.now() - start;
   }
 
   drawScene(
     spec: { readonly width: number; readonly height: number },
     program: AssembledProgram,
     target: THREE.WebGLRenderTarget,
+    tile?: TileRect,
   ): void {
     this.three.setRenderTarget(target);
     this.#prepare(program, spec);
     this.three.setRenderTarget(target);
     this.three.setViewport(0, 0, spec.width, spec.height);
+    this.three.setScissorTest(tile !== undefined);
+    if (tile) this.three.setScissor(tile.x, tile.y, tile.width, tile.height);
     this.#draw(program, spec, { x: 0, y: 0 });
+    this.three.setScissorTest(false);
   }
 
   /** Resolves once the GPU has finished every draw issued so far (without a stalling readPixels). */

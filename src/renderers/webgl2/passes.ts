@@ -1,5 +1,7 @@
 import * as THREE from 'three';
 import type { AssembledProgram } from '../../shaders/assemble.ts';
+import type { SceneSpec } from '../../scene/sceneSpec.ts';
+import type { TilePace } from '../tilePace.ts';
 
 /**
  * What the WebGL2 renderer lends the modules that draw passes of their own (deep-zoom deltas, the ray
@@ -15,14 +17,27 @@ export interface PassHost {
    * too): `extra` names the uniforms the caller sets. Throws with the driver's log when it does not link.
    */
   passMaterial(program: AssembledProgram, extra?: readonly string[]): THREE.RawShaderMaterial;
-  /** Draws the full-screen triangle with `material` into `target` (the canvas when null) over `viewport`. */
-  drawPass(material: THREE.Material, target: THREE.WebGLRenderTarget | null, viewport: Viewport): void;
-  /** Draws a scene's color program once, untiled, into `target` of the scene's size. */
+  /** this GPU's measured speed, which sizes on-screen tiles */
+  readonly pace: TilePace;
+  /**
+   * Draws the full-screen triangle with `material` into `target` (the canvas when null) over `viewport`,
+   * only inside `scissor` when given.
+   */
+  drawPass(
+    material: THREE.Material,
+    target: THREE.WebGLRenderTarget | null,
+    viewport: Viewport,
+    scissor?: Viewport,
+  ): void;
+  /** Draws a scene's color program into `target` of the scene's size: all of it, or only `tile`. */
   drawScene(
     spec: { readonly width: number; readonly height: number },
     program: AssembledProgram,
     target: THREE.WebGLRenderTarget,
+    tile?: Viewport,
   ): void;
+  /** Compiles a scene's color program without blocking the page; the ms waited. */
+  precompile(spec: SceneSpec): Promise<number>;
   /** Resolves once the GPU has finished every draw issued so far. */
   finish(): Promise<void>;
 }
