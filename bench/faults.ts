@@ -228,7 +228,7 @@ async function main(): Promise<void> {
         'animation frames, the longest long-animation-frame and longtask entries, and the median time from a ' +
         'pointer move to the next frame.',
       '',
-      '| render | time | longest frame gap | longest animation frame | longest task | input median (presses) |',
+      '| render | time | longest frame gap | longest animation frame | longest task | input median (pointer moves) |',
       '|---|---|---|---|---|---|',
       ...responsiveness.map(
         (r) =>
