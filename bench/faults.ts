@@ -21,7 +21,7 @@ import {
   moveInput,
   startProbe,
   stopProbe,
-} from '../e2e/faults/faultKit.ts';
+} from '../tests/support/faultKit.ts';
 import { readPngFile } from '../tests/support/pngFile.ts';
 import { writeSection } from './results.ts';
 

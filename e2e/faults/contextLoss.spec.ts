@@ -11,7 +11,7 @@ import {
   recordContexts,
   restoreMain,
   seeded,
-} from './faultKit.ts';
+} from '../../tests/support/faultKit.ts';
 
 /*
  * The GPU context lost at a random moment (seeded, so the same moments each run) of a 2D, a deep, a 3D

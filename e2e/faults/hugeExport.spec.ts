@@ -7,7 +7,7 @@ import { promisify } from 'node:util';
 import { expect, test, type Page } from '@playwright/test';
 import { readPngFile } from '../../tests/support/pngFile.ts';
 import { openRenderPage } from '../renderPageClient.ts';
-import { median, moveInput, startProbe, stopProbe } from './faultKit.ts';
+import { median, moveInput, startProbe, stopProbe } from '../../tests/support/faultKit.ts';
 
 /*
  * The streaming encoder end to end, at sizes CI can afford: a 40000-pixel-wide PNG read back row by row and

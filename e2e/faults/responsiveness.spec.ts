@@ -9,7 +9,7 @@ import {
   startProbe,
   stopProbe,
   type Responsiveness,
-} from './faultKit.ts';
+} from '../../tests/support/faultKit.ts';
 
 /*
  * A long render must leave the page painting and answering. The issue's targets (the longest gap between

@@ -1,5 +1,5 @@
 import type { Page } from '@playwright/test';
-import { SEAHORSE } from '../renderPageClient.ts';
+import { SEAHORSE } from '../referenceCases.ts';
 
 /**
  * Shared by the fault suite (`e2e/faults/*.spec.ts`) and `bench/faults.ts`: scenes that load the renderers
