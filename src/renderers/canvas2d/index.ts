@@ -102,7 +102,7 @@ export class DrawingRenderer implements Renderer {
           );
       } else {
         // tiles go out in GL orientation, as every backend's do
-        opts.onTile!({ ...tile, y: spec.height - tile.y - tile.height }, rgba);
+        await opts.onTile!({ ...tile, y: spec.height - tile.y - tile.height }, rgba);
       }
       opts.onProgress?.(k + 1, tiles.length);
     }
