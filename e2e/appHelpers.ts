@@ -20,6 +20,15 @@ export async function foldPanel(page: Page): Promise<void> {
   await waitRendered(page);
 }
 
+/** Opens the parameter panel where it starts folded (a phone-sized layout's peek bar), so its tabs can be used. */
+export async function openPanel(page: Page): Promise<void> {
+  await page.waitForFunction(() => document.getElementById('app')?.dataset.ready === 'true');
+  if ((await page.locator('#app').getAttribute('data-panel')) !== 'peek') return;
+  const handle = page.locator('.sheet-handle');
+  await ((await handle.isVisible()) ? handle : page.locator('[data-action="panel"]')).click();
+  await page.waitForFunction(() => document.getElementById('app')?.dataset.panel !== 'peek');
+}
+
 /** RGBA of the main canvas as drawn (WebGL canvases keep their buffer: preserveDrawingBuffer). */
 export interface Pixels {
   width: number;

@@ -1,5 +1,5 @@
 import { expect, test, type Page } from '@playwright/test';
-import { waitRendered } from './appHelpers.ts';
+import { openPanel, waitRendered } from './appHelpers.ts';
 import {
   callRender,
   caseDocument,
@@ -271,6 +271,7 @@ test('the Render tab forces either delta engine; a new view cancels a CPU render
   await page.evaluate((doc) => window.chaos!.setDocument(doc), deepDoc(m41.center, m41.scale, m41.maxiter));
   await waitRendered(page);
   await expect(precision).toHaveText('precision: perturbation, double deltas (deep zoom, CPU)');
+  await openPanel(page);
   await page.locator('[data-tab="render"]').click();
   const select = page.locator('#render-precision');
   await select.selectOption('perturbation');
