@@ -242,7 +242,8 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
     toggleTimeline: () => layout.toggleTimeline(),
   });
   const recent = recentDocuments(session);
-  bar.append(recent.button);
+  // with the other document buttons, before the view's own (timeline, panel)
+  bar.querySelector('[data-action="open"]')?.after(recent.button);
   root.append(messages.element, recent.panel, picker.element);
   // The toolbar and the dock join the page with the first frame: on a software GPU drawing the page's
   // controls for the first time (each kind of shape a shader to compile) competes with the first frame.

@@ -1,6 +1,7 @@
 import { fractals } from '../registry/registry.ts';
 import type { AutosaveSession, RecentEntry } from './autosaveSession.ts';
 import { el } from './dom.ts';
+import { icon } from './toolbar.ts';
 import './recentDocuments.css';
 
 const REFRESH_MS = 400;
@@ -33,8 +34,8 @@ export function recentDocuments(session: AutosaveSession): { button: HTMLElement
     'aria-label': 'Recent documents',
     'aria-expanded': 'false',
     'aria-controls': 'recent-documents',
-    text: 'Recent',
   });
+  button.append(icon('recent'));
   const list = el('ul', { class: 'recent-list' });
   const panel = el(
     'section',

@@ -19,9 +19,11 @@ const ICONS: Readonly<Record<string, string>> = {
   open: 'M3 7a2 2 0 0 1 2-2h4l2 2h8a2 2 0 0 1 2 2v8a2 2 0 0 1-2 2H5a2 2 0 0 1-2-2z',
   timeline: 'M3 12h18M7 8l3 4-3 4-3-4zM17 8l3 4-3 4-3-4z',
   panel: 'M4 6h9m4 0h3M4 12h3m4 0h9M4 18h11m4 0h1M15 4v4M9 10v4M17 16v4',
+  recent: 'M12 7v5l3 2M4 12a8 8 0 1 0 2.3-5.6M4 4v4h4',
 };
 
-function icon(name: string): SVGSVGElement {
+/** A toolbar icon by name (`ICONS`), for the toolbar's buttons and those other modules add to it. */
+export function icon(name: string): SVGSVGElement {
   const svg = document.createElementNS('http://www.w3.org/2000/svg', 'svg');
   svg.setAttribute('viewBox', '0 0 24 24');
   svg.setAttribute('aria-hidden', 'true');
