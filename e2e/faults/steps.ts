@@ -1,4 +1,5 @@
 import { expect, type Page } from '@playwright/test';
+import { openPanel } from '../appHelpers.ts';
 
 /**
  * Opens the app at `url` and waits for the panel. The view is small (these tests are about documents, not
@@ -7,6 +8,7 @@ import { expect, type Page } from '@playwright/test';
 export async function openApp(page: Page, url = '/', size = { width: 800, height: 500 }): Promise<void> {
   await page.setViewportSize(size);
   await page.goto(url);
+  await openPanel(page); // a phone-sized view starts with the panel folded
   await expect(page.locator('#fractal-iterations')).toBeVisible();
 }
 
