@@ -62,12 +62,16 @@ test.describe('playback', () => {
     await expect(root).toHaveAttribute('data-playback', 'paused');
     await expect(label(page)).toHaveText('1.0 s / 1.0 s · frame 11/11');
     await expect(page.getByRole('button', { name: 'Play animation' })).toBeVisible();
-    await waitRendered(page);
-    const shown = await canvasPixels(page);
     const expected = await sampledPixels(page, doc, 1);
+    // the label moves on at once; the last frame may still be queued behind the one being drawn
+    const shownNow = async () => {
+      await waitRendered(page);
+      return canvasPixels(page);
+    };
+    await expect.poll(async () => differingFraction(await shownNow(), expected)).toBeLessThan(0.02);
+    const shown = await shownNow();
     expect([shown.width, shown.height]).toEqual([expected.width, expected.height]);
     expect(distinctColors(shown)).toBeGreaterThan(50);
-    expect(differingFraction(shown, expected)).toBeLessThan(0.02);
   });
 
   test('scrub shows the sampled frame at reduced size; releasing returns to the keyframe', async ({
