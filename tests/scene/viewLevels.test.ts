@@ -26,7 +26,11 @@ describe('view levels', () => {
   it('samples a 16-row grid for an ordinary iteration cap', () => {
     const { plugin, calls } = counted();
     const params = plugin.schema.parse({ type: 'mandelbrot', iterations: 1000 });
-    expect(viewLevels(plugin, params, { needs: [] }, frame('2.5'))).toBeDefined();
+    const levels = viewLevels(plugin, params, { needs: [] }, frame('2.5')) ?? [];
+    // the quantiles of the escaping samples' levels: rising from the view's lowest to its highest
+    expect(levels.length).toBeGreaterThan(2);
+    expect(levels.every((level, k) => k === 0 || level >= levels[k - 1]!)).toBe(true);
+    expect(levels[levels.length - 1]!).toBeGreaterThan(levels[0]!);
     expect(calls()).toBe(16 * 28);
   });
 
