@@ -95,7 +95,7 @@ export function keyframeScene(
   const notices: string[] = [];
   let precision = 'f32';
   let deep: DeepPlan | undefined;
-  let df64: ShaderPart | undefined;
+  let df64: { readonly fractal: ShaderPart; readonly method: ShaderPart } | undefined;
   let levels: readonly number[] | undefined;
 
   // Plugins parse their own parameter types: the keyframe was validated with these very schemas.
@@ -123,7 +123,10 @@ export function keyframeScene(
     if ((mode === 'perturbation' || mode === 'perturbation-f64') && typeof support !== 'string')
       deep = deepPlan(support.map, { ...render, height: size.height }, mode);
     if (choice.precision === 'df64' && typeof support !== 'string' && support.df64)
-      df64 = support.df64({ needs: coloring.needs });
+      df64 = {
+        fractal: support.df64({ needs: coloring.needs }),
+        method: df64MethodPart({ ...render, ...size }),
+      };
     if (coloring.fitsView?.(coloringParams))
       levels =
         heldLevels ??
@@ -151,9 +154,10 @@ export function keyframeScene(
       };
     } else {
       // df64 replaces the float32 fractal and pixel mapping; colorings and outputs stay the same
-      const parts = df64
-        ? { fractal: df64, method: df64MethodPart({ ...complexPlotSchema.parse(keyframe.render), ...size }) }
-        : { fractal: fractal.shader(fractalParams, { needs }), method: method.shader(methodParams, size) };
+      const parts = df64 ?? {
+        fractal: fractal.shader(fractalParams, { needs }),
+        method: method.shader(methodParams, size),
+      };
       program = passProgram(parts, coloringPart, outputs);
     }
   }
