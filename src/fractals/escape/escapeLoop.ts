@@ -68,3 +68,8 @@ export function iterateEscape(
   }
   return { count: -1, cls: 1, nu: -1, trap: loop.trap ? minTrap : 0 };
 }
+
+/** The escape loop's uniforms (`fractal/escapeLoop` and the df64 loop read them): cap and bailout. */
+export function escapeUniforms(p: { readonly iterations: number; readonly bailout: number }) {
+  return { f_iterations: p.iterations, f_bailout2: p.bailout * p.bailout, f_logBailout: Math.log(p.bailout) };
+}

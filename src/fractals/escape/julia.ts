@@ -3,7 +3,7 @@ import { complexNumber, int, num } from '../../schema/fields.ts';
 import { complexDf64Uniform } from '../../precision/df64/scene.ts';
 import type { EscapeChannels, EscapeFractalPlugin, FractalContext, ShaderPart } from '../../plugins/types.ts';
 import { cpow, smoothCount } from './complex.ts';
-import { escapeLoop, iterateEscape } from './escapeLoop.ts';
+import { escapeLoop, escapeUniforms, iterateEscape } from './escapeLoop.ts';
 import { orbitShaderSlots } from './orbit.ts';
 
 export const juliaSchema = z.strictObject({
@@ -25,9 +25,7 @@ function df64Part(p: JuliaParams, ctx: FractalContext): ShaderPart {
     slots: orbitShaderSlots(ctx.needs),
     uniforms: {
       d_one: 1,
-      f_iterations: p.iterations,
-      f_bailout2: p.bailout * p.bailout,
-      f_logBailout: Math.log(p.bailout),
+      ...escapeUniforms(p),
       f_cDf: complexDf64Uniform(p.c[0], p.c[1]),
     },
   };
@@ -57,9 +55,7 @@ export const julia: EscapeFractalPlugin<typeof juliaSchema> = {
       uniforms: {
         f_c: p.c,
         f_power: p.power,
-        f_iterations: p.iterations,
-        f_bailout2: p.bailout * p.bailout,
-        f_logBailout: Math.log(p.bailout),
+        ...escapeUniforms(p),
       },
     };
   },

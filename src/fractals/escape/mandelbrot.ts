@@ -2,7 +2,7 @@ import { z } from '../../schema/zod.ts';
 import { int, num } from '../../schema/fields.ts';
 import type { EscapeChannels, EscapeFractalPlugin, FractalContext, ShaderPart } from '../../plugins/types.ts';
 import { cpowi } from './complex.ts';
-import { escapeLoop, iterateEscape } from './escapeLoop.ts';
+import { escapeLoop, escapeUniforms, iterateEscape } from './escapeLoop.ts';
 import { orbitShaderSlots } from './orbit.ts';
 
 export const mandelbrotSchema = z.strictObject({
@@ -38,9 +38,7 @@ function df64Part(p: MandelbrotParams, ctx: FractalContext): ShaderPart {
     slots: orbitShaderSlots(ctx.needs),
     uniforms: {
       d_one: 1,
-      f_iterations: p.iterations,
-      f_bailout2: p.bailout * p.bailout,
-      f_logBailout: Math.log(p.bailout),
+      ...escapeUniforms(p),
     },
   };
 }
@@ -73,9 +71,7 @@ export const mandelbrot: EscapeFractalPlugin<typeof mandelbrotSchema> = {
     },
     slots: orbitShaderSlots(ctx.needs),
     uniforms: {
-      f_iterations: p.iterations,
-      f_bailout2: p.bailout * p.bailout,
-      f_logBailout: Math.log(p.bailout),
+      ...escapeUniforms(p),
     },
   }),
   deep: (p) => ({
