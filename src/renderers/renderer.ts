@@ -1,5 +1,7 @@
 import type { DeviceProfile } from '../precision/choose.ts';
 import type { DeepStats } from '../precision/pipeline/deepFrame.ts';
+import type { IterationChoice } from '../scene/iterationLimit.ts';
+import type { LimitRaise } from '../scene/limitRaise.ts';
 import type { SceneSpec } from '../scene/sceneSpec.ts';
 import type { TileRect } from './tiles.ts';
 
@@ -23,6 +25,13 @@ export interface RenderOptions {
    * tile budget demands it.
    */
   readonly sliceIterations?: number;
+  /**
+   * Raises an auto limit from the frame's own pixels (`scene/limitRaise.ts`): once a frame of an escape-time
+   * spec with a `limit` is done, the backend passes the census its pixels leave; a returned spec (the same
+   * view at a higher limit) continues the frame, the pixels that reached the limit going on from their
+   * saved state while the others keep their counts, until the callback returns undefined.
+   */
+  readonly raise?: LimitRaise;
 }
 
 export interface PixelOptions extends RenderOptions {
@@ -47,6 +56,13 @@ export interface RenderStats {
   readonly continuedFrom?: number;
   /** present on a perturbation frame */
   readonly deep?: DeepStats;
+  /**
+   * The limit the frame ended at, with the census of its own pixels (not the probe's), where the backend
+   * tells it: an escape-time frame of a spec with a `limit`.
+   */
+  readonly limit?: IterationChoice;
+  /** the limit a frame raised by `RenderOptions.raise` started at */
+  readonly raisedFrom?: number;
 }
 
 export interface AccumulateOptions extends RenderOptions {

@@ -1,0 +1,55 @@
+import { AUTO_LIMIT_CAP, atLimitShare, type IterationChoice, type LimitCensus } from './iterationLimit.ts';
+import type { SceneSpec } from './sceneSpec.ts';
+
+/**
+ * Raising an auto limit from a frame's own pixels. The probe (`scene/limitProbe.ts`) chooses from a coarse
+ * grid, which misses thin filaments whose counts lie past its choice; the frame's pixels tell the truth.
+ * While more of them reach the limit, not proven bounded, than `RAISE_SHARE` beyond the share the probe
+ * accepted (points it judged interior but could not prove), the limit doubles and the backend continues only
+ * the pixels at the limit. A doubling that lets almost none of the view escape (`STALL_SHARE`) ends the
+ * raise: what still runs behaves as interior.
+ */
+
+/** A frame raises while more than this share of its open pixels, beyond the probe's own share, are at the limit. */
+export const RAISE_SHARE = 0.005;
+/** A raise that lets fewer than this share of all pixels escape is the last. */
+const STALL_SHARE = 0.002;
+
+/**
+ * The next limit of a frame at `choice` whose pixels left `census`; `before`: the census at the limit before
+ * the last raise of the same frame. Undefined: the frame is done (a fixed limit, the cap, a fruitless raise,
+ * or few enough pixels at the limit).
+ */
+export function raisedLimit(
+  choice: IterationChoice,
+  census: LimitCensus,
+  before?: LimitCensus,
+): number | undefined {
+  if (choice.mode !== 'auto' || choice.iterations >= AUTO_LIMIT_CAP) return undefined;
+  if (before && before.atLimit - census.atLimit < STALL_SHARE * census.points) return undefined;
+  const accepted = atLimitShare(choice.census) + RAISE_SHARE;
+  if (atLimitShare(census) <= accepted) return undefined;
+  return Math.min(AUTO_LIMIT_CAP, choice.iterations * 2);
+}
+
+/** Takes a finished frame's own census at `spec`'s limit; the same view at a higher limit, or undefined. */
+export type LimitRaise = (census: LimitCensus, spec: SceneSpec) => SceneSpec | undefined;
+
+/**
+ * A `RenderOptions.raise` for one frame: `rebuild` makes the spec of the same view at a given limit (the
+ * caller's `keyframeScene`, holding the frame's color levels so its colors stay put). The probe's census
+ * stays the accepted share of every raise of the frame.
+ */
+export function limitRaiser(rebuild: (limit: IterationChoice) => SceneSpec): LimitRaise {
+  let before: LimitCensus | undefined;
+  let probe: IterationChoice | undefined;
+  return (census, spec) => {
+    const choice = spec.limit;
+    if (!choice) return undefined;
+    probe ??= choice;
+    const next = raisedLimit({ ...choice, census: probe.census }, census, before);
+    before = census;
+    if (next === undefined) return undefined;
+    return rebuild({ mode: 'auto', iterations: next, census: probe.census, capped: false });
+  };
+}

@@ -1,0 +1,57 @@
+import { describe, expect, it } from 'vitest';
+import { AUTO_LIMIT_CAP, type IterationChoice } from '../../src/scene/iterationLimit.ts';
+import { limitRaiser, raisedLimit, RAISE_SHARE } from '../../src/scene/limitRaise.ts';
+import type { SceneSpec } from '../../src/scene/sceneSpec.ts';
+
+const probe = (iterations: number, atLimit = 0, mode: 'auto' | 'fixed' = 'auto'): IterationChoice => ({
+  mode,
+  iterations,
+  census: { points: 1000, proven: 0, atLimit },
+  capped: false,
+});
+const image = (atLimit: number, proven = 0) => ({ points: 100_000, proven, atLimit });
+
+describe('raising a limit from the frame’s own pixels', () => {
+  it('doubles an auto limit while more pixels than the probe accepted reach it', () => {
+    expect(raisedLimit(probe(2000), image(2300))).toBe(4000);
+    // at most the allowed share beyond the probe's own: done
+    expect(raisedLimit(probe(2000), image(Math.floor(RAISE_SHARE * 100_000)))).toBeUndefined();
+    // the probe judged 10 % interior: the frame may leave that much, and the allowed share beyond it
+    expect(raisedLimit(probe(2000, 100), image(10_400))).toBeUndefined();
+    expect(raisedLimit(probe(2000, 100), image(11_000))).toBe(4000);
+  });
+
+  it('counts only pixels not proven bounded', () => {
+    // 50,000 pixels proven interior: 200 of the other 50,000 at the limit is 0.4 %
+    expect(raisedLimit(probe(2000), image(200, 50_000))).toBeUndefined();
+    expect(raisedLimit(probe(2000), image(1000, 50_000))).toBe(4000);
+  });
+
+  it('never raises a fixed limit, nor past the cap, nor after a fruitless raise', () => {
+    expect(raisedLimit(probe(2000, 0, 'fixed'), image(90_000))).toBeUndefined();
+    expect(raisedLimit(probe(AUTO_LIMIT_CAP), image(90_000))).toBeUndefined();
+    expect(raisedLimit(probe(AUTO_LIMIT_CAP / 2 + 1), image(90_000))).toBe(AUTO_LIMIT_CAP);
+    // the last doubling let 0.1 % of the view escape: what runs behaves as interior
+    expect(raisedLimit(probe(4000), image(29_900), image(30_000))).toBeUndefined();
+    expect(raisedLimit(probe(4000), image(25_000), image(30_000))).toBe(8000);
+  });
+
+  it('rebuilds the spec at each raise and keeps the probe’s census as the accepted share', () => {
+    const rebuilt: IterationChoice[] = [];
+    const spec = (limit: IterationChoice) => ({ limit }) as unknown as SceneSpec;
+    const raise = limitRaiser((limit) => {
+      rebuilt.push(limit);
+      return spec(limit);
+    });
+    const first = raise(image(20_000), spec(probe(1000, 100)));
+    expect(first?.limit?.iterations).toBe(2000);
+    const second = raise(image(15_000), first!);
+    expect(second?.limit?.iterations).toBe(4000);
+    // 14,950 → fewer than 0.2 % of the view escaped by the last doubling
+    expect(raise(image(14_950), second!)).toBeUndefined();
+    expect(rebuilt.map((c) => [c.iterations, c.census.atLimit])).toEqual([
+      [2000, 100],
+      [4000, 100],
+    ]);
+  });
+});
