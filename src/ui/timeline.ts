@@ -1,4 +1,6 @@
 import { addKeyframe, deleteKeyframe, duplicateKeyframe, moveKeyframe } from '../document/commands.ts';
+import { DocumentError } from '../document/errors.ts';
+import { describeRenderFailure } from '../renderers/failure.ts';
 import { MAX_KEYFRAMES } from '../schema/limits.ts';
 import type { Keyframe } from '../document/schema.ts';
 import { resolveLimit } from '../scene/resolveLimit.ts';
@@ -23,7 +25,11 @@ export function mountTimeline(app: AppContext, host: HTMLElement): void {
       try {
         run();
       } catch (error) {
-        app.messages.show('error', `${title} failed.`, [(error as Error).message]);
+        // a refused edit names its field; anything else is a defect, its text for the console
+        if (!(error instanceof DocumentError)) console.error(`${title} failed`, error);
+        const problems =
+          error instanceof DocumentError ? error.problems : ['The keyframes are unchanged; reload the page.'];
+        app.messages.show('error', `${title} failed.`, [...problems]);
       }
     });
     return b;
@@ -74,7 +80,10 @@ export function mountTimeline(app: AppContext, host: HTMLElement): void {
     const { source, ready } = entry;
     ready.then(
       () => shown.getContext('2d')?.drawImage(source, 0, 0),
-      (error) => (shown.title = `thumbnail failed: ${(error as Error).message}`),
+      (error: unknown) => {
+        console.error('thumbnail failed', error);
+        shown.title = `No thumbnail: ${describeRenderFailure(error, { width: THUMB_WIDTH, height: THUMB_HEIGHT })}`;
+      },
     );
     return shown;
   };

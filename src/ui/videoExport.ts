@@ -94,7 +94,9 @@ export function mountVideoExport(host: HTMLElement, ctx: VideoExportContext): Vi
         setState('cancelled', 'Video export cancelled');
         return;
       }
-      const message = error instanceof Error ? error.message : String(error);
+      console.error('video export failed', error);
+      const { describeVideoFailure } = await import('../export/video/videoFailure.ts');
+      const message = describeVideoFailure(error);
       setState('error', message);
       ctx.failed(message);
     } finally {

@@ -2,6 +2,7 @@ import type { ChaosDocument } from '../../document/schema.ts';
 import type { EncoderFactory, FrameEncoder } from './encoders/encoder.ts';
 import { createFrameRenderer, type FrameRenderer } from './frames.ts';
 import { videoConfig, type VideoConfig, type VideoOverrides } from './videoConfig.ts';
+import { EncoderChoiceError, VideoFailure } from './videoFailure.ts';
 
 /**
  * Video export: every frame of the animation is sampled from the document (`sampleFrame`), rendered off
@@ -55,12 +56,13 @@ async function openEncoder(config: VideoConfig, choice: EncoderChoice): Promise<
     const { createWebCodecsEncoder, webCodecsSupports } = await import('./encoders/webcodecs.ts');
     if (await webCodecsSupports(config)) return createWebCodecsEncoder(config);
     if (choice === 'webcodecs') {
-      throw new Error(
-        `this browser's WebCodecs cannot encode ${config.codec} at ${config.width}×${config.height}`,
+      throw new EncoderChoiceError(
+        `This browser's WebCodecs cannot encode ${config.codec} at ${config.width}×${config.height}: ` +
+          'choose the encoder auto or ffmpeg, or another size.',
       );
     }
   } else if (choice === 'webcodecs') {
-    throw new Error('WebCodecs has no GIF encoder; use encoder "ffmpeg" or "auto"');
+    throw new EncoderChoiceError('WebCodecs has no GIF encoder: choose the encoder auto or ffmpeg.');
   }
   const { createFfmpegEncoder } = await import('./encoders/ffmpeg.ts');
   return createFfmpegEncoder(config);
@@ -82,8 +84,18 @@ export async function exportVideoWithStats(
   let renderMs = 0;
   let encodeMs = 0;
   try {
-    encoder = await (opts.encoderFactory ?? ((c: VideoConfig) => openEncoder(c, opts.encoder ?? 'auto')))(
-      config,
+    const size = { width: config.width, height: config.height };
+    // a failure says its stage and frame; an encoder choice that cannot work says so itself
+    const staged = async <T>(stage: VideoFailure['stage'], frame: number, run: () => Promise<T>) => {
+      try {
+        return await run();
+      } catch (error) {
+        if (signal?.aborted || error instanceof EncoderChoiceError) throw error;
+        throw new VideoFailure(stage, frame, size, error);
+      }
+    };
+    encoder = await staged('encode', 0, () =>
+      (opts.encoderFactory ?? ((c: VideoConfig) => openEncoder(c, opts.encoder ?? 'auto')))(config),
     );
     const name = encoder.name;
     if (signal?.aborted) throw aborted(signal);
@@ -100,14 +112,14 @@ export async function exportVideoWithStats(
       ((performance.now() - start) / done) * (config.frames * stages - done);
     const render = async (n: number) => {
       const t = performance.now();
-      const rgba = await frames.render(n, signal);
+      const rgba = await staged('render', n, () => frames.render(n, signal));
       renderMs += performance.now() - t;
       return rgba;
     };
     const encode = async (rgba: Uint8Array, n: number) => {
       if (signal?.aborted) throw aborted(signal);
       const t = performance.now();
-      await encoder!.add(rgba, n);
+      await staged('encode', n, () => encoder!.add(rgba, n));
       encodeMs += performance.now() - t;
     };
     if (opts.separateStages) {
@@ -127,8 +139,9 @@ export async function exportVideoWithStats(
       }
     }
     const t = performance.now();
-    const blob = await encoder.finish((fraction) =>
-      report('encoding', config.frames, fraction < 1 ? undefined : 0),
+    const finishing = encoder;
+    const blob = await staged('encode', config.frames - 1, () =>
+      finishing.finish((fraction) => report('encoding', config.frames, fraction < 1 ? undefined : 0)),
     );
     encodeMs += performance.now() - t;
     if (signal?.aborted) throw aborted(signal);

@@ -100,7 +100,12 @@ export async function videoRequest(doc: unknown, opts: VideoRequestOptions = {})
     };
   } catch (error) {
     track({ ...last, state: controller.signal.aborted ? 'cancelled' : 'failed' });
-    return { ok: false, error: error instanceof Error ? error.message : String(error) };
+    if (!controller.signal.aborted) console.error('video export failed', error);
+    const { describeVideoFailure } = await import('./videoFailure.ts');
+    return {
+      ok: false,
+      error: controller.signal.aborted ? 'video export cancelled' : describeVideoFailure(error),
+    };
   } finally {
     if (id !== undefined) controllers.delete(id);
   }
