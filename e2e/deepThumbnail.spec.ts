@@ -1,26 +1,6 @@
 import { expect, test, type Page } from '@playwright/test';
-import {
-  canvasPixels,
-  differingFraction,
-  distinctColors,
-  foldPanel,
-  waitRendered,
-  type Pixels,
-} from './appHelpers.ts';
-import { SEAHORSE } from './renderPageClient.ts';
-
-/** A deep keyframe's thumbnail is its finished frame, downscaled, not a render of its own. */
-const deepDoc = {
-  format: 'chaos',
-  version: 1,
-  keyframes: [
-    {
-      fractal: { type: 'mandelbrot', iterations: 5000 },
-      render: { method: 'complexPlot', center: SEAHORSE, scale: '1e-12' },
-      shader: { type: 'smooth' },
-    },
-  ],
-};
+import { canvasPixels, differingFraction, distinctColors, waitRendered, type Pixels } from './appHelpers.ts';
+import { showDeepView } from './deepHelpers.ts';
 
 async function thumbnailPixels(page: Page): Promise<Pixels> {
   const out = await page.evaluate(() => {
@@ -31,12 +11,10 @@ async function thumbnailPixels(page: Page): Promise<Pixels> {
   return { width: out.width, height: out.height, data: new Uint8Array(out.data) };
 }
 
+/** A deep keyframe's thumbnail is its finished frame, downscaled, not a render of its own. */
 test('a deep keyframe’s thumbnail is its finished frame, downscaled', async ({ page }) => {
   test.setTimeout(180_000);
-  await page.setViewportSize({ width: 480, height: 320 });
-  await page.goto('/');
-  await foldPanel(page);
-  await page.evaluate((doc) => window.chaos!.setDocument(doc), deepDoc);
+  await showDeepView(page);
   await waitRendered(page);
   await expect
     .poll(async () => distinctColors(await thumbnailPixels(page)), { timeout: 30_000 })
