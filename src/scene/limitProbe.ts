@@ -136,6 +136,29 @@ export function probesDeep(view: LimitView): boolean {
   return support !== undefined && typeof support !== 'string';
 }
 
+/**
+ * Point-iterations a probe may be expected to cost and still run where the scene is made (the main thread
+ * in the app): the full view's auto probe is far below it, a high fixed limit's census or a deeper view's
+ * raises far above.
+ */
+const INLINE_WORK = 5e6;
+/** Doublings an auto probe is expected to take past its start, for the estimate of its cost. */
+const EXPECTED_DOUBLINGS = 1;
+
+/**
+ * Whether this view's limit is resolved beforehand, off the main thread (`scene/resolveLimit.ts`): it takes
+ * the perturbation probe, or its grid's expected work is past `INLINE_WORK`.
+ */
+export function probesApart(view: LimitView): boolean {
+  if (probesDeep(view)) return true;
+  const start = startLimit(view);
+  const auto = view.fractal.iterations(view.params) === 'auto';
+  const g = grid(view.frame, auto ? 1 : start);
+  if (!g) return false;
+  const work = g.rows * g.columns * start * (auto ? 2 ** EXPECTED_DOUBLINGS : 1);
+  return Math.min(work, MAX_WORK) > INLINE_WORK;
+}
+
 /** Keys the cache: equal keys choose equal limits. */
 export function limitKey(view: LimitView): string {
   const { fractal, params, ctx, frame } = view;

@@ -2,14 +2,17 @@ import { RenderAborted } from '../core/work.ts';
 import type { Keyframe } from '../document/schema.ts';
 import type { ViewSize } from '../plugins/types.ts';
 import type { IterationChoice } from './iterationLimit.ts';
-import { limitKey, limitView, probesDeep } from './limitProbe.ts';
+import { probeLimit } from './limitChoice.ts';
+import { limitKey, limitView, probesApart } from './limitProbe.ts';
 
 /**
- * The iteration limit a deep view takes, chosen before its scene (`keyframeScene` is synchronous and never
- * perturbs): the perturbation probe (`scene/deepLimit.ts`) runs in a module worker in the browser, so the page
- * answers input meanwhile, and inline in Node (tests, tools). Loaded on first use only, with the deep-zoom
- * code. One worker is kept; a cancelled probe ends it (a probe cannot be interrupted), and the next starts
- * a fresh one. Choices are cached, as the probe's own cache does in the worker.
+ * The iteration limit of a view whose probe would hold the main thread, chosen before its scene
+ * (`keyframeScene` is synchronous and never perturbs): a deep view's perturbation probe, or a shallow
+ * probe of much work (a high fixed limit's census, a deeper view's raises). It runs in a module worker in
+ * the browser, so the page answers input meanwhile, and inline in Node (tests, tools); the perturbation
+ * code loads, in either, only for a view that needs it. One worker is kept; a cancelled probe ends it (a
+ * probe cannot be interrupted), and the next starts a fresh one. Choices are cached, as the probe's own
+ * cache does in the worker.
  */
 type Reply = { id: number; choice: IterationChoice | undefined } | { id: number; error: string };
 
@@ -77,8 +80,8 @@ function inWorker(
 }
 
 /**
- * The limit of a keyframe's view at an output size when it takes the perturbation probe; undefined when
- * `keyframeScene` chooses it itself (a view doubles resolve, or one with no limit to choose). Rejects with
+ * The limit of a keyframe's view at an output size when its probe runs apart (`probesApart`); undefined
+ * when `keyframeScene` chooses it itself (a light probe, or a view with no limit to choose). Rejects with
  * `RenderAborted` once `signal` fires.
  */
 export async function resolveLimit(
@@ -88,14 +91,13 @@ export async function resolveLimit(
 ): Promise<IterationChoice | undefined> {
   if (signal?.aborted) throw new RenderAborted('iteration limit');
   const view = limitView(keyframe, size);
-  if (!view || !probesDeep(view)) return undefined;
+  if (!view || !probesApart(view)) return undefined;
   const key = limitKey(view);
   if (cache.has(key)) return cache.get(key);
   let choice: IterationChoice | undefined;
   if (typeof Worker === 'undefined') {
-    const { deepChoice } = await import('./deepLimit.ts');
+    choice = await probeLimit(keyframe, size);
     if (signal?.aborted) throw new RenderAborted('iteration limit');
-    choice = deepChoice(keyframe, size);
   } else choice = await inWorker(keyframe, size, signal);
   cache.set(key, choice);
   if (cache.size > CACHE_SIZE) cache.delete(cache.keys().next().value!);

@@ -8,7 +8,7 @@ import { colorings, fractals, renderMethods } from '../registry/registry.ts';
 import { viewLevels } from './viewLevels.ts';
 import { AUTO_LIMIT_FLOOR, limitNotice, type IterationChoice } from './iterationLimit.ts';
 import { fixedLimit } from '../schema/fields.ts';
-import { chooseIterations, probesDeep, startLimit, type LimitView } from './limitProbe.ts';
+import { chooseIterations, probesApart, startLimit, type LimitView } from './limitProbe.ts';
 import type {
   ColoringContext,
   ColoringPlugin,
@@ -91,9 +91,9 @@ export function coloringContext(spec: Pick<SceneSpec, 'iterations' | 'viewLevels
  * has reported one, when the GPU is taken as hardware (see `awaitsDevice`). `heldLevels`: count levels to
  * use instead of sampling the view (a moving view keeps those of its last settled frame, so its colors hold
  * still and its previews sample nothing). `heldLimit`: likewise the iteration limit of the last settled frame,
- * so a moving view probes nothing, or the limit `resolveLimit` chose for this very view. A deep view (one
- * whose probe perturbs) without one is not probed here: it takes the limit the probe starts from, the
- * depth's for auto.
+ * so a moving view probes nothing, or the limit `resolveLimit` chose for this very view. A view whose probe
+ * runs apart (it perturbs, or costs much: `probesApart`) without one is not probed here: it takes the limit
+ * the probe starts from, the depth's for auto.
  */
 export function keyframeScene(
   keyframe: Keyframe,
@@ -132,8 +132,9 @@ export function keyframeScene(
             frame: { ...complexPlotSchema.parse(keyframe.render), aspect: size.width / size.height },
           }
         : undefined;
-    // a deep view's probe perturbs: it was resolved beforehand (`resolveLimit`) or the view starts unprobed
-    limit = view && (held ?? (probesDeep(view) ? undefined : chooseIterations(view)));
+    // a probe that perturbs or costs much runs apart: it was resolved beforehand (`resolveLimit`), or the
+    // view starts unprobed
+    limit = view && (held ?? (probesApart(view) ? undefined : chooseIterations(view)));
     const resolved =
       limit?.iterations ?? (view ? startLimit(view) : requested === 'auto' ? AUTO_LIMIT_FLOOR : requested);
     fractalParams = fractal.withLimit(fractalParams, resolved);

@@ -2,20 +2,23 @@ import { afterEach, beforeEach, describe, expect, it, vi } from 'vitest';
 import { parseDocument } from '../../src/document/document.ts';
 import type { Keyframe } from '../../src/document/schema.ts';
 import type { ViewSize } from '../../src/plugins/types.ts';
-import { deepChoice } from '../../src/scene/deepLimit.ts';
+import { probeLimit } from '../../src/scene/limitChoice.ts';
+import { chooseIterations, limitView } from '../../src/scene/limitProbe.ts';
 import { depthLimit, type IterationChoice } from '../../src/scene/iterationLimit.ts';
 import { resolveLimit } from '../../src/scene/resolveLimit.ts';
 import { keyframeScene } from '../../src/scene/sceneSpec.ts';
 import { FakeWorker as BaseWorker } from '../support/fakeWorker.ts';
 import { SEAHORSE } from '../support/referenceCases.ts';
 
-/** A Worker stand-in that runs the limit worker's probe a few milliseconds after each request. */
+/** A Worker stand-in that runs the limit worker's probe and replies a few milliseconds after. */
 class FakeWorker extends BaseWorker {
   static override instances: FakeWorker[] = [];
   readonly messages: { id: number; keyframe: Keyframe; size: ViewSize }[] = [];
   postMessage(message: { id: number; keyframe: Keyframe; size: ViewSize }): void {
     this.messages.push(message);
-    this.replyLater(5, () => ({ id: message.id, choice: deepChoice(message.keyframe, message.size) }));
+    void probeLimit(message.keyframe, message.size).then((choice) =>
+      this.replyLater(5, () => ({ id: message.id, choice })),
+    );
   }
 }
 
@@ -71,10 +74,20 @@ describe('iteration limits resolved before the scene', () => {
     }, 60_000);
   }
 
-  it('leave a view doubles resolve to the scene, which probes it itself', async () => {
-    const kf = keyframe('1e-6');
-    expect(await resolveLimit(kf, SIZE)).toBeUndefined();
-    expect(keyframeScene(kf, SIZE).limit?.mode).toBe('auto');
+  it('leave a light probe to the scene, which probes it itself; a heavy one of a view doubles resolve is resolved', async () => {
+    // the full view: auto's probe from its floor is a few million point-iterations at most
+    const full = keyframe('3');
+    expect(await resolveLimit(full, SIZE)).toBeUndefined();
+    expect(keyframeScene(full, SIZE).limit?.mode).toBe('auto');
+    // a high fixed limit's census, and the raises of a view far below the full one, run apart
+    for (const kf of [keyframe('3', 20_000), keyframe('1e-9')]) {
+      const limit = await resolveLimit(kf, SIZE);
+      expect(limit).toEqual(chooseIterations(limitView(kf, SIZE)!));
+      expect(limit?.census.points).toBeGreaterThan(0);
+      // the scene leaves it unprobed (the start limit, no census) unless given it
+      expect(keyframeScene(kf, SIZE).limit).toBeUndefined();
+      expect(keyframeScene(kf, SIZE, undefined, undefined, limit).iterations).toBe(limit!.iterations);
+    }
   });
 
   it('keep the scene from perturbing: a deep view not resolved starts at its depth, with no census', () => {
@@ -107,8 +120,8 @@ describe('iteration limits in a worker', () => {
     expect(await inWorker(kf, SIZE)).toEqual(SYNCHRONOUS[1]![2]);
     expect(FakeWorker.instances).toHaveLength(1);
     expect(FakeWorker.instances[0]!.messages.map((m) => m.size)).toEqual([SIZE]);
-    // a view doubles resolve never reaches the worker; the same deep view again is answered from the cache
-    expect(await inWorker(keyframe('1e-6'), SIZE)).toBeUndefined();
+    // a light probe never reaches the worker; the same deep view again is answered from the cache
+    expect(await inWorker(keyframe('3'), SIZE)).toBeUndefined();
     expect(await inWorker(kf, SIZE)).toEqual(SYNCHRONOUS[1]![2]);
     expect(FakeWorker.instances[0]!.messages).toHaveLength(1);
   }, 60_000);
