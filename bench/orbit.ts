@@ -15,7 +15,7 @@ import { pixelGeometry } from '../src/precision/pipeline/view.ts';
 import type { OrbitRequest } from '../src/precision/orbit/referenceOrbit.ts';
 import { referenceCase } from '../tests/support/referenceCases.ts';
 import { withDevPage } from './devPage.ts';
-import { loadGmpTimed } from './orbitGmp.ts';
+import { loadGmpTimed } from '../tests/support/gmp.ts';
 import {
   agreement,
   computeOrbit,

@@ -1,6 +1,6 @@
 /// <reference lib="webworker" />
 import type { GMPFunctions } from 'gmp-wasm';
-import { loadGmpTimed } from './orbitGmp.ts';
+import { loadGmpTimed } from '../tests/support/gmp.ts';
 import { runTask, type BenchMessage, type LoadResult } from './orbitTask.ts';
 
 /**

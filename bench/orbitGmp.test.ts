@@ -1,6 +1,7 @@
 import type { GMPFunctions } from 'gmp-wasm';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { gmpReferenceOrbit, loadGmp, type GmpArithmetic } from './orbitGmp.ts';
+import { gmpReferenceOrbit, type GmpArithmetic } from './orbitGmp.ts';
+import { loadGmp } from '../tests/support/gmp.ts';
 import { agreement } from './orbitTask.ts';
 import { pixelGeometry } from '../src/precision/pipeline/view.ts';
 import {

@@ -1,4 +1,5 @@
-import type { GMPFunctions, mpfr_rnd_t } from 'gmp-wasm';
+import type { GMPFunctions } from 'gmp-wasm';
+import { RNDN } from '../tests/support/gmp.ts';
 import { decimalToFixed, numberToFixed } from '../src/precision/numbers/bigFixed.ts';
 import {
   ZERO_EXP,
@@ -16,30 +17,6 @@ import {
  *   where |Z| ~ 1 and more accurate near 0, so the two orbits part once chaos amplifies their roundings.
  */
 export type GmpArithmetic = 'mpz' | 'mpfr';
-
-/** MPFR_RNDN (round to nearest) is 0 in mpfr.h; a type-only import keeps gmp-wasm out of this module's load. */
-const RNDN: mpfr_rnd_t = 0;
-
-/** gmp-wasm loaded, with the wall time of the module import and of the wasm compile + instantiate. */
-export interface LoadedGmp {
-  readonly binding: GMPFunctions;
-  readonly importMs: number;
-  readonly initMs: number;
-}
-
-/** Loads and instantiates gmp-wasm (the wasm ships inside the module: nothing else is fetched), timed. */
-export async function loadGmpTimed(): Promise<LoadedGmp> {
-  const start = performance.now();
-  const { init } = await import('gmp-wasm');
-  const imported = performance.now();
-  const binding = (await init()).binding;
-  return { binding, importMs: imported - start, initMs: performance.now() - imported };
-}
-
-/** Loads and instantiates gmp-wasm. */
-export async function loadGmp(): Promise<GMPFunctions> {
-  return (await loadGmpTimed()).binding;
-}
 
 /** Extended-exponent point from two `x = d · 2^ex` pairs (d in [0.5, 1), d = 0 for an exact zero). */
 function storePair(

@@ -5,7 +5,8 @@ import {
   type OrbitRequest,
   type ReferenceOrbit,
 } from '../src/precision/orbit/referenceOrbit.ts';
-import { gmpReferenceOrbit, type LoadedGmp } from './orbitGmp.ts';
+import { gmpReferenceOrbit } from './orbitGmp.ts';
+import type { LoadedGmp } from '../tests/support/gmp.ts';
 
 /** One timed reference orbit of `bench/orbit.ts`, run the same way in Node and in a browser Worker. */
 export type Engine = 'bigint' | 'mpz' | 'mpfr';
