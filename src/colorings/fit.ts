@@ -5,7 +5,8 @@ import { oneOf } from '../schema/fields.ts';
  * per so many e-folds), the same for every view; `view` spreads the view's own counts over the palette, so
  * a deep view whose counts all lie in a narrow band still spans every color. The spread is half histogram
  * (equal shares of pixels get equal shares of the palette) and half log range (the view's lowest to highest
- * count, linearly in the log): the histogram alone turns a shallow view's few low counts into broad rings.
+ * count, linearly in the log, its top FIT_TOP_SHARE left out): the histogram alone turns a shallow view's
+ * few low counts into broad rings.
  */
 export const paletteFit = oneOf(['cycle', 'view']);
 export type PaletteFit = 'cycle' | 'view';
@@ -40,16 +41,30 @@ export function fitted(levels: readonly number[], level: number): number {
   return 0.5 * share + 0.5 * ((level - lo) / (hi - lo));
 }
 
-/** Quantiles 0, 1/FIT_BINS, …, 1 of the levels (sorted in place); undefined when there are none. */
-export function levelQuantiles(levels: number[]): number[] | undefined {
+/**
+ * Share of the view's points above the fitted range: its top level is the view's level at this share from the
+ * top, and the points above map to the end of the palette. The points at the iteration limit sit up there as
+ * long as they are fewer (auto leaves well under this share of a view at its limit), so a frame whose limit
+ * rises keeps its levels, and its pixels whose counts did not change keep their colors.
+ */
+export const FIT_TOP_SHARE = 1 / 64;
+
+/**
+ * Quantiles 0, 1/FIT_BINS, …, 1 of the view's levels up to its top FIT_TOP_SHARE: `levels` of the points
+ * that escaped (sorted in place) and `above` points still running at the limit they were sampled with, which
+ * lie above them all. A quantile among those, known only to lie above the highest escaped level, takes that
+ * level. Undefined when no point escaped.
+ */
+export function levelQuantiles(levels: number[], above = 0): number[] | undefined {
   if (levels.length === 0) return undefined;
   levels.sort((a, b) => a - b);
-  const last = levels.length - 1;
+  const top = levels.length - 1;
+  const span = (1 - FIT_TOP_SHARE) * (top + above);
+  const level = (k: number) => levels[Math.min(k, top)]!;
   return Array.from({ length: FIT_BINS + 1 }, (_, k) => {
-    const at = (k / FIT_BINS) * last;
+    const at = (k / FIT_BINS) * span;
     const i = Math.floor(at);
-    const j = Math.min(last, i + 1);
-    return levels[i]! + (levels[j]! - levels[i]!) * (at - i);
+    return level(i) + (level(i + 1) - level(i)) * (at - i);
   });
 }
 

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { FIT_BINS, fitLevel, fitted, levelQuantiles } from '../../src/colorings/fit.ts';
+import { FIT_BINS, FIT_TOP_SHARE, fitLevel, fitted, levelQuantiles } from '../../src/colorings/fit.ts';
 import { parseDocument } from '../../src/document/document.ts';
 import type { Keyframe } from '../../src/document/schema.ts';
 import { colorings, fractals } from '../../src/registry/registry.ts';
@@ -55,14 +55,28 @@ describe('palette fitted to the view', () => {
     const levels = levelQuantiles(Array.from({ length: 1001 }, (_, k) => k / 1000))!;
     expect(levels).toHaveLength(FIT_BINS + 1);
     expect(levels[0]).toBe(0);
-    expect(levels[FIT_BINS]).toBe(1);
-    for (const v of [0.1, 0.37, 0.5, 0.93]) expect(fitted(levels, v)).toBeCloseTo(v, 12);
+    // the top share of the view lies above the fitted range, at the end of the palette
+    const top = 1 - FIT_TOP_SHARE;
+    expect(levels[FIT_BINS]).toBeCloseTo(top, 12);
+    for (const v of [0.1, 0.37, 0.5, 0.93]) expect(fitted(levels, v)).toBeCloseTo(v / top, 12);
+    expect(fitted(levels, 0.99)).toBe(1);
     expect(fitted(levels, -1)).toBe(0);
     expect(fitted(levels, 2)).toBe(1);
     expect(fitted(levels, NaN)).toBe(0);
     expect(levelQuantiles([])).toBeUndefined();
     expect(fitLevel(-1)).toBe(0);
     expect(fitLevel(Infinity)).toBeCloseTo(Math.log(1e30), 9);
+  });
+
+  it('keeps its levels when points at the limit escape past every other, up to the top share', () => {
+    const escaped = Array.from({ length: 440 }, (_, k) => Math.log(2000 + 5 * k + ((k * 37) % 11)));
+    // 6 of 446 points still running at the limit, then escaping at counts above all the others
+    const running = levelQuantiles([...escaped], 6)!;
+    const later = levelQuantiles([...escaped, ...[4300, 4500, 5000, 6000, 7000, 8000].map(Math.log)])!;
+    expect(later).toEqual(running);
+    expect(running[FIT_BINS]).toBeLessThan(Math.log(4300));
+    // with none escaped there is nothing to fit, however many are running
+    expect(levelQuantiles([], 10)).toBeUndefined();
   });
 
   it('spreads the seahorse view at 1e-12 and 5000 iterations over the palette', () => {
