@@ -27,8 +27,11 @@ function seahorse(scale: string): Keyframe {
   return parsed.doc.keyframes[0]!;
 }
 
-/** A frame's counts and colors (0–255 per channel) at the scene's limit, with the scene's own levels. */
-async function frame(spec: SceneSpec): Promise<{ counts: number[]; colors: string[] }> {
+/**
+ * A frame's counts, continuous counts and colors (0–255 per channel) at the scene's limit, with the scene's
+ * own levels.
+ */
+async function frame(spec: SceneSpec): Promise<{ counts: number[]; nus: number[]; colors: string[] }> {
   const { pixels } = await deepChannels(
     { plan: { ...spec.deep!, deltas: 'double' }, ...SIZE, keepTrap: false },
     noGpu,
@@ -36,17 +39,19 @@ async function frame(spec: SceneSpec): Promise<{ counts: number[]; colors: strin
   const coloring = spec.coloring;
   const color = coloring.reference!(coloring.schema.parse(spec.keyframe.shader), coloringContext(spec));
   const counts: number[] = [];
+  const nus: number[] = [];
   const colors: string[] = [];
   for (let k = 0; k < pixels.length; k += 4) {
     const ch = { count: pixels[k]!, cls: pixels[k + 1]!, nu: pixels[k + 2]!, trap: pixels[k + 3]! };
     counts.push(ch.count);
+    nus.push(ch.nu);
     colors.push(
       color(ch, (k / 4) % SIZE.width, Math.floor(k / 4 / SIZE.width))
         .map((v) => Math.round(v * 255))
         .join(','),
     );
   }
-  return { counts, colors };
+  return { counts, nus, colors };
 }
 
 describe('the fitted palette of a deep zoom under a rising iteration limit', () => {
@@ -62,16 +67,17 @@ describe('the fitted palette of a deep zoom under a rising iteration limit', () 
     expect(specs[0]!.viewLevels).toBeDefined();
     const low = await frame(specs[0]!);
     const high = await frame(specs[1]!);
+    // the coloring's inputs: a pixel whose count (and continuous count) the doubling left keeps its color
     let same = 0;
     let recolored = 0;
     low.counts.forEach((count, k) => {
-      if (count !== high.counts[k]) return;
+      if (count !== high.counts[k] || low.nus[k] !== high.nus[k]) return;
       same++;
       if (low.colors[k] !== high.colors[k]) recolored++;
     });
-    // the doubling let some pixels at the limit escape; the others keep their colors
+    // the doubling let some pixels at the limit escape
     expect(same).toBeLessThan(low.counts.length);
-    expect(same).toBeGreaterThan(0.99 * low.counts.length);
+    expect(same).toBeGreaterThan(0.95 * low.counts.length);
     expect(recolored).toBe(0);
   });
 
