@@ -167,7 +167,8 @@ export interface ColoringContext {
   readonly iterations: number;
   /**
    * For a coloring that fits its palette to the view (`fitsView`): quantiles of `fitLevel` over the view's
-   * escaped pixels, lowest first (`colorings/fit.ts`); undefined when nothing in the view escapes.
+   * escaped pixels, lowest first (`colorings/fit.ts`, sampled by `scene/viewLevels.ts`); undefined when
+   * nothing in the view escapes or the sampling does not resolve the view.
    */
   readonly viewLevels?: readonly number[];
 }
