@@ -5,8 +5,10 @@
  * frames at four times the limit auto chose there. Per frame: the share of pixels whose counts the higher
  * limit left as they were but whose colors it changed, the mean color difference between the two renders,
  * and for each video the mean color difference from the frame before (scaled into this one, nearest pixel):
- * a limit that flickers raises auto's above the other's. CPU only: double-delta perturbation and the
- * coloring's CPU reference, at a small size.
+ * a limit that flickers raises auto's above the other's. Then a slower zoom, as a video with many frames
+ * per keyframe plays it, with the fitted mapping against the cycling one: how much the fit itself moves the
+ * colors from frame to frame. CPU only: double-delta perturbation and the coloring's CPU reference, at a
+ * small size.
  */
 import { writeFileSync } from 'node:fs';
 import { resolve } from 'node:path';
@@ -25,17 +27,20 @@ const TO = -20;
 const FRAMES = 21;
 /** The comparison's limit, as a multiple of auto's. */
 const HIGHER = 4;
+/** A slower zoom, as a video with many frames per keyframe plays it: the fitted mapping against cycling. */
+const SLOW = { from: -10, to: -12, frames: 25 };
 
 const noGpu: DeltaPasses = {
   iterate: () => Promise.reject(new Error('a double-delta frame ran GPU passes')),
 };
 
-function keyframe(scale: string, iterations: number | 'auto'): Keyframe {
+function keyframe(scale: string, iterations: number | 'auto', fit: 'view' | 'cycle' = 'view'): Keyframe {
   const parsed = parseDocument({
     keyframes: [
       {
         fractal: { type: 'mandelbrot', iterations },
         render: { method: 'complexPlot', center: SEAHORSE, scale },
+        shader: { type: 'smooth', fit },
       },
     ],
   });
@@ -108,20 +113,65 @@ function outward(zoom: number): (k: number) => number {
   };
 }
 
+/** The scales of a zoom from 10^from to 10^to, evenly in the log, and the zoom factor between frames. */
+function zoomScales(from: number, to: number, frames: number): { scales: string[]; zoom: number } {
+  const step = (to - from) / (frames - 1);
+  return {
+    scales: Array.from({ length: frames }, (_, f) => (10 ** (from + f * step)).toExponential(4)),
+    zoom: 10 ** -step,
+  };
+}
+
+/** A frame with auto's limit, its scene as a video frame makes it. */
+async function autoFrame(scale: string, fit: 'view' | 'cycle'): Promise<{ spec: SceneSpec; frame: Frame }> {
+  const auto = keyframe(scale, 'auto', fit);
+  const size = { width: WIDTH, height: HEIGHT };
+  const spec = keyframeScene(auto, size, undefined, undefined, await resolveLimit(auto, size));
+  return { spec, frame: await render(spec, scale) };
+}
+
+/** The mean step of the slow zoom with each mapping, frame by frame. */
+async function slowZoom(): Promise<string[]> {
+  const { scales, zoom } = zoomScales(SLOW.from, SLOW.to, SLOW.frames);
+  const steps = { view: [] as number[], cycle: [] as number[] };
+  for (const fit of ['view', 'cycle'] as const) {
+    let last: Frame | undefined;
+    for (const scale of scales) {
+      const { frame } = await autoFrame(scale, fit);
+      if (last) steps[fit].push(meanDiff(frame, last, outward(zoom)));
+      last = frame;
+    }
+  }
+  const mean = (v: number[]) => v.reduce((a, b) => a + b, 0) / v.length;
+  const rows = scales
+    .slice(1)
+    .map((scale, k) => `| ${scale} | ${steps.view[k]!.toFixed(2)} | ${steps.cycle[k]!.toFixed(2)} |`);
+  return [
+    `## A slower zoom: the fitted mapping against cycling`,
+    '',
+    `From 1e${SLOW.from} to 1e${SLOW.to} in ${SLOW.frames} frames (×${zoom.toFixed(3)} a frame), auto limits, the`,
+    'step (as above) of the default fitted mapping and of the cycling one (`fit: "cycle"`).',
+    '',
+    '| scale | step fitted | step cycled |',
+    '| ---: | ---: | ---: |',
+    ...rows,
+    '',
+    `Mean step: fitted ${mean(steps.view).toFixed(2)}, cycled ${mean(steps.cycle).toFixed(2)}.`,
+    '',
+  ];
+}
+
 async function main(): Promise<void> {
   const rows: string[] = [];
-  const step = (TO - FROM) / (FRAMES - 1);
-  const zoom = 10 ** -step;
+  const { scales, zoom } = zoomScales(FROM, TO, FRAMES);
   let last: { auto: Frame; higher: Frame } | undefined;
   let totals = { recolored: 0, same: 0, moved: 0, autoStep: 0, higherStep: 0, steps: 0 };
-  for (let f = 0; f < FRAMES; f++) {
-    const scale = (10 ** (FROM + f * step)).toExponential(4);
-    const auto = keyframe(scale, 'auto');
-    const size = { width: WIDTH, height: HEIGHT };
-    const choice = await resolveLimit(auto, size);
-    const autoSpec = keyframeScene(auto, size, undefined, undefined, choice);
-    const higherSpec = keyframeScene(keyframe(scale, HIGHER * autoSpec.iterations), size);
-    const a = await render(autoSpec, scale);
+  for (const scale of scales) {
+    const { spec: autoSpec, frame: a } = await autoFrame(scale, 'view');
+    const higherSpec = keyframeScene(keyframe(scale, HIGHER * autoSpec.iterations), {
+      width: WIDTH,
+      height: HEIGHT,
+    });
     const h = await render(higherSpec, scale);
     let same = 0;
     let moved = 0;
@@ -183,6 +233,7 @@ async function main(): Promise<void> {
       `(${totals.moved} more with the same count had their continuous count moved); mean step auto ` +
       `${(totals.autoStep / totals.steps).toFixed(2)}, ×${HIGHER} ${(totals.higherStep / totals.steps).toFixed(2)}.`,
     '',
+    ...(await slowZoom()),
   ];
   writeFileSync(resolve(import.meta.dirname, 'limitColors.md'), lines.join('\n'));
   console.log(lines.slice(-2).join('\n'));
