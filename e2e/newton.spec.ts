@@ -93,7 +93,10 @@ test.describe('GPU Newton basin', () => {
       if (!result.ok) throw new Error(result.error);
       expect([result.width, result.height]).toEqual([view.width, view.height]);
       const gpu = float32s(result.base64);
-      const at = newton.reference(newton.schema.parse({ type: 'newton', ...view.fractal }), { needs: [] });
+      // the version 1 document keeps Newton's former fixed default of 100 (migration 4); the reference too
+      const at = newton.reference(newton.schema.parse({ type: 'newton', iterations: 100, ...view.fractal }), {
+        needs: [],
+      });
       const center: [number, number] = [Number(view.center[0]), Number(view.center[1])];
       const pixels = view.width * view.height;
       const step = Number(view.scale) / view.height / 1000;

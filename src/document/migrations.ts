@@ -7,9 +7,6 @@ import { DEFAULT_FRACTAL } from './defaults.ts';
 
 type Json = Record<string, unknown>;
 
-/** The escape-time fractals' default limit up to version 2. */
-const VERSION_2_ITERATIONS = 1000;
-
 export interface Migration {
   readonly version: number;
   readonly description: string;
@@ -18,6 +15,30 @@ export interface Migration {
 
 function object(value: unknown): Json {
   return typeof value === 'object' && value !== null && !Array.isArray(value) ? (value as Json) : {};
+}
+
+/**
+ * Migration `version` of the escape-time fractals whose `iterations` default became `"auto"` there (their
+ * `autoDefault`): a keyframe that left the field out gets the fixed limit it meant before.
+ */
+function keepFormerLimits(doc: Json, version: number): Json {
+  const keyframes = Array.isArray(doc.keyframes) ? doc.keyframes : [];
+  return {
+    ...doc,
+    version,
+    keyframes: keyframes.map((raw) => {
+      // anything but an object (or a missing keyframe, all defaults) is left for the schema to report
+      if (raw !== undefined && object(raw) !== raw) return raw;
+      const keyframe = object(raw);
+      const fractal = keyframe.fractal === undefined ? {} : object(keyframe.fractal);
+      if (keyframe.fractal !== undefined && fractal !== keyframe.fractal) return raw;
+      if (fractal.iterations !== undefined) return raw;
+      const type = fractal.type ?? DEFAULT_FRACTAL;
+      const plugin = typeof type === 'string' ? fractals.get(type) : undefined;
+      if (plugin?.kind !== 'escape' || plugin.autoDefault?.since !== version) return raw;
+      return { ...keyframe, fractal: { ...fractal, type, iterations: plugin.autoDefault.formerly } };
+    }),
+  };
 }
 
 export const MIGRATIONS: readonly Migration[] = [
@@ -88,29 +109,16 @@ export const MIGRATIONS: readonly Migration[] = [
     version: 3,
     description:
       'Version 3 lets the escape-time fractals’ `iterations` be `"auto"` (a limit chosen per frame from the ' +
-      'view), the default for new keyframes; a version 2 keyframe that left it out meant the fixed 1000 of ' +
-      'version 2, which it keeps.',
-    up(doc) {
-      const keyframes = Array.isArray(doc.keyframes) ? doc.keyframes : [];
-      return {
-        ...doc,
-        version: 3,
-        keyframes: keyframes.map((raw) => {
-          if (raw !== undefined && object(raw) !== raw) return raw;
-          const keyframe = object(raw);
-          const fractal = keyframe.fractal === undefined ? {} : object(keyframe.fractal);
-          if (keyframe.fractal !== undefined && fractal !== keyframe.fractal) return raw;
-          if (fractal.iterations !== undefined) return raw;
-          const type = fractal.type ?? DEFAULT_FRACTAL;
-          const plugin = typeof type === 'string' ? fractals.get(type) : undefined;
-          if (plugin?.kind !== 'escape') return raw;
-          // only the fractals whose default became "auto" changed meaning
-          const defaults = plugin.schema.safeParse({ type });
-          if (!defaults.success || plugin.iterations(defaults.data) !== 'auto') return raw;
-          return { ...keyframe, fractal: { ...fractal, type, iterations: VERSION_2_ITERATIONS } };
-        }),
-      };
-    },
+      'view), the default for new Mandelbrot and Julia keyframes; a version 2 keyframe of those that left it ' +
+      'out meant the fixed 1000 of version 2, which it keeps.',
+    up: (doc) => keepFormerLimits(doc, 3),
+  },
+  {
+    version: 4,
+    description:
+      'Version 4 makes `"auto"` the default `iterations` of new Newton and formula keyframes too; a version 3 ' +
+      'keyframe of those that left it out keeps the fixed limit it meant (100 for Newton, 1000 for a formula).',
+    up: (doc) => keepFormerLimits(doc, 4),
   },
 ];
 

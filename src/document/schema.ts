@@ -7,7 +7,7 @@ import { DEFAULT_FRACTAL } from './defaults.ts';
 import { pluginUnion } from './pluginUnion.ts';
 
 export const FORMAT = 'chaos';
-export const VERSION = 3;
+export const VERSION = 4;
 
 export const BACKENDS = ['auto', 'webgl2', 'webgpu'] as const;
 export const VIDEO_CODECS = ['h264', 'vp9', 'gif'] as const;

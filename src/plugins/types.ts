@@ -48,8 +48,9 @@ export interface EscapeChannels {
   /** minimum distance of the orbit to the trap (only computed when a coloring needs it) */
   trap: number;
   /**
-   * CPU references only: the point is proven bounded (an interior test, an orbit that repeats), so no higher
-   * limit changes its count; absent where the count merely ran out of iterations.
+   * CPU references only: the point's end is final, so no higher limit changes its count: proven bounded (an
+   * interior test, an orbit that repeats), or for a root finder proven never to converge (a vanishing
+   * derivative, divergence, a stall away from every root); absent where the count merely ran out of iterations.
    */
   proven?: true;
 }
@@ -123,6 +124,12 @@ export interface EscapeFractalPlugin<S extends z.ZodType = z.ZodType> extends Pl
   readonly defaultColoring: string;
   /** The iteration cap of the given parameters, or `"auto"` (the scene chooses one per frame). */
   iterations(params: z.output<S>): IterationLimit;
+  /**
+   * Where `iterations` defaults to `"auto"`: the document version that made it the default and the fixed
+   * limit a keyframe that left the field out meant before it, which older documents keep
+   * (`document/migrations.ts`). Absent: the default is a fixed limit.
+   */
+  readonly autoDefault?: { readonly since: number; readonly formerly: number };
   /** The same parameters at a fixed limit: what the scene passes on once it has resolved `"auto"`. */
   withLimit(params: z.output<S>, iterations: number): z.output<S>;
   shader(params: z.output<S>, ctx: FractalContext): ShaderPart;

@@ -1,17 +1,28 @@
+import { pixelOffsetUnits } from '../core/pixelContract.ts';
 import type { Keyframe } from '../document/schema.ts';
-import type { EscapeFractalPlugin, FractalContext, ViewSize } from '../plugins/types.ts';
+import type { EscapeFractalPlugin, FractalContext, MapExpr, ViewSize } from '../plugins/types.ts';
 import { viewBla } from '../precision/bla/linearBla.ts';
 import { perturbPixel } from '../precision/kernels/pixelMirror.ts';
+import { referenceFor } from '../precision/maps/mapBla.ts';
+import { compileDeltaStep, perturbMapPoint, type MapPointResult } from '../precision/maps/mapPerturbation.ts';
+import { referencesOf } from '../precision/maps/mapRows.ts';
 import { referenceOrbit } from '../precision/orbit/referenceOrbit.ts';
-import { maxOffsetLog2, pixelGeometry, pixelOffset, type DeepView } from '../precision/pipeline/view.ts';
-import type { IterationChoice, PointEnd } from './iterationLimit.ts';
-import { chooseIterations, limitView, type DeepProbe } from './limitProbe.ts';
+import {
+  maxOffsetLog2,
+  pixelGeometry,
+  pixelOffset,
+  type DeepView,
+  type PixelGeometry,
+} from '../precision/pipeline/view.ts';
+import type { IterationChoice, LimitProbe, PointEnd } from './iterationLimit.ts';
+import { chooseIterations, limitView, type DeepProbe, type Grid } from './limitProbe.ts';
 import type { PlaneFrame } from './viewLevels.ts';
 
 /**
  * The perturbation half of the limit probe (`scene/limitProbe.ts`), for views deeper than doubles resolve:
  * the grid's points by double deltas against a reference orbit of the center, with bilinear approximation
- * (`precision/kernels/pixelMirror.ts`). It loads with the deep-zoom code, so only a view that needs it loads
+ * (`precision/kernels/pixelMirror.ts`), or for a map given as opcodes (`DeepMap.steps`) by the map's own
+ * perturbation and references (`precision/maps/`), as its frames are drawn. It loads with the deep-zoom code, so only a view that needs it loads
  * it, and in the browser it runs in a worker (`scene/resolveLimit.ts`).
  */
 
@@ -44,6 +55,46 @@ function insideComponent(
   return points.every(([px, py]) => at(px, py).proven === true);
 }
 
+/**
+ * The grid as the pixels of a map frame (`precision/maps/mapFrame.ts`) of its size: the view's references at
+ * the probe's limit (a lasting orbit, and one for a region of stable folds) and each point by double deltas
+ * with the map's bilinear approximation, so a probe point ends as that pixel of such a frame would.
+ */
+function mapProbe(
+  steps: readonly MapExpr[],
+  bailout: number,
+  frame: PlaneFrame,
+  g: Grid,
+  geometry: PixelGeometry,
+  interior: (limit: number) => boolean,
+): LimitProbe {
+  const pixel = Number(frame.scale) / g.rows;
+  const center = [Number(frame.center[0]), Number(frame.center[1])] as const;
+  const deltas = steps.map(compileDeltaStep);
+  const result: MapPointResult = { count: -1, zx: 0, zy: 0, minR2: Infinity };
+  return (limit, indices) => {
+    if (interior(limit)) return indices.map((): PointEnd => 'proven');
+    const refs = referencesOf({
+      req: { steps, center: frame.center, maxiter: limit, bailout, bits: geometry.bits },
+      halfWidth: (g.columns / 2) * pixel,
+      halfHeight: (g.rows / 2) * pixel,
+    });
+    return indices.map((k): PointEnd => {
+      const [u, v] = pixelOffsetUnits(
+        k % g.columns,
+        Math.floor(k / g.columns),
+        g.columns,
+        g.rows,
+        geometry.cos,
+        geometry.sin,
+      );
+      const ref = referenceFor(refs, center, u * pixel, v * pixel);
+      const count = perturbMapPoint(deltas, ref.orbit, u * pixel, v * pixel, limit, bailout, result, ref.bla);
+      return count >= 0 ? count : 'limit';
+    });
+  };
+}
+
 /** Perturbation on the grid, for views deeper than doubles resolve; undefined where the fractal has none. */
 const deepProbe: DeepProbe = ({ fractal, params, ctx, frame }, g) => {
   const support = fractal.deep?.(fractal.withLimit(params, 1));
@@ -56,9 +107,11 @@ const deepProbe: DeepProbe = ({ fractal, params, ctx, frame }, g) => {
     height: g.rows,
   };
   const geometry = pixelGeometry(view);
-  const { plane, power, bailout } = support.map;
+  const { plane, power, bailout, steps } = support.map;
+  const interior = (limit: number) => insideComponent(fractal, params, ctx, frame, limit);
+  if (steps) return mapProbe(steps, bailout, frame, g, geometry, interior);
   return (limit, indices) => {
-    if (insideComponent(fractal, params, ctx, frame, limit)) return indices.map((): PointEnd => 'proven');
+    if (interior(limit)) return indices.map((): PointEnd => 'proven');
     const orbit = referenceOrbit({
       plane,
       power,

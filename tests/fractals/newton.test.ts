@@ -7,8 +7,13 @@ import { pixelToPoint } from '../../src/core/pixelContract.ts';
 
 const noNeeds = { needs: [] } as const;
 
-function pixelOf(params: Record<string, unknown>, needs: readonly 'trap'[] = []) {
-  return newton.reference(newtonSchema.parse({ type: 'newton', ...params }), { needs });
+/** Parameters at the fixed limit Newton defaulted to before auto (a reference takes a resolved limit). */
+function newtonParams(fields: Record<string, unknown> = {}) {
+  return newtonSchema.parse({ type: 'newton', iterations: 100, ...fields });
+}
+
+function pixelOf(fields: Record<string, unknown>, needs: readonly 'trap'[] = []) {
+  return newton.reference(newtonParams(fields), { needs });
 }
 
 function expectFinite(ch: EscapeChannels): void {
@@ -67,7 +72,7 @@ describe('newton parameters', () => {
         [-0.5, -Math.sqrt(3) / 2],
       ],
       relaxation: [1, 0],
-      iterations: 100,
+      iterations: 'auto',
       tolerance: 1e-5,
     });
   });
@@ -132,7 +137,7 @@ describe('newton roots', () => {
   });
 
   it('has one root of multiplicity p for C = 0', () => {
-    const s = newtonSetup(newtonSchema.parse({ type: 'newton', power: 5, c: [0, 0] }));
+    const s = newtonSetup(newtonParams({ power: 5, c: [0, 0] }));
     expect(s.roots).toEqual([[0, 0]]);
     expect(s.multiplicity).toEqual([5]);
   });
@@ -219,7 +224,7 @@ describe('newton CPU reference', () => {
       expect(f(x, y)).toMatchObject({ count: -1, cls: -1, nu: -1 });
     }
     // Elsewhere the roots are found, and the classes are the roots ordered by argument.
-    const set = newtonSetup(newtonSchema.parse({ type: 'newton', mode: 'roots', roots }));
+    const set = newtonSetup(newtonParams({ mode: 'roots', roots }));
     set.roots.forEach(([x, y], k) => expect(f(x * 1.05, y * 1.05).cls).toBe(k));
   });
 
@@ -295,7 +300,7 @@ describe('newton CPU reference', () => {
 
 describe('newton shader part', () => {
   it('uploads the sorted roots and sizes the arrays by a define', () => {
-    const part = newton.shader(newtonSchema.parse({ type: 'newton', power: 8, c: [15, 0] }), noNeeds);
+    const part = newton.shader(newtonParams({ power: 8, c: [15, 0] }), noNeeds);
     expect(part.chunks).toEqual(['complex/math', 'fractal/newton']);
     expect(part.defines).toMatchObject({
       F_ROOT_COUNT: 8,
@@ -311,12 +316,9 @@ describe('newton shader part', () => {
   });
 
   it('keeps C = 0 finite on the GPU and carries multiplicities in roots mode', () => {
-    expect(
-      newton.shader(newtonSchema.parse({ type: 'newton', c: [0, 0] }), noNeeds).uniforms.f_log2AbsC,
-    ).toBe(-1e30);
+    expect(newton.shader(newtonParams({ c: [0, 0] }), noNeeds).uniforms.f_log2AbsC).toBe(-1e30);
     const part = newton.shader(
-      newtonSchema.parse({
-        type: 'newton',
+      newtonParams({
         mode: 'roots',
         roots: [
           [1, 0],

@@ -41,6 +41,7 @@ export const julia: EscapeFractalPlugin<typeof juliaSchema> = {
   methods: ['complexPlot'],
   defaultColoring: 'smooth',
   iterations: (p) => p.iterations,
+  autoDefault: { since: 3, formerly: 1000 },
   withLimit: (p, iterations) => ({ ...p, iterations }),
   shader: (p, ctx) => {
     const integer = Number.isInteger(p.power);

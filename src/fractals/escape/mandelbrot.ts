@@ -59,6 +59,7 @@ export const mandelbrot: EscapeFractalPlugin<typeof mandelbrotSchema> = {
   methods: ['complexPlot'],
   defaultColoring: 'smooth',
   iterations: (p) => p.iterations,
+  autoDefault: { since: 3, formerly: 1000 },
   withLimit: (p, iterations) => ({ ...p, iterations }),
   shader: (p, ctx) => ({
     chunks: ['complex/math', 'fractal/mandelbrot'],

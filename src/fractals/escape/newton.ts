@@ -1,5 +1,5 @@
 import { z } from '../../schema/zod.ts';
-import { complexNumber, int, num, oneOf } from '../../schema/fields.ts';
+import { complexNumber, fixedLimit, int, iterationLimit, num, oneOf } from '../../schema/fields.ts';
 import type { EscapeChannels, EscapeFractalPlugin, Uniforms } from '../../plugins/types.ts';
 import { cmul, cpowi, type Complex } from './complex.ts';
 import { powerRoots, rootSet, type RootSet } from './newtonRoots.ts';
@@ -12,7 +12,9 @@ import { orbitShaderSlots } from './orbit.ts';
  *
  * Channels: count = iterations to converge (−1 if none), cls = index of the root (roots ordered by argument
  * in [0, 2π)), −1 for none (an attracting cycle, a vanishing derivative, divergence, the iteration cap),
- * nu = a continuous convergence count, trap = distance of the last iterate to the nearest root.
+ * nu = a continuous convergence count, trap = distance of the last iterate to the nearest root. The CPU
+ * reference marks every non-converging end but the cap `proven`: only a point that ran out of iterations
+ * could still converge with more, which is what an auto limit (`iterations: "auto"`) raises for.
  */
 
 export const NEWTON_MODES = ['power', 'roots'] as const;
@@ -37,7 +39,7 @@ export const newtonSchema = z.strictObject({
     .default(() => cubeRootsOfUnity.map((r): Complex => [r[0], r[1]])),
   /** the relaxation a of z ← z − a·f/f′ */
   relaxation: complexNumber.default([1, 0]),
-  iterations: int(1, 100_000).default(100),
+  iterations: iterationLimit(100_000),
   /** converged within tolerance · max(1, |root|) of a root */
   tolerance: num(1e-9, 0.1).default(1e-5),
 });
@@ -76,7 +78,7 @@ export function newtonSetup(p: NewtonParams): NewtonSetup {
     a: [p.relaxation[0], p.relaxation[1]],
     cUnit: absC === 0 ? [0, 0] : [p.c[0] / absC, p.c[1] / absC],
     log2AbsC: absC === 0 ? -Infinity : Math.log2(absC),
-    iterations: p.iterations,
+    iterations: fixedLimit(p.iterations),
   };
 }
 
@@ -143,12 +145,20 @@ export function newtonPixel(s: NewtonSetup, px: number, py: number, orbitTrap = 
   let savedY = y;
   let since = 0;
   let window = 8;
+  // every stop before the cap is final: a higher cap would stop there too, with the same channels
+  let final = false;
   for (let n = 1; n <= s.iterations; n++) {
     const step = newtonStep(s, x, y);
-    if (!step) break;
+    if (!step) {
+      final = true;
+      break;
+    }
     const nx = x - step[0];
     const ny = y - step[1];
-    if (!(Math.max(Math.abs(nx), Math.abs(ny)) < NEWTON_LIMITS.far)) break;
+    if (!(Math.max(Math.abs(nx), Math.abs(ny)) < NEWTON_LIMITS.far)) {
+      final = true;
+      break;
+    }
     const prevX = x;
     const prevY = y;
     x = nx;
@@ -167,9 +177,13 @@ export function newtonPixel(s: NewtonSetup, px: number, py: number, orbitTrap = 
     }
     if (stalled) {
       if (d2 <= s.capture[k]! ** 2) return done(n, n);
+      final = true;
       break;
     }
-    if (x === savedX && y === savedY) break;
+    if (x === savedX && y === savedY) {
+      final = true;
+      break;
+    }
     if (++since === window) {
       savedX = x;
       savedY = y;
@@ -182,6 +196,7 @@ export function newtonPixel(s: NewtonSetup, px: number, py: number, orbitTrap = 
     cls: -1,
     nu: -1,
     trap: orbitTrap ? minAbs : Math.min(Math.sqrt(d2), NEWTON_LIMITS.far),
+    ...(final ? { proven: true as const } : {}),
   };
 }
 
@@ -209,6 +224,7 @@ export const newton: EscapeFractalPlugin<typeof newtonSchema> = {
   methods: ['complexPlot'],
   defaultColoring: 'root',
   iterations: (p) => p.iterations,
+  autoDefault: { since: 4, formerly: 100 },
   withLimit: (p, iterations) => ({ ...p, iterations }),
   shader: (p, ctx) => {
     const s = newtonSetup(p);

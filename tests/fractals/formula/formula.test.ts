@@ -36,7 +36,8 @@ function directCounts(
 
 /** The CPU reference of a formula document (its fields over the defaults). */
 const formulaReference = (fields: Record<string, unknown>) => {
-  const params: { type: string; [field: string]: unknown } = { ...fields, type: 'formula' };
+  // at the fixed limit formulas defaulted to before auto: a reference takes a resolved limit
+  const params: { type: string; [field: string]: unknown } = { iterations: 1000, ...fields, type: 'formula' };
   return fractalReference(params);
 };
 
@@ -158,6 +159,7 @@ describe('formula CPU references', () => {
       formula: 'z^3 + c',
       plane: 'dynamical',
       c: [0.4, 0.2],
+      iterations: 1000,
     });
     const deep = formula.deep!(params);
     if (typeof deep === 'string') throw new Error(deep);
@@ -215,7 +217,7 @@ describe('formula CPU references', () => {
 
   it('other maps are perturbed as opcodes on the CPU; division and the dynamical plane are not', () => {
     const ship = formula.deep!(
-      formula.schema.parse({ type: 'formula', formula: FORMULA_PRESETS.burningShip }),
+      formula.schema.parse({ type: 'formula', formula: FORMULA_PRESETS.burningShip, iterations: 1000 }),
     );
     if (typeof ship === 'string') throw new Error(ship);
     expect(ship.map.steps).toEqual(formulaForm(FORMULA_PRESETS.burningShip!).formula.steps);

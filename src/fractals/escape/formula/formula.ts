@@ -1,5 +1,5 @@
 import { z } from '../../../schema/zod.ts';
-import { complexNumber, int, num, oneOf } from '../../../schema/fields.ts';
+import { complexNumber, fixedLimit, iterationLimit, num, oneOf } from '../../../schema/fields.ts';
 import type {
   DeepSupport,
   EscapeChannels,
@@ -50,7 +50,7 @@ export const formulaSchema = z.strictObject({
   plane: oneOf(['parameter', 'dynamical']).default('parameter'),
   /** the fixed c of the dynamical plane */
   c: complexNumber.default([-0.8, 0.156]),
-  iterations: int(1, 10_000_000).default(1000),
+  iterations: iterationLimit(10_000_000),
   bailout: num(1, 1e18, { exclusiveMin: true }).default(2),
   /** Stop when the orbit repeats exactly (one-step formulas; a hybrid's phase would make a repeat ambiguous). */
   periodicity: z.boolean().default(true),
@@ -146,7 +146,8 @@ function generatedReference(p: FormulaParams, form: NormalForm, trap: boolean) {
     let savedY = y;
     let since = 0;
     let window = 8;
-    for (let n = 1; n <= p.iterations; n++) {
+    const iterations = fixedLimit(p.iterations);
+    for (let n = 1; n <= iterations; n++) {
       steps[(n - 1) % period]!(x, y, cx, cy, out);
       x = out[0]!;
       y = out[1]!;
@@ -155,7 +156,8 @@ function generatedReference(p: FormulaParams, form: NormalForm, trap: boolean) {
       if (r2 > bailout2)
         return { count: n, cls: 0, nu: smoothCount(n, x, y, p.bailout, exponent), trap: trap ? minTrap : 0 };
       if (periodicity) {
-        if (x === savedX && y === savedY) break;
+        if (x === savedX && y === savedY)
+          return { count: -1, cls: 1, nu: -1, trap: trap ? minTrap : 0, proven: true };
         if (++since === window) {
           savedX = x;
           savedY = y;
@@ -189,6 +191,7 @@ export const formula: EscapeFractalPlugin<typeof formulaSchema> = {
     Object.entries(FORMULA_PRESETS).map(([name, text]) => [name, { formula: text }]),
   ),
   iterations: (p) => p.iterations,
+  autoDefault: { since: 4, formerly: 1000 },
   withLimit: (p, iterations) => ({ ...p, iterations }),
   shader: (p, ctx) => {
     const form = formulaForm(p.formula);
@@ -208,7 +211,7 @@ export const formula: EscapeFractalPlugin<typeof formulaSchema> = {
       map: {
         plane: 'parameter',
         power: Math.exp(logPower(form)),
-        iterations: p.iterations,
+        iterations: fixedLimit(p.iterations),
         bailout: p.bailout,
         steps: form.formula.steps,
       },
