@@ -82,7 +82,7 @@ describe('migration 3 (auto iteration limit)', () => {
     if (!result.ok) return;
     expect(result.migratedFrom).toBe(2);
     const limits = result.doc.keyframes.map((k) => (k.fractal as { iterations?: unknown }).iterations);
-    // newton's and the 3D fractals' defaults did not change: the schema fills them as before
+    // Newton keeps its 100 through migration 4; the 3D fractals' defaults did not change
     expect(limits).toEqual([1000, 1000, 3000, 1000, 100, 10]);
   });
 
@@ -96,5 +96,73 @@ describe('migration 3 (auto iteration limit)', () => {
     ]);
     const again = parseDocumentJson(JSON.stringify(fresh.doc));
     expect(again.ok && again.doc).toEqual(fresh.doc);
+  });
+});
+
+describe('migration 4 (auto for Newton and formulas)', () => {
+  const limits = (doc: { keyframes: readonly { fractal: unknown }[] }) =>
+    doc.keyframes.map((k) => (k.fractal as { iterations?: unknown }).iterations);
+
+  it('keeps the fixed limits version 3 Newton and formula keyframes meant by leaving it out, and every explicit one', () => {
+    const result = parseDocument({
+      version: 3,
+      keyframes: [
+        { fractal: { type: 'newton' } },
+        { fractal: { type: 'formula', formula: '(abs(re(z)) + i*abs(im(z)))^2 + c' } },
+        { fractal: { type: 'newton', iterations: 40 } },
+        { fractal: { type: 'formula', iterations: 'auto' } },
+        { fractal: { type: 'mandelbrot' } },
+        {},
+      ],
+    });
+    expect(result.ok).toBe(true);
+    if (!result.ok) return;
+    expect(result.migratedFrom).toBe(3);
+    // Mandelbrot's default was already auto in version 3: it stays so
+    expect(limits(result.doc)).toEqual([100, 1000, 40, 'auto', 'auto', 'auto']);
+  });
+
+  it('carries a version 2 document through both steps: each fractal keeps the default of its time', () => {
+    const result = parseDocument({
+      version: 2,
+      keyframes: [{ fractal: { type: 'newton' } }, { fractal: { type: 'formula' } }, {}],
+    });
+    expect(result.ok && limits(result.doc)).toEqual([100, 1000, 1000]);
+  });
+
+  it('gives new Newton and formula keyframes auto, which round-trips beside fixed limits', () => {
+    const fresh = parseDocument({
+      keyframes: [
+        { fractal: { type: 'newton' } },
+        { fractal: { type: 'formula', formula: 'conj(z)^2 + c' } },
+        { fractal: { type: 'newton', iterations: 250 } },
+        { fractal: { type: 'formula', iterations: 5000 } },
+      ],
+    });
+    expect(fresh.ok).toBe(true);
+    if (!fresh.ok) return;
+    expect(fresh.doc.version).toBe(VERSION);
+    expect(limits(fresh.doc)).toEqual(['auto', 'auto', 250, 5000]);
+    const again = parseDocumentJson(JSON.stringify(fresh.doc));
+    expect(again.ok && again.doc).toEqual(fresh.doc);
+  });
+
+  it('names the field of a bad limit, with its range', () => {
+    const errors = (fractal: Record<string, unknown>) => {
+      const bad = parseDocument({ keyframes: [{ fractal }] });
+      return bad.ok ? [] : bad.errors;
+    };
+    expect(errors({ type: 'newton', iterations: 'many' })).toEqual([
+      'keyframes[0].fractal.iterations: expected an integer ≥ 1 or "auto"',
+    ]);
+    expect(errors({ type: 'newton', iterations: 200_000 })).toEqual([
+      'keyframes[0].fractal.iterations: expected an integer ≤ 100000',
+    ]);
+    expect(errors({ type: 'formula', iterations: 0 })).toEqual([
+      'keyframes[0].fractal.iterations: expected an integer ≥ 1',
+    ]);
+    expect(errors({ type: 'formula', iterations: 2.5 })).toEqual([
+      'keyframes[0].fractal.iterations: expected an integer ≥ 1 or "auto"',
+    ]);
   });
 });
