@@ -54,6 +54,13 @@ describe('fieldModel', () => {
     expect(byKey(smooth, 'interior')).toMatchObject({ kind: 'color' });
   });
 
+  it('gives Newton and the formula fractal the same limit editor with its auto switch', () => {
+    const newton = byKey(fieldsOf(fractals.require('newton').schema, ['type']), 'iterations');
+    expect(newton).toMatchObject({ kind: 'number', integer: true, min: 1, max: 100_000, word: 'auto' });
+    const formula = byKey(fieldsOf(fractals.require('formula').schema, ['type']), 'iterations');
+    expect(formula).toMatchObject({ kind: 'number', integer: true, min: 1, max: 10_000_000, word: 'auto' });
+  });
+
   it('gives deep coordinates decimal text fields and nested objects their own group', () => {
     const plot = fieldsOf(renderMethods.require('complexPlot').schema, ['method']);
     expect(byKey(plot, 'center')).toMatchObject({
