@@ -13,13 +13,15 @@ import { compareCounts } from '../tests/support/compareCounts.ts';
 import { fractalReference } from '../tests/support/fractalReference.ts';
 import { formulaCase, formulaCaseDocument, formulaCases } from '../tests/support/formulaCases.ts';
 import { referenceCases, type ReferenceCase } from '../tests/support/referenceCases.ts';
-import { waitRendered } from './appHelpers.ts';
+import { canvasPixels, differingFraction, MAIN, waitRendered } from './appHelpers.ts';
 import { callRender, float32s, openRenderPage } from './renderPageClient.ts';
 
 /**
  * The formula fractal on the GPU: `z^2 + c` gives the built-in Mandelbrot's raw counts on every shared
  * reference view, a generated program (Burning Ship) follows its CPU reference, the panel shows a bad formula's
- * error and keeps the document, and the command line answers a bad formula with `{"ok": false, ...}`.
+ * error and keeps the document, and the command line answers a bad formula with `{"ok": false, ...}`. With
+ * `iterations: "auto"` a formula (and a Newton basin) renders at the limit chosen for its view, which the
+ * status bar and the command line's result report.
  */
 
 type Fractal = Record<string, unknown>;
@@ -248,4 +250,95 @@ test('the command line answers a bad formula with ok: false and the position', a
     ok: false,
     error: `${doc}: keyframes[0].fractal.formula: unexpected ")" at column 8`,
   });
+});
+
+test('a formula keyframe with auto renders at the limit chosen for its view; Newton shows the same control', async ({
+  page,
+}) => {
+  test.setTimeout(180_000);
+  await page.goto('/');
+  await waitRendered(page);
+  const keyframe = {
+    fractal: { type: 'formula', formula: FORMULA_PRESETS.burningShip },
+    render: { method: 'complexPlot', center: ['-0.45', '-0.5'], scale: '2.8' },
+  };
+  await page.evaluate((k) => window.chaos!.setDocument({ keyframes: [k] }), keyframe);
+  await waitRendered(page);
+  expect(await page.evaluate(() => window.chaos!.getDocument().keyframes[0]!.fractal.iterations)).toBe(
+    'auto',
+  );
+  await expect(page.locator('#fractal-iterations-auto')).toBeChecked();
+  const limit = page.locator('.status-bar [data-field="limit"]');
+  await expect(limit).toHaveText(/^iterations: \d+ \(auto\), /);
+  await expect(page.locator(MAIN)).toHaveAttribute('data-render-state', 'done');
+  const chosen = Number(/^iterations: (\d+)/.exec((await limit.textContent()) ?? '')?.[1]);
+  // the rendered image is the Burning Ship, not a blank frame: many colors
+  const image = await canvasPixels(page);
+  const colors = new Set<number>();
+  for (let k = 0; k < image.data.length; k += 4 * 97)
+    colors.add((image.data[k]! << 16) | (image.data[k + 1]! << 8) | image.data[k + 2]!);
+  expect(colors.size).toBeGreaterThan(20);
+  // the number shown is the limit drawn: typed in as a fixed limit, it gives the same image, without "(auto)"
+  const field = page.locator('#fractal-iterations');
+  await field.fill(String(chosen));
+  await field.press('Enter');
+  await expect
+    .poll(() => page.evaluate(() => window.chaos!.getDocument().keyframes[0]!.fractal.iterations))
+    .toBe(chosen);
+  await waitRendered(page);
+  await expect(page.locator('#fractal-iterations-auto')).not.toBeChecked();
+  await expect(limit).toHaveText(new RegExp(`^iterations: ${chosen}, `));
+  expect(differingFraction(image, await canvasPixels(page), 0)).toBe(0);
+  // and a fixed limit far below it draws another image
+  await field.fill('20');
+  await field.press('Enter');
+  await waitRendered(page);
+  await expect(limit).toHaveText(/^iterations: 20, /);
+  expect(differingFraction(image, await canvasPixels(page))).toBeGreaterThan(0.02);
+
+  await page.evaluate(() => window.chaos!.setDocument({ keyframes: [{ fractal: { type: 'newton' } }] }));
+  await waitRendered(page);
+  await expect(page.locator('#fractal-iterations-auto')).toBeChecked();
+  await expect(limit).toHaveText(/^iterations: \d+ \(auto\), 0 % at the limit$/);
+});
+
+test('the command line reports the limit of formula and Newton views, auto and fixed', async () => {
+  test.setTimeout(240_000);
+  const dir = mkdtempSync(join(tmpdir(), 'chaos-formula-limit-'));
+  const render = async (name: string, fractal: Record<string, unknown>, center: string[], scale: string) => {
+    const doc = join(dir, `${name}.json`);
+    writeFileSync(
+      doc,
+      JSON.stringify({ keyframes: [{ fractal, render: { method: 'complexPlot', center, scale } }] }),
+    );
+    const { stdout } = await promisify(execFile)(
+      'npx',
+      ['tsx', 'cli/render.ts', doc, '--out', join(dir, `${name}.png`), '--width', '96', '--height', '54'],
+      { cwd: resolve(import.meta.dirname, '..'), env: process.env },
+    );
+    return JSON.parse(stdout.trim()) as {
+      ok: boolean;
+      precision: string;
+      limit?: unknown;
+      notices?: string[];
+    };
+  };
+  // a deep Burning Ship: its limit is probed by the map perturbation
+  const c = formulaCase('ship-1e-12');
+  const ship = await render('ship', { type: 'formula', formula: c.formula }, [...c.center], c.scale);
+  expect(ship).toMatchObject({ ok: true, precision: 'perturbation-f64', limit: { mode: 'auto' } });
+  const shipLimit = ship.limit as { iterations: number; atLimit: number };
+  // its escaping pixels reach counts of about 200 (the reference samples); a fifth of the view is bounded
+  expect(shipLimit.iterations).toBeGreaterThan(1000);
+  expect(shipLimit.atLimit).toBeLessThan(0.5);
+  // a slowly converging Newton basin: a fixed limit that leaves it at the limit gets the notice
+  const slow = { type: 'newton', relaxation: [0.01, 0] };
+  const fixed = await render('newton-fixed', { ...slow, iterations: 300 }, ['0.1', '0.2'], '3');
+  expect(fixed.limit).toMatchObject({ mode: 'fixed', iterations: 300 });
+  expect(fixed.notices).toContain('most pixels reached the iteration limit of 300: try auto');
+  const auto = await render('newton-auto', slow, ['0.1', '0.2'], '3');
+  expect(auto.limit).toMatchObject({ mode: 'auto' });
+  expect((auto.limit as { iterations: number }).iterations).toBeGreaterThan(1000);
+  expect((auto.limit as { atLimit: number }).atLimit).toBeLessThan(0.01);
+  expect(auto.notices).toBeUndefined();
 });
