@@ -22,8 +22,9 @@ import type { PlaneFrame } from './viewLevels.ts';
  * The perturbation half of the limit probe (`scene/limitProbe.ts`), for views deeper than doubles resolve:
  * the grid's points by double deltas against a reference orbit of the center, with bilinear approximation
  * (`precision/kernels/pixelMirror.ts`), or for a map given as opcodes (`DeepMap.steps`) by the map's own
- * perturbation and references (`precision/maps/`), as its frames are drawn. It loads with the deep-zoom code, so only a view that needs it loads
- * it, and in the browser it runs in a worker (`scene/resolveLimit.ts`).
+ * perturbation and references (`precision/maps/`), as its frames are drawn. It loads with the deep-zoom
+ * code, so only a view that needs it loads it, and in the browser it runs in a worker
+ * (`scene/resolveLimit.ts`).
  */
 
 /** Relative distance, in units of a double's precision, of the points that must share the center's proof. */
