@@ -209,6 +209,23 @@ describe('auto iteration limits of formulas', () => {
     },
   );
 
+  it('a one-step formula proves points whose orbits repeat exactly bounded; a hybrid proves none', async () => {
+    const ship = await scene(
+      { type: 'formula', formula: FORMULA_PRESETS.burningShip },
+      ['-0.45', '-0.5'],
+      '2.8',
+    );
+    expect(ship.limit!.census.proven).toBeGreaterThan(0);
+    // a hybrid's phase makes a repeat ambiguous: its bounded points stay at the limit
+    const hybrid = await scene(
+      { type: 'formula', formula: FORMULA_PRESETS.mandelbrotBurningShip },
+      ['-0.5', '-0.2'],
+      '3',
+    );
+    expect(hybrid.limit!.census.proven).toBe(0);
+    expect(hybrid.limit!.census.atLimit).toBeGreaterThan(0);
+  });
+
   it('Tricorn at 1e-4 needs more than the floor: auto raises', async () => {
     const center = ['-1.1172241932923392', '-0.0867720392355198'] as const;
     const spec = await scene({ type: 'formula', formula: FORMULA_PRESETS.tricorn }, center, '1e-4');

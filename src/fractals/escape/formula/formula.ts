@@ -121,13 +121,17 @@ function generatedPart(p: FormulaParams, form: NormalForm, ctx: FractalContext):
   };
 }
 
-/** The CPU reference of the generated program, in double precision, step by step in the same order. */
+/**
+ * The CPU reference of the generated program, in double precision, step by step in the same order. An exact
+ * repeat of the orbit (one-step formulas) proves the point bounded: no higher limit changes its count.
+ */
 function generatedReference(p: FormulaParams, form: NormalForm, trap: boolean) {
   const steps = form.formula.steps.map(compileStep);
   const period = steps.length;
   const bailout2 = p.bailout * p.bailout;
   const exponent = Math.exp(logPower(form));
   const periodicity = p.periodicity && period === 1;
+  const iterations = fixedLimit(p.iterations);
   const out = new Float64Array(2);
   return (px: number, py: number): EscapeChannels => {
     const dynamical = p.plane === 'dynamical';
@@ -146,7 +150,6 @@ function generatedReference(p: FormulaParams, form: NormalForm, trap: boolean) {
     let savedY = y;
     let since = 0;
     let window = 8;
-    const iterations = fixedLimit(p.iterations);
     for (let n = 1; n <= iterations; n++) {
       steps[(n - 1) % period]!(x, y, cx, cy, out);
       x = out[0]!;
