@@ -238,6 +238,19 @@ describe('newton CPU reference', () => {
     expect(relaxed.count).toBeGreaterThan(pixelOf({})(2, 0).count);
   });
 
+  it('marks the ends no higher limit changes proven, and a point that ran out of iterations not', () => {
+    // the derivative vanishes at 0; a relaxation of 6 doubles z each step, out past any root (in about 60)
+    expect(pixelOf({ iterations: 50 })(0, 0).proven).toBe(true);
+    expect(pixelOf({ power: 2, relaxation: [6, 0], iterations: 200 })(0.3, 2).proven).toBe(true);
+    // steps of 1 % need hundreds of iterations: at 50 the point is still on its way, at 5000 it converges
+    const slow = (iterations: number) => pixelOf({ relaxation: [0.01, 0], iterations })(2, 0.5);
+    expect(slow(50)).toEqual(expect.not.objectContaining({ proven: expect.anything() }));
+    expect(slow(50).count).toBe(-1);
+    expect(slow(5000).count).toBeGreaterThan(50);
+    // a converged point carries no mark: its count is final anyway
+    expect(slow(5000)).toEqual(expect.not.objectContaining({ proven: expect.anything() }));
+  });
+
   it('never gives NaN, for random scenes and points from tiny to huge', () => {
     const next = random(11);
     for (let scene = 0; scene < 40; scene++) {
