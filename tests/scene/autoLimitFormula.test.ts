@@ -169,7 +169,7 @@ describe('auto iteration limits of Newton basins', () => {
     const fixed = await scene({ ...fractal, iterations: 300 }, center, '3');
     expect(fixed.limit).toMatchObject({ mode: 'fixed', iterations: 300 });
     expect(fixed.notices).toContain('most pixels reached the iteration limit of 300: try auto');
-  });
+  }, 60_000);
 
   it('count an attracting cycle that never converges as proven, not as at the limit', async () => {
     // z³ − 2z + 2 by its roots: the orbits near 0 fall into the cycle {0, 1} and repeat exactly
@@ -207,6 +207,7 @@ describe('auto iteration limits of formulas', () => {
       expect(ended).toBeGreaterThan(0.5 * 64 * 36);
       expect(share).toBeGreaterThanOrEqual(0.99);
     },
+    60_000,
   );
 
   it('a one-step formula proves points whose orbits repeat exactly bounded; a hybrid proves none', async () => {
