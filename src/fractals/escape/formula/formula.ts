@@ -1,5 +1,5 @@
 import { z } from '../../../schema/zod.ts';
-import { complexNumber, int, num, oneOf } from '../../../schema/fields.ts';
+import { complexNumber, fixedLimit, iterationLimit, num, oneOf } from '../../../schema/fields.ts';
 import type {
   DeepSupport,
   EscapeChannels,
@@ -50,7 +50,7 @@ export const formulaSchema = z.strictObject({
   plane: oneOf(['parameter', 'dynamical']).default('parameter'),
   /** the fixed c of the dynamical plane */
   c: complexNumber.default([-0.8, 0.156]),
-  iterations: int(1, 10_000_000).default(1000),
+  iterations: iterationLimit(10_000_000),
   bailout: num(1, 1e18, { exclusiveMin: true }).default(2),
   /** Stop when the orbit repeats exactly (one-step formulas; a hybrid's phase would make a repeat ambiguous). */
   periodicity: z.boolean().default(true),
@@ -121,13 +121,17 @@ function generatedPart(p: FormulaParams, form: NormalForm, ctx: FractalContext):
   };
 }
 
-/** The CPU reference of the generated program, in double precision, step by step in the same order. */
+/**
+ * The CPU reference of the generated program, in double precision, step by step in the same order. An exact
+ * repeat of the orbit (one-step formulas) proves the point bounded: no higher limit changes its count.
+ */
 function generatedReference(p: FormulaParams, form: NormalForm, trap: boolean) {
   const steps = form.formula.steps.map(compileStep);
   const period = steps.length;
   const bailout2 = p.bailout * p.bailout;
   const exponent = Math.exp(logPower(form));
   const periodicity = p.periodicity && period === 1;
+  const iterations = fixedLimit(p.iterations);
   const out = new Float64Array(2);
   return (px: number, py: number): EscapeChannels => {
     const dynamical = p.plane === 'dynamical';
@@ -146,7 +150,7 @@ function generatedReference(p: FormulaParams, form: NormalForm, trap: boolean) {
     let savedY = y;
     let since = 0;
     let window = 8;
-    for (let n = 1; n <= p.iterations; n++) {
+    for (let n = 1; n <= iterations; n++) {
       steps[(n - 1) % period]!(x, y, cx, cy, out);
       x = out[0]!;
       y = out[1]!;
@@ -155,7 +159,8 @@ function generatedReference(p: FormulaParams, form: NormalForm, trap: boolean) {
       if (r2 > bailout2)
         return { count: n, cls: 0, nu: smoothCount(n, x, y, p.bailout, exponent), trap: trap ? minTrap : 0 };
       if (periodicity) {
-        if (x === savedX && y === savedY) break;
+        if (x === savedX && y === savedY)
+          return { count: -1, cls: 1, nu: -1, trap: trap ? minTrap : 0, proven: true };
         if (++since === window) {
           savedX = x;
           savedY = y;
@@ -189,6 +194,7 @@ export const formula: EscapeFractalPlugin<typeof formulaSchema> = {
     Object.entries(FORMULA_PRESETS).map(([name, text]) => [name, { formula: text }]),
   ),
   iterations: (p) => p.iterations,
+  autoDefault: { since: 4, formerly: 1000 },
   withLimit: (p, iterations) => ({ ...p, iterations }),
   shader: (p, ctx) => {
     const form = formulaForm(p.formula);
@@ -208,7 +214,7 @@ export const formula: EscapeFractalPlugin<typeof formulaSchema> = {
       map: {
         plane: 'parameter',
         power: Math.exp(logPower(form)),
-        iterations: p.iterations,
+        iterations: fixedLimit(p.iterations),
         bailout: p.bailout,
         steps: form.formula.steps,
       },
