@@ -106,15 +106,24 @@ test.describe('iteration slices', () => {
     // pixels at the old limit escaped after it: the continuation had work to do
     expect(gained).toBeGreaterThan(0);
 
-    // another view, or a limit the state cannot stand at, starts again
+    // another view starts again
     const moved = await channels(
       page,
       doc({ type: 'mandelbrot', iterations: 4096 }, ['-0.7452', '0.1127'], '0.01'),
       256,
     );
     expect(moved.info.continuedFrom).toBeUndefined();
-    await channels(page, at(1000), 256);
+    // a limit off the slice ends: the state stands at the next slice end, and continues from there
+    const unaligned = await channels(page, at(1000), 256);
+    const freshUnaligned = await channels(page, at(1000), WHOLE);
     const afterUnaligned = await channels(page, at(2000), 256);
-    expect(afterUnaligned.info.continuedFrom).toBeUndefined();
+    expect(afterUnaligned.info.continuedFrom).toBe(1024);
+    const fresh2000 = await channels(page, at(2000), WHOLE);
+    let differUnaligned = 0;
+    for (let p = 0; p < width * height; p++) {
+      if (unaligned.values[4 * p] !== freshUnaligned.values[4 * p]) differUnaligned++;
+      if (afterUnaligned.values[4 * p] !== fresh2000.values[4 * p]) differUnaligned++;
+    }
+    expect(differUnaligned).toBe(0);
   });
 });

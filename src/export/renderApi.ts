@@ -54,8 +54,12 @@ export interface RenderInfo {
   readonly corrected?: number;
   /** perturbation renders: where the time went */
   readonly deep?: DeepRenderInfo;
-  /** escape-time views: the iteration limit used (auto's choice or the fixed one) and the share at it */
-  readonly limit?: LimitReport;
+  /**
+   * escape-time views: the iteration limit used (auto's choice or the fixed one) and the share of the
+   * frame's own pixels at it (the probe's where the backend does not tell it); `raisedFrom`: the limit the
+   * frame started at when its own pixels raised it
+   */
+  readonly limit?: LimitReport & { readonly raisedFrom?: number };
 }
 
 export interface DeepRenderInfo {

@@ -1,8 +1,9 @@
 import { yieldToBrowser } from '../core/work.ts';
 import { offscreenDispatcher } from '../renderers/dispatch.ts';
 import { describeRenderFailure } from '../renderers/failure.ts';
-import type { RenderStats } from '../renderers/renderer.ts';
-import { awaitsDevice } from '../scene/sceneSpec.ts';
+import type { RenderOptions, RenderStats } from '../renderers/renderer.ts';
+import { awaitsDevice, type SceneSpec } from '../scene/sceneSpec.ts';
+import { frameRaise } from '../scene/limitRaise.ts';
 import { resolveLimit } from '../scene/resolveLimit.ts';
 import { limitReport, type IterationChoice } from '../scene/iterationLimit.ts';
 import { blobToBase64, bytesToBase64 } from './base64.ts';
@@ -57,7 +58,27 @@ function info(prepared: PreparedRender, stats: RenderStats): RenderInfo {
     precision: prepared.spec.precision,
     renderer: prepared.spec.renderer,
     notices: prepared.notices,
-    ...(prepared.spec.limit ? { limit: limitReport(prepared.spec.limit) } : {}),
+    ...limitInfo(prepared.spec, stats),
+  };
+}
+
+/** The limit the frame ended at with its own pixels' census where the backend told it, else the probe's. */
+function limitInfo(spec: SceneSpec, stats: RenderStats): Pick<RenderInfo, 'limit'> {
+  const choice = stats.limit ?? spec.limit;
+  if (!choice) return {};
+  const raised = stats.raisedFrom !== undefined ? { raisedFrom: stats.raisedFrom } : {};
+  return { limit: { ...limitReport(choice), ...raised } };
+}
+
+/**
+ * What every render of the page passes: the forced slice length of a test, and for an auto limit its raise
+ * from the frame's own pixels (a fixed limit is never raised: its frames draw as they always did).
+ */
+function renderOptions(prepared: PreparedRender): RenderOptions {
+  const raise = frameRaise(prepared.spec);
+  return {
+    ...(prepared.sliceIterations !== undefined ? { sliceIterations: prepared.sliceIterations } : {}),
+    ...(raise ? { raise } : {}),
   };
 }
 
@@ -72,6 +93,7 @@ function gpuOnly(prepared: PreparedRender, what: string): RenderFailure | undefi
 async function png(prepared: PreparedRender): Promise<RenderResult<Base64Payload>> {
   const { renderPng } = await import('./png.ts');
   const { blob, stats } = await renderPng(await dispatcher.renderer(prepared.backend), prepared.spec, {
+    ...renderOptions(prepared),
     pause: yieldToBrowser,
   });
   return { ...info(prepared, stats), base64: await blobToBase64(blob) };
@@ -95,6 +117,7 @@ async function pngTo(
   };
   const { renderPngStream } = await import('./png.ts');
   const stats = await renderPngStream(await dispatcher.renderer(prepared.backend), prepared.spec, send, {
+    ...renderOptions(prepared),
     chunkBytes: SINK_BYTES,
     pause: yieldToBrowser,
   });
@@ -104,14 +127,19 @@ async function pngTo(
 async function rgba(prepared: PreparedRender): Promise<RenderResult<Base64Payload>> {
   const { pixels, stats } = await (
     await dispatcher.renderer(prepared.backend)
-  ).renderPixels(prepared.spec, sliceOptions(prepared));
+  ).renderPixels(prepared.spec, renderOptions(prepared));
   return { ...info(prepared, stats), base64: await bytesToBase64(pixels!) };
 }
 
 async function raw(prepared: PreparedRender): Promise<RenderResult<Base64Payload>> {
   const refused = gpuOnly(prepared, 'raw export');
   if (refused) return refused;
-  const { bytes, stats } = await exportRaw(await dispatcher.renderer(prepared.backend), prepared.spec);
+  const renderer = await dispatcher.renderer(prepared.backend);
+  const options = renderOptions(prepared);
+  const { bytes, stats } = await exportRaw(
+    { renderRaw: (spec: SceneSpec) => renderer.renderRaw(spec, options) },
+    prepared.spec,
+  );
   return { ...info(prepared, stats), base64: await bytesToBase64(bytes) };
 }
 
@@ -120,12 +148,8 @@ async function channels(prepared: PreparedRender): Promise<RenderResult<Base64Pa
   if (refused) return refused;
   const { pixels, stats } = await (
     await dispatcher.renderer(prepared.backend)
-  ).renderRaw(prepared.spec, sliceOptions(prepared));
+  ).renderRaw(prepared.spec, renderOptions(prepared));
   return { ...info(prepared, stats), base64: await bytesToBase64(float32LE(pixels)) };
-}
-
-function sliceOptions(prepared: PreparedRender): { sliceIterations?: number } {
-  return prepared.sliceIterations !== undefined ? { sliceIterations: prepared.sliceIterations } : {};
 }
 
 async function svg(prepared: PreparedRender): Promise<RenderResult<{ readonly svg: string }>> {

@@ -1,5 +1,5 @@
 import { AUTO_LIMIT_CAP, atLimitShare, type IterationChoice, type LimitCensus } from './iterationLimit.ts';
-import type { SceneSpec } from './sceneSpec.ts';
+import { keyframeScene, type SceneSpec } from './sceneSpec.ts';
 
 /**
  * Raising an auto limit from a frame's own pixels. The probe (`scene/limitProbe.ts`) chooses from a coarse
@@ -52,4 +52,15 @@ export function limitRaiser(rebuild: (limit: IterationChoice) => SceneSpec): Lim
     if (next === undefined) return undefined;
     return rebuild({ mode: 'auto', iterations: next, census: probe.census, capped: false });
   };
+}
+
+/**
+ * The raise of a frame of `spec` whose limit is auto, or undefined for a fixed limit (never raised, so its
+ * frames draw as they always did): the same view and size at each raised limit, holding the frame's count
+ * levels so its colors do not jump.
+ */
+export function frameRaise(spec: SceneSpec): LimitRaise | undefined {
+  if (spec.limit?.mode !== 'auto') return undefined;
+  const size = { width: spec.width, height: spec.height };
+  return limitRaiser((limit) => keyframeScene(spec.keyframe, size, spec.device, spec.viewLevels, limit));
 }

@@ -8,6 +8,7 @@ import { describeRenderFailure } from '../renderers/failure.ts';
 import { rayMarchSchema } from '../renderMethods/rayMarch.ts';
 import { awaitsDevice, keyframeScene, type SceneSpec } from '../scene/sceneSpec.ts';
 import type { IterationChoice } from '../scene/iterationLimit.ts';
+import { frameRaise, type LimitRaise } from '../scene/limitRaise.ts';
 import { resolveLimit } from '../scene/resolveLimit.ts';
 import { PreviewSize } from './previewSize.ts';
 import { framedKeyframe, sameFraming, UNFRAMED, type Framing } from './framing.ts';
@@ -364,6 +365,16 @@ export class RenderView {
         this.#levels = spec.viewLevels;
         this.#limit = spec.limit;
       }
+      // a full frame raises an auto limit from its own pixels; the spec it ends at is the one shown
+      const raise = quality === 'full' ? frameRaise(spec) : undefined;
+      let final = spec;
+      const tracked: LimitRaise | undefined =
+        raise &&
+        ((census, at) => {
+          const next = raise(census, at);
+          if (next) final = next;
+          return next;
+        });
       this.#emit({
         quality,
         progress: [0, 0],
@@ -373,7 +384,7 @@ export class RenderView {
         passes: undefined,
         deep: undefined,
       });
-      const stats = await this.#draw(spec, quality, controller.signal);
+      const stats = await this.#draw(spec, quality, controller.signal, tracked);
       if (stats === undefined) {
         // cancelled, or the GPU context is gone until it returns (or, past the wait, for good)
         if (this.#status.gpuLost && this.#pending === undefined) this.#fail(GPU_LOST_MESSAGE);
@@ -382,9 +393,11 @@ export class RenderView {
       const { ms } = stats;
       // User Timing entries: frame rate while moving and time to first picture can be read in devtools or tests
       performance.measure(`chaos:${quality}`, { start: started });
-      if (!this.#drawn) {
-        this.#drawn = true;
-        performance.mark('chaos:first-frame'); // for measuring the time to first picture
+      this.#markDrawn();
+      if (stats.limit) {
+        // the limit the frame ended at, with its own pixels' census: shown, and held by the previews
+        this.#limit = stats.limit;
+        this.#emit({ spec: { ...final, limit: stats.limit } });
       }
       if (quality === 'preview') {
         this.#preview.record(performance.now() - started);
@@ -410,12 +423,23 @@ export class RenderView {
     }
   }
 
-  /** Draws one frame; its draw time (ms) and deep stats, or undefined when it was cancelled. */
+  /** The first picture is up (for measuring the time to it). */
+  #markDrawn(): void {
+    if (this.#drawn) return;
+    this.#drawn = true;
+    performance.mark('chaos:first-frame');
+  }
+
+  /**
+   * Draws one frame, raising its limit with `raise`; its draw time (ms), deep stats and limit, or undefined
+   * when it was cancelled.
+   */
   async #draw(
     spec: SceneSpec,
     quality: Quality,
     signal: AbortSignal,
-  ): Promise<Pick<RenderStats, 'ms' | 'deep'> | undefined> {
+    raise: LimitRaise | undefined,
+  ): Promise<Pick<RenderStats, 'ms' | 'deep' | 'limit'> | undefined> {
     const onProgress = (done: number, total: number) => this.#emit({ progress: [done, total], quality });
     const choice = chooseBackend(this.store.document.settings.backend, spec);
     if ('error' in choice) throw new Error(`settings.backend: ${choice.error}`);
@@ -426,9 +450,9 @@ export class RenderView {
       const samples = quality === 'full' ? accumulatedSamples(spec) : 1;
       if (samples > 1)
         return { ms: await this.#accumulate(renderer, spec, samples, signal, this.drawCanvas) };
-      const stats = await renderer.renderToCanvas(spec, { signal, onProgress });
+      const stats = await renderer.renderToCanvas(spec, { signal, onProgress, ...(raise ? { raise } : {}) });
       this.#show(this.drawCanvas);
-      return { ms: stats.ms - stats.compileMs };
+      return { ms: stats.ms - stats.compileMs, ...(stats.limit ? { limit: stats.limit } : {}) };
     }
     if (spec.renderer === 'canvas2d') {
       const renderer = await this.#dispatcher.rendererFor(spec);
@@ -439,7 +463,10 @@ export class RenderView {
     }
     if (!this.#gpu && quality === 'full') {
       const ms = await this.#firstFrame(spec, signal, onProgress);
-      if (ms !== 'three') return ms === undefined ? undefined : { ms };
+      if (ms === undefined) return undefined;
+      // only the three.js renderer counts a frame's own pixels: an auto limit's first picture stays up
+      // while it draws the frame again, raised
+      if (ms !== 'three' && !raise) return { ms };
     }
     const gl = await this.#renderer();
     if (gl.contextLost || signal.aborted) return undefined;
@@ -447,9 +474,18 @@ export class RenderView {
       const samples = quality === 'full' ? accumulatedSamples(spec) : 1;
       if (samples > 1) return { ms: await this.#accumulate(gl, spec, samples, signal) };
       const onPass = (pass: number, passes: number) => this.#emit({ passes: [pass, passes] });
-      const stats = await gl.renderToCanvas(spec, { signal, onProgress, onPass });
+      const stats = await gl.renderToCanvas(spec, {
+        signal,
+        onProgress,
+        onPass,
+        ...(raise ? { raise } : {}),
+      });
       this.#show(this.#glCanvas);
-      return { ms: stats.ms - stats.compileMs, ...(stats.deep ? { deep: stats.deep } : {}) };
+      return {
+        ms: stats.ms - stats.compileMs,
+        ...(stats.deep ? { deep: stats.deep } : {}),
+        ...(stats.limit ? { limit: stats.limit } : {}),
+      };
     } catch (error) {
       if (signal.aborted || gl.contextLost) return undefined;
       throw error;
@@ -479,6 +515,7 @@ export class RenderView {
     if (stats === 'unsupported') return 'three';
     if (stats === 'aborted') return undefined;
     this.#show(this.#glCanvas);
+    this.#markDrawn();
     // three.js loads and takes the context over now that the picture is up, before the next frame needs it
     void this.#renderer().catch(() => undefined);
     return stats.ms;

@@ -2,6 +2,7 @@ import { sampleFrame } from '../../document/animation/timeline.ts';
 import type { ChaosDocument } from '../../document/schema.ts';
 import { offscreenDispatcher } from '../../renderers/dispatch.ts';
 import { resolveLimit } from '../../scene/resolveLimit.ts';
+import { frameRaise } from '../../scene/limitRaise.ts';
 import { awaitsDevice, keyframeScene } from '../../scene/sceneSpec.ts';
 import type { VideoConfig } from './videoConfig.ts';
 
@@ -24,12 +25,16 @@ export function createFrameRenderer(doc: ChaosDocument, config: VideoConfig): Fr
     async render(frame, signal) {
       if (disposed) throw new Error('the frame renderer was disposed');
       const keyframe = sampleFrame(doc, frame);
-      // every interpolated frame chooses its own limit (a deep one's in a worker)
+      // every interpolated frame chooses its own limit (a deep one's in a worker), raised by its own pixels
       const limit = await resolveLimit(keyframe, size, signal);
       let spec = keyframeScene(keyframe, size, dispatcher.device, undefined, limit);
       const renderer = await dispatcher.rendererFor(spec);
       if (awaitsDevice(spec)) spec = keyframeScene(keyframe, size, renderer.device, undefined, limit);
-      const { pixels } = await renderer.renderPixels(spec, signal ? { signal } : {});
+      const raise = frameRaise(spec);
+      const { pixels } = await renderer.renderPixels(spec, {
+        ...(signal ? { signal } : {}),
+        ...(raise ? { raise } : {}),
+      });
       return pixels!;
     },
     dispose() {

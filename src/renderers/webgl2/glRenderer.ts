@@ -6,6 +6,7 @@ import type { DeepChannels } from '../../precision/pipeline/deepFrame.ts';
 import type { UniformValue } from '../../plugins/types.ts';
 import type { AssembledProgram } from '../../shaders/assemble.ts';
 import type { OutputMode, SceneSpec } from '../../scene/sceneSpec.ts';
+import type { LimitRaise } from '../../scene/limitRaise.ts';
 import {
   ContextLostError,
   type AccumulateOptions,
@@ -15,6 +16,7 @@ import {
   type RenderStats,
 } from '../renderer.ts';
 import { deepRenderStats } from '../deepStats.ts';
+import { limitStats, rawCensus, raiseByRendering, type RaisedFrame } from '../limitCensus.ts';
 import { TilePace } from '../tilePace.ts';
 import { MAX_TILE_SIDE, planTiles, type TileRect } from '../tiles.ts';
 import type { Accumulator } from './accumulate.ts';
@@ -22,7 +24,20 @@ import { glDeviceProfile } from './device.ts';
 import { fencePassed, FULL_SCREEN_TRIANGLE, FULL_SCREEN_VERTEX } from './fullScreen.ts';
 import { fitCanvas, passTarget, type PassHost, type Viewport } from './passes.ts';
 import { sceneProgram } from './sceneProgram.ts';
-import { sliceLength, slicedProgram, Slicer, type SlicedFrame } from './slices.ts';
+import {
+  keptSliceLength,
+  SLICE_UNIFORMS,
+  sliceLength,
+  slicedProgram,
+  Slicer,
+  type SlicedFrame,
+} from './slices.ts';
+
+/** A frame's sliced program and its iterations per draw. */
+interface SlicePlan {
+  readonly program: AssembledProgram;
+  readonly length: number;
+}
 
 interface CachedProgram {
   readonly material: THREE.RawShaderMaterial;
@@ -127,6 +142,13 @@ export class GLRenderer implements Renderer, PassHost {
       await this.finish();
       return deepRenderStats(channels, performance.now() - start, 0);
     }
+    if (opts.raise) {
+      const kept = this.#keptPlan(spec, 'color', opts);
+      if (kept) return this.#keptToCanvas(spec, kept, opts);
+      const { raise, ...rest } = opts;
+      const raised = await this.#raiseByCensus(spec, raise, rest);
+      return { ...(await this.renderToCanvas(raised.spec, rest)), ...limitStats(raised) };
+    }
     const program = GLRenderer.program(spec, 'color');
     fitCanvas(this.three, spec.width, spec.height);
     this.three.setRenderTarget(null);
@@ -168,6 +190,134 @@ export class GLRenderer implements Renderer, PassHost {
       for (const fence of fences) if (fence) gl.deleteSync(fence);
     }
     return { ms: performance.now() - start, compileMs, tiles: tiles.length };
+  }
+
+  /**
+   * A frame whose limit may be raised, on screen: every tile iterated in slices into the kept state and its
+   * output drawn on the canvas as it lands; each raise continues every tile and draws it again, so the canvas
+   * ends with the final limit's picture.
+   */
+  async #keptToCanvas(spec: SceneSpec, plan: SlicePlan, opts: RenderOptions): Promise<RenderStats> {
+    fitCanvas(this.three, spec.width, spec.height);
+    const tiles = planTiles(spec.width, spec.height, plan.length, {
+      budget: opts.tileBudget ?? this.pace.budget(),
+      maxSide: MAX_TILE_SIDE,
+    });
+    const start = performance.now();
+    const run = await this.#iterateKept(spec, 'color', plan, tiles, opts, (current, frame, tile) => {
+      this.#slicer.outputUniforms(current, frame, undefined);
+      this.drawPass(frame.material, null, wholeFrame(current), tile);
+    });
+    if (run.unfinished) {
+      // a raised spec whose program cannot continue the state: drawn again from the start
+      const { raise, ...rest } = opts;
+      const raised = await this.#raiseByCensus(run.unfinished, raise!, rest, spec.iterations);
+      return { ...(await this.renderToCanvas(raised.spec, rest)), ...limitStats(raised) };
+    }
+    await this.finish();
+    const stats = { ms: performance.now() - start, compileMs: run.compileMs, tiles: run.draws };
+    return { ...stats, ...run.continued, ...limitStats(run) };
+  }
+
+  /**
+   * Iterates every tile of a frame drawn in slices to its limit and takes the census of its state; while
+   * `opts.raise` returns a spec, every tile continues to that spec's limit. `drawn` runs after each tile's
+   * iterations. `unfinished`: a raised spec the state cannot continue (its program is not the same escape
+   * loop), for the caller to draw from the start.
+   */
+  async #iterateKept(
+    spec: SceneSpec,
+    output: OutputMode,
+    plan: SlicePlan,
+    tiles: readonly TileRect[],
+    opts: RenderOptions,
+    drawn?: (spec: SceneSpec, frame: SlicedFrame, tile: TileRect) => void,
+  ): Promise<
+    RaisedFrame & {
+      frame: SlicedFrame;
+      draws: number;
+      compileMs: number;
+      continued: { continuedFrom?: number };
+      unfinished?: SceneSpec;
+    }
+  > {
+    let current = spec;
+    let program = plan.program;
+    let compileMs = await this.#compileSliced(program);
+    let frame = this.#slicer.begin(current, program, plan.length);
+    const continuedFrom = continued(frame);
+    let draws = 0;
+    let raisedFrom: number | undefined;
+    for (;;) {
+      for (let k = 0; k < tiles.length; k++) {
+        throwIfAborted(opts.signal);
+        const tile = tiles[k]!;
+        draws += await this.#slicer.iterate(current, frame, tile, opts.signal);
+        if (drawn) {
+          drawn(current, frame, tile);
+          draws++;
+        }
+        opts.onProgress?.(k + 1, tiles.length);
+        if (k + 1 < tiles.length) await yieldToBrowser();
+      }
+      this.#slicer.finish(current, frame);
+      const census = await this.#slicer.census(current);
+      const next = opts.raise?.(census, current);
+      const done = { frame, draws, compileMs, continued: continuedFrom, census };
+      const from = raisedFrom !== undefined ? { raisedFrom } : {};
+      if (!next) return { ...done, spec: current, ...from };
+      raisedFrom ??= current.iterations;
+      const nextProgram = slicedProgram(next, output);
+      if (!nextProgram || next.width !== spec.width || next.height !== spec.height)
+        return { ...done, spec: current, raisedFrom, unfinished: next };
+      compileMs += await this.#compileSliced(nextProgram);
+      current = next;
+      program = nextProgram;
+      frame = this.#slicer.begin(current, program, plan.length);
+    }
+  }
+
+  /**
+   * The final spec and census of a frame whose own draws keep no state to continue (a coloring that follows
+   * the orbit, df64, a frame past `MAX_SLICED_PIXELS`): its raw channels, which follow no orbit, are
+   * iterated in slices where their program allows and raised there; else they are rendered whole at each
+   * raised limit and counted. The caller then draws the final spec from the start.
+   */
+  async #raiseByCensus(
+    spec: SceneSpec,
+    raise: LimitRaise,
+    opts: RenderOptions,
+    from?: number,
+  ): Promise<RaisedFrame> {
+    const plan = this.#keptPlan(spec, 'raw', opts);
+    if (plan) {
+      const tiles = planTiles(spec.width, spec.height, plan.length, {
+        budget: opts.tileBudget ?? this.pace.budget(),
+        maxSide: Math.min(this.maxTextureSize, MAX_TILE_SIDE),
+      });
+      const run = await this.#iterateKept(spec, 'raw', plan, tiles, { ...opts, raise });
+      const raisedFrom = from ?? run.raisedFrom;
+      if (!run.unfinished)
+        return { spec: run.spec, census: run.census, ...(raisedFrom !== undefined ? { raisedFrom } : {}) };
+      spec = run.unfinished;
+      from = raisedFrom;
+    }
+    return raiseByRendering(
+      spec,
+      raise,
+      async (current) => rawCensus((await this.renderRaw(current, opts)).pixels),
+      from,
+    );
+  }
+
+  /** Compiles a sliced program without blocking the page (see `precompile`); the ms waited. */
+  async #compileSliced(program: AssembledProgram): Promise<number> {
+    const cached = this.#material(program, SLICE_UNIFORMS);
+    if (cached.compiled) return 0;
+    const start = performance.now();
+    this.#mesh.material = cached.material;
+    await this.three.compileAsync(this.#scene, this.#camera);
+    return performance.now() - start;
   }
 
   async accumulate(spec: SceneSpec, opts: AccumulateOptions): Promise<number> {
@@ -224,6 +374,14 @@ export class GLRenderer implements Renderer, PassHost {
       await opts.onTile({ x: 0, y: 0, width: spec.width, height: spec.height }, pixels);
       return { pixels: undefined, stats };
     }
+    if (opts.raise) {
+      const kept = this.#keptPlan(spec, output, opts);
+      if (kept) return this.#keptOffscreen(spec, output, type, kept, opts);
+      const { raise, ...rest } = opts;
+      const raised = await this.#raiseByCensus(spec, raise, rest);
+      const out = await this.#renderOffscreen(raised.spec, output, type, rest);
+      return { pixels: out.pixels, stats: { ...out.stats, ...limitStats(raised) } };
+    }
     const program = GLRenderer.program(spec, output);
     const float = type === THREE.FloatType;
     const maxSide = Math.min(this.maxTextureSize, MAX_TILE_SIDE);
@@ -266,34 +424,89 @@ export class GLRenderer implements Renderer, PassHost {
           await this.finish();
           this.pace.record(tile.width * tile.height * spec.pixelCost, performance.now() - drawn);
         }
-        const data = float
-          ? new Float32Array(tile.width * tile.height * 4)
-          : new Uint8Array(tile.width * tile.height * 4);
-        this.three.readRenderTargetPixels(target, 0, 0, tile.width, tile.height, data);
-        // a lost context reads back zeros: a picture with holes must not pass for the render
-        if (this.#lost || this.three.getContext().isContextLost()) throw new ContextLostError();
-        const flipped = flipRows(data, tile.width, tile.height);
-        if (all) {
-          const top = spec.height - tile.y - tile.height;
-          for (let row = 0; row < tile.height; row++) {
-            all.set(
-              flipped.subarray(row * tile.width * 4, (row + 1) * tile.width * 4),
-              ((top + row) * spec.width + tile.x) * 4,
-            );
-          }
-        } else {
-          await opts.onTile!(tile, flipped as Uint8Array);
-        }
+        const flipped = this.#readTile(target, tile, float);
+        if (all) placeTile(all, flipped, tile, spec);
+        else await opts.onTile!(tile, flipped as Uint8Array);
         opts.onProgress?.(k + 1, tiles.length);
         if (k + 1 < tiles.length) await yieldToBrowser();
       }
-      if (frame) this.#slicer.finish(spec, frame);
+      if (!frame) return { pixels: all, stats: { ms: performance.now() - start, compileMs, tiles: draws } };
+      this.#slicer.finish(spec, frame);
+      const census = await this.#slicer.census(spec);
       const stats = { ms: performance.now() - start, compileMs, tiles: draws };
-      return { pixels: all, stats: frame ? { ...stats, ...continued(frame) } : stats };
+      return { pixels: all, stats: { ...stats, ...continued(frame), ...limitStats({ spec, census }) } };
     } finally {
       this.three.setRenderTarget(null);
       target.dispose();
     }
+  }
+
+  /**
+   * A frame whose limit may be raised, off screen: every tile iterated into the kept state and raised (see
+   * `#iterateKept`), then each tile's output at the final limit drawn from the state and read back.
+   */
+  async #keptOffscreen(
+    spec: SceneSpec,
+    output: OutputMode,
+    type: THREE.TextureDataType,
+    plan: SlicePlan,
+    opts: PixelOptions,
+  ): Promise<{ pixels: Uint8Array | Float32Array | undefined; stats: RenderStats }> {
+    const tiles = planTiles(spec.width, spec.height, plan.length, {
+      budget: opts.tileBudget ?? this.pace.budget(),
+      maxSide: Math.min(this.maxTextureSize, MAX_TILE_SIDE),
+      ...(opts.maxTileHeight !== undefined ? { maxHeight: opts.maxTileHeight } : {}),
+    });
+    const start = performance.now();
+    const run = await this.#iterateKept(spec, output, plan, tiles, opts);
+    if (run.unfinished) {
+      const { raise, ...rest } = opts;
+      const raised = await this.#raiseByCensus(run.unfinished, raise!, rest, spec.iterations);
+      const out = await this.#renderOffscreen(raised.spec, output, type, rest);
+      return { pixels: out.pixels, stats: { ...out.stats, ...limitStats(raised) } };
+    }
+    const float = type === THREE.FloatType;
+    const target = passTarget(
+      Math.max(...tiles.map((t) => t.width)),
+      Math.max(...tiles.map((t) => t.height)),
+      type,
+    );
+    const all = opts.onTile
+      ? undefined
+      : float
+        ? new Float32Array(spec.width * spec.height * 4)
+        : new Uint8Array(spec.width * spec.height * 4);
+    try {
+      for (const tile of tiles) {
+        throwIfAborted(opts.signal);
+        this.#slicer.outputUniforms(run.spec, run.frame, tile);
+        this.drawPass(run.frame.material, target, { x: 0, y: 0, width: tile.width, height: tile.height });
+        await this.finish();
+        const rows = this.#readTile(target, tile, float);
+        if (all) placeTile(all, rows, tile, spec);
+        else await opts.onTile!(tile, rows as Uint8Array);
+      }
+    } finally {
+      this.three.setRenderTarget(null);
+      target.dispose();
+    }
+    const stats = {
+      ms: performance.now() - start,
+      compileMs: run.compileMs,
+      tiles: run.draws + tiles.length,
+    };
+    return { pixels: all, stats: { ...stats, ...run.continued, ...limitStats(run) } };
+  }
+
+  /** A drawn tile of `target`, rows from the top; throws on a lost context (it reads back zeros). */
+  #readTile(target: THREE.WebGLRenderTarget, tile: TileRect, float: boolean): Uint8Array | Float32Array {
+    const data = float
+      ? new Float32Array(tile.width * tile.height * 4)
+      : new Uint8Array(tile.width * tile.height * 4);
+    this.three.readRenderTargetPixels(target, 0, 0, tile.width, tile.height, data);
+    // a picture with holes must not pass for the render
+    if (this.#lost || this.three.getContext().isContextLost()) throw new ContextLostError();
+    return flipRows(data, tile.width, tile.height);
   }
 
   /**
@@ -334,13 +547,21 @@ export class GLRenderer implements Renderer, PassHost {
   }
 
   /** How a frame is cut into slices of iterations (`slices.ts`), or undefined where its tiles run whole. */
-  #slicePlan(
-    spec: SceneSpec,
-    output: OutputMode,
-    opts: RenderOptions,
-  ): { readonly program: AssembledProgram; readonly length: number } | undefined {
+  #slicePlan(spec: SceneSpec, output: OutputMode, opts: RenderOptions): SlicePlan | undefined {
     if (!this.#floatTargets) return undefined;
     const length = sliceLength(spec, opts.tileBudget ?? this.pace.budget(), opts.sliceIterations);
+    if (length === undefined) return undefined;
+    const program = slicedProgram(spec, output);
+    return program && { program, length };
+  }
+
+  /**
+   * How a frame whose limit may be raised is cut into slices: always, keeping its state (`keptSliceLength`);
+   * undefined where it cannot be (see `slicedProgram`, `MAX_SLICED_PIXELS`, no float targets).
+   */
+  #keptPlan(spec: SceneSpec, output: OutputMode, opts: RenderOptions): SlicePlan | undefined {
+    if (!this.#floatTargets || spec.deep) return undefined;
+    const length = keptSliceLength(spec, opts.tileBudget ?? this.pace.budget(), opts.sliceIterations);
     if (length === undefined) return undefined;
     const program = slicedProgram(spec, output);
     return program && { program, length };
@@ -563,6 +784,25 @@ function flipRows<T extends Uint8Array | Float32Array>(data: T, width: number, h
   for (let y = 0; y < height; y++)
     out.set(data.subarray((height - 1 - y) * row, (height - y) * row), y * row);
   return out;
+}
+
+/** Puts a tile's rows (from the top) into the frame's rows. */
+function placeTile(
+  all: Uint8Array | Float32Array,
+  rows: Uint8Array | Float32Array,
+  tile: TileRect,
+  spec: SceneSpec,
+): void {
+  const top = spec.height - tile.y - tile.height;
+  for (let row = 0; row < tile.height; row++)
+    all.set(
+      rows.subarray(row * tile.width * 4, (row + 1) * tile.width * 4),
+      ((top + row) * spec.width + tile.x) * 4,
+    );
+}
+
+function wholeFrame(spec: SceneSpec): TileRect {
+  return { x: 0, y: 0, width: spec.width, height: spec.height };
 }
 
 function continued(frame: SlicedFrame): { continuedFrom?: number } {

@@ -3,6 +3,7 @@ import { throwIfAborted } from '../../core/work.ts';
 import type { ShaderPart } from '../../plugins/types.ts';
 import { assemble, type AssembledProgram } from '../../shaders/assemble.ts';
 import { chunkLibraries } from '../../shaders/library.ts';
+import type { LimitCensus } from '../../scene/iterationLimit.ts';
 import type { OutputMode, SceneSpec } from '../../scene/sceneSpec.ts';
 import { ContextLostError } from '../renderer.ts';
 import type { TileRect } from '../tiles.ts';
@@ -13,7 +14,10 @@ import { passTarget, type PassHost } from './passes.ts';
  * escape loop in slices of iterations, one draw each, every pixel's state (z, its count, the periodicity
  * check) kept in float targets between draws; a last draw per tile writes the scene's output from that
  * state. The state of the last frame stays, so the same view at a higher limit continues from it instead of
- * iterating every pixel again.
+ * iterating every pixel again: its slices run to the limit rounded up to a slice end (`stateLimit`), the
+ * output counting only the escapes up to the limit itself, so any limit can be continued. A census pass
+ * (`census`) counts from the state the pixels at the limit and those proven bounded, which raising an auto
+ * limit from the frame's own pixels needs (`scene/limitRaise.ts`).
  */
 
 /** Slice ends are multiples of this: the unrolled loop checks periodicity between 32-iteration chunks. */
@@ -24,10 +28,21 @@ export const MAX_SLICED_PIXELS = 1 << 21;
 const MIN_SLICED_TILE_PIXELS = 128 * 128;
 /** Fewest iterations of a slice the budget chooses: fewer, and each draw's wait for its fence dominates. */
 const MIN_AUTO_SLICE = 256;
+/** The census reads back one texel per block of this side (`slice/census`). */
+const CENSUS_BLOCK = 16;
 /** The uniforms the slice chunks read, set per draw. */
-const SLICE_UNIFORMS = ['s_state0', 's_state1', 's_first', 's_end', 's_stateOffset', 's_save'] as const;
+export const SLICE_UNIFORMS = [
+  's_state0',
+  's_state1',
+  's_first',
+  's_end',
+  's_stateOffset',
+  's_save',
+] as const;
 const ITERATIONS_UNIFORM = 'f_iterations';
 
+const CENSUS_PART: ShaderPart = { chunks: ['slice/census'], uniforms: {} };
+const CENSUS_UNIFORMS = ['s_state0', 's_size', 's_limit'] as const;
 const STATE_PART: ShaderPart = { chunks: ['slice/state'], uniforms: {} };
 const SAVE_PART: ShaderPart = { chunks: [], slots: { output: ['slice/save'] }, uniforms: {} };
 const ORBIT_SLOTS = ['orbit_init', 'orbit_step'];
@@ -65,6 +80,22 @@ export function sliceLength(spec: SceneSpec, budget: number, forced?: number): n
   return length < spec.iterations ? length : undefined;
 }
 
+/**
+ * Iterations per draw for a frame that keeps its state whatever its cost (one whose limit may be raised):
+ * `forced`, else what keeps a tile of a useful size inside `budget`, at most the whole limit.
+ */
+export function keptSliceLength(spec: SceneSpec, budget: number, forced?: number): number | undefined {
+  if (spec.width * spec.height > MAX_SLICED_PIXELS) return undefined;
+  const wanted = forced ?? Math.max(MIN_AUTO_SLICE, budget / MIN_SLICED_TILE_PIXELS);
+  const length = Math.floor(Math.min(wanted, stateLimit(spec)) / SLICE_ALIGN) * SLICE_ALIGN;
+  return Math.max(SLICE_ALIGN, length);
+}
+
+/** Where a frame's state stands once iterated: its limit rounded up to a slice end. */
+export function stateLimit(spec: Pick<SceneSpec, 'iterations'>): number {
+  return Math.max(SLICE_ALIGN, Math.ceil(spec.iterations / SLICE_ALIGN) * SLICE_ALIGN);
+}
+
 interface FrameState {
   /** the view and size the state belongs to (everything but the limit) */
   readonly key: string;
@@ -97,7 +128,7 @@ export class Slicer {
     const key = frameKey(spec);
     const prior = this.#state;
     const from =
-      prior && prior.key === key && prior.limit !== undefined && prior.limit <= spec.iterations
+      prior && prior.key === key && prior.limit !== undefined && prior.limit <= stateLimit(spec)
         ? prior.limit
         : 0;
     if (!prior || prior.targets[0].width !== spec.width || prior.targets[0].height !== spec.height) {
@@ -113,8 +144,8 @@ export class Slicer {
   }
 
   /**
-   * Iterates one tile from the frame's start to the scene's limit, a draw per slice, waiting for each; the
-   * draws it took.
+   * Iterates one tile from the frame's start to the scene's `stateLimit`, a draw per slice, waiting for each;
+   * the draws it took.
    */
   async iterate(
     spec: SceneSpec,
@@ -126,11 +157,12 @@ export class Slicer {
     const state = this.#state!;
     const { uniforms } = frame.material;
     let read = state.current;
-    for (let first = frame.from; first < spec.iterations; first += frame.length) {
+    const top = stateLimit(spec);
+    for (let first = frame.from; first < top; first += frame.length) {
       throwIfAborted(signal);
       // a lost context passes every fence at once: the slices left would spin without drawing
       if (this.host.contextLost) throw new ContextLostError();
-      const end = Math.min(first + frame.length, spec.iterations);
+      const end = Math.min(first + frame.length, top);
       uniforms.s_first!.value = first;
       uniforms.s_end!.value = end;
       uniforms.s_save!.value = 1;
@@ -157,8 +189,8 @@ export class Slicer {
     const state = this.#state!;
     const { uniforms } = frame.material;
     const read = this.#finalTarget(spec, frame);
-    uniforms.s_first!.value = spec.iterations;
-    uniforms.s_end!.value = spec.iterations;
+    uniforms.s_first!.value = stateLimit(spec);
+    uniforms.s_end!.value = stateLimit(spec);
     uniforms.s_save!.value = 0;
     uniforms.s_state0!.value = state.targets[read].textures[0];
     uniforms.s_state1!.value = state.targets[read].textures[1];
@@ -167,16 +199,50 @@ export class Slicer {
     uniforms.u_tileOrigin!.value = offset.clone();
   }
 
-  /** Every tile has been iterated: the state now stands at the scene's limit. */
+  /** Every tile has been iterated: the state now stands at the scene's `stateLimit`. */
   finish(spec: SceneSpec, frame: SlicedFrame): void {
     const state = this.#state!;
     state.current = this.#finalTarget(spec, frame);
-    state.limit = spec.iterations % SLICE_ALIGN === 0 ? spec.iterations : undefined;
+    state.limit = stateLimit(spec);
+  }
+
+  /**
+   * The census of the finished frame of `spec` (after `finish`): every pixel, those running at its limit
+   * (not proven bounded) and those proven bounded; one draw and a readback of one texel per 16×16 block.
+   */
+  async census(spec: SceneSpec): Promise<LimitCensus> {
+    const state = this.#state!;
+    const program = assemble(chunkLibraries.glsl, { language: 'glsl', parts: [CENSUS_PART] });
+    const material = this.host.passMaterial(program, CENSUS_UNIFORMS);
+    const width = Math.ceil(spec.width / CENSUS_BLOCK);
+    const height = Math.ceil(spec.height / CENSUS_BLOCK);
+    const target = passTarget(width, height, THREE.FloatType);
+    try {
+      material.uniforms.s_state0!.value = state.targets[state.current].textures[0];
+      material.uniforms.s_size!.value = new THREE.Vector2(spec.width, spec.height);
+      material.uniforms.s_limit!.value = spec.iterations;
+      material.uniforms.u_imageSize!.value = new THREE.Vector2(width, height);
+      this.host.drawPass(material, target, { x: 0, y: 0, width, height });
+      await this.host.finish();
+      if (this.host.contextLost) throw new ContextLostError();
+      const blocks = new Float32Array(width * height * 4);
+      this.host.three.readRenderTargetPixels(target, 0, 0, width, height, blocks);
+      let atLimit = 0;
+      let proven = 0;
+      for (let k = 0; k < width * height; k++) {
+        atLimit += blocks[4 * k]!;
+        proven += blocks[4 * k + 1]!;
+      }
+      return { points: spec.width * spec.height, proven, atLimit };
+    } finally {
+      this.host.three.setRenderTarget(null);
+      target.dispose();
+    }
   }
 
   /** Each tile takes the same slices, so all of them end in the same target. */
   #finalTarget(spec: SceneSpec, frame: SlicedFrame): 0 | 1 {
-    const slices = Math.ceil((spec.iterations - frame.from) / frame.length);
+    const slices = Math.ceil((stateLimit(spec) - frame.from) / frame.length);
     return (slices % 2 === 0 ? this.#state!.current : 1 - this.#state!.current) as 0 | 1;
   }
 

@@ -3,6 +3,7 @@ import type { DeviceProfile } from '../../precision/choose.ts';
 import type { AssembledProgram } from '../../shaders/assemble.ts';
 import { chunkLibraries } from '../../shaders/library.ts';
 import type { OutputMode, SceneSpec } from '../../scene/sceneSpec.ts';
+import type { LimitRaise } from '../../scene/limitRaise.ts';
 import {
   ContextLostError,
   type AccumulateOptions,
@@ -11,6 +12,7 @@ import {
   type RenderOptions,
   type RenderStats,
 } from '../renderer.ts';
+import { limitStats, raiseByRendering, rawCensus, type RaisedFrame } from '../limitCensus.ts';
 import { jitteredScene, sampleJitter } from '../sampleJitter.ts';
 import { isSoftwareGpu } from '../softwareGpu.ts';
 import { TilePace } from '../tilePace.ts';
@@ -161,6 +163,11 @@ export class GPURenderer implements Renderer {
   }
 
   async renderToCanvas(spec: SceneSpec, opts: RenderOptions = {}): Promise<RenderStats> {
+    if (opts.raise && !spec.deep) {
+      const { raise, ...rest } = opts;
+      const raised = await this.#raise(spec, raise, rest);
+      return { ...(await this.renderToCanvas(raised.spec, rest)), ...limitStats(raised) };
+    }
     const present = this.#presenter(spec);
     const { stats } = await this.#render(spec, 'color', 'rgba8', opts, (tile, rows) =>
       present(tile, rows as Uint8Array),
@@ -207,6 +214,12 @@ export class GPURenderer implements Renderer {
     spec: SceneSpec,
     opts: PixelOptions = {},
   ): Promise<{ pixels: Uint8Array | undefined; stats: RenderStats }> {
+    if (opts.raise && !spec.deep) {
+      const { raise, ...rest } = opts;
+      const raised = await this.#raise(spec, raise, rest);
+      const out = await this.renderPixels(raised.spec, rest);
+      return { pixels: out.pixels, stats: { ...out.stats, ...limitStats(raised) } };
+    }
     const consumer = opts.onTile;
     const sink: TileSink | undefined = consumer
       ? (tile, rows) => consumer(tile, rows as Uint8Array)
@@ -219,8 +232,27 @@ export class GPURenderer implements Renderer {
     spec: SceneSpec,
     opts: RenderOptions = {},
   ): Promise<{ pixels: Float32Array; stats: RenderStats }> {
+    if (opts.raise && !spec.deep) {
+      const { raise, ...rest } = opts;
+      let last: { pixels: Float32Array; stats: RenderStats } | undefined;
+      const raised = await raiseByRendering(spec, raise, async (current) => {
+        last = await this.renderRaw(current, rest);
+        return rawCensus(last.pixels);
+      });
+      return { pixels: last!.pixels, stats: { ...last!.stats, ...limitStats(raised) } };
+    }
     const { pixels, stats } = await this.#render(spec, 'raw', 'float', opts);
     return { pixels: pixels as Float32Array, stats };
+  }
+
+  /**
+   * The final spec of a frame raised by `raise`: this backend keeps no escape state between draws, so each
+   * raised limit renders the frame's raw channels again from the start to count them.
+   */
+  #raise(spec: SceneSpec, raise: LimitRaise, opts: RenderOptions): Promise<RaisedFrame> {
+    return raiseByRendering(spec, raise, async (current) =>
+      rawCensus((await this.renderRaw(current, opts)).pixels),
+    );
   }
 
   /** Puts RGBA8 tiles on the canvas (resized to the scene) through its 2D context. */

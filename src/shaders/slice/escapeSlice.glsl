@@ -1,7 +1,8 @@
 // The escape loop of `fractal/escapeLoop` cut at s_first..s_end, taking the place of that chunk in a frame
 // iterated in slices (`slice/state` declares the state). Slice ends are multiples of 32 below the cap, the
 // unrolled loop's periodicity chunks, so every slice boundary falls where the one-draw loop also stands and
-// the counts are the ones it gives.
+// the counts are the ones it gives. The last slice ends at f_iterations rounded up to such an end, so the
+// state can continue to any higher limit; the output counts only escapes up to f_iterations.
   int escapedAt = 0;
   float escapedR2 = 0.0;
   bool finished = false;
@@ -63,7 +64,6 @@
       if (since == window) { saved = z; since = 0; window *= 2; }
 #endif
     }
-    if (escapedAt > f_iterations) escapedAt = 0;
 #else
     for (int n = s_first + 1; n <= s_end; n++) {
       z = ESCAPE_STEP(z);
@@ -86,9 +86,12 @@
   }
   if (escapedAt != 0) {
     s_out0 = vec4(escapedR2, 0.0, float(escapedAt), SLICE_ESCAPED);
-    ch.count = float(escapedAt);
-    ch.cls = 0.0;
-    ch.nu = float(escapedAt) - log(0.5 * log(escapedR2) / f_logBailout) / ESCAPE_LOG_POWER;
+    // the state runs to the limit rounded up to a slice end: an escape past the limit itself is at the limit
+    if (escapedAt <= f_iterations) {
+      ch.count = float(escapedAt);
+      ch.cls = 0.0;
+      ch.nu = float(escapedAt) - log(0.5 * log(escapedR2) / f_logBailout) / ESCAPE_LOG_POWER;
+    }
   } else if (!finished) {
     s_out0 = vec4(z, 0.0, SLICE_RUNNING);
 #if F_PERIODICITY
