@@ -115,6 +115,8 @@ export interface SlicedFrame {
   readonly length: number;
   /** whether a draw of the frame has run, so the next ones time the GPU */
   timed: boolean;
+  /** every tile has been iterated (`Slicer.finish`): the state's current target holds the frame */
+  finished: boolean;
 }
 
 /** Draws frames in slices for one renderer and keeps the last frame's state. */
@@ -140,7 +142,7 @@ export class Slicer {
     Object.assign(state, { key, limit: undefined });
     const material = this.host.passMaterial(program, SLICE_UNIFORMS);
     material.uniforms.u_imageSize!.value = new THREE.Vector2(spec.width, spec.height);
-    return { material, from, length, timed: false };
+    return { material, from, length, timed: false, finished: false };
   }
 
   /**
@@ -188,7 +190,7 @@ export class Slicer {
   outputUniforms(spec: SceneSpec, frame: SlicedFrame, origin: TileRect | undefined): void {
     const state = this.#state!;
     const { uniforms } = frame.material;
-    const read = this.#finalTarget(spec, frame);
+    const read = frame.finished ? state.current : this.#finalTarget(spec, frame);
     uniforms.s_first!.value = stateLimit(spec);
     uniforms.s_end!.value = stateLimit(spec);
     uniforms.s_save!.value = 0;
@@ -204,6 +206,7 @@ export class Slicer {
     const state = this.#state!;
     state.current = this.#finalTarget(spec, frame);
     state.limit = stateLimit(spec);
+    frame.finished = true;
   }
 
   /**

@@ -1,0 +1,166 @@
+import { expect, test, type Page } from '@playwright/test';
+import { canvasPixels, foldPanel, waitRendered } from './appHelpers.ts';
+import { callRender, float32s, openRenderPage, SEAHORSE } from './renderPageClient.ts';
+
+/**
+ * Raising an auto limit from a frame's own pixels (`scene/limitRaise.ts`, the WebGL2 backend's kept slice
+ * state): the probe's coarse grid misses the thin filaments of a seahorse-valley view, the frame's census
+ * raises its limit, the pixels at the limit continue from their saved state, and the result equals a
+ * single render at the final limit; the app's status bar and the render page's result tell the image's
+ * census.
+ */
+
+test.use({ viewport: { width: 640, height: 400 } });
+
+/** no frame drawn with this is cut into slices: a reference drawn in one draw per tile */
+const WHOLE = 1e9;
+/**
+ * A view of the zoom from the full view into the seahorse point whose probe under-chooses: filaments
+ * between its grid points escape past its limit (drawn in float32 however coarse: both sides of each
+ * comparison are the same float32 program).
+ */
+const FILAMENTS = '1e-5';
+
+function doc(iterations: number | 'auto', width = 320, height = 180, scale = FILAMENTS) {
+  return {
+    format: 'chaos',
+    version: 1,
+    settings: { width, height },
+    keyframes: [
+      {
+        fractal: { type: 'mandelbrot', iterations },
+        render: { method: 'complexPlot', center: [...SEAHORSE], scale, precision: 'f32' },
+        shader: { type: 'smooth' },
+      },
+    ],
+  };
+}
+
+interface Limit {
+  readonly iterations: number;
+  readonly mode: string;
+  readonly atLimit: number;
+  readonly raisedFrom?: number;
+}
+
+async function channels(page: Page, d: unknown, slices?: number) {
+  const result = await callRender(page, 'channels', d, slices ? { sliceIterations: slices } : {});
+  if (!result.ok) throw new Error(result.error);
+  return { values: float32s(result.base64), limit: result.limit as Limit | undefined };
+}
+
+/** Pixels whose count (channel 0) escaped after `after` and by `by`. */
+function escapedBetween(values: Float32Array, after: number, by: number): number {
+  let n = 0;
+  for (let p = 0; p < values.length; p += 4) if (values[p]! > after && values[p]! <= by) n++;
+  return n;
+}
+
+/** A view of the seahorse zoom that the render page raises at `size` (the app's canvas), and its limit. */
+async function raisedView(page: Page, size: { width: number; height: number }) {
+  for (const scale of ['1e-5', '7e-6', '1.5e-5', '5e-6', '2e-5', '3e-6']) {
+    const { limit } = await channels(page, doc('auto', size.width, size.height, scale));
+    if (limit?.raisedFrom !== undefined) return { scale, limit };
+  }
+  throw new Error(`no view of the seahorse zoom is raised at ${size.width}×${size.height}`);
+}
+
+test.describe('raising an auto limit from the frame', () => {
+  test('an under-chosen limit is raised, continued, and equals a single render at the final limit', async ({
+    page,
+  }) => {
+    await openRenderPage(page);
+    const auto = await channels(page, doc('auto'));
+    const limit = auto.limit!;
+    expect(limit.mode).toBe('auto');
+    // the probe's limit was raised by doublings
+    expect(limit.raisedFrom).toBeGreaterThan(0);
+    expect(Math.log2(limit.iterations / limit.raisedFrom!) % 1).toBe(0);
+    expect(limit.iterations).toBeGreaterThan(limit.raisedFrom!);
+
+    const final = await channels(page, doc(limit.iterations), WHOLE);
+    let differ = 0;
+    for (let k = 0; k < final.values.length; k++) if (!Object.is(auto.values[k], final.values[k])) differ++;
+    expect(differ).toBe(0);
+    // the raise had work: pixels at the probe's limit escaped after it
+    const points = final.values.length / 4;
+    expect(escapedBetween(final.values, limit.raisedFrom!, limit.iterations)).toBeGreaterThan(0);
+
+    // the census is the image's: it counts at least the pixels at the final limit that a far higher limit
+    // lets escape, and the frame ended by a fruitless doubling, not under the allowed share
+    const far = await channels(page, doc(limit.iterations * 16), WHOLE);
+    const pastFinal = escapedBetween(far.values, limit.iterations, Infinity) / points;
+    expect(limit.atLimit).toBeGreaterThanOrEqual(pastFinal - 1e-4);
+    expect(limit.atLimit).toBeGreaterThan(0.005);
+
+    // the colored frame is raised the same way
+    const rgba = await callRender(page, 'rgba', doc('auto'));
+    const fixed = await callRender(page, 'rgba', doc(limit.iterations), { sliceIterations: WHOLE });
+    if (!rgba.ok || !fixed.ok) throw new Error('rgba render failed');
+    expect((rgba.limit as Limit).iterations).toBe(limit.iterations);
+    const a = Buffer.from(rgba.base64, 'base64');
+    const b = Buffer.from(fixed.base64, 'base64');
+    let worst = 0;
+    for (let k = 0; k < a.length; k++) worst = Math.max(worst, Math.abs(a[k]! - b[k]!));
+    expect(worst).toBeLessThanOrEqual(1);
+  });
+
+  test('a fixed limit is never raised, and a frame that needs no raise keeps the probe’s limit', async ({
+    page,
+  }) => {
+    await openRenderPage(page);
+    const fixed = await channels(page, doc(500));
+    expect(fixed.limit).toMatchObject({ iterations: 500, mode: 'fixed' });
+    expect(fixed.limit!.raisedFrom).toBeUndefined();
+    const full = await channels(page, doc('auto', 160, 90, '3'));
+    expect(full.limit!.mode).toBe('auto');
+    expect(full.limit!.raisedFrom).toBeUndefined();
+  });
+
+  test('the app’s status bar shows the raised limit and the image’s census', async ({ page, context }) => {
+    await page.goto('/');
+    await waitRendered(page);
+    await foldPanel(page);
+    const size = await canvasPixels(page);
+    const renderPage = await context.newPage();
+    await openRenderPage(renderPage);
+    const { scale, limit } = await raisedView(renderPage, size);
+    await page.evaluate((d) => window.chaos!.setDocument(d), doc('auto', size.width, size.height, scale));
+    await waitRendered(page);
+    const text = await page.locator('.status-bar [data-field="limit"]').textContent();
+    const match = /^iterations: (\d+) \(auto\), (0|< 0\.1|\d+\.\d) % at the limit$/.exec(text ?? '');
+    expect(match, text ?? '').not.toBeNull();
+    expect(Number(match![1])).toBe(limit.iterations);
+    if (match![2] !== '< 0.1') expect(Math.abs(Number(match![2]) - 100 * limit.atLimit)).toBeLessThan(0.06);
+  });
+
+  test('a raised frame cancelled by the next scene leaves that scene drawn right', async ({
+    page,
+    context,
+  }) => {
+    const errors: string[] = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    await page.goto('/');
+    await waitRendered(page);
+    await foldPanel(page);
+    const size = await canvasPixels(page);
+    const renderPage = await context.newPage();
+    await openRenderPage(renderPage);
+    const { scale } = await raisedView(renderPage, size);
+    await page.evaluate((d) => window.chaos!.setDocument(d), doc('auto', size.width, size.height, scale));
+    // the raised frame is drawing (past choosing its limit) when the next scene replaces it
+    await expect(page.locator('.status-bar [data-field="state"]')).toHaveText('rendering');
+    const next = doc(300, size.width, size.height, '0.5');
+    await page.evaluate((d) => window.chaos!.setDocument(d), next);
+    await waitRendered(page);
+    const shown = await canvasPixels(page);
+    const reference = await callRender(renderPage, 'rgba', next);
+    if (!reference.ok) throw new Error(reference.error);
+    const expected = Buffer.from(reference.base64, 'base64');
+    let differ = 0;
+    for (let k = 0; k < expected.length; k++) if (Math.abs(expected[k]! - shown.data[k]!) > 1) differ++;
+    expect(differ).toBe(0);
+    await expect(page.locator('.status-bar [data-field="limit"]')).toHaveText(/^iterations: 300, /);
+    expect(errors).toEqual([]);
+  });
+});
