@@ -91,6 +91,46 @@ test.describe('command line', () => {
     expect(auto.boundedShare).toBeLessThan(0.01);
   });
 
+  test('reports a limit the frame’s own pixels raised, with their census', async () => {
+    const render = async (name: string, iterations: number | 'auto') => {
+      const doc = join(dir, `${name}.json`);
+      const fractal = { type: 'mandelbrot', iterations };
+      // a view of the seahorse zoom whose probe under-chooses (float32 however coarse, on both sides)
+      const render = { method: 'complexPlot', center: [...SEAHORSE], scale: '1e-5', precision: 'f32' };
+      writeFileSync(doc, JSON.stringify({ keyframes: [{ fractal, render }] }));
+      const raw = join(dir, 'out', `${name}.raw`);
+      const args = [
+        doc,
+        '--out',
+        join(dir, 'out', `${name}.png`),
+        '--raw',
+        raw,
+        '--width',
+        '320',
+        '--height',
+        '180',
+      ];
+      const { code, json } = await cli(args);
+      expect(code).toBe(0);
+      return { json, raw: readFileSync(raw) };
+    };
+    const auto = await render('raised', 'auto');
+    const limit = auto.json.limit as {
+      iterations: number;
+      mode: string;
+      atLimit: number;
+      raisedFrom?: number;
+    };
+    expect(limit.mode).toBe('auto');
+    expect(limit.raisedFrom).toBeGreaterThan(0);
+    expect(limit.iterations).toBeGreaterThan(limit.raisedFrom!);
+    // the census of the final frame's pixels: some still at its limit, which a fixed render there shares
+    expect(limit.atLimit).toBeGreaterThan(0);
+    const fixed = await render('raisedFixed', limit.iterations);
+    expect(fixed.json.limit).toMatchObject({ iterations: limit.iterations, mode: 'fixed' });
+    expect(auto.raw.equals(fixed.raw)).toBe(true);
+  });
+
   test('renders a share URL of a line drawing to SVG', async () => {
     const parsed = parseDocument({
       settings: { width: 64, height: 40 },
