@@ -1,7 +1,13 @@
 import { describe, expect, it } from 'vitest';
 import { parseDocument } from '../../../src/document/document.ts';
 import { sceneProgram } from '../../../src/renderers/webgl2/sceneProgram.ts';
-import { SLICE_ALIGN, sliceLength, slicedProgram } from '../../../src/renderers/webgl2/slices.ts';
+import {
+  keptSliceLength,
+  SLICE_ALIGN,
+  sliceLength,
+  slicedProgram,
+  stateLimit,
+} from '../../../src/renderers/webgl2/slices.ts';
 import { keyframeScene, type SceneSpec } from '../../../src/scene/sceneSpec.ts';
 
 function scene(keyframe: Record<string, unknown>, size = { width: 64, height: 36 }): SceneSpec {
@@ -54,5 +60,21 @@ describe('iteration slices', () => {
     // a frame too large for its state in memory draws whole
     const big = scene({ fractal: { type: 'julia', iterations: 20000 } }, { width: 4000, height: 4000 });
     expect(sliceLength(big, 1e7)).toBeUndefined();
+  });
+
+  it('a frame that may be raised keeps its state however cheap, its state standing at the next slice end', () => {
+    // a budget that fits the whole loop: one slice of the whole limit rounded up, not a frame drawn whole
+    expect(keptSliceLength(julia, 1e12)).toBe(20000);
+    const short = scene({ fractal: { type: 'julia', iterations: 1000 } });
+    expect(stateLimit(short)).toBe(1024);
+    expect(keptSliceLength(short, 1e12)).toBe(1024);
+    expect(keptSliceLength(short, 1e12, 100)).toBe(96);
+    const length = keptSliceLength(julia, 1e7)!;
+    expect(length % SLICE_ALIGN).toBe(0);
+    expect(length * 128 * 128).toBeLessThanOrEqual(1e7);
+    expect(stateLimit(julia)).toBe(20000);
+    expect(stateLimit({ iterations: 5 })).toBe(SLICE_ALIGN);
+    const big = scene({ fractal: { type: 'julia', iterations: 20000 } }, { width: 4000, height: 4000 });
+    expect(keptSliceLength(big, 1e7)).toBeUndefined();
   });
 });
