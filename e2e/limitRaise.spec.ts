@@ -117,6 +117,42 @@ test.describe('raising an auto limit from the frame', () => {
     expect(full.limit!.raisedFrom).toBeUndefined();
   });
 
+  test('frames whose state cannot continue are raised by rendering again and equal a fixed render there', async ({
+    page,
+  }) => {
+    await openRenderPage(page);
+    // df64 iterates no float32 state; an orbit trap follows the orbit, which the state does not keep
+    const variants = [
+      { precision: 'df64', shader: { type: 'smooth' } },
+      { precision: 'f32', shader: { type: 'orbitTrap' } },
+    ];
+    for (const variant of variants) {
+      const at = (iterations: number | 'auto') => {
+        const d = doc(iterations);
+        const keyframe = d.keyframes[0]!;
+        return {
+          ...d,
+          keyframes: [
+            {
+              ...keyframe,
+              render: { ...keyframe.render, precision: variant.precision },
+              shader: variant.shader,
+            },
+          ],
+        };
+      };
+      const auto = await callRender(page, 'rgba', at('auto'));
+      if (!auto.ok) throw new Error(auto.error);
+      expect(auto.precision).toBe(variant.precision);
+      const limit = auto.limit as Limit;
+      // every pixel not escaped counts at the limit here (their channels prove none bounded): raised
+      expect(limit.raisedFrom, variant.shader.type).toBeGreaterThan(0);
+      const fixed = await callRender(page, 'rgba', at(limit.iterations));
+      if (!fixed.ok) throw new Error(fixed.error);
+      expect(Buffer.from(auto.base64, 'base64').equals(Buffer.from(fixed.base64, 'base64'))).toBe(true);
+    }
+  });
+
   test('the app’s status bar shows the raised limit and the image’s census', async ({ page, context }) => {
     await page.goto('/');
     await waitRendered(page);

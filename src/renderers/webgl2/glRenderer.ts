@@ -481,7 +481,7 @@ export class GLRenderer implements Renderer, PassHost {
         throwIfAborted(opts.signal);
         this.#slicer.outputUniforms(run.spec, run.frame, tile);
         this.drawPass(run.frame.material, target, { x: 0, y: 0, width: tile.width, height: tile.height });
-        await this.finish();
+        // no fence wait: the output pass iterates nothing, so the read-back's wait for it is short
         const rows = this.#readTile(target, tile, float);
         if (all) placeTile(all, rows, tile, spec);
         else await opts.onTile!(tile, rows as Uint8Array);

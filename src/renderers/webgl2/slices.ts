@@ -82,13 +82,11 @@ export function sliceLength(spec: SceneSpec, budget: number, forced?: number): n
 
 /**
  * Iterations per draw for a frame that keeps its state whatever its cost (one whose limit may be raised):
- * `forced`, else what keeps a tile of a useful size inside `budget`, at most the whole limit.
+ * its `sliceLength`, else the whole limit in one slice, so it takes no more draws than the frame drawn whole.
  */
 export function keptSliceLength(spec: SceneSpec, budget: number, forced?: number): number | undefined {
   if (spec.width * spec.height > MAX_SLICED_PIXELS) return undefined;
-  const wanted = forced ?? Math.max(MIN_AUTO_SLICE, budget / MIN_SLICED_TILE_PIXELS);
-  const length = Math.floor(Math.min(wanted, stateLimit(spec)) / SLICE_ALIGN) * SLICE_ALIGN;
-  return Math.max(SLICE_ALIGN, length);
+  return sliceLength(spec, budget, forced) ?? stateLimit(spec);
 }
 
 /** Where a frame's state stands once iterated: its limit rounded up to a slice end. */
