@@ -3,7 +3,9 @@
  * with auto against the fixed 1000 it replaces, alternating, wall time of the page's whole request (scene
  * spec with its probe, draws, encoding). (2) A 30-frame zoom from the full view to 1e-20 at the seahorse
  * point with auto against the same zoom with hand-picked limits per keyframe, with the share of each auto
- * frame's probe points (not proven interior) at the limit. The section sits between `<!-- limits -->`.
+ * frame's probe points (not proven interior) at the limit, and the limit each frame ended at with the share
+ * of its own pixels at it (the render page's result, where the backend raises from the frame's pixels).
+ * The section sits between `<!-- limits -->`.
  */
 import { join } from 'node:path';
 import type { Page } from 'playwright';
@@ -77,6 +79,31 @@ async function videoMs(page: Page, doc: unknown): Promise<{ ms: number; frames: 
 
 const median = (xs: number[]) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)]!;
 
+interface FrameLimit {
+  readonly iterations: number;
+  readonly atLimit: number;
+  readonly raisedFrom?: number;
+}
+
+/** Each frame of the auto zoom rendered alone by the render page: the limit it ended at and its pixels' share. */
+async function imageLimits(page: Page): Promise<FrameLimit[]> {
+  const parsed = parseDocument(zoom(true));
+  if (!parsed.ok) throw new Error(parsed.errors.join('; '));
+  const doc = parsed.doc;
+  const limits: FrameLimit[] = [];
+  for (let frame = 0; frame < timeline(doc).frames; frame++) {
+    const single = { settings: doc.settings, keyframes: [sampleFrame(doc, frame)] };
+    const limit = await page.evaluate(async (d) => {
+      const result = await window.chaosRender!.rgba(d, {});
+      if (!result.ok) throw new Error(result.error);
+      return result.limit;
+    }, JSON.stringify(single));
+    if (!limit) throw new Error(`frame ${frame}: no limit reported`);
+    limits.push(limit);
+  }
+  return limits;
+}
+
 /** The independent check's grid and how far past a frame's limit it iterates. */
 const CHECK = { columns: 32, rows: 18, factor: 50, most: 300_000 };
 
@@ -123,7 +150,7 @@ async function autoFrames() {
 }
 
 async function main(): Promise<void> {
-  const { full, video } = await withRenderPage(async (page) => {
+  const { full, video, images } = await withRenderPage(async (page) => {
     const full = { auto: [] as number[], fixed: [] as number[] };
     await pngMs(page, fullView(1000)); // warm-up: programs compiled, renderer started
     for (let r = 0; r < ROUNDS; r++) {
@@ -131,21 +158,32 @@ async function main(): Promise<void> {
       full.auto.push(await pngMs(page, fullView('auto')));
     }
     const video = { hand: await videoMs(page, zoom(false)), auto: await videoMs(page, zoom(true)) };
-    return { full, video };
+    return { full, video, images: await imageLimits(page) };
   });
   const frames = await autoFrames();
   const worst = Math.max(...frames.map((f) => atLimitShare(f.limit.census)));
   const worstPast = Math.max(...frames.map((f) => f.past ?? 0));
+  const worstImage = Math.max(...images.map((l) => l.atLimit));
   const fullRatio = median(full.auto) / median(full.fixed);
   const videoRatio = video.auto.ms / video.hand.ms;
   const frameRows = frames
-    .filter((f) => f.frame % 3 === 0 || f.frame === frames.length - 1 || (f.past ?? 0) > 0.01)
-    .map(
+    .filter(
       (f) =>
+        f.frame % 3 === 0 ||
+        f.frame === frames.length - 1 ||
+        (f.past ?? 0) > 0.01 ||
+        images[f.frame]!.raisedFrom !== undefined,
+    )
+    .map((f) => {
+      const image = images[f.frame]!;
+      const raised = image.raisedFrom !== undefined ? ` (raised from ${image.raisedFrom})` : '';
+      return (
         `| ${f.frame} | ${Number(f.scale).toExponential(1)} | ${f.limit.iterations} | ` +
         `${(atLimitShare(f.limit.census) * 100).toFixed(1)} % | ` +
-        `${f.past === undefined ? '–' : `${(f.past * 100).toFixed(1)} %`} |`,
-    )
+        `${f.past === undefined ? '–' : `${(f.past * 100).toFixed(1)} %`} | ` +
+        `${image.iterations}${raised} | ${(image.atLimit * 100).toFixed(1)} % |`
+      );
+    })
     .join('\n');
   writeSection(
     join(ROOT, 'bench/results.md'),
@@ -165,10 +203,13 @@ ${ZOOM.map((k) => k.scale).join(', ')}), frame render time: hand-picked limits p
 limit: ${(worst * 100).toFixed(1)} %; those are points the probe has not proven interior, and most of them are
 interior. Where that exceeds 1 % (and doubles resolve the frame), a ${CHECK.columns}×${CHECK.rows} grid of the frame's
 own, iterated to ${CHECK.factor}× its limit (at most ${CHECK.most}), gives the share of its escaping points that escape
-only past the limit: at most ${(worstPast * 100).toFixed(1)} % (target ≤ 1 % of the non-interior pixels).
+only past the limit: at most ${(worstPast * 100).toFixed(1)} % (target ≤ 1 % of the non-interior pixels). Each frame
+rendered alone (the render page's rgba request, 320×180) ends at the limit in the last columns, raised where its own pixels
+asked for it, with the share of its pixels not proven interior still at that limit: at most
+${(worstImage * 100).toFixed(1)} % (the probe's share where a backend does not count the frame's pixels).
 
-| frame | height | auto limit | probe points at the limit | escaping points past the limit |
-|---|---|---|---|---|
+| frame | height | auto limit | probe points at the limit | escaping points past the limit | frame's limit | frame's pixels at it |
+|---|---|---|---|---|---|---|
 ${frameRows}`,
   );
   console.log(

@@ -153,6 +153,19 @@ test.describe('raising an auto limit from the frame', () => {
     }
   });
 
+  test('the WebGPU backend raises by rendering again and reports the frame’s limit', async ({ page }) => {
+    await openRenderPage(page);
+    const auto = await callRender(page, 'channels', doc('auto'), { backend: 'webgpu' });
+    if (!auto.ok) throw new Error(auto.error);
+    expect(auto.backend).toBe('webgpu');
+    const limit = auto.limit as Limit;
+    // its census counts every pixel not escaped at the limit (nothing proven bounded): raised
+    expect(limit.raisedFrom).toBeGreaterThan(0);
+    const fixed = await callRender(page, 'channels', doc(limit.iterations), { backend: 'webgpu' });
+    if (!fixed.ok) throw new Error(fixed.error);
+    expect(auto.base64 === fixed.base64, 'the raised frame equals a fixed render at its limit').toBe(true);
+  });
+
   test('the app’s status bar shows the raised limit and the image’s census', async ({ page, context }) => {
     await page.goto('/');
     await waitRendered(page);
