@@ -132,8 +132,13 @@ test('the app at a shallow view loads no deep-zoom code; a deep auto view choose
   await expect(state).not.toHaveText('choosing iterations', { timeout: 120_000 });
   await expect(page.locator('.status-bar [data-field="limit"]')).toHaveText(/^iterations: \d+ \(auto\)/);
   expect(loaded.some((u) => /limitProbe\.worker/.test(u))).toBe(true);
-  // the main thread loads no probe of its own: the worker holds it
-  expect(loaded.filter((u) => /deepLimit/.test(u))).toEqual([]);
+  // the main thread loads no probe of its own: the worker loads it (its resource timings are the worker's)
+  expect(loaded.some((u) => /deepLimit/.test(u))).toBe(true);
+  const mainThread = await page.evaluate(() =>
+    performance.getEntriesByType('resource').map((entry) => new URL(entry.name).pathname),
+  );
+  expect(mainThread.some((u) => /limitProbe\.worker/.test(u))).toBe(true);
+  expect(mainThread.filter((u) => /deepLimit/.test(u))).toEqual([]);
 });
 
 /** Stable reference samples of a case against rendered channels: exact, within one count, in/out flips. */
