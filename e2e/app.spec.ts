@@ -38,15 +38,16 @@ test('editing a parameter in the panel re-renders, and undo restores the documen
   const doc = await page.evaluate(() => window.chaos!.getDocument());
   const image = await canvasPixels(page);
   const iterations = page.locator('#fractal-iterations');
-  await iterations.fill('12');
+  // few enough that much of the view no longer escapes: a fitted palette keeps the colors of the rest
+  await iterations.fill('4');
   await iterations.press('Enter');
   await expect
     .poll(() => page.evaluate(() => window.chaos!.getDocument().keyframes[0]!.fractal.iterations))
-    .toBe(12);
+    .toBe(4);
   await waitRendered(page);
   expect(differingFraction(image, await canvasPixels(page))).toBeGreaterThan(0.02);
   await expect(page.locator('.status-bar [data-field="limit"]')).toHaveText(
-    /^iterations: 12, \d+\.\d % at the limit$/,
+    /^iterations: 4, \d+\.\d % at the limit$/,
   );
   // a slider drag is one undo step, however many values it sent
   const density = page.locator('[data-field="density"] input[type="range"]');
@@ -70,7 +71,7 @@ test('editing a parameter in the panel re-renders, and undo restores the documen
   // redo from the keyboard
   await page.locator('.view').focus();
   await page.keyboard.press('Control+Shift+Z');
-  await expect(iterations).toHaveValue('12');
+  await expect(iterations).toHaveValue('4');
 });
 
 test('an invalid value is refused with a message naming the field', async ({ page }) => {
