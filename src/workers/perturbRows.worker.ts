@@ -34,9 +34,10 @@ scope.onmessage = (event: MessageEvent<RowsMessage>) => {
     if (current?.id !== id) throw new Error(`pixels for job ${id} arrived before the job`);
     if ('error' in current) throw new Error(current.error);
     const out = new Float32Array((end - start) * 4);
-    const result = perturbRange(current.job, start, end, out);
-    const reply: RowsReply = { id, start, end, out, ...result };
-    scope.postMessage(reply, [out.buffer]);
+    const reach = current.job.reach ? new Float32Array(end - start) : undefined;
+    const result = perturbRange(current.job, start, end, out, reach);
+    const reply: RowsReply = { id, start, end, out, ...(reach ? { reach } : {}), ...result };
+    scope.postMessage(reply, reach ? [out.buffer, reach.buffer] : [out.buffer]);
   } catch (error) {
     const reply: RowsReply = { id, start, error: error instanceof Error ? error.message : String(error) };
     scope.postMessage(reply);

@@ -60,8 +60,14 @@ export function perturbRows(job: RowsJob, rowStart: number, rowEnd: number, out:
  * of the image (rows from the top), or pixel `only[q]` when the job lists pixels. Class 0 escaped, 1
  * bounded, + 2 when the backward error flags the count.
  */
-export function perturbRange(job: RowsJob, start: number, end: number, out: Float32Array): RowsResult {
-  const totals = new Totals(job, out, start);
+export function perturbRange(
+  job: RowsJob,
+  start: number,
+  end: number,
+  out: Float32Array,
+  reach?: Float32Array,
+): RowsResult {
+  const totals = new Totals(job, out, start, reach);
   if (Math.round(job.power) === 2) quadratic(job, start, end, totals);
   else higherPower(job, start, end, totals);
   return totals.result();
@@ -93,6 +99,7 @@ class Totals {
     private readonly job: RowsJob,
     private readonly out: Float32Array,
     private readonly start: number,
+    private readonly reach?: Float32Array,
   ) {
     this.unit = U64 / job.pixel;
     this.limit2 = (BACKWARD_LIMIT / this.unit) ** 2;
@@ -100,7 +107,20 @@ class Totals {
     this.logP = Math.log(Math.round(job.power));
   }
 
-  pixel(q: number, count: number, r2: number, trap2: number, beta2: number, steps: number, direct: number) {
+  /**
+   * `bound`: the lowest limit above the job's at which this pixel's path may differ (`RowsJob.reach`);
+   * a pixel still running at the limit differs at any higher one.
+   */
+  pixel(
+    q: number,
+    count: number,
+    r2: number,
+    trap2: number,
+    beta2: number,
+    steps: number,
+    direct: number,
+    bound = Infinity,
+  ) {
     this.steps += steps;
     this.direct += direct;
     // NaN (a vanishing derivative) counts as unreliable too
@@ -115,6 +135,8 @@ class Totals {
     out[o + 1] = (count < 0 ? 1 : 0) + (reliable ? 0 : 2);
     out[o + 2] = count < 0 ? -1 : count - Math.log((0.5 * Math.log(r2)) / this.logBailout) / this.logP;
     out[o + 3] = this.job.keepTrap ? Math.sqrt(trap2) : 0;
+    // float32 holds integers exactly below 2^24 (and Infinity): a larger bound is stored lowered to it
+    if (this.reach) this.reach[q - this.start] = count < 0 ? this.job.maxiter : Math.min(bound, REACH_CAP);
   }
 
   result(): RowsResult {
@@ -138,14 +160,41 @@ function longestSkip(
   d2: number,
 ): number {
   let level = -1;
-  const top = Math.min(levels, trailingZeros(s) - BLA_MIN_LEVEL + 1);
-  for (let k = 0; k < top; k++) {
+  const aligned = trailingZeros(s) - BLA_MIN_LEVEL + 1;
+  const top = Math.min(levels, aligned);
+  let k = 0;
+  for (; k < top; k++) {
     const j = s >> (BLA_MIN_LEVEL + k);
     if (j >= count[k]! || it + (1 << (BLA_MIN_LEVEL + k)) > maxiter) break;
-    if (!(d2 < r2[offset[k]! + j]!)) break;
+    if (!(d2 < r2[offset[k]! + j]!)) return level;
     level = k;
   }
+  // Stopped by the cap, the table's end or its last level, not by a radius or the alignment: a skip past
+  // the limit. A higher limit takes it where its orbit's longer table has the entry (an entry the shorter
+  // one lacks ends past its orbit, so past the limit).
+  if (k < aligned) {
+    const landing = it + 2 ** (BLA_MIN_LEVEL + k);
+    if (landing > maxiter && landing < skipBound) skipBound = landing;
+  }
   return level;
+}
+
+/**
+ * The lowest limit at which the current pixel would take a skip its limit refused (`longestSkip` lowers
+ * it; Infinity: none refused). Module state, read and reset per pixel, so the hot loop passes nothing.
+ */
+let skipBound = Infinity;
+
+/** `RowsJob.reach` values are float32: bounds at or above this are stored as it (conservative). */
+const REACH_CAP = 2 ** 24;
+
+/**
+ * The lowest limit at which a direct phase's steps would change: a step is taken while its roundings over
+ * its derivative, `worst` at most, stay below `perStep` = limit2 / (4·maxiter), so any maxiter below
+ * limit2 / (4·worst) takes the same steps. The margin covers the roundings of that comparison.
+ */
+function directBound(limit2: number, worst: number): number {
+  return worst > 0 ? Math.floor((limit2 / (4 * worst)) * (1 - 2 ** -20)) : Infinity;
 }
 
 const EMPTY = new Float64Array(0);
@@ -214,6 +263,9 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
     let d2 = dx * dx + dy * dy;
     let trap2 = r2;
     let count = r2 > b2 ? it : -1;
+    // the largest roundings over the derivative a direct step (or the phase's entry) had: `directBound`
+    let worstDirect = 0;
+    skipBound = Infinity;
     // Z_m and |Z_m|², loaded by each test and kept for the next step (which reads the same m)
     let Zx = zx[m]!;
     let Zy = zy[m]!;
@@ -342,6 +394,8 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
           // the direct phase, until escape, the cap, or a step whose roundings would weigh more than
           // `perStep` over its derivative: that step is not taken, and perturbation resumes from Z_0 = 0
           // with δ = z exactly (a rebase)
+          const entry = (DIRECT_WEIGHT * (r2 * r2 + r2)) / (Dx * Dx + Dy * Dy);
+          if (entry > worstDirect) worstDirect = entry;
           while (it < maxiter) {
             const nx = 2 * (wx * Dx - wy * Dy) + one;
             const ny = 2 * (wx * Dy + wy * Dx);
@@ -354,7 +408,9 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
               rebase = true;
               break;
             }
-            beta2 += e2 / dd;
+            const weight = e2 / dd;
+            beta2 += weight;
+            if (weight > worstDirect) worstDirect = weight;
             Dx = nx;
             Dy = ny;
             wx = x;
@@ -393,7 +449,8 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
         }
       } while (((m - 1) & 3) !== 0);
     }
-    totals.pixel(q, count, r2, trap2, beta2, steps, direct);
+    const bound = Math.min(skipBound, directBound(totals.limit2, worstDirect));
+    totals.pixel(q, count, r2, trap2, beta2, steps, direct, bound);
   }
 }
 

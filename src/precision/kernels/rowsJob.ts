@@ -37,6 +37,13 @@ export interface RowsJob {
   readonly direct?: boolean;
   /** pixel indices (j·W + i) to compute instead of the whole image: the correction of flagged pixels */
   readonly only?: Int32Array;
+  /**
+   * Also say, per pixel, the lowest limit above `maxiter` at which its path may differ (a skip the limit
+   * refused, a direct step a lower per-step budget would refuse; `maxiter` itself for a pixel still
+   * running): at any limit below it the pixel ends exactly as here, so a raised limit recomputes only the
+   * pixels whose reach it attains.
+   */
+  readonly reach?: boolean;
 }
 
 /**
@@ -106,5 +113,7 @@ export type RowsReply =
       readonly start: number;
       readonly end: number;
       readonly out: Float32Array;
+      /** per pixel of the range, where the job asks (`RowsJob.reach`) */
+      readonly reach?: Float32Array;
     } & RowsResult)
   | { readonly id: number; readonly start: number; readonly error: string };

@@ -76,6 +76,7 @@ export async function renderCoarseToFine(job: RowsJob, opts: CoarseOptions): Pro
   const total = width * height;
   const lists = coarsePixelLists(width, height);
   const pixels = new Float32Array(total * 4);
+  const reach = job.reach ? new Float32Array(total) : undefined;
   let before = 0;
   let backwardMax = 0;
   let worstBackward = 0;
@@ -102,6 +103,7 @@ export async function renderCoarseToFine(job: RowsJob, opts: CoarseOptions): Pro
       pixels[to + 1] = got[4 * q + 1]!;
       pixels[to + 2] = got[4 * q + 2]!;
       pixels[to + 3] = got[4 * q + 3]!;
+      if (reach) reach[only[q]!] = pass.reach![q]!;
     }
     before += only.length;
     backwardMax = Math.max(backwardMax, pass.backwardMax);
@@ -120,5 +122,5 @@ export async function renderCoarseToFine(job: RowsJob, opts: CoarseOptions): Pro
       });
     }
   }
-  return { pixels, backwardMax, worstBackward, flagged, steps, direct, workers };
+  return { pixels, ...(reach ? { reach } : {}), backwardMax, worstBackward, flagged, steps, direct, workers };
 }

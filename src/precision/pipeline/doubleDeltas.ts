@@ -30,6 +30,26 @@ export interface DoubleDeltaChannels {
   /** the loose pass over the image in the worker pool */
   readonly iterateMs: number;
   readonly correctMs: number;
+  /** what a raise of the limit continues from, where the frame was asked to keep it */
+  readonly state?: DoubleDeltaState;
+}
+
+/**
+ * What a double-delta frame keeps so that the same view at a higher limit recomputes only the pixels whose
+ * reach (`RowsJob.reach`) that limit attains: every other pixel ends there exactly as it did.
+ */
+export interface DoubleDeltaState {
+  readonly maxiter: number;
+  /** the loose pass's channels, unreliable marks kept */
+  readonly loose: Float32Array;
+  readonly looseReach: Float32Array;
+  /** the frame's channels: the loose ones with the flagged pixels corrected */
+  readonly pixels: Float32Array;
+  /** the reach of each corrected pixel's strict pass (NaN where the loose pass was reliable) */
+  readonly strictReach: Float32Array;
+  /** which orbits had quadratic tables: a limit whose longer orbit changes that starts afresh */
+  readonly quad: readonly [boolean, boolean];
+  readonly backwardMax: number;
 }
 
 interface Tables {
@@ -173,6 +193,15 @@ async function viewJob(
   return { job, prepared };
 }
 
+/**
+ * How a double-delta frame relates to a raise of its limit: `keep`, keep the state a raise continues from;
+ * `from`, the state of the same view (same reference) at a lower limit, continued here.
+ */
+export interface RaiseState {
+  readonly keep?: boolean;
+  readonly from?: DoubleDeltaState;
+}
+
 /** `reference`: where `orbit` was computed and the |δc| its tables serve; by default the view's own. */
 export async function doubleDeltaChannels(
   view: DeepView,
@@ -181,6 +210,7 @@ export async function doubleDeltaChannels(
   keepTrap: boolean,
   opts: CoarseOptions = {},
   reference: DeepReference = ownReference(view),
+  raise: RaiseState = {},
 ): Promise<DoubleDeltaChannels> {
   // timed, not taken from the tables: a view that reuses the last one's pays nothing for them
   const tablesStart = performance.now();
@@ -197,18 +227,53 @@ export async function doubleDeltaChannels(
   const tablesMs = performance.now() - tablesStart;
   // the loose linear tables only where no quadratic one serves (they are not read there, nor copied)
   const loose = quad.main && quad.rebase ? undefined : await prepared.loose(opts.signal);
-  const job: RowsJob = {
+  let job: RowsJob = {
     ...base,
     quadMain: quad.main,
     quadRebase: quad.rebase,
     blaMain: quad.main ? null : (loose?.main ?? null),
     blaRebase: quad.rebase ? null : (loose?.rebase ?? null),
   };
+  const quadKinds = [quad.main !== null, quad.rebase !== null] as const;
+  const from = raise.from;
+  if (from && from.quad[0] === quadKinds[0] && from.quad[1] === quadKinds[1]) {
+    return continued(from, { ...job, reach: true }, prepared, opts, {
+      blaMs: tablesMs,
+      levels: quad.main?.levels ?? prepared.levels,
+    });
+  }
+  if (raise.keep || from) job = { ...job, reach: true };
   const iterateStart = performance.now();
   // coarse to fine only for a frame shown as it fills in: the same pixels, a few hand-offs more
   const rows =
     opts.onCoarse || opts.onPass ? await renderCoarseToFine(job, opts) : await renderRows(job, opts);
   const correctStart = performance.now();
+  if (rows.reach) {
+    const loose = rows.pixels.slice();
+    const flagged = flaggedIn(loose);
+    const correction = await correctListed(rows.pixels, flagged, job, prepared.strict, opts.signal);
+    const strictReach = new Float32Array(loose.length / 4).fill(NaN);
+    flagged.forEach((k, q) => (strictReach[k] = correction.reach[q]!));
+    const backwardMax = Math.max(rows.backwardMax, correction.backwardMax);
+    return {
+      pixels: rows.pixels,
+      corrected: flagged.length,
+      backwardMax,
+      blaLevels: quad.main?.levels ?? prepared.levels,
+      blaMs: tablesMs,
+      iterateMs: correctStart - iterateStart,
+      correctMs: performance.now() - correctStart,
+      state: {
+        maxiter: plan.maxiter,
+        loose,
+        looseReach: rows.reach,
+        pixels: rows.pixels,
+        strictReach,
+        quad: quadKinds,
+        backwardMax,
+      },
+    };
+  }
   const correction =
     rows.flagged > 0
       ? await correctFlagged(rows.pixels, job, prepared.strict, opts.signal)
@@ -222,6 +287,73 @@ export async function doubleDeltaChannels(
     blaMs: tablesMs,
     iterateMs: correctStart - iterateStart,
     correctMs: performance.now() - correctStart,
+  };
+}
+
+/** The pixels of `pixels` ([count, class, nu, trap] each) whose class carries the unreliable mark (+ 2). */
+function flaggedIn(pixels: Float32Array): Int32Array {
+  const flagged: number[] = [];
+  for (let k = 0; k < pixels.length / 4; k++) if (pixels[4 * k + 1]! >= 2) flagged.push(k);
+  return Int32Array.from(flagged);
+}
+
+/**
+ * The frame of `from`'s view at the job's higher limit: the pixels whose reach it attains iterated again
+ * (`job.only`), the others kept, then the flagged pixels whose strict pass that limit may change corrected
+ * again. Each pixel ends as in a frame computed at this limit from the start.
+ */
+async function continued(
+  from: DoubleDeltaState,
+  job: RowsJob,
+  prepared: Prepared,
+  opts: CoarseOptions,
+  tables: { readonly blaMs: number; readonly levels: number },
+): Promise<DoubleDeltaChannels> {
+  const limit = job.maxiter;
+  const iterateStart = performance.now();
+  const loose = from.loose.slice();
+  const looseReach = from.looseReach.slice();
+  const again: number[] = [];
+  for (let k = 0; k < looseReach.length; k++) if (looseReach[k]! <= limit) again.push(k);
+  const only = Int32Array.from(again);
+  let backwardMax = from.backwardMax;
+  if (only.length > 0) {
+    const rows = await renderRows({ ...job, only }, opts);
+    for (let q = 0; q < only.length; q++) {
+      loose.set(rows.pixels.subarray(4 * q, 4 * q + 4), 4 * only[q]!);
+      looseReach[only[q]!] = rows.reach![q]!;
+    }
+    backwardMax = Math.max(backwardMax, rows.backwardMax);
+  }
+  const correctStart = performance.now();
+  const redone = new Uint8Array(looseReach.length);
+  for (const k of only) redone[k] = 1;
+  const pixels = loose.slice();
+  const flagged = flaggedIn(loose);
+  const strictReach = new Float32Array(looseReach.length).fill(NaN);
+  const strict: number[] = [];
+  for (const k of flagged) {
+    const kept = from.strictReach[k]!;
+    // a strict pass still valid at this limit, of a loose pass that did not change
+    if (redone[k] === 0 && kept > limit) {
+      pixels.set(from.pixels.subarray(4 * k, 4 * k + 4), 4 * k);
+      strictReach[k] = kept;
+    } else strict.push(k);
+  }
+  const list = Int32Array.from(strict);
+  const correction = await correctListed(pixels, list, job, prepared.strict, opts.signal);
+  list.forEach((k, q) => (strictReach[k] = correction.reach[q]!));
+  // an upper bound: the kept pixels' largest error is not known apart from the frame's
+  backwardMax = Math.max(backwardMax, correction.backwardMax);
+  return {
+    pixels,
+    corrected: flagged.length,
+    backwardMax,
+    blaLevels: tables.levels,
+    blaMs: tables.blaMs,
+    iterateMs: correctStart - iterateStart,
+    correctMs: performance.now() - correctStart,
+    state: { maxiter: limit, loose, looseReach, pixels, strictReach, quad: from.quad, backwardMax },
   };
 }
 
@@ -254,10 +386,23 @@ export async function correctFlagged(
   strict: (signal?: AbortSignal) => Tables | Promise<Tables>,
   signal?: AbortSignal,
 ): Promise<{ corrected: number; backwardMax: number }> {
-  const flagged: number[] = [];
-  for (let k = 0; k < pixels.length / 4; k++) if (pixels[4 * k + 1]! >= 2) flagged.push(k);
-  if (flagged.length === 0) return { corrected: 0, backwardMax: 0 };
-  const only = Int32Array.from(flagged);
+  const only = flaggedIn(pixels);
+  const { backwardMax } = await correctListed(pixels, only, job, strict, signal);
+  return { corrected: only.length, backwardMax };
+}
+
+/**
+ * Recomputes the listed pixels of `pixels` with the strict radii and no direct phase and clears their
+ * marks; their largest backward error, and their reach where the job asks for it (else empty).
+ */
+async function correctListed(
+  pixels: Float32Array,
+  only: Int32Array,
+  job: RowsJob,
+  strict: (signal?: AbortSignal) => Tables | Promise<Tables>,
+  signal?: AbortSignal,
+): Promise<{ backwardMax: number; reach: Float32Array }> {
+  if (only.length === 0) return { backwardMax: 0, reach: new Float32Array(0) };
   const tables = await strict(signal);
   const redo = await renderRows(
     {
@@ -276,5 +421,5 @@ export async function correctFlagged(
     pixels.set(redo.pixels.subarray(4 * q, 4 * q + 4), o);
     pixels[o + 1] = pixels[o + 1]! % 2;
   }
-  return { corrected: only.length, backwardMax: redo.worstBackward };
+  return { backwardMax: redo.worstBackward, reach: redo.reach ?? new Float32Array(0) };
 }

@@ -21,6 +21,8 @@ import { RenderAborted, yieldToBrowser } from '../../core/work.ts';
 export interface RowsRender extends RowsResult {
   /** [count, class, nu, trap] per pixel: rows from the top, or the job's listed pixels in their order */
   readonly pixels: Float32Array;
+  /** per pixel, in the order of `pixels`, where the job asks (`RowsJob.reach`) */
+  readonly reach?: Float32Array;
   readonly workers: number;
 }
 
@@ -163,12 +165,15 @@ function accumulator(): Accumulator {
 
 function place(
   pixels: Float32Array,
+  reach: Float32Array | undefined,
   start: number,
   out: Float32Array,
+  outReach: Float32Array | undefined,
   acc: Accumulator,
   r: RowsResult,
 ): void {
   pixels.set(out, start * 4);
+  if (reach && outReach) reach.set(outReach, start);
   acc.backwardMax = Math.max(acc.backwardMax, r.backwardMax);
   acc.worstBackward = Math.max(acc.worstBackward, r.worstBackward);
   acc.flagged += r.flagged;
@@ -177,9 +182,14 @@ function place(
   acc.done += out.length / 4;
 }
 
-function result(pixels: Float32Array, acc: Accumulator, workers: number): RowsRender {
+function result(
+  pixels: Float32Array,
+  reach: Float32Array | undefined,
+  acc: Accumulator,
+  workers: number,
+): RowsRender {
   const { backwardMax, worstBackward, flagged, steps, direct } = acc;
-  return { pixels, backwardMax, worstBackward, flagged, steps, direct, workers };
+  return { pixels, ...(reach ? { reach } : {}), backwardMax, worstBackward, flagged, steps, direct, workers };
 }
 
 function size(job: RowsJob): number {
@@ -197,15 +207,17 @@ function batches(job: RowsJob): [number, number][] {
 
 async function inline(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
   const pixels = new Float32Array(size(job) * 4);
+  const reach = job.reach ? new Float32Array(size(job)) : undefined;
   const acc = accumulator();
   for (const [start, end] of batches(job)) {
     if (opts.signal?.aborted) throw cancelled();
     const out = new Float32Array((end - start) * 4);
-    place(pixels, start, out, acc, perturbRange(job, start, end, out));
+    const outReach = reach?.subarray(start, end);
+    place(pixels, undefined, start, out, undefined, acc, perturbRange(job, start, end, out, outReach));
     opts.onProgress?.(acc.done, size(job));
     await yieldToBrowser();
   }
-  return result(pixels, acc, 0);
+  return result(pixels, reach, acc, 0);
 }
 
 function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
@@ -218,6 +230,7 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
   const id = nextId++;
   const queue = batches(job);
   const pixels = new Float32Array(size(job) * 4);
+  const reach = job.reach ? new Float32Array(size(job)) : undefined;
   const acc = accumulator();
   return new Promise<RowsRender>((resolve, reject) => {
     let active = 0;
@@ -233,7 +246,7 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
       if (error) {
         dropPool();
         reject(error);
-      } else resolve(result(pixels, acc, workers.length));
+      } else resolve(result(pixels, reach, acc, workers.length));
     };
     const onAbort = (): void => finish(cancelled());
     opts.signal?.addEventListener('abort', onAbort, { once: true });
@@ -256,7 +269,7 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
           finish(new Error(`perturbation worker: ${reply.error}`));
           return;
         }
-        place(pixels, reply.start, reply.out, acc, reply);
+        place(pixels, reach, reply.start, reply.out, reply.reach, acc, reply);
         opts.onProgress?.(acc.done, size(job));
         feed(worker);
       };
