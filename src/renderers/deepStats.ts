@@ -1,9 +1,14 @@
-import type { DeepChannels } from '../precision/pipeline/deepFrame.ts';
+import type { LimitedChannels } from './deepRaise.ts';
 import type { RenderStats } from './renderer.ts';
 
-/** The render stats of a deep frame, the coloring pass's time and the image's read-back added. */
-export function deepRenderStats(channels: DeepChannels, colorMs: number, readbackMs: number): RenderStats {
+/**
+ * The render stats of a deep frame, the coloring pass's time and the image's read-back added, with the
+ * limit it ended at where it has one (`deepRaise.ts`).
+ */
+export function deepRenderStats(channels: LimitedChannels, colorMs: number, readbackMs: number): RenderStats {
   return {
+    ...(channels.limit ? { limit: channels.limit } : {}),
+    ...(channels.raisedFrom !== undefined ? { raisedFrom: channels.raisedFrom } : {}),
     ms: channels.ms + colorMs + readbackMs,
     compileMs: channels.compileMs,
     tiles: channels.draws,

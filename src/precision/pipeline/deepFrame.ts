@@ -5,6 +5,7 @@ import { computeReferenceOrbit } from '../orbit/orbitClient.ts';
 import type { ReferenceOrbit } from '../orbit/referenceOrbit.ts';
 import type { CoarseImage } from './coarsePasses.ts';
 import type { DeepPlan } from './plan.ts';
+import type { DoubleDeltaState, RaiseState } from './doubleDeltas.ts';
 import { decimalToFixed, fixedToNumber } from '../numbers/bigFixed.ts';
 import {
   maxOffsetLog2,
@@ -48,6 +49,24 @@ export interface DeepStats {
   readonly colorMs: number;
   /** GPU read-backs: the passes' channels and the colored image */
   readonly readbackMs: number;
+  /** pixels a raise of the limit iterated again (`DeepOptions.raise`; absent: no raise) */
+  readonly reiterated?: number;
+}
+
+/**
+ * How a frame's pixels end at its limit, in the shape of `LimitCensus` (`scene/iterationLimit.ts`, which
+ * the scene layer builds from this one): perturbation proves no pixel bounded, so `proven` is 0.
+ */
+export interface PixelCensus {
+  readonly points: number;
+  readonly proven: number;
+  readonly atLimit: number;
+}
+
+/** A raised limit of the same view: its plan and the backend's delta passes for its program. */
+export interface DeepRaised {
+  readonly plan: DeepPlan;
+  readonly gpu: DeltaPasses;
 }
 
 export interface DeepOptions {
@@ -59,6 +78,13 @@ export interface DeepOptions {
    */
   readonly onPass?: (pass: number, passes: number) => void;
   readonly onCoarse?: (image: CoarseImage) => void;
+  /**
+   * Raises the limit from the finished channels' census: a plan returned (the same view, a higher limit)
+   * continues the frame, until undefined. Double deltas iterate again only the pixels whose reach the
+   * new limit attains (`RowsJob.reach`); the GPU deltas and map frames compute the view again at it.
+   * Either way the channels are those of a frame computed at the final limit from the start.
+   */
+  readonly raiseLimit?: (census: PixelCensus) => DeepRaised | undefined;
 }
 
 /** The GPU's part: float32 (plain or extended-exponent) deltas over the whole image. */
@@ -86,6 +112,11 @@ export interface DeltaPassResult {
 export interface DeepChannels {
   /** [count, class, nu, trap] rows from the top, corrected */
   readonly pixels: Float32Array;
+  /** the plan the channels are of: the frame's, or the last raise's */
+  readonly plan: DeepPlan;
+  readonly census: PixelCensus;
+  /** the limit a raised frame started at */
+  readonly raisedFrom?: number;
   readonly orbit: ReferenceOrbit;
   readonly stats: DeepStats;
   readonly ms: number;
@@ -116,7 +147,58 @@ function abortedAs(signal: AbortSignal | undefined): (error: unknown) => never {
  * The last frame's channels by what they depend on (plan, size, trap channel): a frame that differs only in
  * its coloring recolors them without iterating. Callers only read the channels.
  */
-let last: { key: string; channels: DeepChannels } | undefined;
+let last: Cached | undefined;
+
+interface Cached {
+  /** the key of the frame asked for, and of the plan its channels are of (the last raise's) */
+  readonly start: string;
+  readonly final: string;
+  readonly channels: DeepChannels;
+  /** the raise's steps: each census handed over and the limit it answered (undefined: done) */
+  readonly steps: readonly RaiseStep[];
+  /** undefined: computed without a raise, whose steps are then unknown */
+  readonly raised: boolean;
+  readonly resume?: Resume;
+}
+
+interface RaiseStep {
+  readonly census: PixelCensus;
+  /** the answer, and its plan as a key */
+  readonly raised: DeepRaised | undefined;
+  readonly plan: string | undefined;
+}
+
+function step(census: PixelCensus, raised: DeepRaised | undefined): RaiseStep {
+  return { census, raised, plan: raised ? JSON.stringify(raised.plan) : undefined };
+}
+
+/** What a double-delta frame continues from at a higher limit: its reference and kept state. */
+interface Resume {
+  readonly ref: DeepReference;
+  readonly bits: number;
+  readonly orbit: ReferenceOrbit;
+  readonly state: DoubleDeltaState;
+}
+
+interface Computed {
+  readonly channels: DeepChannels;
+  readonly resume?: Resume;
+}
+
+function frameKey(frame: DeepFrame): string {
+  return JSON.stringify([frame.plan, frame.width, frame.height, frame.keepTrap]);
+}
+
+/** Channels handed out again: nothing was computed for them. */
+function again(channels: DeepChannels): DeepChannels {
+  const { stats } = channels;
+  return {
+    ...channels,
+    ms: 0,
+    compileMs: 0,
+    stats: { ...stats, referenceMs: 0, blaMs: 0, iterateMs: 0, correctMs: 0, readbackMs: 0 },
+  };
+}
 
 /**
  * The reference of the last double-delta frame: its point, the precision and result of its orbit, the
@@ -145,10 +227,15 @@ const REUSE_SPAN_LOG2 = 3;
 /** Fractional bits an orbit may lack for the view (of its margin beyond the pixel size, `orbitBits`). */
 const BITS_SLACK = 8;
 
+/** What a reference orbit depends on besides its point. */
+function referenceKey(plan: DeepPlan): string {
+  return JSON.stringify([plan.plane, plan.power, plan.c, plan.maxiter, plan.bailout]);
+}
+
 /** The reference of a double-delta frame: the last one where it still serves, else the view center. */
 function referenceFor(frame: DeepFrame, geometry: PixelGeometry): Reference {
   const { plan } = frame;
-  const key = JSON.stringify([plan.plane, plan.power, plan.c, plan.maxiter, plan.bailout]);
+  const key = referenceKey(plan);
   const own = maxOffsetLog2(frame.width, frame.height, geometry);
   const r = reference;
   if (r?.key === key && r.bits >= geometry.bits - BITS_SLACK && own >= r.logMaxDc - REUSE_SPAN_LOG2) {
@@ -164,34 +251,221 @@ function referenceFor(frame: DeepFrame, geometry: PixelGeometry): Reference {
 
 /**
  * `gpu`: the backend's delta passes; a plan with double deltas never calls them. The same frame again (a
- * new coloring) gets the last channels back at once, their times zero: nothing was computed for it.
+ * new coloring) gets the last channels back at once, their times zero: nothing was computed for it. With a
+ * raise, the last frame serves when its raise answers the same censuses alike (they are asked again), or
+ * when it is this view at this limit (the raise then goes on from it).
  */
 export async function deepChannels(
   frame: DeepFrame,
   gpu: DeltaPasses,
   opts: DeepOptions = {},
 ): Promise<DeepChannels> {
-  const key = JSON.stringify([frame.plan, frame.width, frame.height, frame.keepTrap]);
-  if (last?.key === key) {
-    const total = frame.width * frame.height + 1;
+  const key = frameKey(frame);
+  const total = frame.width * frame.height + 1;
+  const hit = last;
+  const raise = opts.raiseLimit;
+  if (hit && !raise && hit.final === key) {
     opts.onProgress?.(total, total);
-    const { stats } = last.channels;
-    return {
-      ...last.channels,
-      ms: 0,
-      compileMs: 0,
-      stats: { ...stats, referenceMs: 0, blaMs: 0, iterateMs: 0, correctMs: 0, readbackMs: 0 },
-    };
+    return again(hit.channels);
   }
-  const channels = await computeChannels(frame, gpu, opts);
-  last = { key, channels };
-  return channels;
+  const steps: RaiseStep[] = [];
+  let first: Computed;
+  let raising = raise !== undefined;
+  if (hit && raise && hit.start === key && hit.raised) {
+    // the raise is asked the censuses it was asked before; where it answers otherwise, the frame goes on
+    // from its answer (a raise may count its calls, so none is asked twice)
+    const diverged = replay(hit.steps, raise, steps);
+    if (!diverged) {
+      opts.onProgress?.(total, total);
+      return again(hit.channels);
+    }
+    const at = diverged.answer ?? diverged.at;
+    first = await computeChannels(at ? { ...frame, plan: at.plan } : frame, at?.gpu ?? gpu, opts, true);
+    raising = diverged.answer !== undefined;
+  } else if (hit?.final === key && raise) {
+    first = { channels: unraised(again(hit.channels)), ...(hit.resume ? { resume: hit.resume } : {}) };
+  } else {
+    first = await computeChannels(frame, gpu, opts, raise !== undefined);
+  }
+  const done = raise && raising ? await raised(frame, first, raise, opts, steps) : withStart(frame, first);
+  last = {
+    start: key,
+    final: frameKey({ ...frame, plan: done.channels.plan }),
+    channels: done.channels,
+    steps,
+    raised: raise !== undefined,
+    ...(done.resume ? { resume: done.resume } : {}),
+  };
+  return done.channels;
 }
 
-async function computeChannels(frame: DeepFrame, gpu: DeltaPasses, opts: DeepOptions): Promise<DeepChannels> {
+/**
+ * Asks `raise` the recorded censuses again, recording its answers in `steps`: undefined when it answers
+ * each as before, else its differing answer and the raise the frame had reached before it.
+ */
+function replay(
+  recorded: readonly RaiseStep[],
+  raise: NonNullable<DeepOptions['raiseLimit']>,
+  steps: RaiseStep[],
+): { answer: DeepRaised | undefined; at: DeepRaised | undefined } | undefined {
+  let at: DeepRaised | undefined;
+  for (const record of recorded) {
+    const now = step(record.census, raise(record.census));
+    steps.push(now);
+    if (now.plan !== record.plan) return { answer: now.raised, at };
+    at = now.raised;
+  }
+  return undefined;
+}
+
+/** A frame computed at a raise's answer without raising further: its start noted. */
+function withStart(frame: DeepFrame, computed: Computed): Computed {
+  const limit = frame.plan.maxiter;
+  if (computed.channels.plan.maxiter === limit) return computed;
+  return { ...computed, channels: { ...computed.channels, raisedFrom: limit } };
+}
+
+/** Channels of a raised frame as those of its final limit, before any raise. */
+function unraised(channels: DeepChannels): DeepChannels {
+  const { pixels, plan, census, orbit, ms, compileMs, draws, stats } = channels;
+  const { reiterated, ...own } = stats;
+  return { pixels, plan, census, orbit, ms, compileMs, draws, stats: reiterated === undefined ? stats : own };
+}
+
+/** The census of corrected channels: the pixels still running at the limit (count −1). */
+export function pixelCensus(pixels: Float32Array): PixelCensus {
+  let atLimit = 0;
+  for (let k = 0; k < pixels.length; k += 4) if (pixels[k]! < 0) atLimit++;
+  return { points: pixels.length / 4, proven: 0, atLimit };
+}
+
+/** Two plans of the same view (reference, map, image) that differ at most in their limit. */
+function sameViewBut(a: DeepPlan, b: DeepPlan): boolean {
+  return JSON.stringify({ ...a, maxiter: 0 }) === JSON.stringify({ ...b, maxiter: 0 });
+}
+
+/**
+ * Raises the limit of a computed frame while `raise` answers with a higher one, each step continuing the
+ * last (double deltas) or computing the view at the new limit; `steps` records what it was asked.
+ */
+async function raised(
+  frame: DeepFrame,
+  first: Computed,
+  raise: NonNullable<DeepOptions['raiseLimit']>,
+  opts: DeepOptions,
+  steps: RaiseStep[],
+): Promise<Computed> {
+  let current = first;
+  let reiterated = 0;
+  // the raise's frames are not shown as they fill in: the first one was
+  const quiet: DeepOptions = {
+    ...(opts.signal ? { signal: opts.signal } : {}),
+    ...(opts.onProgress ? { onProgress: opts.onProgress } : {}),
+  };
+  for (;;) {
+    throwIfAborted(opts.signal);
+    const census = current.channels.census;
+    const next = raise(census);
+    steps.push(step(census, next));
+    const plan = current.channels.plan;
+    if (!next || !(next.plan.maxiter > plan.maxiter)) break;
+    const nextFrame = { ...frame, plan: next.plan };
+    const computed =
+      current.resume && sameViewBut(plan, next.plan)
+        ? await continueDoubles(nextFrame, current.resume, quiet)
+        : await computeChannels(nextFrame, next.gpu, quiet, true);
+    reiterated += computed.channels.stats.reiterated ?? frame.width * frame.height;
+    current = { ...computed, channels: summed(current.channels, computed.channels) };
+  }
+  if (current.channels.plan.maxiter === frame.plan.maxiter) return current;
+  const channels = current.channels;
+  return {
+    ...current,
+    channels: {
+      ...channels,
+      raisedFrom: frame.plan.maxiter,
+      stats: { ...channels.stats, reiterated },
+    },
+  };
+}
+
+/** The channels of `next`, with the times of both frames: a raise's cost is the frame's. */
+function summed(before: DeepChannels, next: DeepChannels): DeepChannels {
+  const a = before.stats;
+  const b = next.stats;
+  return {
+    ...next,
+    ms: before.ms + next.ms,
+    compileMs: before.compileMs + next.compileMs,
+    draws: before.draws + next.draws,
+    stats: {
+      ...b,
+      blaMs: a.blaMs + b.blaMs,
+      referenceMs: a.referenceMs + b.referenceMs,
+      iterateMs: a.iterateMs + b.iterateMs,
+      correctMs: a.correctMs + b.correctMs,
+      readbackMs: a.readbackMs + b.readbackMs,
+    },
+  };
+}
+
+/**
+ * A double-delta frame continued at a higher limit of the same view: against the same reference, whose
+ * orbit serves any limit once it escaped (a rebase then starts every delta over at its start) and runs on
+ * to the new limit otherwise; then only the pixels whose reach that limit attains are iterated again.
+ */
+async function continueDoubles(frame: DeepFrame, resume: Resume, opts: DeepOptions): Promise<Computed> {
+  const { plan } = frame;
+  const { ref, state, bits, orbit: before } = resume;
+  const start = performance.now();
+  const orbitOf = async (): Promise<ReferenceOrbit> => {
+    const escaped = (o: ReferenceOrbit) =>
+      o.main.length - 1 < state.maxiter && o.rebase.length - 1 < state.maxiter;
+    if (escaped(before)) return before;
+    return computeReferenceOrbit(
+      {
+        plane: plan.plane,
+        power: plan.power,
+        center: ref.center,
+        ...(plan.c ? { c: plan.c } : {}),
+        maxiter: plan.maxiter,
+        bailout: plan.bailout,
+        bits,
+      },
+      opts.signal,
+    ).catch(abortedAs(opts.signal));
+  };
+  const orbit = await orbitOf();
+  throwIfAborted(opts.signal);
+  const referenceMs = orbit === before ? 0 : performance.now() - start;
+  const tablesStart = performance.now();
+  const tables = await viewBlaSliced(
+    orbit,
+    plan.plane === 'parameter',
+    plan.power,
+    ref.logMaxDc,
+    opts.signal,
+  ).catch(abortedAs(opts.signal));
+  const blaMs = performance.now() - tablesStart;
+  // the reference now serves this limit: a frame of it later (a recoloring, a pan) finds it
+  if (reference && reference.center === ref.center && 'key' in ref) {
+    reference = { ...reference, key: referenceKey(plan), orbit, tables };
+  }
+  return cpuChannels(frame, orbit, ref, opts, { start, referenceMs, blaMs, tablesReused: false }, bits, {
+    from: state,
+  });
+}
+
+/** `keep`: a double-delta frame keeps what a raise of its limit continues from. */
+async function computeChannels(
+  frame: DeepFrame,
+  gpu: DeltaPasses,
+  opts: DeepOptions,
+  keep: boolean,
+): Promise<Computed> {
   const { plan } = frame;
   // a map given as opcodes has its own reference and delta step (`precision/maps`)
-  if (plan.steps) return mapChannels(frame, plan.steps, opts);
+  if (plan.steps) return { channels: await mapChannels(frame, plan.steps, opts) };
   const view = viewOf(frame);
   const geometry = pixelGeometry(view);
   const start = performance.now();
@@ -243,7 +517,8 @@ async function computeChannels(frame: DeepFrame, gpu: DeltaPasses, opts: DeepOpt
   }
   const total = frame.width * frame.height;
   if (plan.deltas === 'double') {
-    return cpuChannels(frame, orbit, ref, opts, { start, referenceMs, blaMs, tablesReused });
+    const times = { start, referenceMs, blaMs, tablesReused };
+    return cpuChannels(frame, orbit, ref, opts, times, bits, { keep });
   }
 
   const iterateStart = performance.now();
@@ -255,8 +530,10 @@ async function computeChannels(frame: DeepFrame, gpu: DeltaPasses, opts: DeepOpt
       : { corrected: 0, backwardMax: 0 };
   const correctMs = performance.now() - correctStart;
   opts.onProgress?.(total + 1, total + 1);
-  return {
+  const channels: DeepChannels = {
     pixels: passes.pixels,
+    plan,
+    census: pixelCensus(passes.pixels),
     orbit,
     ms: performance.now() - start,
     compileMs: passes.compileMs,
@@ -276,6 +553,7 @@ async function computeChannels(frame: DeepFrame, gpu: DeltaPasses, opts: DeepOpt
       readbackMs: passes.readbackMs,
     },
   };
+  return { channels };
 }
 
 /**
@@ -314,6 +592,8 @@ async function mapChannels(
   opts.onProgress?.(total + 1, total + 1);
   return {
     pixels: result.pixels,
+    plan: frame.plan,
+    census: pixelCensus(result.pixels),
     orbit: result.orbit,
     ms: performance.now() - start,
     compileMs: 0,
@@ -336,7 +616,10 @@ async function mapChannels(
   };
 }
 
-/** `times.tablesReused`: the last frame's tables, whose double-delta forms are built already. */
+/**
+ * `times.tablesReused`: the last frame's tables, whose double-delta forms are built already. `bits`: the
+ * orbit's precision; `raise`: keep the state a raise continues from, or continue one.
+ */
 async function cpuChannels(
   frame: DeepFrame,
   orbit: ReferenceOrbit,
@@ -348,7 +631,9 @@ async function cpuChannels(
     readonly blaMs: number;
     readonly tablesReused: boolean;
   },
-): Promise<DeepChannels> {
+  bits: number,
+  raise: RaiseState,
+): Promise<Computed> {
   const { doubleDeltaChannels } = await import('./doubleDeltas.ts');
   const total = frame.width * frame.height;
   const result = await doubleDeltaChannels(
@@ -364,10 +649,13 @@ async function cpuChannels(
       onProgress: (done) => opts.onProgress?.(done, total + 1),
     },
     ref,
+    raise,
   ).catch(abortedAs(opts.signal));
   opts.onProgress?.(total + 1, total + 1);
-  return {
+  const channels: DeepChannels = {
     pixels: result.pixels,
+    plan: frame.plan,
+    census: pixelCensus(result.pixels),
     orbit,
     ms: performance.now() - times.start,
     compileMs: 0,
@@ -385,6 +673,8 @@ async function cpuChannels(
       correctMs: result.correctMs,
       colorMs: 0,
       readbackMs: 0,
+      ...(result.reiterated !== undefined ? { reiterated: result.reiterated } : {}),
     },
   };
+  return { channels, ...(result.state ? { resume: { ref, bits, orbit, state: result.state } } : {}) };
 }

@@ -32,6 +32,8 @@ export interface DoubleDeltaChannels {
   readonly correctMs: number;
   /** what a raise of the limit continues from, where the frame was asked to keep it */
   readonly state?: DoubleDeltaState;
+  /** pixels a continued frame iterated again (absent: the frame was computed whole) */
+  readonly reiterated?: number;
 }
 
 /**
@@ -353,6 +355,7 @@ async function continued(
     blaMs: tables.blaMs,
     iterateMs: correctStart - iterateStart,
     correctMs: performance.now() - correctStart,
+    reiterated: only.length,
     state: { maxiter: limit, loose, looseReach, pixels, strictReach, quad: from.quad, backwardMax },
   };
 }

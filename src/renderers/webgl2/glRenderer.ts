@@ -15,6 +15,7 @@ import {
   type RenderStats,
 } from '../renderer.ts';
 import { deepRenderStats } from '../deepStats.ts';
+import { deepLimitRaise } from '../deepRaise.ts';
 import { TilePace } from '../tilePace.ts';
 import { MAX_TILE_SIDE, planTiles, type TileRect } from '../tiles.ts';
 import type { Accumulator } from './accumulate.ts';
@@ -317,20 +318,28 @@ export class GLRenderer implements Renderer, PassHost {
       height: spec.height,
       keepTrap: spec.coloring.needs.includes('trap'),
     };
-    const passes = glDeltaPasses(this, () => GLRenderer.program(spec, 'raw'), opts.tileBudget);
-    const color = GLRenderer.program(spec, 'color');
-    const channels = await deepChannels(frame, passes, {
+    const passesOf = (s: SceneSpec) =>
+      glDeltaPasses(this, () => GLRenderer.program(s, 'raw'), opts.tileBudget);
+    const raise = deepLimitRaise(spec, opts.raise, passesOf);
+    const first = GLRenderer.program(spec, 'color');
+    const channels = await deepChannels(frame, passesOf(spec), {
       ...opts,
+      ...raise.options,
       ...(onScreen
         ? {
             onCoarse: (image: CoarseImage) => {
               fitCanvas(this.three, spec.width, spec.height);
-              colorizeChannels(this, color, spec, image.pixels, null);
+              colorizeChannels(this, first, spec, image.pixels, null);
             },
           }
         : {}),
     });
-    return { channels, colorize: (target) => colorizeChannels(this, color, spec, channels.pixels, target) };
+    // colored once, at the limit the frame ended at
+    const color = GLRenderer.program(raise.spec, 'color');
+    return {
+      channels: raise.limited(channels),
+      colorize: (target) => colorizeChannels(this, color, spec, channels.pixels, target),
+    };
   }
 
   /** How a frame is cut into slices of iterations (`slices.ts`), or undefined where its tiles run whole. */

@@ -387,11 +387,13 @@ export class GPURenderer implements Renderer {
     opts: RenderOptions,
     sink?: TileSink,
   ): Promise<{ pixels: Uint8Array | Float32Array | undefined; stats: RenderStats }> {
-    const [{ deepChannels }, { gpuDeltaPasses, colorChannels }, { deepRenderStats }] = await Promise.all([
-      import('../../precision/pipeline/deepFrame.ts'),
-      import('./deepPasses.ts'),
-      import('../deepStats.ts'),
-    ]);
+    const [{ deepChannels }, { gpuDeltaPasses, colorChannels }, { deepRenderStats }, { deepLimitRaise }] =
+      await Promise.all([
+        import('../../precision/pipeline/deepFrame.ts'),
+        import('./deepPasses.ts'),
+        import('../deepStats.ts'),
+        import('../deepRaise.ts'),
+      ]);
     const frame = {
       plan: spec.deep!,
       width: spec.width,
@@ -402,10 +404,16 @@ export class GPURenderer implements Renderer {
       const context = await this.#live();
       const host = { device: context.device, lost: () => context.lost, softwareGpu: this.#device.softwareGl };
       try {
-        const passes = gpuDeltaPasses(host, () => GPURenderer.program(spec, 'raw'), opts.tileBudget);
-        const channels = await deepChannels(frame, passes, opts);
+        const passesOf = (s: SceneSpec) =>
+          gpuDeltaPasses(host, () => GPURenderer.program(s, 'raw'), opts.tileBudget);
+        const raise = deepLimitRaise(spec, opts.raise, passesOf);
+        const channels = raise.limited(
+          await deepChannels(frame, passesOf(spec), { ...opts, ...raise.options }),
+        );
         if (output === 'raw') return { pixels: channels.pixels, stats: deepRenderStats(channels, 0, 0) };
-        const colored = await colorChannels(host, GPURenderer.program(spec, 'color'), spec, channels.pixels);
+        // colored once, at the limit the frame ended at
+        const color = GPURenderer.program(raise.spec, 'color');
+        const colored = await colorChannels(host, color, spec, channels.pixels);
         const stats = deepRenderStats(channels, colored.colorMs, colored.readbackMs);
         const rows = target === 'float' ? Float32Array.from(colored.rgba, (v) => v / 255) : colored.rgba;
         if (!sink) return { pixels: rows, stats };
