@@ -9,6 +9,8 @@ import {
   type PixelCensus,
 } from '../../../src/precision/pipeline/deepFrame.ts';
 import type { DeepPlan } from '../../../src/precision/pipeline/plan.ts';
+import { formulaForm } from '../../../src/fractals/escape/formula/formula.ts';
+import { formulaCase } from '../../support/formulaCases.ts';
 
 /** A double-delta plan never asks the GPU. */
 const noGpu: DeltaPasses = {
@@ -208,6 +210,65 @@ describe('raising the limit of a double-delta frame', () => {
     expect(seen).toEqual([{ points: size.width * size.height, proven: 0, atLimit: 0 }]);
     expect(channels.plan.maxiter).toBe(5000);
     expect(channels.raisedFrom).toBeUndefined();
+  });
+});
+
+describe('raising the limit of a GPU-delta frame or a map frame', () => {
+  it('computes the view again at each raised limit, with that limit’s passes', async () => {
+    const calls: [string, number][] = [];
+    /** passes whose counts depend on the pixel alone, cut at the plan's limit */
+    const passes = (name: string): DeltaPasses => ({
+      iterate: (frame) => {
+        calls.push([name, frame.plan.maxiter]);
+        const n = frame.width * frame.height;
+        const pixels = new Float32Array(4 * n);
+        for (let k = 0; k < n; k++) {
+          const count = (k * 7919) % 3000;
+          const bounded = count > frame.plan.maxiter;
+          pixels.set([bounded ? -1 : count, bounded ? 1 : 0, bounded ? -1 : count, 0], 4 * k);
+        }
+        return Promise.resolve({ pixels, flagged: 0, backwardMax: 0, draws: 1, compileMs: 0, readbackMs: 0 });
+      },
+    });
+    const plan: DeepPlan = { ...seahorse('1e-12', 1000), deltas: 'plain' };
+    const frame = { plan, width: 16, height: 9, keepTrap: false };
+    const raised = await deepChannels(frame, passes('first'), {
+      raiseLimit: (census) =>
+        census.atLimit > 0
+          ? { plan: { ...plan, maxiter: 2 * (calls.at(-1)?.[1] ?? 0) }, gpu: passes('raised') }
+          : undefined,
+    });
+    expect(calls).toEqual([
+      ['first', 1000],
+      ['raised', 2000],
+      ['raised', 4000],
+    ]);
+    expect(raised.census.atLimit).toBe(0);
+    expect(raised.raisedFrom).toBe(1000);
+    expect(raised.stats.reiterated).toBe(2 * 16 * 9);
+    const single = await deepChannels({ ...frame, plan: raised.plan }, passes('single'));
+    // the frame cache keys the final limit: the single frame is the raised one
+    expect(single.pixels).toBe(raised.pixels);
+    expect(calls.length).toBe(3);
+  });
+
+  it('gives a formula’s map frame the counts of a frame at the final limit', async () => {
+    const c = formulaCase('ship-1e-40');
+    const plan: DeepPlan = {
+      ...base,
+      plane: 'parameter',
+      power: 2,
+      center: c.center,
+      scale: c.scale,
+      maxiter: 200,
+      bailout: c.bailout,
+      steps: formulaForm(c.formula).formula.steps,
+    };
+    const { censuses } = await raisedEqualsSingle(
+      { width: 32, height: 18, keepTrap: true, plan },
+      [400, 800],
+    );
+    expect(censuses[0]!.atLimit).toBeGreaterThan(censuses.at(-1)!.atLimit);
   });
 });
 

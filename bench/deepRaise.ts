@@ -1,0 +1,90 @@
+/**
+ * `npx tsx bench/deepRaise.ts [--size 160x90] [--rounds 3]`: what raising a deep frame's limit from its own
+ * pixels costs (`DeepOptions.raiseLimit`, double deltas on the CPU, inline in Node). Each seahorse view starts
+ * at half the limit auto resolved for it (a probe that under-chose) and raises with the scene's own raise
+ * (`scene/limitRaise.ts`); against it, in the same run and alternating: the frame at the final limit
+ * computed once, and the raise computed without reuse (every limit's frame whole, as a restart does). The
+ * raised counts are checked against the single frame's. Prints a table; it writes no results section.
+ */
+import { parseDocument } from '../src/document/document.ts';
+import { deepChannels, type DeltaPasses } from '../src/precision/pipeline/deepFrame.ts';
+import { deepLimitRaise } from '../src/renderers/deepRaise.ts';
+import { limitRaiser } from '../src/scene/limitRaise.ts';
+import { keyframeScene, type SceneSpec } from '../src/scene/sceneSpec.ts';
+import { resolveLimit } from '../src/scene/resolveLimit.ts';
+import { SEAHORSE } from '../tests/support/referenceCases.ts';
+import { median } from './stats.ts';
+
+const device = { softwareGl: true, renderer: 'bench' };
+const noGpu: DeltaPasses = { iterate: () => Promise.reject(new Error('double deltas ran GPU passes')) };
+
+function flag(name: string): string | undefined {
+  const k = process.argv.indexOf(`--${name}`);
+  return k >= 0 ? process.argv[k + 1] : undefined;
+}
+
+const [width, height] = (flag('size') ?? '160x90').split('x').map(Number) as [number, number];
+const rounds = Number(flag('rounds') ?? 3);
+const size = { width, height };
+
+/** A frame of another view: nothing of the last frame or its reference serves the next one. */
+async function elsewhere(): Promise<void> {
+  const plan = { plane: 'parameter', power: 2, center: ['0.3', '0.5'], scale: '1e-3', rotation: 0 } as const;
+  const far = { ...plan, maxiter: 100, bailout: 2, deltas: 'double', correction: 'pool' } as const;
+  await deepChannels({ plan: far, width: 8, height: 8, keepTrap: false }, noGpu);
+}
+
+async function timed<T>(run: () => Promise<T>): Promise<{ ms: number; value: T }> {
+  await elsewhere();
+  const start = performance.now();
+  const value = await run();
+  return { ms: performance.now() - start, value };
+}
+
+const rows: string[] = [];
+for (const scale of ['1e-12', '1e-20', '1e-30']) {
+  const parsed = parseDocument({ keyframes: [{ render: { method: 'complexPlot', center: SEAHORSE, scale } }] });
+  if (!parsed.ok) throw new Error(parsed.errors.join('; '));
+  const keyframe = parsed.doc.keyframes[0]!;
+  const auto = await resolveLimit(keyframe, size);
+  if (!auto) throw new Error(`no auto limit at ${scale}`);
+  const start = { ...auto, iterations: Math.round(auto.iterations / 2) };
+  const specAt = (limit: typeof auto): SceneSpec => keyframeScene(keyframe, size, device, undefined, limit);
+  const spec = specAt(start);
+  const frame = { plan: spec.deep!, ...size, keepTrap: false };
+  const raised = () => {
+    const seam = deepLimitRaise(spec, limitRaiser(specAt), () => noGpu);
+    return deepChannels(frame, noGpu, seam.options);
+  };
+  const first = await raised();
+  const limits: number[] = [];
+  for (let l = frame.plan.maxiter; l <= first.plan.maxiter; l *= 2) limits.push(l);
+  const times = { raise: [] as number[], single: [] as number[], restart: [] as number[] };
+  let reiterated = 0;
+  for (let round = 0; round < rounds; round++) {
+    const r = await timed(raised);
+    times.raise.push(r.ms);
+    reiterated = r.value.stats.reiterated ?? 0;
+    const s = await timed(() => deepChannels({ ...frame, plan: first.plan }, noGpu));
+    times.single.push(s.ms);
+    const counts = (p: Float32Array) => p.filter((_, k) => k % 4 === 0);
+    if (counts(r.value.pixels).some((c, k) => c !== counts(s.value.pixels)[k]))
+      throw new Error(`raised counts differ from the single frame's at ${scale}`);
+    const restart = await timed(async () => {
+      for (const l of limits) {
+        await elsewhere();
+        await deepChannels({ ...frame, plan: { ...frame.plan, maxiter: l } }, noGpu);
+      }
+    });
+    times.restart.push(restart.ms);
+  }
+  const [raise, single, restart] = [median(times.raise), median(times.single), median(times.restart)];
+  rows.push(
+    `| ${scale} | ${frame.plan.maxiter} | ${limits.join(' → ')} | ${first.census.atLimit} | ${reiterated} | ` +
+      `${raise.toFixed(0)} | ${single.toFixed(0)} | ${restart.toFixed(0)} | ${(raise / single).toFixed(2)} |`,
+  );
+}
+console.log(`${width}×${height}, ${rounds} rounds, medians (ms), double deltas inline in Node`);
+console.log('| scale | start limit | limits | at final limit | pixels iterated again | raise | single at final | restart | raise / single |');
+console.log('|---|---|---|---|---|---|---|---|---|');
+for (const row of rows) console.log(row);
