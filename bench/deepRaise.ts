@@ -43,7 +43,9 @@ async function timed<T>(run: () => Promise<T>): Promise<{ ms: number; value: T }
 
 const rows: string[] = [];
 for (const scale of ['1e-12', '1e-20', '1e-30']) {
-  const parsed = parseDocument({ keyframes: [{ render: { method: 'complexPlot', center: SEAHORSE, scale } }] });
+  const parsed = parseDocument({
+    keyframes: [{ render: { method: 'complexPlot', center: SEAHORSE, scale } }],
+  });
   if (!parsed.ok) throw new Error(parsed.errors.join('; '));
   const keyframe = parsed.doc.keyframes[0]!;
   const auto = await resolveLimit(keyframe, size);
@@ -61,10 +63,12 @@ for (const scale of ['1e-12', '1e-20', '1e-30']) {
   for (let l = frame.plan.maxiter; l <= first.plan.maxiter; l *= 2) limits.push(l);
   const times = { raise: [] as number[], single: [] as number[], restart: [] as number[] };
   let reiterated = 0;
+  let resumed = 0;
   for (let round = 0; round < rounds; round++) {
     const r = await timed(raised);
     times.raise.push(r.ms);
     reiterated = r.value.stats.reiterated ?? 0;
+    resumed = r.value.stats.resumed ?? 0;
     const s = await timed(() => deepChannels({ ...frame, plan: first.plan }, noGpu));
     times.single.push(s.ms);
     const counts = (p: Float32Array) => p.filter((_, k) => k % 4 === 0);
@@ -80,11 +84,13 @@ for (const scale of ['1e-12', '1e-20', '1e-30']) {
   }
   const [raise, single, restart] = [median(times.raise), median(times.single), median(times.restart)];
   rows.push(
-    `| ${scale} | ${frame.plan.maxiter} | ${limits.join(' → ')} | ${first.census.atLimit} | ${reiterated} | ` +
+    `| ${scale} | ${frame.plan.maxiter} | ${limits.join(' → ')} | ${first.census.atLimit} | ${reiterated} (${resumed}) | ` +
       `${raise.toFixed(0)} | ${single.toFixed(0)} | ${restart.toFixed(0)} | ${(raise / single).toFixed(2)} |`,
   );
 }
 console.log(`${width}×${height}, ${rounds} rounds, medians (ms), double deltas inline in Node`);
-console.log('| scale | start limit | limits | at final limit | pixels iterated again | raise | single at final | restart | raise / single |');
+console.log(
+  '| scale | start limit | limits | at final limit | pixels iterated again (resumed) | raise | single at final | restart | raise / single |',
+);
 console.log('|---|---|---|---|---|---|---|---|---|');
 for (const row of rows) console.log(row);

@@ -5,7 +5,7 @@ import {
   type RowsMessage,
   type RowsReply,
 } from '../precision/kernels/rowsJob.ts';
-import { perturbRange } from '../precision/kernels/doubleRows.ts';
+import { CHECKPOINT, perturbRange } from '../precision/kernels/doubleRows.ts';
 
 /**
  * Double-delta perturbation of image pixels off the main thread, one worker per core (`precision/pipeline/rowPool.ts`). A
@@ -35,9 +35,24 @@ scope.onmessage = (event: MessageEvent<RowsMessage>) => {
     if ('error' in current) throw new Error(current.error);
     const out = new Float32Array((end - start) * 4);
     const reach = current.job.reach ? new Float32Array(end - start) : undefined;
-    const result = perturbRange(current.job, start, end, out, reach);
-    const reply: RowsReply = { id, start, end, out, ...(reach ? { reach } : {}), ...result };
-    scope.postMessage(reply, reach ? [out.buffer, reach.buffer] : [out.buffer]);
+    const checkpoints =
+      current.job.horizon === undefined ? undefined : new Float64Array((end - start) * CHECKPOINT);
+    const result = perturbRange(current.job, start, end, out, reach, checkpoints);
+    const reply: RowsReply = {
+      id,
+      start,
+      end,
+      out,
+      ...(reach ? { reach } : {}),
+      ...(checkpoints ? { checkpoints } : {}),
+      ...result,
+    };
+    const transfer = [
+      out.buffer,
+      ...(reach ? [reach.buffer] : []),
+      ...(checkpoints ? [checkpoints.buffer] : []),
+    ];
+    scope.postMessage(reply, transfer);
   } catch (error) {
     const reply: RowsReply = { id, start, error: error instanceof Error ? error.message : String(error) };
     scope.postMessage(reply);

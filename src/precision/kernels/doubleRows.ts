@@ -66,9 +66,10 @@ export function perturbRange(
   end: number,
   out: Float32Array,
   reach?: Float32Array,
+  checkpoints?: Float64Array,
 ): RowsResult {
   const totals = new Totals(job, out, start, reach);
-  if (Math.round(job.power) === 2) quadratic(job, start, end, totals);
+  if (Math.round(job.power) === 2) quadratic(job, start, end, totals, checkpoints);
   else higherPower(job, start, end, totals);
   return totals.result();
 }
@@ -90,6 +91,7 @@ class Totals {
   flagged = 0;
   steps = 0;
   direct = 0;
+  resumed = 0;
   private readonly unit: number;
   readonly limit2: number;
   private readonly logBailout: number;
@@ -140,8 +142,8 @@ class Totals {
   }
 
   result(): RowsResult {
-    const { backwardMax, worstBackward, flagged, steps, direct } = this;
-    return { backwardMax, worstBackward, flagged, steps, direct };
+    const { backwardMax, worstBackward, flagged, steps, direct, resumed } = this;
+    return { backwardMax, worstBackward, flagged, steps, direct, ...(resumed > 0 ? { resumed } : {}) };
   }
 }
 
@@ -185,6 +187,27 @@ function longestSkip(
  */
 let skipBound = Infinity;
 
+/**
+ * A checkpoint (`RowsJob.horizon`): [place, it, m, on the rebase orbit, δ, D, β², trap², steps, direct
+ * steps, the largest direct weight, the skip bound, the horizon], where `place` is where the loop goes on:
+ * at a lookup (`CHECKPOINT_LOOP`), or after a test (`CHECKPOINT_TEST`); 0: none.
+ */
+export const CHECKPOINT = 15;
+const CHECKPOINT_LOOP = 1;
+const CHECKPOINT_TEST = 2;
+
+/**
+ * Whether the checkpoint at `at` lies on the path of a frame at `maxiter`: within its horizon, above its
+ * own limit, and with no direct step before it that this limit's smaller budget would refuse.
+ */
+function resumable(resume: Float64Array, at: number, maxiter: number, limit2: number): boolean {
+  return (
+    maxiter <= resume[at + 14]! &&
+    maxiter > resume[at + 1]! &&
+    directBound(limit2, resume[at + 12]!) > maxiter
+  );
+}
+
 /** `RowsJob.reach` values are float32: bounds at or above this are stored as it (conservative). */
 const REACH_CAP = 2 ** 24;
 
@@ -220,8 +243,17 @@ function lookup(quadTable: QuadBla | null | undefined, linear: PlainBla | null) 
  * them, and the direct phase. Its own loop, apart from the general power's, so V8 keeps its state in
  * registers.
  */
-function quadratic(job: RowsJob, start: number, end: number, totals: Totals): void {
+function quadratic(
+  job: RowsJob,
+  start: number,
+  end: number,
+  totals: Totals,
+  checkpoints: Float64Array | undefined,
+): void {
   const { maxiter } = job;
+  const resume = job.resume;
+  // checkpoints serve limits up to this one (none taken without an array for them)
+  const horizon = checkpoints ? (job.horizon ?? -Infinity) : -Infinity;
   const paramPlane = job.parameterPlane;
   const b2 = job.bailout * job.bailout;
   // the β² a direct step may add: a quarter of the budget over maxiter steps (negative: no direct phase)
@@ -270,9 +302,67 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
     let Zx = zx[m]!;
     let Zy = zy[m]!;
     let zz = Zx * Zx + Zy * Zy;
+    // where the loop enters: 0 from the start, else a checkpoint's place (`CHECKPOINT_LOOP`, `CHECKPOINT_TEST`)
+    let entry = 0;
+    let onRebase = 0;
+    const at = (q - start) * CHECKPOINT;
+    const listed = q * CHECKPOINT;
+    const from =
+      resume && resume[listed]! > 0 && resumable(resume, listed, maxiter, totals.limit2) ? listed : -1;
+    if (from >= 0) {
+      totals.resumed++;
+      entry = resume![from]!;
+      it = resume![from + 1]!;
+      m = resume![from + 2]!;
+      onRebase = resume![from + 3]!;
+      dx = resume![from + 4]!;
+      dy = resume![from + 5]!;
+      Dx = resume![from + 6]!;
+      Dy = resume![from + 7]!;
+      beta2 = resume![from + 8]!;
+      trap2 = resume![from + 9]!;
+      steps = resume![from + 10]!;
+      direct = resume![from + 11]!;
+      worstDirect = resume![from + 12]!;
+      skipBound = resume![from + 13]!;
+      if (onRebase === 1) {
+        zx = rebaseOrbit.x;
+        zy = rebaseOrbit.y;
+        last = rebaseOrbit.length - 1;
+        ({
+          quad,
+          bla,
+          levels,
+          count: bCount,
+          offset: bOffset,
+          r2: bR2,
+        } = lookup(job.quadRebase, job.blaRebase));
+      }
+      // what the last test left: z = Z_m + δ, as it computed them
+      Zx = zx[m]!;
+      Zy = zy[m]!;
+      zz = Zx * Zx + Zy * Zy;
+      wx = Zx + dx;
+      wy = Zy + dy;
+      r2 = wx * wx + wy * wy;
+      d2 = dx * dx + dy * dy;
+      count = -1;
+    }
+    // whether the pixel's checkpoint is taken (a closure writing it would move the loop's state to the heap)
+    let taken = checkpoints === undefined;
     pixel: while (count < 0 && it < maxiter) {
       const s = m - 1;
-      let level = (s & 3) === 0 && m > 0 ? longestSkip(levels, bCount, bOffset, bR2, s, it, maxiter, d2) : -1;
+      const bound = skipBound;
+      let level =
+        entry !== CHECKPOINT_TEST && (s & 3) === 0 && m > 0
+          ? longestSkip(levels, bCount, bOffset, bR2, s, it, maxiter, d2)
+          : -1;
+      // a skip refused that a limit up to the horizon takes: the paths part here, so a raise resumes here
+      if (skipBound < bound && skipBound <= horizon && !taken) {
+        taken = true;
+        const c = [CHECKPOINT_LOOP, it, m, onRebase, dx, dy, Dx, Dy, beta2, trap2, steps, direct];
+        checkpoints!.set([...c, worstDirect, bound, horizon], at);
+      }
       if (level >= 0 && quad !== null) {
         steps++;
         // δ ← A·δ + B·δc + C·δ² + E·δ·δc + F·δc², D ← (A + 2Cδ + E·δc)·D + B + E·δ + 2F·δc
@@ -346,6 +436,11 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
         m += skip;
         it += skip;
       }
+      // a checkpoint after a test goes on with its decisions: the test again (it gives what it gave), no step
+      if (entry !== 0) {
+        if (entry === CHECKPOINT_TEST) level = 0;
+        entry = 0;
+      }
       // single steps up to the next lookup point; after a skip, only the tests
       do {
         if (level >= 0) level = -1;
@@ -383,7 +478,14 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
           count = it;
           break pixel;
         }
-        if (it >= maxiter) break pixel;
+        if (it >= maxiter) {
+          if (!taken) {
+            taken = true;
+            const c = [CHECKPOINT_TEST, it, m, onRebase, dx, dy, Dx, Dy, beta2, trap2, steps, direct];
+            checkpoints!.set([...c, worstDirect, skipBound, horizon], at);
+          }
+          break pixel;
+        }
         let rebase = m === last || r2 < d2;
         // δ becomes Z + δ: that sum rounds, and Z itself is stored rounded
         if (rebase) beta2 += (REBASE_WEIGHT * (zz + r2)) / (Dx * Dx + Dy * Dy);
@@ -431,6 +533,7 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
           dx = wx;
           dy = wy;
           d2 = r2;
+          onRebase = 1;
           zx = rebaseOrbit.x;
           zy = rebaseOrbit.y;
           last = rebaseOrbit.length - 1;

@@ -44,6 +44,14 @@ export interface RowsJob {
    * pixels whose reach it attains.
    */
   readonly reach?: boolean;
+  /**
+   * Take checkpoints for limits up to this one (`CHECKPOINT` numbers a pixel, `doubleRows.ts`): where the
+   * pixel's path at such a limit may first part from this one's (a skip this limit refused), else where it
+   * stopped at this limit. A frame at a higher limit up to the horizon resumes its pixels there.
+   */
+  readonly horizon?: number;
+  /** checkpoints of the listed pixels (`only`), `CHECKPOINT` numbers each, to resume from where they serve */
+  readonly resume?: Float64Array;
 }
 
 /**
@@ -100,6 +108,8 @@ export interface RowsResult {
   readonly steps: number;
   /** of those, direct steps (z² + c) */
   readonly direct: number;
+  /** pixels resumed from their checkpoints (`RowsJob.resume`); absent: none */
+  readonly resumed?: number;
 }
 
 /** A message to a row worker: its job (see `JobUpdate`), then ranges of pixels. */
@@ -115,5 +125,7 @@ export type RowsReply =
       readonly out: Float32Array;
       /** per pixel of the range, where the job asks (`RowsJob.reach`) */
       readonly reach?: Float32Array;
+      /** per pixel of the range, `CHECKPOINT` numbers each, where the job asks (`RowsJob.horizon`) */
+      readonly checkpoints?: Float64Array;
     } & RowsResult)
   | { readonly id: number; readonly start: number; readonly error: string };

@@ -1,4 +1,5 @@
 import type { RowsJob } from '../kernels/rowsJob.ts';
+import { CHECKPOINT } from '../kernels/doubleRows.ts';
 import { renderRows, type RowsOptions, type RowsRender } from './rowPool.ts';
 
 /**
@@ -77,6 +78,7 @@ export async function renderCoarseToFine(job: RowsJob, opts: CoarseOptions): Pro
   const lists = coarsePixelLists(width, height);
   const pixels = new Float32Array(total * 4);
   const reach = job.reach ? new Float32Array(total) : undefined;
+  const checkpoints = job.horizon === undefined ? undefined : new Float64Array(total * CHECKPOINT);
   let before = 0;
   let backwardMax = 0;
   let worstBackward = 0;
@@ -104,6 +106,10 @@ export async function renderCoarseToFine(job: RowsJob, opts: CoarseOptions): Pro
       pixels[to + 2] = got[4 * q + 2]!;
       pixels[to + 3] = got[4 * q + 3]!;
       if (reach) reach[only[q]!] = pass.reach![q]!;
+      if (checkpoints) {
+        const own = pass.checkpoints!.subarray(q * CHECKPOINT, (q + 1) * CHECKPOINT);
+        checkpoints.set(own, only[q]! * CHECKPOINT);
+      }
     }
     before += only.length;
     backwardMax = Math.max(backwardMax, pass.backwardMax);
@@ -122,5 +128,15 @@ export async function renderCoarseToFine(job: RowsJob, opts: CoarseOptions): Pro
       });
     }
   }
-  return { pixels, ...(reach ? { reach } : {}), backwardMax, worstBackward, flagged, steps, direct, workers };
+  return {
+    pixels,
+    ...(reach ? { reach } : {}),
+    ...(checkpoints ? { checkpoints } : {}),
+    backwardMax,
+    worstBackward,
+    flagged,
+    steps,
+    direct,
+    workers,
+  };
 }

@@ -49,8 +49,10 @@ export interface DeepStats {
   readonly colorMs: number;
   /** GPU read-backs: the passes' channels and the colored image */
   readonly readbackMs: number;
-  /** pixels a raise of the limit iterated again (`DeepOptions.raise`; absent: no raise) */
+  /** pixels a raise of the limit iterated again (`DeepOptions.raiseLimit`; absent: no raise) */
   readonly reiterated?: number;
+  /** of those, pixels resumed from where the lower limit left them rather than from their start */
+  readonly resumed?: number;
 }
 
 /**
@@ -328,8 +330,9 @@ function withStart(frame: DeepFrame, computed: Computed): Computed {
 /** Channels of a raised frame as those of its final limit, before any raise. */
 function unraised(channels: DeepChannels): DeepChannels {
   const { pixels, plan, census, orbit, ms, compileMs, draws, stats } = channels;
-  const { reiterated, ...own } = stats;
-  return { pixels, plan, census, orbit, ms, compileMs, draws, stats: reiterated === undefined ? stats : own };
+  const { reiterated, resumed, ...own } = stats;
+  const raised = reiterated !== undefined || resumed !== undefined;
+  return { pixels, plan, census, orbit, ms, compileMs, draws, stats: raised ? own : stats };
 }
 
 /** The census of corrected channels: the pixels still running at the limit (count −1). */
@@ -357,6 +360,7 @@ async function raised(
 ): Promise<Computed> {
   let current = first;
   let reiterated = 0;
+  let resumed = 0;
   // the raise's frames are not shown as they fill in: the first one was
   const quiet: DeepOptions = {
     ...(opts.signal ? { signal: opts.signal } : {}),
@@ -375,6 +379,7 @@ async function raised(
         ? await continueDoubles(nextFrame, current.resume, quiet)
         : await computeChannels(nextFrame, next.gpu, quiet, true);
     reiterated += computed.channels.stats.reiterated ?? frame.width * frame.height;
+    resumed += computed.channels.stats.resumed ?? 0;
     current = { ...computed, channels: summed(current.channels, computed.channels) };
   }
   if (current.channels.plan.maxiter === frame.plan.maxiter) return current;
@@ -384,7 +389,7 @@ async function raised(
     channels: {
       ...channels,
       raisedFrom: frame.plan.maxiter,
-      stats: { ...channels.stats, reiterated },
+      stats: { ...channels.stats, reiterated, resumed },
     },
   };
 }
@@ -674,6 +679,7 @@ async function cpuChannels(
       colorMs: 0,
       readbackMs: 0,
       ...(result.reiterated !== undefined ? { reiterated: result.reiterated } : {}),
+      ...(result.resumed !== undefined ? { resumed: result.resumed } : {}),
     },
   };
   return { channels, ...(result.state ? { resume: { ref, bits, orbit, state: result.state } } : {}) };

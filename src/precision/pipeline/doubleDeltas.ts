@@ -4,6 +4,7 @@ import { maxOffsetLog2, pixelGeometry, type DeepReference, type DeepView } from 
 import { renderRows } from './rowPool.ts';
 import { renderCoarseToFine, type CoarseOptions } from './coarsePasses.ts';
 import { directConstant, type RowsJob } from '../kernels/rowsJob.ts';
+import { CHECKPOINT } from '../kernels/doubleRows.ts';
 import {
   plainBlaSliced,
   rowsOrbitsSliced,
@@ -34,6 +35,8 @@ export interface DoubleDeltaChannels {
   readonly state?: DoubleDeltaState;
   /** pixels a continued frame iterated again (absent: the frame was computed whole) */
   readonly reiterated?: number;
+  /** of those, pixels resumed from their checkpoints */
+  readonly resumed?: number;
 }
 
 /**
@@ -45,6 +48,8 @@ export interface DoubleDeltaState {
   /** the loose pass's channels, unreliable marks kept */
   readonly loose: Float32Array;
   readonly looseReach: Float32Array;
+  /** the loose pass's checkpoints (`RowsJob.horizon`), where the image is small enough to keep them */
+  readonly checkpoints?: Float64Array;
   /** the frame's channels: the loose ones with the flagged pixels corrected */
   readonly pixels: Float32Array;
   /** the reach of each corrected pixel's strict pass (NaN where the loose pass was reliable) */
@@ -247,8 +252,12 @@ export async function doubleDeltaChannels(
   if (raise.keep || from) job = { ...job, reach: true };
   const iterateStart = performance.now();
   // coarse to fine only for a frame shown as it fills in: the same pixels, a few hand-offs more
+  // a frame that keeps its state keeps checkpoints for the next doubling, where the image is small enough
+  const loosePass = job.reach && keepsCheckpoints(view) ? { ...job, horizon: 2 * plan.maxiter } : job;
   const rows =
-    opts.onCoarse || opts.onPass ? await renderCoarseToFine(job, opts) : await renderRows(job, opts);
+    opts.onCoarse || opts.onPass
+      ? await renderCoarseToFine(loosePass, opts)
+      : await renderRows(loosePass, opts);
   const correctStart = performance.now();
   if (rows.reach) {
     const loose = rows.pixels.slice();
@@ -269,6 +278,7 @@ export async function doubleDeltaChannels(
         maxiter: plan.maxiter,
         loose,
         looseReach: rows.reach,
+        ...(rows.checkpoints ? { checkpoints: rows.checkpoints } : {}),
         pixels: rows.pixels,
         strictReach,
         quad: quadKinds,
@@ -290,6 +300,25 @@ export async function doubleDeltaChannels(
     iterateMs: correctStart - iterateStart,
     correctMs: performance.now() - correctStart,
   };
+}
+
+/**
+ * Most bytes of checkpoints a frame keeps (`CHECKPOINT` doubles a pixel): a larger image's raise iterates
+ * its pixels again from their start.
+ */
+const CHECKPOINT_BYTES = 2 ** 27;
+
+function keepsCheckpoints(view: DeepView): boolean {
+  return view.width * view.height * CHECKPOINT * 8 <= CHECKPOINT_BYTES;
+}
+
+/** The checkpoints of the listed pixels, in the list's order. */
+function gathered(checkpoints: Float64Array, only: Int32Array): Float64Array {
+  const out = new Float64Array(only.length * CHECKPOINT);
+  for (let q = 0; q < only.length; q++) {
+    out.set(checkpoints.subarray(only[q]! * CHECKPOINT, (only[q]! + 1) * CHECKPOINT), q * CHECKPOINT);
+  }
+  return out;
 }
 
 /** The pixels of `pixels` ([count, class, nu, trap] each) whose class carries the unreliable mark (+ 2). */
@@ -315,17 +344,30 @@ async function continued(
   const iterateStart = performance.now();
   const loose = from.loose.slice();
   const looseReach = from.looseReach.slice();
+  const checkpoints = from.checkpoints?.slice();
   const again: number[] = [];
   for (let k = 0; k < looseReach.length; k++) if (looseReach[k]! <= limit) again.push(k);
   const only = Int32Array.from(again);
   let backwardMax = from.backwardMax;
+  let resumed = 0;
   if (only.length > 0) {
-    const rows = await renderRows({ ...job, only }, opts);
+    // the pixels resume from their checkpoints where those lie on this limit's path (the kernel checks)
+    const resume = from.checkpoints ? gathered(from.checkpoints, only) : undefined;
+    const rows = await renderRows({ ...job, only, ...(resume ? { resume, horizon: 2 * limit } : {}) }, opts);
     for (let q = 0; q < only.length; q++) {
       loose.set(rows.pixels.subarray(4 * q, 4 * q + 4), 4 * only[q]!);
       looseReach[only[q]!] = rows.reach![q]!;
     }
+    if (checkpoints && rows.checkpoints) {
+      for (let q = 0; q < only.length; q++) {
+        checkpoints.set(
+          rows.checkpoints.subarray(q * CHECKPOINT, (q + 1) * CHECKPOINT),
+          only[q]! * CHECKPOINT,
+        );
+      }
+    }
     backwardMax = Math.max(backwardMax, rows.backwardMax);
+    resumed = rows.resumed ?? 0;
   }
   const correctStart = performance.now();
   const redone = new Uint8Array(looseReach.length);
@@ -356,7 +398,17 @@ async function continued(
     iterateMs: correctStart - iterateStart,
     correctMs: performance.now() - correctStart,
     reiterated: only.length,
-    state: { maxiter: limit, loose, looseReach, pixels, strictReach, quad: from.quad, backwardMax },
+    resumed,
+    state: {
+      maxiter: limit,
+      loose,
+      looseReach,
+      ...(checkpoints ? { checkpoints } : {}),
+      pixels,
+      strictReach,
+      quad: from.quad,
+      backwardMax,
+    },
   };
 }
 

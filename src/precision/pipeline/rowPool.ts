@@ -7,7 +7,7 @@ import {
   type RowsReply,
   type RowsResult,
 } from '../kernels/rowsJob.ts';
-import { perturbRange } from '../kernels/doubleRows.ts';
+import { CHECKPOINT, perturbRange } from '../kernels/doubleRows.ts';
 import { RenderAborted, yieldToBrowser } from '../../core/work.ts';
 
 /**
@@ -23,6 +23,8 @@ export interface RowsRender extends RowsResult {
   readonly pixels: Float32Array;
   /** per pixel, in the order of `pixels`, where the job asks (`RowsJob.reach`) */
   readonly reach?: Float32Array;
+  /** per pixel, `CHECKPOINT` numbers each, where the job asks (`RowsJob.horizon`) */
+  readonly checkpoints?: Float64Array;
   readonly workers: number;
 }
 
@@ -156,40 +158,66 @@ interface Accumulator {
   flagged: number;
   steps: number;
   direct: number;
+  resumed: number;
   done: number;
 }
 
 function accumulator(): Accumulator {
-  return { backwardMax: 0, worstBackward: 0, flagged: 0, steps: 0, direct: 0, done: 0 };
+  return { backwardMax: 0, worstBackward: 0, flagged: 0, steps: 0, direct: 0, resumed: 0, done: 0 };
+}
+
+/** The per-pixel arrays of a render: the channels, and the reaches and checkpoints where the job asks. */
+interface Outputs {
+  readonly pixels: Float32Array;
+  readonly reach: Float32Array | undefined;
+  readonly checkpoints: Float64Array | undefined;
+}
+
+function outputs(job: RowsJob): Outputs {
+  const n = size(job);
+  return {
+    pixels: new Float32Array(n * 4),
+    reach: job.reach ? new Float32Array(n) : undefined,
+    checkpoints: job.horizon === undefined ? undefined : new Float64Array(n * CHECKPOINT),
+  };
 }
 
 function place(
-  pixels: Float32Array,
-  reach: Float32Array | undefined,
+  into: Outputs,
   start: number,
   out: Float32Array,
-  outReach: Float32Array | undefined,
+  reach: Float32Array | undefined,
+  checkpoints: Float64Array | undefined,
   acc: Accumulator,
   r: RowsResult,
 ): void {
-  pixels.set(out, start * 4);
-  if (reach && outReach) reach.set(outReach, start);
+  into.pixels.set(out, start * 4);
+  if (into.reach && reach) into.reach.set(reach, start);
+  if (into.checkpoints && checkpoints) into.checkpoints.set(checkpoints, start * CHECKPOINT);
   acc.backwardMax = Math.max(acc.backwardMax, r.backwardMax);
   acc.worstBackward = Math.max(acc.worstBackward, r.worstBackward);
   acc.flagged += r.flagged;
   acc.steps += r.steps;
   acc.direct += r.direct;
+  acc.resumed += r.resumed ?? 0;
   acc.done += out.length / 4;
 }
 
-function result(
-  pixels: Float32Array,
-  reach: Float32Array | undefined,
-  acc: Accumulator,
-  workers: number,
-): RowsRender {
-  const { backwardMax, worstBackward, flagged, steps, direct } = acc;
-  return { pixels, ...(reach ? { reach } : {}), backwardMax, worstBackward, flagged, steps, direct, workers };
+function result(into: Outputs, acc: Accumulator, workers: number): RowsRender {
+  const { backwardMax, worstBackward, flagged, steps, direct, resumed } = acc;
+  const { pixels, reach, checkpoints } = into;
+  return {
+    pixels,
+    ...(reach ? { reach } : {}),
+    ...(checkpoints ? { checkpoints } : {}),
+    backwardMax,
+    worstBackward,
+    flagged,
+    steps,
+    direct,
+    ...(resumed > 0 ? { resumed } : {}),
+    workers,
+  };
 }
 
 function size(job: RowsJob): number {
@@ -206,18 +234,19 @@ function batches(job: RowsJob): [number, number][] {
 }
 
 async function inline(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
-  const pixels = new Float32Array(size(job) * 4);
-  const reach = job.reach ? new Float32Array(size(job)) : undefined;
+  const into = outputs(job);
   const acc = accumulator();
   for (const [start, end] of batches(job)) {
     if (opts.signal?.aborted) throw cancelled();
     const out = new Float32Array((end - start) * 4);
-    const outReach = reach?.subarray(start, end);
-    place(pixels, undefined, start, out, undefined, acc, perturbRange(job, start, end, out, outReach));
+    const reach = into.reach?.subarray(start, end);
+    const checkpoints = into.checkpoints?.subarray(start * CHECKPOINT, end * CHECKPOINT);
+    const r = perturbRange(job, start, end, out, reach, checkpoints);
+    place(into, start, out, undefined, undefined, acc, r);
     opts.onProgress?.(acc.done, size(job));
     await yieldToBrowser();
   }
-  return result(pixels, reach, acc, 0);
+  return result(into, acc, 0);
 }
 
 function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
@@ -229,8 +258,7 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
   );
   const id = nextId++;
   const queue = batches(job);
-  const pixels = new Float32Array(size(job) * 4);
-  const reach = job.reach ? new Float32Array(size(job)) : undefined;
+  const into = outputs(job);
   const acc = accumulator();
   return new Promise<RowsRender>((resolve, reject) => {
     let active = 0;
@@ -246,7 +274,7 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
       if (error) {
         dropPool();
         reject(error);
-      } else resolve(result(pixels, reach, acc, workers.length));
+      } else resolve(result(into, acc, workers.length));
     };
     const onAbort = (): void => finish(cancelled());
     opts.signal?.addEventListener('abort', onAbort, { once: true });
@@ -269,7 +297,7 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
           finish(new Error(`perturbation worker: ${reply.error}`));
           return;
         }
-        place(pixels, reach, reply.start, reply.out, reply.reach, acc, reply);
+        place(into, reply.start, reply.out, reply.reach, reply.checkpoints, acc, reply);
         opts.onProgress?.(acc.done, size(job));
         feed(worker);
       };

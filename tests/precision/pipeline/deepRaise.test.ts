@@ -98,6 +98,8 @@ describe('raising the limit of a double-delta frame', () => {
     // and the escaped pixels whose reach the new limit attains
     expect(raised.stats.reiterated).toBeGreaterThan(before!.atLimit);
     expect(raised.stats.reiterated).toBeLessThan(size.width * size.height);
+    // most from where the lower limit left them (their paths part there or later)
+    expect(raised.stats.resumed).toBeGreaterThan(0);
   });
 
   it('at the issue’s depths, through several doublings', async () => {
@@ -109,6 +111,7 @@ describe('raising the limit of a double-delta frame', () => {
       const frame = { ...size, plan: seahorse(scale, start) };
       const { raised, censuses } = await raisedEqualsSingle(frame, [2 * start, 4 * start, 8 * start]);
       expect(censuses.length).toBeGreaterThan(2);
+      if (scale === '1e-30') expect(raised.stats.resumed).toBeGreaterThan(raised.stats.reiterated! / 4);
       expect(raised.census.atLimit).toBeLessThan(censuses[0]!.atLimit);
     }
   });
