@@ -57,7 +57,7 @@ export interface DeepStats {
 
 /**
  * How a frame's pixels end at its limit, in the shape of `LimitCensus` (`scene/iterationLimit.ts`, which
- * the scene layer builds from this one): perturbation proves no pixel bounded, so `proven` is 0.
+ * precision/ does not import): perturbation proves no pixel bounded, so `proven` is 0.
  */
 export interface PixelCensus {
   readonly points: number;
@@ -83,7 +83,8 @@ export interface DeepOptions {
   /**
    * Raises the limit from the finished channels' census: a plan returned (the same view, a higher limit)
    * continues the frame, until undefined. Double deltas iterate again only the pixels whose reach the
-   * new limit attains (`RowsJob.reach`); the GPU deltas and map frames compute the view again at it.
+   * new limit attains (`RowsJob.reach`), from their checkpoints where those serve (`RowsJob.horizon`);
+   * the GPU deltas and map frames compute the view again at it.
    * Either way the channels are those of a frame computed at the final limit from the start.
    */
   readonly raiseLimit?: (census: PixelCensus) => DeepRaised | undefined;
@@ -158,7 +159,7 @@ interface Cached {
   readonly channels: DeepChannels;
   /** the raise's steps: each census handed over and the limit it answered (undefined: done) */
   readonly steps: readonly RaiseStep[];
-  /** undefined: computed without a raise, whose steps are then unknown */
+  /** false: computed without a raise, whose steps are then unknown */
   readonly raised: boolean;
   readonly resume?: Resume;
 }
