@@ -190,11 +190,13 @@ let skipBound = Infinity;
 /**
  * A checkpoint (`RowsJob.horizon`): [place, it, m, on the rebase orbit, δ, D, β², trap², steps, direct
  * steps, the largest direct weight, the skip bound, the horizon], where `place` is where the loop goes on:
- * at a lookup (`CHECKPOINT_LOOP`), or after a test (`CHECKPOINT_TEST`); 0: none.
+ * at a lookup (`CHECKPOINT_LOOP`), after a test (`CHECKPOINT_TEST`), or in the direct phase
+ * (`CHECKPOINT_DIRECT`, whose δ slots hold z itself); 0: none.
  */
 export const CHECKPOINT = 15;
 const CHECKPOINT_LOOP = 1;
 const CHECKPOINT_TEST = 2;
+const CHECKPOINT_DIRECT = 3;
 
 /**
  * Whether the checkpoint at `at` lies on the path of a frame at `maxiter`: within its horizon, above its
@@ -338,12 +340,12 @@ function quadratic(
           r2: bR2,
         } = lookup(job.quadRebase, job.blaRebase));
       }
-      // what the last test left: z = Z_m + δ, as it computed them
+      // what the last test left: z = Z_m + δ, as it computed them (the direct phase: z itself)
       Zx = zx[m]!;
       Zy = zy[m]!;
       zz = Zx * Zx + Zy * Zy;
-      wx = Zx + dx;
-      wy = Zy + dy;
+      wx = entry === CHECKPOINT_DIRECT ? dx : Zx + dx;
+      wy = entry === CHECKPOINT_DIRECT ? dy : Zy + dy;
       r2 = wx * wx + wy * wy;
       d2 = dx * dx + dy * dy;
       count = -1;
@@ -354,7 +356,7 @@ function quadratic(
       const s = m - 1;
       const bound = skipBound;
       let level =
-        entry !== CHECKPOINT_TEST && (s & 3) === 0 && m > 0
+        entry <= CHECKPOINT_LOOP && (s & 3) === 0 && m > 0
           ? longestSkip(levels, bCount, bOffset, bR2, s, it, maxiter, d2)
           : -1;
       // a skip refused that a limit up to the horizon takes: the paths part here, so a raise resumes here
@@ -437,10 +439,9 @@ function quadratic(
         it += skip;
       }
       // a checkpoint after a test goes on with its decisions: the test again (it gives what it gave), no step
-      if (entry !== 0) {
-        if (entry === CHECKPOINT_TEST) level = 0;
-        entry = 0;
-      }
+      // (the direct phase's goes on with its steps: no step, no test, into the phase)
+      if (entry > CHECKPOINT_LOOP) level = 0;
+      if (entry !== CHECKPOINT_DIRECT) entry = 0;
       // single steps up to the next lookup point; after a skip, only the tests
       do {
         if (level >= 0) level = -1;
@@ -465,39 +466,45 @@ function quadratic(
           m++;
           it++;
         }
-        // z = Z_m + δ: escape, then rebase (not after the last iteration: it would only add rounding)
-        Zx = zx[m]!;
-        Zy = zy[m]!;
-        zz = Zx * Zx + Zy * Zy;
-        wx = Zx + dx;
-        wy = Zy + dy;
-        r2 = wx * wx + wy * wy;
-        d2 = dx * dx + dy * dy;
-        if (r2 < trap2) trap2 = r2;
-        if (r2 > b2) {
-          count = it;
-          break pixel;
-        }
-        if (it >= maxiter) {
-          if (!taken) {
-            taken = true;
-            const c = [CHECKPOINT_TEST, it, m, onRebase, dx, dy, Dx, Dy, beta2, trap2, steps, direct];
-            checkpoints!.set([...c, worstDirect, skipBound, horizon], at);
+        if (entry !== CHECKPOINT_DIRECT) {
+          // z = Z_m + δ: escape, then rebase (not after the last iteration: it would only add rounding)
+          Zx = zx[m]!;
+          Zy = zy[m]!;
+          zz = Zx * Zx + Zy * Zy;
+          wx = Zx + dx;
+          wy = Zy + dy;
+          r2 = wx * wx + wy * wy;
+          d2 = dx * dx + dy * dy;
+          if (r2 < trap2) trap2 = r2;
+          if (r2 > b2) {
+            count = it;
+            break pixel;
           }
-          break pixel;
+          if (it >= maxiter) {
+            if (!taken) {
+              taken = true;
+              const c = [CHECKPOINT_TEST, it, m, onRebase, dx, dy, Dx, Dy, beta2, trap2, steps, direct];
+              checkpoints!.set([...c, worstDirect, skipBound, horizon], at);
+            }
+            break pixel;
+          }
         }
-        let rebase = m === last || r2 < d2;
+        let rebase = entry !== CHECKPOINT_DIRECT && (m === last || r2 < d2);
         // δ becomes Z + δ: that sum rounds, and Z itself is stored rounded
         if (rebase) beta2 += (REBASE_WEIGHT * (zz + r2)) / (Dx * Dx + Dy * Dy);
         else if (
-          d2 > DIRECT_DEPARTURE * zz &&
-          DIRECT_WEIGHT * (r2 * r2 + r2) < perStep * (Dx * Dx + Dy * Dy)
+          entry === CHECKPOINT_DIRECT ||
+          (d2 > DIRECT_DEPARTURE * zz && DIRECT_WEIGHT * (r2 * r2 + r2) < perStep * (Dx * Dx + Dy * Dy))
         ) {
           // the direct phase, until escape, the cap, or a step whose roundings would weigh more than
           // `perStep` over its derivative: that step is not taken, and perturbation resumes from Z_0 = 0
           // with δ = z exactly (a rebase)
-          const entry = (DIRECT_WEIGHT * (r2 * r2 + r2)) / (Dx * Dx + Dy * Dy);
-          if (entry > worstDirect) worstDirect = entry;
+          // a phase resumed from its checkpoint passed its entry before
+          if (entry === CHECKPOINT_DIRECT) entry = 0;
+          else {
+            const weight = (DIRECT_WEIGHT * (r2 * r2 + r2)) / (Dx * Dx + Dy * Dy);
+            if (weight > worstDirect) worstDirect = weight;
+          }
           while (it < maxiter) {
             const nx = 2 * (wx * Dx - wy * Dy) + one;
             const ny = 2 * (wx * Dy + wy * Dx);
@@ -527,7 +534,15 @@ function quadratic(
               break pixel;
             }
           }
-          if (!rebase) break pixel;
+          if (!rebase) {
+            // at the limit in the phase
+            if (!taken) {
+              taken = true;
+              const c = [CHECKPOINT_DIRECT, it, m, onRebase, wx, wy, Dx, Dy, beta2, trap2, steps, direct];
+              checkpoints!.set([...c, worstDirect, skipBound, horizon], at);
+            }
+            break pixel;
+          }
         }
         if (rebase) {
           dx = wx;
