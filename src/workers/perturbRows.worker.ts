@@ -37,7 +37,7 @@ scope.onmessage = (event: MessageEvent<RowsMessage>) => {
     const reach = current.job.reach ? new Float32Array(end - start) : undefined;
     const checkpoints =
       current.job.horizon === undefined ? undefined : new Float64Array((end - start) * CHECKPOINT);
-    const result = perturbRange(current.job, start, end, out, reach, checkpoints);
+    const result = perturbRange(current.job, start, end, out, reach, checkpoints, message.resume);
     const reply: RowsReply = {
       id,
       start,

@@ -67,9 +67,10 @@ export function perturbRange(
   out: Float32Array,
   reach?: Float32Array,
   checkpoints?: Float64Array,
+  resume: Float64Array | undefined = job.resume?.subarray(start * CHECKPOINT, end * CHECKPOINT),
 ): RowsResult {
   const totals = new Totals(job, out, start, reach);
-  if (Math.round(job.power) === 2) quadratic(job, start, end, totals, checkpoints);
+  if (Math.round(job.power) === 2) quadratic(job, start, end, totals, checkpoints, resume);
   else higherPower(job, start, end, totals);
   return totals.result();
 }
@@ -251,9 +252,9 @@ function quadratic(
   end: number,
   totals: Totals,
   checkpoints: Float64Array | undefined,
+  resume: Float64Array | undefined,
 ): void {
   const { maxiter } = job;
-  const resume = job.resume;
   // checkpoints serve limits up to this one (none taken without an array for them)
   const horizon = checkpoints ? (job.horizon ?? -Infinity) : -Infinity;
   const paramPlane = job.parameterPlane;
@@ -307,10 +308,9 @@ function quadratic(
     // where the loop enters: 0 from the start, else a checkpoint's place (`CHECKPOINT_LOOP`, `CHECKPOINT_TEST`)
     let entry = 0;
     let onRebase = 0;
+    // this range's checkpoints, the ones to take and the ones to resume from
     const at = (q - start) * CHECKPOINT;
-    const listed = q * CHECKPOINT;
-    const from =
-      resume && resume[listed]! > 0 && resumable(resume, listed, maxiter, totals.limit2) ? listed : -1;
+    const from = resume && resume[at]! > 0 && resumable(resume, at, maxiter, totals.limit2) ? at : -1;
     if (from >= 0) {
       totals.resumed++;
       entry = resume![from]!;

@@ -50,7 +50,10 @@ export interface RowsJob {
    * stopped at this limit. A frame at a higher limit up to the horizon resumes its pixels there.
    */
   readonly horizon?: number;
-  /** checkpoints of the listed pixels (`only`), `CHECKPOINT` numbers each, to resume from where they serve */
+  /**
+   * Checkpoints of the listed pixels (`only`), `CHECKPOINT` numbers each, to resume from where they serve;
+   * a worker is sent each range's part with the range, not the whole with the job.
+   */
   readonly resume?: Float64Array;
 }
 
@@ -115,7 +118,14 @@ export interface RowsResult {
 /** A message to a row worker: its job (see `JobUpdate`), then ranges of pixels. */
 export type RowsMessage =
   | ({ readonly type: 'job'; readonly id: number } & JobUpdate)
-  | { readonly type: 'range'; readonly id: number; readonly start: number; readonly end: number };
+  | {
+      readonly type: 'range';
+      readonly id: number;
+      readonly start: number;
+      readonly end: number;
+      /** the range's part of the job's `resume`, which the job message leaves out */
+      readonly resume?: Float64Array;
+    };
 
 export type RowsReply =
   | ({

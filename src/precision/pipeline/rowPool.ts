@@ -102,8 +102,9 @@ function jobUpdate(worker: Worker, job: RowsJob): JobUpdate {
     return before?.has(part) && (had instanceof WeakRef ? had.deref() : had) === job[part];
   });
   held.set(worker, new Map(ORBIT_PARTS.map((part) => [part, weakly(job[part])])));
+  // the checkpoints to resume from go with their ranges (`feed`)
   const sent = Object.fromEntries(
-    Object.entries(job).filter(([key]) => !(kept as readonly string[]).includes(key)),
+    Object.entries(job).filter(([key]) => key !== 'resume' && !(kept as readonly string[]).includes(key)),
   );
   return { job: sent as JobUpdate['job'], kept };
 }
@@ -285,8 +286,15 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
         return;
       }
       active++;
-      const range: RowsMessage = { type: 'range', id, start: next[0], end: next[1] };
-      worker.postMessage(range);
+      const resume = job.resume?.slice(next[0] * CHECKPOINT, next[1] * CHECKPOINT);
+      const range: RowsMessage = {
+        type: 'range',
+        id,
+        start: next[0],
+        end: next[1],
+        ...(resume ? { resume } : {}),
+      };
+      worker.postMessage(range, resume ? [resume.buffer] : []);
     };
     workers.forEach((worker, k) => {
       worker.onmessage = (event: MessageEvent<RowsReply>) => {

@@ -10,7 +10,7 @@ import {
   type OrbitPart,
   type RowsJob,
 } from '../../../src/precision/kernels/rowsJob.ts';
-import { perturbRange, perturbRows } from '../../../src/precision/kernels/doubleRows.ts';
+import { CHECKPOINT, perturbRange, perturbRows } from '../../../src/precision/kernels/doubleRows.ts';
 import { plainBla, rowsOrbits } from '../../../src/precision/bla/plain.ts';
 import { FakeWorker as BaseWorker } from '../../support/fakeWorker.ts';
 
@@ -26,6 +26,8 @@ class FakeWorker extends BaseWorker {
   sentParts: OrbitPart[][] = [];
   /** per job message, the buffers it transferred */
   transferred: ArrayBuffer[][] = [];
+  /** per job message, whether it carried checkpoints to resume from (they go with the ranges) */
+  sentResume: boolean[] = [];
   #job: RowsJob | undefined;
   get job(): RowsJob | undefined {
     return this.#job;
@@ -39,16 +41,28 @@ class FakeWorker extends BaseWorker {
       this.transferred.push(transfer);
       const update = { job: message.job!, kept: message.kept! };
       this.sentParts.push(ORBIT_PARTS.filter((part) => part in update.job));
+      this.sentResume.push('resume' in update.job);
       this.#job = applyJobUpdate(update, this.#job);
       return;
     }
     this.batches++;
     this.replyLater(2, () => {
       if (!this.#job) return undefined;
-      const { start, end } = message as { start: number; end: number };
+      const { start, end, resume } = message as { start: number; end: number; resume?: Float64Array };
       const out = new Float32Array((end - start) * 4);
-      const r = perturbRange(this.#job, start, end, out);
-      return { id: message.id, start, end, out, ...r };
+      const reach = this.#job.reach ? new Float32Array(end - start) : undefined;
+      const checkpoints =
+        this.#job.horizon === undefined ? undefined : new Float64Array((end - start) * CHECKPOINT);
+      const r = perturbRange(this.#job, start, end, out, reach, checkpoints, resume);
+      return {
+        id: message.id,
+        start,
+        end,
+        out,
+        ...(reach ? { reach } : {}),
+        ...(checkpoints ? { checkpoints } : {}),
+        ...r,
+      };
     });
   }
 }
@@ -121,6 +135,42 @@ describe('the row pool with workers', () => {
     only.forEach((p, q) =>
       expect(listed.pixels.subarray(4 * q, 4 * q + 4)).toEqual(whole.subarray(4 * p, 4 * p + 4)),
     );
+  });
+
+  it('resumes listed pixels from checkpoints sent with their ranges, as one call over them does', async () => {
+    const { renderRows } = await import('../../../src/precision/pipeline/rowPool.ts');
+    const n = 64 * 200;
+    // a limit inside the view's counts: part of it still runs there
+    const low: RowsJob = { ...job(64, 200), maxiter: 405, reach: true, horizon: 810 };
+    const out = new Float32Array(4 * n);
+    const checkpoints = new Float64Array(n * CHECKPOINT);
+    perturbRange(low, 0, n, out, new Float32Array(n), checkpoints);
+    const running = Array.from({ length: n }, (_, k) => k).filter((k) => out[4 * k]! < 0);
+    // more than one batch of listed pixels
+    expect(running.length).toBeGreaterThan(4096);
+    const only = Int32Array.from(running);
+    const resume = new Float64Array(only.length * CHECKPOINT);
+    only.forEach((k, q) =>
+      resume.set(checkpoints.subarray(k * CHECKPOINT, (k + 1) * CHECKPOINT), q * CHECKPOINT),
+    );
+    const high: RowsJob = { ...low, maxiter: 810, horizon: 1620, only, resume };
+    const expected = {
+      pixels: new Float32Array(4 * only.length),
+      reach: new Float32Array(only.length),
+      checkpoints: new Float64Array(only.length * CHECKPOINT),
+    };
+    const one = perturbRange(high, 0, only.length, expected.pixels, expected.reach, expected.checkpoints);
+    expect(one.resumed).toBeGreaterThan(0);
+    const r = await renderRows(high);
+    expect(r.pixels).toEqual(expected.pixels);
+    expect(r.reach).toEqual(expected.reach);
+    expect(r.checkpoints).toEqual(expected.checkpoints);
+    expect(r.resumed).toBe(one.resumed);
+    expect(FakeWorker.instances.flatMap((w) => w.sentResume)).not.toContain(true);
+    // and a pixel resumed ends as one iterated from its start at the higher limit
+    const fresh = new Float32Array(4 * only.length);
+    perturbRange({ ...low, maxiter: 810, only }, 0, only.length, fresh);
+    expect(r.pixels).toEqual(fresh);
   });
 
   it('sends a worker the orbits and tables of a job only where they differ from its last one', async () => {
