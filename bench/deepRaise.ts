@@ -1,7 +1,7 @@
 /**
- * `npx tsx bench/deepRaise.ts [--size 160x90] [--rounds 3]`: what raising a deep frame's limit from its own
- * pixels costs (`DeepOptions.raiseLimit`, double deltas on the CPU, inline in Node). Each seahorse view starts
- * at half the limit auto resolved for it (a probe that under-chose) and raises with the scene's own raise
+ * `npx tsx bench/deepRaise.ts [--size 160x90] [--rounds 3] [--under 2]`: what raising a deep frame's limit
+ * from its own pixels costs (`DeepOptions.raiseLimit`, double deltas on the CPU, inline in Node). Each
+ * seahorse view starts at the limit auto resolved for it divided by `under` (a probe that under-chose) and raises with the scene's own raise
  * (`scene/limitRaise.ts`); against it, in the same run and alternating: the frame at the final limit
  * computed once, and the raise computed without reuse (every limit's frame whole, as a restart does). The
  * raised counts are checked against the single frame's. Prints a table; it writes no results section.
@@ -25,6 +25,7 @@ function flag(name: string): string | undefined {
 
 const [width, height] = (flag('size') ?? '160x90').split('x').map(Number) as [number, number];
 const rounds = Number(flag('rounds') ?? 3);
+const under = Number(flag('under') ?? 2);
 const size = { width, height };
 
 /** A frame of another view: nothing of the last frame or its reference serves the next one. */
@@ -50,7 +51,7 @@ for (const scale of ['1e-12', '1e-20', '1e-30']) {
   const keyframe = parsed.doc.keyframes[0]!;
   const auto = await resolveLimit(keyframe, size);
   if (!auto) throw new Error(`no auto limit at ${scale}`);
-  const start = { ...auto, iterations: Math.round(auto.iterations / 2) };
+  const start = { ...auto, iterations: Math.round(auto.iterations / under) };
   const specAt = (limit: typeof auto): SceneSpec => keyframeScene(keyframe, size, device, undefined, limit);
   const spec = specAt(start);
   const frame = { plan: spec.deep!, ...size, keepTrap: false };
@@ -88,7 +89,9 @@ for (const scale of ['1e-12', '1e-20', '1e-30']) {
       `${raise.toFixed(0)} | ${single.toFixed(0)} | ${restart.toFixed(0)} | ${(raise / single).toFixed(2)} |`,
   );
 }
-console.log(`${width}×${height}, ${rounds} rounds, medians (ms), double deltas inline in Node`);
+console.log(
+  `${width}×${height}, start at auto / ${under}, ${rounds} rounds, medians (ms), double deltas inline in Node`,
+);
 console.log(
   '| scale | start limit | limits | at final limit | pixels iterated again (resumed) | raise | single at final | restart | raise / single |',
 );
