@@ -60,9 +60,17 @@ export function perturbRows(job: RowsJob, rowStart: number, rowEnd: number, out:
  * of the image (rows from the top), or pixel `only[q]` when the job lists pixels. Class 0 escaped, 1
  * bounded, + 2 when the backward error flags the count.
  */
-export function perturbRange(job: RowsJob, start: number, end: number, out: Float32Array): RowsResult {
-  const totals = new Totals(job, out, start);
-  if (Math.round(job.power) === 2) quadratic(job, start, end, totals);
+export function perturbRange(
+  job: RowsJob,
+  start: number,
+  end: number,
+  out: Float32Array,
+  reach?: Float32Array,
+  checkpoints?: Float64Array,
+  resume: Float64Array | undefined = job.resume?.subarray(start * CHECKPOINT, end * CHECKPOINT),
+): RowsResult {
+  const totals = new Totals(job, out, start, reach);
+  if (Math.round(job.power) === 2) quadratic(job, start, end, totals, checkpoints, resume);
   else higherPower(job, start, end, totals);
   return totals.result();
 }
@@ -84,6 +92,7 @@ class Totals {
   flagged = 0;
   steps = 0;
   direct = 0;
+  resumed = 0;
   private readonly unit: number;
   readonly limit2: number;
   private readonly logBailout: number;
@@ -93,6 +102,7 @@ class Totals {
     private readonly job: RowsJob,
     private readonly out: Float32Array,
     private readonly start: number,
+    private readonly reach?: Float32Array,
   ) {
     this.unit = U64 / job.pixel;
     this.limit2 = (BACKWARD_LIMIT / this.unit) ** 2;
@@ -100,7 +110,20 @@ class Totals {
     this.logP = Math.log(Math.round(job.power));
   }
 
-  pixel(q: number, count: number, r2: number, trap2: number, beta2: number, steps: number, direct: number) {
+  /**
+   * `bound`: the lowest limit above the job's at which this pixel's path may differ (`RowsJob.reach`);
+   * a pixel still running at the limit differs at any higher one.
+   */
+  pixel(
+    q: number,
+    count: number,
+    r2: number,
+    trap2: number,
+    beta2: number,
+    steps: number,
+    direct: number,
+    bound = Infinity,
+  ) {
     this.steps += steps;
     this.direct += direct;
     // NaN (a vanishing derivative) counts as unreliable too
@@ -115,11 +138,13 @@ class Totals {
     out[o + 1] = (count < 0 ? 1 : 0) + (reliable ? 0 : 2);
     out[o + 2] = count < 0 ? -1 : count - Math.log((0.5 * Math.log(r2)) / this.logBailout) / this.logP;
     out[o + 3] = this.job.keepTrap ? Math.sqrt(trap2) : 0;
+    // float32 holds integers exactly below 2^24 (and Infinity): a larger bound is stored lowered to it
+    if (this.reach) this.reach[q - this.start] = count < 0 ? this.job.maxiter : Math.min(bound, REACH_CAP);
   }
 
   result(): RowsResult {
-    const { backwardMax, worstBackward, flagged, steps, direct } = this;
-    return { backwardMax, worstBackward, flagged, steps, direct };
+    const { backwardMax, worstBackward, flagged, steps, direct, resumed } = this;
+    return { backwardMax, worstBackward, flagged, steps, direct, ...(resumed > 0 ? { resumed } : {}) };
   }
 }
 
@@ -138,14 +163,64 @@ function longestSkip(
   d2: number,
 ): number {
   let level = -1;
-  const top = Math.min(levels, trailingZeros(s) - BLA_MIN_LEVEL + 1);
-  for (let k = 0; k < top; k++) {
+  const aligned = trailingZeros(s) - BLA_MIN_LEVEL + 1;
+  const top = Math.min(levels, aligned);
+  let k = 0;
+  for (; k < top; k++) {
     const j = s >> (BLA_MIN_LEVEL + k);
     if (j >= count[k]! || it + (1 << (BLA_MIN_LEVEL + k)) > maxiter) break;
-    if (!(d2 < r2[offset[k]! + j]!)) break;
+    if (!(d2 < r2[offset[k]! + j]!)) return level;
     level = k;
   }
+  // Stopped by the cap, the table's end or its last level, not by a radius or the alignment: a skip past
+  // the limit. A higher limit takes it where its orbit's longer table has the entry (an entry the shorter
+  // one lacks ends past its orbit, so past the limit).
+  if (k < aligned) {
+    const landing = it + 2 ** (BLA_MIN_LEVEL + k);
+    if (landing > maxiter && landing < skipBound) skipBound = landing;
+  }
   return level;
+}
+
+/**
+ * The lowest limit at which the current pixel would take a skip its limit refused (`longestSkip` lowers
+ * it; Infinity: none refused). Module state, read and reset per pixel, so the hot loop passes nothing.
+ */
+let skipBound = Infinity;
+
+/**
+ * A checkpoint (`RowsJob.horizon`): [place, it, m, on the rebase orbit, δ, D, β², trap², steps, direct
+ * steps, the largest direct weight, the skip bound, the horizon], where `place` is where the loop goes on:
+ * at a lookup (`CHECKPOINT_LOOP`), after a test (`CHECKPOINT_TEST`), or in the direct phase
+ * (`CHECKPOINT_DIRECT`, whose δ slots hold z itself); 0: none.
+ */
+export const CHECKPOINT = 15;
+const CHECKPOINT_LOOP = 1;
+const CHECKPOINT_TEST = 2;
+const CHECKPOINT_DIRECT = 3;
+
+/**
+ * Whether the checkpoint at `at` lies on the path of a frame at `maxiter`: within its horizon, above its
+ * own limit, and with no direct step before it that this limit's smaller budget would refuse.
+ */
+function resumable(resume: Float64Array, at: number, maxiter: number, limit2: number): boolean {
+  return (
+    maxiter <= resume[at + 14]! &&
+    maxiter > resume[at + 1]! &&
+    directBound(limit2, resume[at + 12]!) > maxiter
+  );
+}
+
+/** `RowsJob.reach` values are float32: bounds at or above this are stored as it (conservative). */
+const REACH_CAP = 2 ** 24;
+
+/**
+ * The lowest limit at which a direct phase's steps would change: a step is taken while its roundings over
+ * its derivative, `worst` at most, stay below `perStep` = limit2 / (4·maxiter), so any maxiter below
+ * limit2 / (4·worst) takes the same steps. The margin covers the roundings of that comparison.
+ */
+function directBound(limit2: number, worst: number): number {
+  return worst > 0 ? Math.floor((limit2 / (4 * worst)) * (1 - 2 ** -20)) : Infinity;
 }
 
 const EMPTY = new Float64Array(0);
@@ -171,8 +246,17 @@ function lookup(quadTable: QuadBla | null | undefined, linear: PlainBla | null) 
  * them, and the direct phase. Its own loop, apart from the general power's, so V8 keeps its state in
  * registers.
  */
-function quadratic(job: RowsJob, start: number, end: number, totals: Totals): void {
+function quadratic(
+  job: RowsJob,
+  start: number,
+  end: number,
+  totals: Totals,
+  checkpoints: Float64Array | undefined,
+  resume: Float64Array | undefined,
+): void {
   const { maxiter } = job;
+  // checkpoints serve limits up to this one (none taken without an array for them)
+  const horizon = checkpoints ? (job.horizon ?? -Infinity) : -Infinity;
   const paramPlane = job.parameterPlane;
   const b2 = job.bailout * job.bailout;
   // the β² a direct step may add: a quarter of the budget over maxiter steps (negative: no direct phase)
@@ -214,13 +298,73 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
     let d2 = dx * dx + dy * dy;
     let trap2 = r2;
     let count = r2 > b2 ? it : -1;
+    // the largest roundings over the derivative a direct step (or the phase's entry) had: `directBound`
+    let worstDirect = 0;
+    skipBound = Infinity;
     // Z_m and |Z_m|², loaded by each test and kept for the next step (which reads the same m)
     let Zx = zx[m]!;
     let Zy = zy[m]!;
     let zz = Zx * Zx + Zy * Zy;
+    // where the loop enters: 0 from the start, else a checkpoint's place (`CHECKPOINT_LOOP`, `CHECKPOINT_TEST`)
+    let entry = 0;
+    let onRebase = 0;
+    // this range's checkpoints, the ones to take and the ones to resume from
+    const at = (q - start) * CHECKPOINT;
+    const from = resume && resume[at]! > 0 && resumable(resume, at, maxiter, totals.limit2) ? at : -1;
+    if (from >= 0) {
+      totals.resumed++;
+      entry = resume![from]!;
+      it = resume![from + 1]!;
+      m = resume![from + 2]!;
+      onRebase = resume![from + 3]!;
+      dx = resume![from + 4]!;
+      dy = resume![from + 5]!;
+      Dx = resume![from + 6]!;
+      Dy = resume![from + 7]!;
+      beta2 = resume![from + 8]!;
+      trap2 = resume![from + 9]!;
+      steps = resume![from + 10]!;
+      direct = resume![from + 11]!;
+      worstDirect = resume![from + 12]!;
+      skipBound = resume![from + 13]!;
+      if (onRebase === 1) {
+        zx = rebaseOrbit.x;
+        zy = rebaseOrbit.y;
+        last = rebaseOrbit.length - 1;
+        ({
+          quad,
+          bla,
+          levels,
+          count: bCount,
+          offset: bOffset,
+          r2: bR2,
+        } = lookup(job.quadRebase, job.blaRebase));
+      }
+      // what the last test left: z = Z_m + δ, as it computed them (the direct phase: z itself)
+      Zx = zx[m]!;
+      Zy = zy[m]!;
+      zz = Zx * Zx + Zy * Zy;
+      wx = entry === CHECKPOINT_DIRECT ? dx : Zx + dx;
+      wy = entry === CHECKPOINT_DIRECT ? dy : Zy + dy;
+      r2 = wx * wx + wy * wy;
+      d2 = dx * dx + dy * dy;
+      count = -1;
+    }
+    // whether the pixel's checkpoint is taken (a closure writing it would move the loop's state to the heap)
+    let taken = checkpoints === undefined;
     pixel: while (count < 0 && it < maxiter) {
       const s = m - 1;
-      let level = (s & 3) === 0 && m > 0 ? longestSkip(levels, bCount, bOffset, bR2, s, it, maxiter, d2) : -1;
+      const bound = skipBound;
+      let level =
+        entry <= CHECKPOINT_LOOP && (s & 3) === 0 && m > 0
+          ? longestSkip(levels, bCount, bOffset, bR2, s, it, maxiter, d2)
+          : -1;
+      // a skip refused that a limit up to the horizon takes: the paths part here, so a raise resumes here
+      if (skipBound < bound && skipBound <= horizon && !taken) {
+        taken = true;
+        const c = [CHECKPOINT_LOOP, it, m, onRebase, dx, dy, Dx, Dy, beta2, trap2, steps, direct];
+        checkpoints!.set([...c, worstDirect, bound, horizon], at);
+      }
       if (level >= 0 && quad !== null) {
         steps++;
         // δ ← A·δ + B·δc + C·δ² + E·δ·δc + F·δc², D ← (A + 2Cδ + E·δc)·D + B + E·δ + 2F·δc
@@ -294,6 +438,10 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
         m += skip;
         it += skip;
       }
+      // a checkpoint after a test goes on with its decisions: the test again (it gives what it gave), no step
+      // (the direct phase's goes on with its steps: no step, no test, into the phase)
+      if (entry > CHECKPOINT_LOOP) level = 0;
+      if (entry !== CHECKPOINT_DIRECT) entry = 0;
       // single steps up to the next lookup point; after a skip, only the tests
       do {
         if (level >= 0) level = -1;
@@ -318,30 +466,45 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
           m++;
           it++;
         }
-        // z = Z_m + δ: escape, then rebase (not after the last iteration: it would only add rounding)
-        Zx = zx[m]!;
-        Zy = zy[m]!;
-        zz = Zx * Zx + Zy * Zy;
-        wx = Zx + dx;
-        wy = Zy + dy;
-        r2 = wx * wx + wy * wy;
-        d2 = dx * dx + dy * dy;
-        if (r2 < trap2) trap2 = r2;
-        if (r2 > b2) {
-          count = it;
-          break pixel;
+        if (entry !== CHECKPOINT_DIRECT) {
+          // z = Z_m + δ: escape, then rebase (not after the last iteration: it would only add rounding)
+          Zx = zx[m]!;
+          Zy = zy[m]!;
+          zz = Zx * Zx + Zy * Zy;
+          wx = Zx + dx;
+          wy = Zy + dy;
+          r2 = wx * wx + wy * wy;
+          d2 = dx * dx + dy * dy;
+          if (r2 < trap2) trap2 = r2;
+          if (r2 > b2) {
+            count = it;
+            break pixel;
+          }
+          if (it >= maxiter) {
+            if (!taken) {
+              taken = true;
+              const c = [CHECKPOINT_TEST, it, m, onRebase, dx, dy, Dx, Dy, beta2, trap2, steps, direct];
+              checkpoints!.set([...c, worstDirect, skipBound, horizon], at);
+            }
+            break pixel;
+          }
         }
-        if (it >= maxiter) break pixel;
-        let rebase = m === last || r2 < d2;
+        let rebase = entry !== CHECKPOINT_DIRECT && (m === last || r2 < d2);
         // δ becomes Z + δ: that sum rounds, and Z itself is stored rounded
         if (rebase) beta2 += (REBASE_WEIGHT * (zz + r2)) / (Dx * Dx + Dy * Dy);
         else if (
-          d2 > DIRECT_DEPARTURE * zz &&
-          DIRECT_WEIGHT * (r2 * r2 + r2) < perStep * (Dx * Dx + Dy * Dy)
+          entry === CHECKPOINT_DIRECT ||
+          (d2 > DIRECT_DEPARTURE * zz && DIRECT_WEIGHT * (r2 * r2 + r2) < perStep * (Dx * Dx + Dy * Dy))
         ) {
           // the direct phase, until escape, the cap, or a step whose roundings would weigh more than
           // `perStep` over its derivative: that step is not taken, and perturbation resumes from Z_0 = 0
           // with δ = z exactly (a rebase)
+          // a phase resumed from its checkpoint passed its entry before
+          if (entry === CHECKPOINT_DIRECT) entry = 0;
+          else {
+            const weight = (DIRECT_WEIGHT * (r2 * r2 + r2)) / (Dx * Dx + Dy * Dy);
+            if (weight > worstDirect) worstDirect = weight;
+          }
           while (it < maxiter) {
             const nx = 2 * (wx * Dx - wy * Dy) + one;
             const ny = 2 * (wx * Dy + wy * Dx);
@@ -354,7 +517,9 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
               rebase = true;
               break;
             }
-            beta2 += e2 / dd;
+            const weight = e2 / dd;
+            beta2 += weight;
+            if (weight > worstDirect) worstDirect = weight;
             Dx = nx;
             Dy = ny;
             wx = x;
@@ -369,12 +534,21 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
               break pixel;
             }
           }
-          if (!rebase) break pixel;
+          if (!rebase) {
+            // at the limit in the phase
+            if (!taken) {
+              taken = true;
+              const c = [CHECKPOINT_DIRECT, it, m, onRebase, wx, wy, Dx, Dy, beta2, trap2, steps, direct];
+              checkpoints!.set([...c, worstDirect, skipBound, horizon], at);
+            }
+            break pixel;
+          }
         }
         if (rebase) {
           dx = wx;
           dy = wy;
           d2 = r2;
+          onRebase = 1;
           zx = rebaseOrbit.x;
           zy = rebaseOrbit.y;
           last = rebaseOrbit.length - 1;
@@ -393,7 +567,8 @@ function quadratic(job: RowsJob, start: number, end: number, totals: Totals): vo
         }
       } while (((m - 1) & 3) !== 0);
     }
-    totals.pixel(q, count, r2, trap2, beta2, steps, direct);
+    const bound = Math.min(skipBound, directBound(totals.limit2, worstDirect));
+    totals.pixel(q, count, r2, trap2, beta2, steps, direct, bound);
   }
 }
 

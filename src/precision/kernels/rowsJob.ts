@@ -37,6 +37,24 @@ export interface RowsJob {
   readonly direct?: boolean;
   /** pixel indices (j·W + i) to compute instead of the whole image: the correction of flagged pixels */
   readonly only?: Int32Array;
+  /**
+   * Also say, per pixel, the lowest limit above `maxiter` at which its path may differ (a skip the limit
+   * refused, a direct step a lower per-step budget would refuse; `maxiter` itself for a pixel still
+   * running): at any limit below it the pixel ends exactly as here, so a raised limit recomputes only the
+   * pixels whose reach it attains.
+   */
+  readonly reach?: boolean;
+  /**
+   * Take checkpoints for limits up to this one (`CHECKPOINT` numbers a pixel, `doubleRows.ts`): where the
+   * pixel's path at such a limit may first part from this one's (a skip this limit refused), else where it
+   * stopped at this limit. A frame at a higher limit up to the horizon resumes its pixels there.
+   */
+  readonly horizon?: number;
+  /**
+   * Checkpoints of the listed pixels (`only`), `CHECKPOINT` numbers each, to resume from where they serve;
+   * a worker is sent each range's part with the range, not the whole with the job.
+   */
+  readonly resume?: Float64Array;
 }
 
 /**
@@ -93,12 +111,21 @@ export interface RowsResult {
   readonly steps: number;
   /** of those, direct steps (z² + c) */
   readonly direct: number;
+  /** pixels resumed from their checkpoints (`RowsJob.resume`); absent: none */
+  readonly resumed?: number;
 }
 
 /** A message to a row worker: its job (see `JobUpdate`), then ranges of pixels. */
 export type RowsMessage =
   | ({ readonly type: 'job'; readonly id: number } & JobUpdate)
-  | { readonly type: 'range'; readonly id: number; readonly start: number; readonly end: number };
+  | {
+      readonly type: 'range';
+      readonly id: number;
+      readonly start: number;
+      readonly end: number;
+      /** the range's part of the job's `resume`, which the job message leaves out */
+      readonly resume?: Float64Array;
+    };
 
 export type RowsReply =
   | ({
@@ -106,5 +133,9 @@ export type RowsReply =
       readonly start: number;
       readonly end: number;
       readonly out: Float32Array;
+      /** per pixel of the range, where the job asks (`RowsJob.reach`) */
+      readonly reach?: Float32Array;
+      /** per pixel of the range, `CHECKPOINT` numbers each, where the job asks (`RowsJob.horizon`) */
+      readonly checkpoints?: Float64Array;
     } & RowsResult)
   | { readonly id: number; readonly start: number; readonly error: string };

@@ -7,7 +7,7 @@ import {
   type RowsReply,
   type RowsResult,
 } from '../kernels/rowsJob.ts';
-import { perturbRange } from '../kernels/doubleRows.ts';
+import { CHECKPOINT, perturbRange } from '../kernels/doubleRows.ts';
 import { RenderAborted, yieldToBrowser } from '../../core/work.ts';
 
 /**
@@ -21,6 +21,10 @@ import { RenderAborted, yieldToBrowser } from '../../core/work.ts';
 export interface RowsRender extends RowsResult {
   /** [count, class, nu, trap] per pixel: rows from the top, or the job's listed pixels in their order */
   readonly pixels: Float32Array;
+  /** per pixel, in the order of `pixels`, where the job asks (`RowsJob.reach`) */
+  readonly reach?: Float32Array;
+  /** per pixel, `CHECKPOINT` numbers each, where the job asks (`RowsJob.horizon`) */
+  readonly checkpoints?: Float64Array;
   readonly workers: number;
 }
 
@@ -98,8 +102,9 @@ function jobUpdate(worker: Worker, job: RowsJob): JobUpdate {
     return before?.has(part) && (had instanceof WeakRef ? had.deref() : had) === job[part];
   });
   held.set(worker, new Map(ORBIT_PARTS.map((part) => [part, weakly(job[part])])));
+  // the checkpoints to resume from go with their ranges (`feed`)
   const sent = Object.fromEntries(
-    Object.entries(job).filter(([key]) => !(kept as readonly string[]).includes(key)),
+    Object.entries(job).filter(([key]) => key !== 'resume' && !(kept as readonly string[]).includes(key)),
   );
   return { job: sent as JobUpdate['job'], kept };
 }
@@ -154,32 +159,66 @@ interface Accumulator {
   flagged: number;
   steps: number;
   direct: number;
+  resumed: number;
   done: number;
 }
 
 function accumulator(): Accumulator {
-  return { backwardMax: 0, worstBackward: 0, flagged: 0, steps: 0, direct: 0, done: 0 };
+  return { backwardMax: 0, worstBackward: 0, flagged: 0, steps: 0, direct: 0, resumed: 0, done: 0 };
+}
+
+/** The per-pixel arrays of a render: the channels, and the reaches and checkpoints where the job asks. */
+interface Outputs {
+  readonly pixels: Float32Array;
+  readonly reach: Float32Array | undefined;
+  readonly checkpoints: Float64Array | undefined;
+}
+
+function outputs(job: RowsJob): Outputs {
+  const n = size(job);
+  return {
+    pixels: new Float32Array(n * 4),
+    reach: job.reach ? new Float32Array(n) : undefined,
+    checkpoints: job.horizon === undefined ? undefined : new Float64Array(n * CHECKPOINT),
+  };
 }
 
 function place(
-  pixels: Float32Array,
+  into: Outputs,
   start: number,
   out: Float32Array,
+  reach: Float32Array | undefined,
+  checkpoints: Float64Array | undefined,
   acc: Accumulator,
   r: RowsResult,
 ): void {
-  pixels.set(out, start * 4);
+  into.pixels.set(out, start * 4);
+  if (into.reach && reach) into.reach.set(reach, start);
+  if (into.checkpoints && checkpoints) into.checkpoints.set(checkpoints, start * CHECKPOINT);
   acc.backwardMax = Math.max(acc.backwardMax, r.backwardMax);
   acc.worstBackward = Math.max(acc.worstBackward, r.worstBackward);
   acc.flagged += r.flagged;
   acc.steps += r.steps;
   acc.direct += r.direct;
+  acc.resumed += r.resumed ?? 0;
   acc.done += out.length / 4;
 }
 
-function result(pixels: Float32Array, acc: Accumulator, workers: number): RowsRender {
-  const { backwardMax, worstBackward, flagged, steps, direct } = acc;
-  return { pixels, backwardMax, worstBackward, flagged, steps, direct, workers };
+function result(into: Outputs, acc: Accumulator, workers: number): RowsRender {
+  const { backwardMax, worstBackward, flagged, steps, direct, resumed } = acc;
+  const { pixels, reach, checkpoints } = into;
+  return {
+    pixels,
+    ...(reach ? { reach } : {}),
+    ...(checkpoints ? { checkpoints } : {}),
+    backwardMax,
+    worstBackward,
+    flagged,
+    steps,
+    direct,
+    ...(resumed > 0 ? { resumed } : {}),
+    workers,
+  };
 }
 
 function size(job: RowsJob): number {
@@ -196,16 +235,19 @@ function batches(job: RowsJob): [number, number][] {
 }
 
 async function inline(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
-  const pixels = new Float32Array(size(job) * 4);
+  const into = outputs(job);
   const acc = accumulator();
   for (const [start, end] of batches(job)) {
     if (opts.signal?.aborted) throw cancelled();
     const out = new Float32Array((end - start) * 4);
-    place(pixels, start, out, acc, perturbRange(job, start, end, out));
+    const reach = into.reach?.subarray(start, end);
+    const checkpoints = into.checkpoints?.subarray(start * CHECKPOINT, end * CHECKPOINT);
+    const r = perturbRange(job, start, end, out, reach, checkpoints);
+    place(into, start, out, undefined, undefined, acc, r);
     opts.onProgress?.(acc.done, size(job));
     await yieldToBrowser();
   }
-  return result(pixels, acc, 0);
+  return result(into, acc, 0);
 }
 
 function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
@@ -217,7 +259,7 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
   );
   const id = nextId++;
   const queue = batches(job);
-  const pixels = new Float32Array(size(job) * 4);
+  const into = outputs(job);
   const acc = accumulator();
   return new Promise<RowsRender>((resolve, reject) => {
     let active = 0;
@@ -233,7 +275,7 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
       if (error) {
         dropPool();
         reject(error);
-      } else resolve(result(pixels, acc, workers.length));
+      } else resolve(result(into, acc, workers.length));
     };
     const onAbort = (): void => finish(cancelled());
     opts.signal?.addEventListener('abort', onAbort, { once: true });
@@ -244,8 +286,15 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
         return;
       }
       active++;
-      const range: RowsMessage = { type: 'range', id, start: next[0], end: next[1] };
-      worker.postMessage(range);
+      const resume = job.resume?.slice(next[0] * CHECKPOINT, next[1] * CHECKPOINT);
+      const range: RowsMessage = {
+        type: 'range',
+        id,
+        start: next[0],
+        end: next[1],
+        ...(resume ? { resume } : {}),
+      };
+      worker.postMessage(range, resume ? [resume.buffer] : []);
     };
     workers.forEach((worker, k) => {
       worker.onmessage = (event: MessageEvent<RowsReply>) => {
@@ -256,7 +305,7 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
           finish(new Error(`perturbation worker: ${reply.error}`));
           return;
         }
-        place(pixels, reply.start, reply.out, acc, reply);
+        place(into, reply.start, reply.out, reply.reach, reply.checkpoints, acc, reply);
         opts.onProgress?.(acc.done, size(job));
         feed(worker);
       };
