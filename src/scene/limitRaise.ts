@@ -5,30 +5,42 @@ import { keyframeScene, type SceneSpec } from './sceneSpec.ts';
  * Raising an auto limit from a frame's own pixels. The probe (`scene/limitProbe.ts`) chooses from a coarse
  * grid, which misses thin filaments whose counts lie past its choice; the frame's pixels tell the truth.
  * While more of them reach the limit, not proven bounded, than `RAISE_SHARE` beyond the share the probe
- * accepted (points it judged interior but could not prove), the limit doubles and the backend continues only
- * the pixels at the limit. A doubling that lets almost none of the view escape (`STALL_SHARE`) ends the
- * raise: what still runs behaves as interior.
+ * accepted (points it judged interior but could not prove, and, for a frame that proves nothing, as
+ * perturbation does, the points it proved too), the limit doubles and the backend continues only the pixels
+ * at the limit. A doubling that lets almost none of the view escape (`STALL_SHARE`) ends the raise, since
+ * what still runs behaves as interior; but while nothing has escaped at all, a few doublings are free: a deep
+ * view's counts may all lie past a low start.
  */
 
 /** A frame raises while more than this share of its open pixels, beyond the probe's own share, are at the limit. */
 export const RAISE_SHARE = 0.005;
 /** A raise that lets fewer than this share of all pixels escape is the last. */
 const STALL_SHARE = 0.002;
+/** Raises a frame with no pixel escaped yet takes before its fruitless ones end it. */
+const FREE_RAISES = 4;
 
 /**
  * The next limit of a frame at `choice` whose pixels left `census`; `before`: the census at the limit before
- * the last raise of the same frame. Undefined: the frame is done (a fixed limit, the cap, a fruitless raise,
- * or few enough pixels at the limit).
+ * the last raise of the same frame, `raises` the raises it took. Undefined: the frame is done (a fixed limit,
+ * the cap, a fruitless raise, or few enough pixels at the limit).
  */
 export function raisedLimit(
   choice: IterationChoice,
   census: LimitCensus,
   before?: LimitCensus,
+  raises = 0,
 ): number | undefined {
   if (choice.mode !== 'auto' || choice.iterations >= AUTO_LIMIT_CAP) return undefined;
-  if (before && before.atLimit - census.atLimit < STALL_SHARE * census.points) return undefined;
-  const accepted = atLimitShare(choice.census) + RAISE_SHARE;
-  if (atLimitShare(census) <= accepted) return undefined;
+  if (before && before.atLimit - census.atLimit < STALL_SHARE * census.points) {
+    const escaped = census.points - census.proven - census.atLimit;
+    if (escaped > 0 || raises >= FREE_RAISES) return undefined;
+  }
+  const probe = choice.census;
+  const expected =
+    census.proven > 0 || probe.points === 0
+      ? atLimitShare(probe)
+      : (probe.atLimit + probe.proven) / probe.points;
+  if (atLimitShare(census) <= expected + RAISE_SHARE) return undefined;
   return Math.min(AUTO_LIMIT_CAP, choice.iterations * 2);
 }
 
@@ -43,12 +55,14 @@ export type LimitRaise = (census: LimitCensus, spec: SceneSpec) => SceneSpec | u
 export function limitRaiser(rebuild: (limit: IterationChoice) => SceneSpec): LimitRaise {
   let before: LimitCensus | undefined;
   let probe: IterationChoice | undefined;
+  let raises = 0;
   return (census, spec) => {
     const choice = spec.limit;
     if (!choice) return undefined;
     probe ??= choice;
-    const next = raisedLimit({ ...choice, census: probe.census }, census, before);
+    const next = raisedLimit({ ...choice, census: probe.census }, census, before, raises);
     before = census;
+    raises++;
     if (next === undefined) return undefined;
     return rebuild({ mode: 'auto', iterations: next, census: probe.census, capped: false });
   };

@@ -23,7 +23,8 @@ describe('the raise of a frame', () => {
     expect(spec.limit?.mode).toBe('auto');
     const raise = frameRaise(spec)!;
     const open = spec.width * spec.height;
-    const next = raise({ points: open, proven: 0, atLimit: open / 10 }, spec)!;
+    // a tenth of the pixels the frame did not prove bounded at the limit: far more than the probe saw
+    const next = raise({ points: open, proven: open / 4, atLimit: open / 10 }, spec)!;
     expect(next.iterations).toBe(2 * spec.iterations);
     expect(next.limit).toMatchObject({ mode: 'auto', iterations: 2 * spec.iterations });
     expect([next.width, next.height]).toEqual([spec.width, spec.height]);
@@ -32,7 +33,7 @@ describe('the raise of a frame', () => {
     expect(spec.viewLevels).toBeDefined();
     expect(next.viewLevels).toEqual(spec.viewLevels);
     // few pixels at the limit: done
-    expect(raise({ points: open, proven: 0, atLimit: 0 }, next)).toBeUndefined();
+    expect(raise({ points: open, proven: open / 4, atLimit: 0 }, next)).toBeUndefined();
   });
 
   it('never raises a fixed limit', () => {

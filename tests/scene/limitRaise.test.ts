@@ -27,6 +27,23 @@ describe('raising a limit from the frame’s own pixels', () => {
     expect(raisedLimit(probe(2000), image(1000, 50_000))).toBe(4000);
   });
 
+  it('takes a frame that proves nothing to leave at its limit what its probe proved', () => {
+    const proved = { ...probe(2000), census: { points: 1000, proven: 300, atLimit: 0 } };
+    // perturbation: 30.2 % at the limit, none proven; the probe proved 30 % bounded
+    expect(raisedLimit(proved, image(30_200))).toBeUndefined();
+    expect(raisedLimit(proved, image(32_000))).toBe(4000);
+    // a frame that proves its interior is held to the probe's open share
+    expect(raisedLimit(proved, image(2000, 30_000))).toBe(4000);
+    // a view the probe proved wholly bounded is never raised by a frame that proves nothing
+    const inside = { ...probe(2000), census: { points: 1000, proven: 1000, atLimit: 0 } };
+    expect(raisedLimit(inside, image(100_000))).toBeUndefined();
+  });
+
+  it('doubles a few times while nothing has escaped, even when the doublings let nothing escape', () => {
+    expect(raisedLimit(probe(4000), image(100_000), image(100_000), 1)).toBe(8000);
+    expect(raisedLimit(probe(4000), image(100_000), image(100_000), 4)).toBeUndefined();
+  });
+
   it('never raises a fixed limit, nor past the cap, nor after a fruitless raise', () => {
     expect(raisedLimit(probe(2000, 0, 'fixed'), image(90_000))).toBeUndefined();
     expect(raisedLimit(probe(AUTO_LIMIT_CAP), image(90_000))).toBeUndefined();
