@@ -26,6 +26,35 @@ async function cli(args: string[]): Promise<{ code: number; stdout: string; json
   return { ...result, json: JSON.parse(lines[0]!) as Record<string, unknown> };
 }
 
+/**
+ * Renders a one-keyframe document of `fractal` and `render` at `width`×`height` to a PNG and raw channels:
+ * the result line and the raw file.
+ */
+async function renderRaw(
+  name: string,
+  keyframe: { fractal: object; render: object },
+  width: number,
+  height: number,
+): Promise<{ json: Record<string, unknown>; raw: Buffer }> {
+  const doc = join(dir, `${name}.json`);
+  writeFileSync(doc, JSON.stringify({ keyframes: [keyframe] }));
+  const raw = join(dir, 'out', `${name}.raw`);
+  const out = join(dir, 'out', `${name}.png`);
+  const { code, json } = await cli([
+    doc,
+    '--out',
+    out,
+    '--raw',
+    raw,
+    '--width',
+    `${width}`,
+    '--height',
+    `${height}`,
+  ]);
+  expect(code).toBe(0);
+  return { json, raw: readFileSync(raw) };
+}
+
 test.describe('command line', () => {
   test.setTimeout(180_000);
 
@@ -52,26 +81,11 @@ test.describe('command line', () => {
 
   test('reports the iteration limit and the share of the view at it, with the notice for a fixed limit', async () => {
     const render = async (name: string, iterations: number | 'auto', scale: string) => {
-      const doc = join(dir, `${name}.json`);
       const fractal = { type: 'mandelbrot', iterations };
       const render = { method: 'complexPlot', center: [...SEAHORSE], scale };
-      writeFileSync(doc, JSON.stringify({ keyframes: [{ fractal, render }] }));
-      const raw = join(dir, 'out', `${name}.raw`);
-      const args = [
-        doc,
-        '--out',
-        join(dir, 'out', `${name}.png`),
-        '--raw',
-        raw,
-        '--width',
-        '96',
-        '--height',
-        '54',
-      ];
-      const { code, json } = await cli(args);
-      expect(code).toBe(0);
+      const { json, raw } = await renderRaw(name, { fractal, render }, 96, 54);
       // the rendered pixels themselves, independently of the probe's census
-      const counts = new Float32Array(readFileSync(raw).buffer.slice(0));
+      const counts = new Float32Array(raw.buffer.slice(raw.byteOffset, raw.byteOffset + raw.byteLength));
       let bounded = 0;
       for (let p = 0; p < counts.length; p += 2) if (counts[p]! < 0) bounded++;
       return { json, boundedShare: bounded / (counts.length / 2) };
@@ -93,26 +107,10 @@ test.describe('command line', () => {
 
   test('reports a limit the frame’s own pixels raised, with their census', async () => {
     const render = async (name: string, iterations: number | 'auto') => {
-      const doc = join(dir, `${name}.json`);
       const fractal = { type: 'mandelbrot', iterations };
       // a view of the seahorse zoom whose probe under-chooses (float32 however coarse, on both sides)
       const render = { method: 'complexPlot', center: [...SEAHORSE], scale: '1e-5', precision: 'f32' };
-      writeFileSync(doc, JSON.stringify({ keyframes: [{ fractal, render }] }));
-      const raw = join(dir, 'out', `${name}.raw`);
-      const args = [
-        doc,
-        '--out',
-        join(dir, 'out', `${name}.png`),
-        '--raw',
-        raw,
-        '--width',
-        '320',
-        '--height',
-        '180',
-      ];
-      const { code, json } = await cli(args);
-      expect(code).toBe(0);
-      return { json, raw: readFileSync(raw) };
+      return renderRaw(name, { fractal, render }, 320, 180);
     };
     const auto = await render('raised', 'auto');
     const limit = auto.json.limit as {

@@ -10,9 +10,9 @@
  * −1.78223325096963615458… is on each boundary: the deep views sit just off the axis beside it. A sample is stable when its count does not change after moving the point by 1/1000 of a
  * pixel along either axis.
  */
-import { writeFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 import { loadGmp, mpfrCounter, sampleRandom, viewPrecision, type MpfrMap } from '../tests/support/gmp.ts';
+import { writeJsonFixture } from '../tests/support/jsonFixture.ts';
 
 interface View {
   readonly id: string;
@@ -182,10 +182,7 @@ async function main(): Promise<void> {
     console.log(`${view.id}: ${prec} bits, ${((performance.now() - start) / 1000).toFixed(1)} s`);
   }
   const file = resolve(import.meta.dirname, '../tests/fixtures/formula-reference.json');
-  // formatted as the repository's prettier settings would (lint checks every JSON file)
-  const prettier = await import('prettier');
-  const options = (await prettier.resolveConfig(file)) ?? {};
-  writeFileSync(file, await prettier.format(JSON.stringify(out), { ...options, parser: 'json' }));
+  await writeJsonFixture(file, out);
   console.log(`wrote ${file}`);
 }
 

@@ -10,10 +10,10 @@
  * dividing both sides): pixel (stride·a + (stride − 1)/2, stride·b + (stride − 1)/2) is the same point as
  * pixel (a, b) of the view at (W / stride) × (H / stride), so a test renders that small image only.
  */
-import { writeFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 import { loadGmp, mpfrCounter, sampleRandom, viewPrecision, type MpfrView } from '../tests/support/gmp.ts';
 import { SEAHORSE } from '../tests/support/referenceCases.ts';
+import { writeJsonFixture } from '../tests/support/jsonFixture.ts';
 
 interface View extends MpfrView {
   readonly id: string;
@@ -101,10 +101,7 @@ async function main(): Promise<void> {
     );
   }
   const file = resolve(import.meta.dirname, '../tests/fixtures/limit-reference.json');
-  // formatted as the repository's prettier settings would (lint checks every JSON file)
-  const prettier = await import('prettier');
-  const options = (await prettier.resolveConfig(file)) ?? {};
-  writeFileSync(file, await prettier.format(JSON.stringify(out), { ...options, parser: 'json' }));
+  await writeJsonFixture(file, out);
   console.log(`wrote ${file}`);
 }
 

@@ -5,9 +5,8 @@ import { keyframeScene, type SceneSpec } from './sceneSpec.ts';
  * Raising an auto limit from a frame's own pixels. The probe (`scene/limitProbe.ts`) chooses from a coarse
  * grid, which misses thin filaments whose counts lie past its choice; the frame's pixels tell the truth.
  * While more of them reach the limit, not proven bounded, than `RAISE_SHARE` beyond the share the probe
- * accepted (points it judged interior but could not prove, and, for a frame that proves nothing, as
- * perturbation does, the points it proved too), the limit doubles and the backend continues only the pixels
- * at the limit. A doubling that lets almost none of the view escape (`STALL_SHARE`) ends the raise, since
+ * accepted (points it judged interior but could not prove), the limit doubles and the backend continues only
+ * the pixels at the limit; a view the probe proved bounded throughout is never raised. A doubling that lets almost none of the view escape (`STALL_SHARE`) ends the raise, since
  * what still runs behaves as interior; but while nothing has escaped at all, a few doublings are free: a deep
  * view's counts may all lie past a low start.
  */
@@ -36,11 +35,10 @@ export function raisedLimit(
     if (escaped > 0 || raises >= FREE_RAISES) return undefined;
   }
   const probe = choice.census;
-  const expected =
-    census.proven > 0 || probe.points === 0
-      ? atLimitShare(probe)
-      : (probe.atLimit + probe.proven) / probe.points;
-  if (atLimitShare(census) <= expected + RAISE_SHARE) return undefined;
+  // a view the probe proved bounded throughout lies inside a component: a frame that proves nothing (as
+  // perturbation does) would only run its free raises on it
+  if (probe.points > 0 && probe.proven === probe.points) return undefined;
+  if (atLimitShare(census) <= atLimitShare(probe) + RAISE_SHARE) return undefined;
   return Math.min(AUTO_LIMIT_CAP, choice.iterations * 2);
 }
 

@@ -27,16 +27,12 @@ describe('raising a limit from the frame’s own pixels', () => {
     expect(raisedLimit(probe(2000), image(1000, 50_000))).toBe(4000);
   });
 
-  it('takes a frame that proves nothing to leave at its limit what its probe proved', () => {
-    const proved = { ...probe(2000), census: { points: 1000, proven: 300, atLimit: 0 } };
-    // perturbation: 30.2 % at the limit, none proven; the probe proved 30 % bounded
-    expect(raisedLimit(proved, image(30_200))).toBeUndefined();
-    expect(raisedLimit(proved, image(32_000))).toBe(4000);
-    // a frame that proves its interior is held to the probe's open share
-    expect(raisedLimit(proved, image(2000, 30_000))).toBe(4000);
-    // a view the probe proved wholly bounded is never raised by a frame that proves nothing
+  it('never raises a view the probe proved bounded throughout', () => {
     const inside = { ...probe(2000), census: { points: 1000, proven: 1000, atLimit: 0 } };
+    // a frame that proves nothing (perturbation) leaves every pixel at the limit there
     expect(raisedLimit(inside, image(100_000))).toBeUndefined();
+    const most = { ...probe(2000), census: { points: 1000, proven: 999, atLimit: 0 } };
+    expect(raisedLimit(most, image(100_000))).toBe(4000);
   });
 
   it('doubles a few times while nothing has escaped, even when the doublings let nothing escape', () => {

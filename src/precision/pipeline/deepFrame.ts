@@ -428,18 +428,7 @@ async function continueDoubles(frame: DeepFrame, resume: Resume, opts: DeepOptio
     const escaped = (o: ReferenceOrbit) =>
       o.main.length - 1 < state.maxiter && o.rebase.length - 1 < state.maxiter;
     if (escaped(before)) return before;
-    return computeReferenceOrbit(
-      {
-        plane: plan.plane,
-        power: plan.power,
-        center: ref.center,
-        ...(plan.c ? { c: plan.c } : {}),
-        maxiter: plan.maxiter,
-        bailout: plan.bailout,
-        bits,
-      },
-      opts.signal,
-    ).catch(abortedAs(opts.signal));
+    return planOrbit(plan, ref.center, bits, opts.signal);
   };
   const orbit = await orbitOf();
   throwIfAborted(opts.signal);
@@ -460,6 +449,27 @@ async function continueDoubles(frame: DeepFrame, resume: Resume, opts: DeepOptio
   return cpuChannels(frame, orbit, ref, opts, { start, referenceMs, blaMs, tablesReused: false }, bits, {
     from: state,
   });
+}
+
+/** The plan's reference orbit of `center` at `bits`; rejects with an AbortError once `signal` fires. */
+function planOrbit(
+  plan: DeepPlan,
+  center: DeepPlan['center'],
+  bits: number,
+  signal: AbortSignal | undefined,
+): Promise<ReferenceOrbit> {
+  return computeReferenceOrbit(
+    {
+      plane: plan.plane,
+      power: plan.power,
+      center,
+      ...(plan.c ? { c: plan.c } : {}),
+      maxiter: plan.maxiter,
+      bailout: plan.bailout,
+      bits,
+    },
+    signal,
+  ).catch(abortedAs(signal));
 }
 
 /** `keep`: a double-delta frame keeps what a raise of its limit continues from. */
@@ -489,18 +499,7 @@ async function computeChannels(
       ? referenceFor(frame, geometry)
       : { center: plan.center, logMaxDc: maxOffsetLog2(frame.width, frame.height, geometry) };
   const bits = 'bits' in ref ? ref.bits : geometry.bits;
-  const orbit = await computeReferenceOrbit(
-    {
-      plane: plan.plane,
-      power: plan.power,
-      center: ref.center,
-      ...(plan.c ? { c: plan.c } : {}),
-      maxiter: plan.maxiter,
-      bailout: plan.bailout,
-      bits,
-    },
-    opts.signal,
-  ).catch(abortedAs(opts.signal));
+  const orbit = await planOrbit(plan, ref.center, bits, opts.signal);
   throwIfAborted(opts.signal);
   // the same orbit object: nothing was computed for this frame
   const orbitReused = 'key' in ref && ref.orbit === orbit;
