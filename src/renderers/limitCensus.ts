@@ -7,7 +7,7 @@ import {
 } from '../scene/iterationLimit.ts';
 import type { LimitRaise } from '../scene/limitRaise.ts';
 import type { SceneSpec } from '../scene/sceneSpec.ts';
-import type { RenderStats } from './renderer.ts';
+import type { RenderOptions, RenderStats } from './renderer.ts';
 
 /**
  * What the backends tell of a frame's own limit (`RenderStats.limit`), and how a backend that cannot continue
@@ -70,4 +70,15 @@ export async function raiseByRendering(
     raisedFrom ??= current.iterations;
     current = next;
   }
+}
+
+/**
+ * The options of a render that only counts a frame's raw channels: its signal and tile budget, none of the
+ * frame's own callbacks (a streamed export's `onTile` would take the channels and leave none to count).
+ */
+export function censusOptions(opts: RenderOptions): RenderOptions {
+  return {
+    ...(opts.signal ? { signal: opts.signal } : {}),
+    ...(opts.tileBudget !== undefined ? { tileBudget: opts.tileBudget } : {}),
+  };
 }

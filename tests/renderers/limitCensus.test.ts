@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
-import { limitStats, raiseByRendering, rawCensus } from '../../src/renderers/limitCensus.ts';
+import { censusOptions, limitStats, raiseByRendering, rawCensus } from '../../src/renderers/limitCensus.ts';
+import type { PixelOptions } from '../../src/renderers/renderer.ts';
 import { AUTO_LIMIT_CAP, type IterationChoice, type LimitCensus } from '../../src/scene/iterationLimit.ts';
 import type { SceneSpec } from '../../src/scene/sceneSpec.ts';
 
@@ -62,5 +63,19 @@ describe('what a backend tells of a frame’s limit', () => {
     );
     expect(unraised.raisedFrom).toBeUndefined();
     expect(unraised.spec.iterations).toBe(1000);
+  });
+
+  it("counts a streamed export's channels with none of its callbacks", () => {
+    const signal = new AbortController().signal;
+    const streamed: PixelOptions = {
+      signal,
+      tileBudget: 5e6,
+      onTile: () => undefined,
+      onProgress: () => undefined,
+      maxTileHeight: 64,
+    };
+    // an `onTile` would take the raw tiles and leave no pixels to count
+    expect(censusOptions(streamed)).toEqual({ signal, tileBudget: 5e6 });
+    expect(censusOptions({})).toEqual({});
   });
 });

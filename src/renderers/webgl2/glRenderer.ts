@@ -17,7 +17,7 @@ import {
 } from '../renderer.ts';
 import { deepRenderStats } from '../deepStats.ts';
 import { deepLimitRaise } from '../deepRaise.ts';
-import { limitStats, rawCensus, raiseByRendering, type RaisedFrame } from '../limitCensus.ts';
+import { censusOptions, limitStats, rawCensus, raiseByRendering, type RaisedFrame } from '../limitCensus.ts';
 import { TilePace } from '../tilePace.ts';
 import { MAX_TILE_SIDE, planTiles, type TileRect } from '../tiles.ts';
 import type { Accumulator } from './accumulate.ts';
@@ -306,7 +306,7 @@ export class GLRenderer implements Renderer, PassHost {
     return raiseByRendering(
       spec,
       raise,
-      async (current) => rawCensus((await this.renderRaw(current, opts)).pixels),
+      async (current) => rawCensus((await this.renderRaw(current, censusOptions(opts))).pixels),
       from,
     );
   }

@@ -12,7 +12,7 @@ import {
   type RenderOptions,
   type RenderStats,
 } from '../renderer.ts';
-import { limitStats, raiseByRendering, rawCensus, type RaisedFrame } from '../limitCensus.ts';
+import { censusOptions, limitStats, raiseByRendering, rawCensus, type RaisedFrame } from '../limitCensus.ts';
 import { jitteredScene, sampleJitter } from '../sampleJitter.ts';
 import { isSoftwareGpu } from '../softwareGpu.ts';
 import { TilePace } from '../tilePace.ts';
@@ -251,7 +251,7 @@ export class GPURenderer implements Renderer {
    */
   #raise(spec: SceneSpec, raise: LimitRaise, opts: RenderOptions): Promise<RaisedFrame> {
     return raiseByRendering(spec, raise, async (current) =>
-      rawCensus((await this.renderRaw(current, opts)).pixels),
+      rawCensus((await this.renderRaw(current, censusOptions(opts))).pixels),
     );
   }
 
