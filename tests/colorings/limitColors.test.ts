@@ -1,4 +1,5 @@
 import { describe, expect, it } from 'vitest';
+import { FIT_BINS } from '../../src/colorings/fit.ts';
 import { parseDocument } from '../../src/document/document.ts';
 import type { Keyframe } from '../../src/document/schema.ts';
 import { deepChannels, type DeltaPasses } from '../../src/precision/pipeline/deepFrame.ts';
@@ -64,7 +65,7 @@ describe('the fitted palette of a deep zoom under a rising iteration limit', () 
     );
     expect(specs.map((s) => s.iterations)).toEqual([chosen.iterations, 2 * chosen.iterations]);
     // each computes its own levels, as every frame of a video does
-    expect(specs[0]!.viewLevels).toBeDefined();
+    expect(specs[0]!.viewLevels).toHaveLength(FIT_BINS + 1);
     const low = await frame(specs[0]!);
     const high = await frame(specs[1]!);
     // the coloring's inputs: a pixel whose count (and continuous count) the doubling left keeps its color

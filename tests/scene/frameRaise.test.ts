@@ -1,4 +1,5 @@
 import { describe, expect, it } from 'vitest';
+import { FIT_BINS } from '../../src/colorings/fit.ts';
 import { parseDocument } from '../../src/document/document.ts';
 import { frameRaise } from '../../src/scene/limitRaise.ts';
 import { keyframeScene } from '../../src/scene/sceneSpec.ts';
@@ -30,7 +31,7 @@ describe('the raise of a frame', () => {
     expect([next.width, next.height]).toEqual([spec.width, spec.height]);
     expect(next.keyframe).toBe(spec.keyframe);
     // the count levels the palette is fitted to stay those of the frame it started as
-    expect(spec.viewLevels).toBeDefined();
+    expect(spec.viewLevels).toHaveLength(FIT_BINS + 1);
     expect(next.viewLevels).toEqual(spec.viewLevels);
     // few pixels at the limit: done
     expect(raise({ points: open, proven: open / 4, atLimit: 0 }, next)).toBeUndefined();

@@ -1,4 +1,5 @@
 import { describe, expect, it } from 'vitest';
+import { FIT_BINS } from '../../src/colorings/fit.ts';
 import { fractals } from '../../src/registry/registry.ts';
 import type { EscapeFractalPlugin } from '../../src/plugins/types.ts';
 import { levelsLimit, viewLevels } from '../../src/scene/viewLevels.ts';
@@ -63,7 +64,7 @@ describe('view levels', () => {
         seahorse(scale),
       );
     const chosen = at(4145, '1e-12');
-    expect(chosen).toBeDefined();
+    expect(chosen).toHaveLength(FIT_BINS + 1);
     expect(at(8290, '1e-12')).toEqual(chosen);
     // the grid's points are a few roundings apart: their double counts would say nothing of the view
     expect(at(17630, '1e-20')).toBeUndefined();
