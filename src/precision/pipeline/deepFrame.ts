@@ -434,13 +434,7 @@ async function continueDoubles(frame: DeepFrame, resume: Resume, opts: DeepOptio
   throwIfAborted(opts.signal);
   const referenceMs = orbit === before ? 0 : performance.now() - start;
   const tablesStart = performance.now();
-  const tables = await viewBlaSliced(
-    orbit,
-    plan.plane === 'parameter',
-    plan.power,
-    ref.logMaxDc,
-    opts.signal,
-  ).catch(abortedAs(opts.signal));
+  const tables = await planTables(plan, orbit, ref.logMaxDc, opts.signal);
   const blaMs = performance.now() - tablesStart;
   // the reference now serves this limit: a frame of it later (a recoloring, a pan) finds it
   if (reference && reference.center === ref.center && 'key' in ref) {
@@ -449,6 +443,18 @@ async function continueDoubles(frame: DeepFrame, resume: Resume, opts: DeepOptio
   return cpuChannels(frame, orbit, ref, opts, { start, referenceMs, blaMs, tablesReused: false }, bits, {
     from: state,
   });
+}
+
+/** The BLA tables of the plan's `orbit` for offsets up to 2^`logMaxDc`, built in slices; aborts as `planOrbit`. */
+function planTables(
+  plan: DeepPlan,
+  orbit: ReferenceOrbit,
+  logMaxDc: number,
+  signal: AbortSignal | undefined,
+): ReturnType<typeof viewBlaSliced> {
+  return viewBlaSliced(orbit, plan.plane === 'parameter', plan.power, logMaxDc, signal).catch(
+    abortedAs(signal),
+  );
 }
 
 /** The plan's reference orbit of `center` at `bits`; rejects with an AbortError once `signal` fires. */
@@ -506,13 +512,7 @@ async function computeChannels(
   const referenceMs = orbitReused ? 0 : performance.now() - start;
   // The BLA tables in slices, so a long orbit's do not freeze the page; both paths below find them built.
   const tablesStart = performance.now();
-  const tables = await viewBlaSliced(
-    orbit,
-    plan.plane === 'parameter',
-    plan.power,
-    ref.logMaxDc,
-    opts.signal,
-  ).catch(abortedAs(opts.signal));
+  const tables = await planTables(plan, orbit, ref.logMaxDc, opts.signal);
   const tablesReused = 'key' in ref && ref.tables === tables;
   // timed, not `tables.ms`: tables the last frame built are reused at no cost
   const blaMs = tablesReused ? 0 : performance.now() - tablesStart;
