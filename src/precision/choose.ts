@@ -1,5 +1,5 @@
 import { decimalLog10 } from '../core/decimal.ts';
-import type { DeepSupport } from '../plugins/types.ts';
+import type { DeepMap, DeepSupport } from '../plugins/types.ts';
 
 /**
  * Which precision a complex-plot view gets. Light on purpose: the scene spec imports it for every view, so it
@@ -75,6 +75,15 @@ export const DF64_COST_PER_PERTURBATION = 0.57;
  */
 export const PLAIN_F64_MIN_LOG2 = -960;
 
+/**
+ * Smallest pixel size (log2) a map given as opcodes is perturbed at (`precision/maps`, double deltas with no
+ * extended exponent). Their δ² terms flush to zero long before this, harmlessly: beside 2·Z·δ they are
+ * negligible until Z is as small as δ, where the orbit rebases. What bounds the depth is the pixel offsets
+ * themselves, which must stay normal doubles; at 2^-1010 the subnormals' spacing is 2^-64 of a pixel, below
+ * the deltas' own rounding.
+ */
+export const MAP_MIN_PIXEL_LOG2 = -1010;
+
 /** log2 of the pixel size, from decimal strings (finite at any depth). */
 export function pixelLog2(scale: string, height: number): number {
   return (decimalLog10(scale) - Math.log10(height)) * Math.log2(10);
@@ -111,8 +120,8 @@ export interface ChoiceContext {
 
 export function choosePrecision(
   requested: string,
-  /** the fractal's deep-zoom support, or why it has none */
-  capability: Pick<DeepSupport, 'df64'> | string,
+  /** the fractal's deep-zoom support (a map's steps, where it has them), or why it has none */
+  capability: (Pick<DeepSupport, 'df64'> & { readonly map?: Pick<DeepMap, 'steps'> }) | string,
   center: readonly [string, string],
   scale: string,
   height: number,
@@ -153,7 +162,15 @@ export function choosePrecision(
       else notices.push(`${capability}; using float32`);
       return { precision: 'f32', notices, marginLog10 };
     }
-    const plainDoubles = pixelLog2(scale, height) >= PLAIN_F64_MIN_LOG2;
+    const pixel = pixelLog2(scale, height);
+    if (capability.map?.steps !== undefined && pixel < MAP_MIN_PIXEL_LOG2) {
+      const reach =
+        `perturbation of this formula reaches pixels of about ${formatPow10(MAP_MIN_PIXEL_LOG2 * Math.log10(2))}, ` +
+        `and this view's are ${formatPow10(pixel * Math.log10(2))}: zoom out`;
+      notices.push(f32Adequate ? `${reach}; using float32` : `${inadequate()}; ${reach}`);
+      return { precision: 'f32', notices, marginLog10 };
+    }
+    const plainDoubles = pixel >= PLAIN_F64_MIN_LOG2;
     // auto on a software GL: double deltas on the CPU beat df64 too (`bench/accuracy.md`)
     const cpuFirst = plainDoubles && device.softwareGl;
     // auto: df64 where it resolves the view and costs less than perturbation would

@@ -1,4 +1,5 @@
 import { throwIfAborted } from '../../core/work.ts';
+import { MAP_MIN_PIXEL_LOG2 } from '../choose.ts';
 import type { MapExpr } from '../../plugins/types.ts';
 import { frexp } from '../numbers/bigFixed.ts';
 import { ZERO_EXP, type OrbitArrays, type ReferenceOrbit } from '../orbit/referenceOrbit.ts';
@@ -13,12 +14,12 @@ import type { MapOrbit } from './mapOrbit.ts';
  * part of the view where the signs of c keep a fold from folding) with its bilinear approximation
  * (`mapBla.ts`), then every pixel by double deltas (`mapPerturbation.ts`): in module workers where there
  * are any (`mapPool.ts`), else in bands of rows on the main thread, so a cancelled render stops between
- * bands. Double deltas hold pixels down to about 1e-300; deeper views are refused by name rather than drawn
- * wrong.
+ * bands. Double deltas hold pixels down to about 1e-304 (`MAP_MIN_PIXEL_LOG2`); deeper views are refused
+ * rather than drawn wrong.
  */
 
-/** The smallest pixel double deltas serve here (their δ² terms flush to zero far above the subnormals). */
-const MIN_PIXEL = 1e-300;
+/** The smallest pixel double deltas serve here (`MAP_MIN_PIXEL_LOG2`); the scene spec asks for none deeper. */
+const MIN_PIXEL = 2 ** MAP_MIN_PIXEL_LOG2;
 
 /** Rows between two turns for the page where the frame runs on the main thread. */
 const BAND_ROWS = 8;
@@ -69,7 +70,7 @@ export async function mapPixels(
   const pixel = Number(plan.scale) / height;
   if (!(pixel >= MIN_PIXEL))
     throw new Error(
-      `double deltas of a map reach pixels of about ${MIN_PIXEL}; this view's are ${pixel.toExponential(1)}`,
+      `double deltas of a map reach pixels of about ${MIN_PIXEL.toExponential(1)}; this view's are ${pixel.toExponential(1)}`,
     );
   const geometry = pixelGeometry({
     center: plan.center,

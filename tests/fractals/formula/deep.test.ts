@@ -58,7 +58,14 @@ describe('perturbation of formula maps (double deltas)', () => {
     expect(notPerturbable(formulaForm('(abs(re(z)) + i*abs(im(z)))^2 + c').formula.steps)).toBeUndefined();
   });
 
-  for (const id of ['ship-1e-12', 'ship-1e-40', 'tricorn-1e-12', 'hybrid-1e-20', 'bench-ship-1e-30']) {
+  for (const id of [
+    'ship-1e-12',
+    'ship-1e-40',
+    'tricorn-1e-12',
+    'hybrid-1e-20',
+    'bench-ship-1e-30',
+    'ship-1e-300',
+  ]) {
     it(`matches the MPFR ground truth: ${id}`, () => {
       const stats = perturbedStats(formulaCase(id));
       expect(stats.stable, id).toBeGreaterThan(150);

@@ -51,6 +51,7 @@ describe('formula ground truth (MPFR)', () => {
       'bench-ship-1e-30',
       'bench-mandelbrot-1e-30',
       'hybrid-full',
+      'ship-1e-300',
     ]);
     for (const c of formulaCases()) {
       const stable = c.samples.filter((s) => s.stable);
@@ -82,5 +83,20 @@ describe('formula ground truth (MPFR)', () => {
       expect(spec.precision, c.id).toBe(c.id.endsWith('-full') ? 'f32' : deep);
       if (c.id.endsWith('-full')) expect(spec.notices, c.id).toEqual([]);
     }
+  });
+
+  it("past the maps' floor auto says how deep a formula perturbs instead of failing the render", () => {
+    const ship = formulaCases().find((k) => k.id === 'ship-1e-300')!;
+    // a pixel of 1e-300 / 36000 ≈ 2.8e-305 lies below 2^-1010 ≈ 9.1e-305
+    const spec = sceneOf({ ...ship, height: 36_000, width: 64_000 });
+    expect(spec.precision).toBe('f32');
+    expect(spec.notices).toEqual([
+      'float32 is inadequate here: a pixel spans 1e-298 float32 steps (needs ≥ 16), so counts are wrong; ' +
+        "perturbation of this formula reaches pixels of about 1e-304, and this view's are 1e-305: zoom out",
+    ]);
+    // the built-in Mandelbrot's deltas go on, with an extended exponent
+    expect(sceneOf({ ...ship, formula: 'z^2 + c', height: 36_000, width: 64_000 }).precision).toBe(
+      'perturbation',
+    );
   });
 });

@@ -106,6 +106,7 @@ describe('bilinear approximation of formula maps', () => {
     'hybrid-1e-20',
     'bench-ship-1e-30',
     'bench-mandelbrot-1e-30',
+    'ship-1e-300',
   ];
   for (const id of cases) {
     it(`skips steps and still matches the MPFR ground truth: ${id}`, () => {
