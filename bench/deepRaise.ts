@@ -16,7 +16,10 @@ import { SEAHORSE } from '../tests/support/referenceCases.ts';
 import { median } from './stats.ts';
 
 const device = { softwareGl: true, renderer: 'bench' };
-const noGpu: DeltaPasses = { iterate: () => Promise.reject(new Error('double deltas ran GPU passes')) };
+const noGpu: DeltaPasses = {
+  backend: 'none',
+  iterate: () => Promise.reject(new Error('double deltas ran GPU passes')),
+};
 
 function flag(name: string): string | undefined {
   const k = process.argv.indexOf(`--${name}`);

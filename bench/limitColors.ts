@@ -31,6 +31,7 @@ const HIGHER = 4;
 const SLOW = { from: -10, to: -12, frames: 25 };
 
 const noGpu: DeltaPasses = {
+  backend: 'none',
   iterate: () => Promise.reject(new Error('a double-delta frame ran GPU passes')),
 };
 

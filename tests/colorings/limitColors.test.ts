@@ -17,6 +17,7 @@ import { SEAHORSE } from '../support/referenceCases.ts';
 const SIZE = { width: 128, height: 72 };
 
 const noGpu: DeltaPasses = {
+  backend: 'none',
   iterate: () => Promise.reject(new Error('a double-delta frame ran GPU passes')),
 };
 

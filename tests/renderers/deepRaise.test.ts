@@ -11,6 +11,7 @@ import { SEAHORSE } from '../support/referenceCases.ts';
 /** The CPU's double deltas serve this device's deep views: no GPU pass runs. */
 const device = { softwareGl: true, renderer: 'SwiftShader' };
 const noGpu: DeltaPasses = {
+  backend: 'none',
   iterate: () => Promise.reject(new Error('a double-delta frame ran GPU passes')),
 };
 

@@ -25,6 +25,7 @@ const CASES = JSON.parse(
 
 /** Double deltas run on the CPU: a frame that asked the GPU would fail. */
 const noGpu: DeltaPasses = {
+  backend: 'none',
   iterate: () => Promise.reject(new Error('a double-delta frame ran GPU passes')),
 };
 

@@ -92,6 +92,11 @@ export interface DeepOptions {
 
 /** The GPU's part: float32 (plain or extended-exponent) deltas over the whole image. */
 export interface DeltaPasses {
+  /**
+   * The backend whose passes these are: two backends' float32 deltas may differ in their last bits (and in
+   * which pixels they flag), so channels one computed are never handed to the other's frame.
+   */
+  readonly backend: string;
   iterate(
     frame: DeepFrame,
     orbit: ReferenceOrbit,
@@ -188,8 +193,14 @@ interface Computed {
   readonly resume?: Resume;
 }
 
-function frameKey(frame: DeepFrame): string {
-  return JSON.stringify([frame.plan, frame.width, frame.height, frame.keepTrap]);
+/**
+ * What a frame's channels depend on: plan, size, trap channel, and for float32 deltas the backend that
+ * iterated them. Double deltas and map frames are computed on the CPU alike for every backend.
+ */
+function frameKey(frame: DeepFrame, gpu: DeltaPasses): string {
+  const { plan } = frame;
+  const backend = plan.deltas === 'double' || plan.steps ? undefined : gpu.backend;
+  return JSON.stringify([plan, frame.width, frame.height, frame.keepTrap, backend]);
 }
 
 /** Channels handed out again: nothing was computed for them. */
@@ -263,7 +274,7 @@ export async function deepChannels(
   gpu: DeltaPasses,
   opts: DeepOptions = {},
 ): Promise<DeepChannels> {
-  const key = frameKey(frame);
+  const key = frameKey(frame, gpu);
   const total = frame.width * frame.height + 1;
   const hit = last;
   const raise = opts.raiseLimit;
@@ -293,7 +304,7 @@ export async function deepChannels(
   const done = raise && raising ? await raised(frame, first, raise, opts, steps) : withStart(frame, first);
   last = {
     start: key,
-    final: frameKey({ ...frame, plan: done.channels.plan }),
+    final: frameKey({ ...frame, plan: done.channels.plan }, gpu),
     channels: done.channels,
     steps,
     raised: raise !== undefined,

@@ -195,6 +195,7 @@ export function glDeltaPasses(
 ): DeltaPasses {
   // a fixed budget (tests, exports) sizes every pass alike; else the measured pace does
   return {
+    backend: 'webgl2',
     iterate: (frame, orbit, tables, opts) => iterate(host, program(), frame, orbit, tables, opts, tileBudget),
   };
 }

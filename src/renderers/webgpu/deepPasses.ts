@@ -193,6 +193,7 @@ export function gpuDeltaPasses(
 ): DeltaPasses {
   // a fixed budget (tests, exports) sizes every pass alike; else the measured pace does
   return {
+    backend: 'webgpu',
     iterate: (frame, orbit, tables, opts) => iterate(host, program(), frame, orbit, tables, opts, tileBudget),
   };
 }

@@ -19,6 +19,7 @@ const plan: DeepPlan = {
 
 /** A double-delta plan never asks the GPU. */
 const noGpu: DeltaPasses = {
+  backend: 'none',
   iterate: () => Promise.reject(new Error('a double-delta frame ran GPU passes')),
 };
 
@@ -41,6 +42,70 @@ describe('deep frames', () => {
     // and a new view is computed too
     const moved = await deepChannels({ ...frame, plan: { ...plan, rotation: 0.5 } }, noGpu);
     expect(moved.stats.iterateMs).toBeGreaterThan(0);
+  });
+});
+
+/**
+ * Float32 passes standing for one backend's: counts from the pixel index and `offset` (two backends'
+ * float32 deltas may differ in a pixel), and the frames they were asked for.
+ */
+function passesOf(backend: string, offset: number) {
+  const asked: number[] = [];
+  const passes: DeltaPasses = {
+    backend,
+    iterate: (frame) => {
+      asked.push(frame.plan.maxiter);
+      const n = frame.width * frame.height;
+      const pixels = new Float32Array(4 * n);
+      for (let k = 0; k < n; k++) pixels.set([(k * 37 + offset) % 500, 0, k + offset, 0], 4 * k);
+      return Promise.resolve({ pixels, flagged: 0, backwardMax: 0, draws: 1, compileMs: 0, readbackMs: 0 });
+    },
+  };
+  return { passes, asked };
+}
+
+describe('deep frames on two backends', () => {
+  const gpuPlan: DeepPlan = {
+    ...plan,
+    center: ['-0.743643887037151', '0.131825904205330'],
+    scale: '1e-12',
+    maxiter: 600,
+    deltas: 'plain',
+    correction: 'mirror',
+  };
+  const frame = { plan: gpuPlan, width: 12, height: 8, keepTrap: false };
+
+  it('never hand one backend’s float32 channels to the other’s frame, and reuse them on the same', async () => {
+    const webgl2 = passesOf('webgl2', 0);
+    const webgpu = passesOf('webgpu', 1);
+    const first = await deepChannels(frame, webgl2.passes);
+    const other = await deepChannels(frame, webgpu.passes);
+    expect(webgpu.asked).toEqual([600]);
+    expect(other.pixels).not.toBe(first.pixels);
+    expect(other.pixels[0]).toBe(1);
+    expect(first.pixels[0]).toBe(0);
+    // the same backend again (a recoloring): its own channels, not iterated
+    const recolored = await deepChannels(frame, webgpu.passes);
+    expect(recolored.pixels).toBe(other.pixels);
+    expect(webgpu.asked).toEqual([600]);
+    expect(webgl2.asked).toEqual([600]);
+    // and back: WebGL2's frame is computed by WebGL2's passes
+    const back = await deepChannels(frame, webgl2.passes);
+    expect(webgl2.asked).toEqual([600, 600]);
+    expect(back.pixels[0]).toBe(0);
+  });
+
+  it('share a double-delta frame between backends: the CPU computed it alike for both', async () => {
+    const doubles = {
+      ...frame,
+      plan: { ...gpuPlan, deltas: 'double' as const, correction: 'pool' as const },
+    };
+    const first = await deepChannels(doubles, passesOf('webgl2', 0).passes);
+    const webgpu = passesOf('webgpu', 1);
+    const again = await deepChannels(doubles, webgpu.passes);
+    expect(again.pixels).toBe(first.pixels);
+    expect(again.stats.iterateMs).toBe(0);
+    expect(webgpu.asked).toEqual([]);
   });
 });
 

@@ -14,6 +14,7 @@ import { formulaCase } from '../../support/formulaCases.ts';
 
 /** A double-delta plan never asks the GPU. */
 const noGpu: DeltaPasses = {
+  backend: 'none',
   iterate: () => Promise.reject(new Error('a double-delta frame ran GPU passes')),
 };
 
@@ -221,6 +222,7 @@ describe('raising the limit of a GPU-delta frame or a map frame', () => {
     const calls: [string, number][] = [];
     /** passes whose counts depend on the pixel alone, cut at the plan's limit */
     const passes = (name: string): DeltaPasses => ({
+      backend: 'counting',
       iterate: (frame) => {
         calls.push([name, frame.plan.maxiter]);
         const n = frame.width * frame.height;
