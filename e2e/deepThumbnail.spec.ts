@@ -1,6 +1,13 @@
 import { expect, test, type Page } from '@playwright/test';
-import { canvasPixels, differingFraction, distinctColors, waitRendered, type Pixels } from './appHelpers.ts';
-import { showDeepView } from './deepHelpers.ts';
+import {
+  canvasPixels,
+  differingFraction,
+  distinctColors,
+  shareUrl,
+  waitRendered,
+  type Pixels,
+} from './appHelpers.ts';
+import { SEAHORSE_DEEP, showDeepView } from './deepHelpers.ts';
 
 async function thumbnailPixels(page: Page): Promise<Pixels> {
   const out = await page.evaluate(() => {
@@ -28,6 +35,59 @@ test('a deep keyframe’s thumbnail is its finished frame, downscaled', async ({
   // the browser's filter is not a box average: the last levels of a color differ
   expect(differingFraction(thumb, expected, 4)).toBeLessThan(0.2);
   expect(differingFraction(thumb, beside, 4)).toBeGreaterThan(0.25);
+});
+
+/** With the WebGPU backend (its frames presented on the 2D canvas), the thumbnail is the finished frame too. */
+test('a deep keyframe’s thumbnail on WebGPU is its finished frame, downscaled', async ({ page }) => {
+  test.setTimeout(240_000);
+  await showDeepView(page, { ...SEAHORSE_DEEP, settings: { backend: 'webgpu' } });
+  await waitRendered(page);
+  await expect(page.locator('.status-bar [data-field="backend"]')).toHaveText('backend: webgpu');
+  await expect
+    .poll(async () => distinctColors(await thumbnailPixels(page)), { timeout: 30_000 })
+    .toBeGreaterThan(20);
+  const thumb = await thumbnailPixels(page);
+  const frame = await canvasPixels(page);
+  expect(differingFraction(thumb, boxDownscale(frame, thumb.width, thumb.height, 0), 4)).toBeLessThan(0.2);
+  expect(differingFraction(thumb, boxDownscale(frame, thumb.width, thumb.height, 1), 4)).toBeGreaterThan(
+    0.25,
+  );
+});
+
+/** The app showing `keyframe` with `backend`; the scripts it loads are collected in the array returned. */
+async function showWith(page: Page, keyframe: object, backend: string): Promise<string[]> {
+  const loaded: string[] = [];
+  page.on('request', (request) => {
+    if (/\.(js|ts)(\?|$)/.test(request.url())) loaded.push(new URL(request.url()).pathname);
+  });
+  await page.goto(shareUrl({ format: 'chaos', version: 1, settings: { backend }, keyframes: [keyframe] }));
+  await waitRendered(page);
+  await expect(page.locator('.status-bar [data-field="backend"]')).toHaveText(`backend: ${backend}`);
+  await expect
+    .poll(async () => distinctColors(await thumbnailPixels(page)), { timeout: 30_000 })
+    .toBeGreaterThan(20);
+  return loaded;
+}
+
+/**
+ * A shallow keyframe's thumbnail is rendered small by the backend the document asks for: on WebGPU by the
+ * WebGPU renderer (no WebGL2 module loads), the picture WebGL2 draws for it within 2/255.
+ */
+test('a keyframe’s thumbnail on WebGPU is drawn by WebGPU, without loading WebGL2', async ({
+  page,
+  context,
+}) => {
+  test.setTimeout(180_000);
+  const keyframe = { fractal: { type: 'julia', iterations: 120 }, shader: { type: 'smooth' } };
+  const loaded = await showWith(page, keyframe, 'webgpu');
+  expect(loaded.some((u) => /gpuRenderer/.test(u))).toBe(true);
+  expect(loaded.filter((u) => /glRenderer|three/.test(u))).toEqual([]);
+  const thumb = await thumbnailPixels(page);
+  const other = await context.newPage();
+  const loadedGl = await showWith(other, keyframe, 'webgl2');
+  expect(loadedGl.filter((u) => /gpuRenderer/.test(u))).toEqual([]);
+  const gl = await thumbnailPixels(other);
+  expect(differingFraction(thumb, gl, 2)).toBeLessThan(0.001);
 });
 
 /**

@@ -53,7 +53,8 @@ type Waiter = { resolve: (v: { ms: number }) => void; reject: (e: Error) => void
 /** What an idle task (a thumbnail) renders with: the view's own renderers and device. */
 export interface IdleRenderers {
   device(): DeviceProfile | undefined;
-  rendererFor(spec: Pick<SceneSpec, 'renderer'>): Promise<Renderer>;
+  /** the backend `settings.backend` gives the spec, as for the view's frames (a message where it cannot) */
+  rendererFor(spec: Pick<SceneSpec, 'renderer' | 'precision' | 'deep'>): Promise<Renderer>;
 }
 
 /**
@@ -275,8 +276,11 @@ export class RenderView {
     return new Promise((resolve, reject) => {
       const renderers: IdleRenderers = {
         device: () => this.#dispatcher.device,
-        rendererFor: (spec) =>
-          spec.renderer === 'webgl2' ? this.#renderer() : this.#dispatcher.rendererFor(spec),
+        rendererFor: (spec) => {
+          const choice = chooseBackend(this.store.document.settings.backend, spec);
+          if ('error' in choice) return Promise.reject(new Error(`settings.backend: ${choice.error}`));
+          return choice.backend === 'webgl2' ? this.#renderer() : this.#dispatcher.renderer(choice.backend);
+        },
       };
       this.#idleTasks.push(() => task(renderers).then(resolve, reject));
       queueMicrotask(() => void this.#pump());
