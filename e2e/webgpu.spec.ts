@@ -15,7 +15,14 @@ import {
   RAY_MISS,
   rayMarchSchema,
 } from '../src/renderMethods/rayMarch.ts';
-import { caseDocument, callRender, float32s, openRenderPage, referenceCase } from './renderPageClient.ts';
+import {
+  caseDocument,
+  callRender,
+  float32s,
+  openRenderPage,
+  referenceCase,
+  SEAHORSE,
+} from './renderPageClient.ts';
 import { canvasPixels, differingFraction, distinctColors, openPanel, waitRendered } from './appHelpers.ts';
 import { compareCounts } from '../tests/support/compareCounts.ts';
 
@@ -57,15 +64,24 @@ for (const fractal of fractals.all().filter((f) => f.kind === 'escape'))
     });
 
 /**
- * Wraps `requestDevice` before the app loads, so a test can count devices, destroy one after its n-th
- * submit (`__destroyAfter`), break the next shader modules (`__breakShaders`) or offer no adapter
+ * Wraps `requestDevice` before the app loads, so a test can count devices and their submits (`__submits`),
+ * destroy one after its n-th submit from now (`__destroyAfter`), count the submits to a device once
+ * it was destroyed (`__lostSubmits`), break the next shader modules (`__breakShaders`) or offer no adapter
  * (`__noAdapter`). Only the test's page carries it; the app has no hook.
  */
 function instrument(page: Page, opts: { noAdapter?: boolean } = {}) {
   return page.addInitScript((noAdapter: boolean) => {
-    type Hooks = { __devices: unknown[]; __destroyAfter?: number; __breakShaders?: boolean };
+    type Hooks = {
+      __devices: unknown[];
+      __destroyAfter?: number;
+      __breakShaders?: boolean;
+      __submits: number;
+      __lostSubmits: number;
+    };
     const w = window as unknown as Hooks;
     w.__devices = [];
+    w.__submits = 0;
+    w.__lostSubmits = 0;
     const gpu = (navigator as unknown as { gpu?: { requestAdapter: (...a: unknown[]) => Promise<unknown> } })
       .gpu;
     if (!gpu) return;
@@ -85,10 +101,16 @@ function instrument(page: Page, opts: { noAdapter?: boolean } = {}) {
         w.__devices.push(device);
         const submit = device.queue.submit.bind(device.queue);
         let submits = 0;
+        let armed = 0;
+        let destroyed = false;
+        w.__submits = 0;
         device.queue.submit = (buffers: unknown) => {
+          if (destroyed) w.__lostSubmits++;
           submit(buffers);
-          if (w.__destroyAfter !== undefined && ++submits === w.__destroyAfter) {
+          w.__submits = ++submits;
+          if (w.__destroyAfter !== undefined && ++armed === w.__destroyAfter) {
             w.__destroyAfter = undefined;
+            destroyed = true;
             device.destroy();
           }
         };
@@ -284,6 +306,67 @@ test.describe('WebGPU on its own', () => {
     const next = await callRender(page, 'channels', doc, { backend: 'webgpu' });
     expect(next.ok && next.base64 === clean.base64, 'the next frame').toBe(true);
     expect(await devices()).toBe(2);
+  });
+
+  test('a device destroyed mid-way through a deep render: the frame is computed again on a new device, nothing goes to the lost one', async ({
+    page,
+  }) => {
+    test.setTimeout(300_000);
+    await instrument(page);
+    await openRenderPage(page);
+    // forced perturbation: the float32 delta passes run as compute passes on the device, a pass per submit
+    const view = (rotation: number) => ({
+      settings: { width: 128, height: 80 },
+      keyframes: [
+        {
+          fractal: { type: 'mandelbrot', iterations: 3000 },
+          render: {
+            method: 'complexPlot',
+            center: [...SEAHORSE],
+            scale: '1e-11',
+            rotation,
+            precision: 'perturbation',
+          },
+          shader: { type: 'smooth' },
+        },
+      ],
+    });
+    const hooks = () =>
+      page.evaluate(() => {
+        const w = window as unknown as { __devices: unknown[]; __submits: number; __lostSubmits: number };
+        return { devices: w.__devices.length, submits: w.__submits, lostSubmits: w.__lostSubmits };
+      });
+    const render = async (method: 'channels' | 'rgba', rotation = 0) => {
+      const out = await callRender(page, method, view(rotation), { backend: 'webgpu' });
+      if (!out.ok) throw new Error(out.error);
+      expect([out.backend, out.precision]).toEqual(['webgpu', 'perturbation']);
+      return out;
+    };
+    const clean = await render('channels');
+    const cleanRgba = await render('rgba');
+    const before = await hooks();
+    expect(before.devices).toBe(1);
+    // another view between: the pipeline keeps the last frame's channels, and the next one must be iterated
+    await render('channels', 0.5);
+    const passes = (await hooks()).submits - before.submits;
+    expect(passes, 'submits of one deep frame').toBeGreaterThan(4);
+    await page.evaluate(
+      (n) => {
+        (window as unknown as { __destroyAfter?: number }).__destroyAfter = n;
+      },
+      Math.floor(passes / 2),
+    );
+    const hit = await render('channels');
+    const after = await hooks();
+    expect(after.devices).toBe(2);
+    expect(after.lostSubmits, 'submits to the destroyed device').toBe(0);
+    expect(hit.deep!.iterateMs, 'the frame was iterated again').toBeGreaterThan(0);
+    expect(hit.base64 === clean.base64, 'the deep render that lost its device equals the clean one').toBe(
+      true,
+    );
+    const next = await render('rgba');
+    expect(next.base64 === cleanRgba.base64, 'the next frame, colored on the new device').toBe(true);
+    expect(await hooks()).toMatchObject({ devices: 2, lostSubmits: 0 });
   });
 
   test('a module the device rejects is a clear message (its log goes to the console), and the next frame draws', async ({

@@ -315,6 +315,7 @@ async function iterate(
         if (left === 0) break;
       }
       donePixels += tilePixels;
+      if (host.lost()) throw new ContextLostError();
       const readStart = performance.now();
       const bytes = tilePixels * VEC4_BYTES;
       const encoder = device.createCommandEncoder();
