@@ -225,7 +225,7 @@ test.describe('WebGPU on its own', () => {
       expect(m.exact).toBeGreaterThanOrEqual(0.95);
       expect(m.within1).toBeGreaterThanOrEqual(0.99);
 
-      // on a page of its own: the deep pipeline keeps the last frame's channels, whichever backend drew them
+      // on a page of its own: nothing of this page's frames (orbit, tables, channels) is reused
       const other = await browser.newPage();
       await openRenderPage(other);
       const glOut = await render('webgl2', other);
