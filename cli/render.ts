@@ -85,6 +85,7 @@ async function renderOnPage(
     width: image.width,
     height: image.height,
     backend: image.backend,
+    ...(image.backendReason ? { backendReason: image.backendReason } : {}),
     precision: image.precision,
     renderMs: Math.round(image.renderMs * 10) / 10,
   };

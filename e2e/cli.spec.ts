@@ -74,6 +74,8 @@ test.describe('command line', () => {
       precision: 'f32',
       raw,
     });
+    // auto says why it drew with WebGL2 (here a software rasterizer, or WebGPU measured no faster)
+    expect(json.backendReason).toMatch(/^auto: webgl2, /);
     expect(typeof json.renderMs).toBe('number');
     expect(pngSize(readFileSync(out))).toEqual({ width: 120, height: 80 });
     expect(statSync(raw).size).toBe(120 * 80 * 2 * 4);

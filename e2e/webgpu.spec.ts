@@ -407,7 +407,10 @@ test.describe('WebGPU on its own', () => {
       /this browser offers no WebGPU adapter.*Choose the backend auto/,
     );
     const auto = await callRender(page, 'rgba', doc, { backend: 'auto' });
-    expect(auto.ok && auto.backend).toBe('webgl2');
+    expect(auto.ok && [auto.backend, auto.backendReason]).toEqual([
+      'webgl2',
+      'auto: webgl2, no WebGPU adapter',
+    ]);
   });
 });
 

@@ -3,7 +3,7 @@ import { parseDocument, parseJson } from '../document/document.ts';
 import type { ChaosDocument } from '../document/schema.ts';
 import { formatIssues } from '../document/errors.ts';
 import type { DeviceProfile } from '../precision/choose.ts';
-import { chooseBackend } from '../renderers/dispatch.ts';
+import { chooseBackend, type AutoChoice } from '../renderers/dispatch.ts';
 import type { BackendId } from '../renderers/renderer.ts';
 import type { IterationChoice } from '../scene/iterationLimit.ts';
 import { documentScene, type SceneSpec } from '../scene/sceneSpec.ts';
@@ -19,6 +19,8 @@ export interface PreparedRender {
   readonly keyframe: number;
   readonly spec: SceneSpec;
   readonly backend: BackendId;
+  /** why `auto` gave that backend (absent: the backend was forced, or the scene is a drawing) */
+  readonly backendReason?: string;
   readonly notices: readonly string[];
   /** iterations per draw, where the backend cuts the escape loop (see `RenderOptions.sliceIterations`) */
   readonly sliceIterations?: number;
@@ -42,13 +44,15 @@ const optionsSchema = z.strictObject({
  * Turns whatever a caller sends (a document object or its JSON text, plus overrides) into a scene, or one
  * message naming the problem. Pure: no DOM, no GPU, so the command line and the page agree on every check;
  * `device` is the renderer's, once one has started; `limit` the scene's iteration limit, where a deep view's
- * was resolved beforehand (`resolveLimit` on the prepared spec's keyframe and size).
+ * was resolved beforehand (`resolveLimit` on the prepared spec's keyframe and size); `auto` what `auto`
+ * picked from the device's measurement (`autoMayPick` tells when the caller needs one).
  */
 export function prepareRender(
   input: unknown,
   options: RenderRequestOptions = {},
   device?: DeviceProfile,
   limit?: IterationChoice,
+  auto?: AutoChoice,
 ): PreparedRender | RenderFailure {
   let json = input;
   if (typeof input === 'string') {
@@ -102,7 +106,7 @@ export function prepareRender(
         `got ${spec.width}×${spec.height}`,
     );
   }
-  const choice = chooseBackend(doc.settings.backend, spec);
+  const choice = chooseBackend(doc.settings.backend, spec, auto);
   if ('error' in choice) return fail(`settings.backend: ${choice.error}`);
   const slices = opts.data.sliceIterations;
   return {
@@ -111,6 +115,7 @@ export function prepareRender(
     keyframe: index,
     spec,
     backend: choice.backend,
+    ...(choice.reason ? { backendReason: choice.reason } : {}),
     notices: spec.notices,
     ...(slices !== undefined ? { sliceIterations: slices } : {}),
   };

@@ -46,8 +46,10 @@ export interface RenderInfo {
   readonly continuedFrom?: number;
   /** a raised frame continued from its kept state: the pixels its raises continued (`RenderStats`) */
   readonly resumedPixels?: number;
-  /** the backend that actually drew ('webgl2', 'canvas2d') */
+  /** the backend that actually drew ('webgl2', 'webgpu', 'canvas2d') */
   readonly backend: string;
+  /** with backend `auto`: why it drew ("auto: webgpu, measured 0.70× webgl2") */
+  readonly backendReason?: string;
   /** the precision actually used ('f32', ...) */
   readonly precision: string;
   readonly renderer: RendererId;

@@ -1,5 +1,5 @@
 import { yieldToBrowser } from '../core/work.ts';
-import { offscreenDispatcher } from '../renderers/dispatch.ts';
+import { autoBackend, autoMayPick, offscreenDispatcher, type AutoChoice } from '../renderers/dispatch.ts';
 import { describeRenderFailure } from '../renderers/failure.ts';
 import type { RenderOptions, RenderStats } from '../renderers/renderer.ts';
 import { awaitsDevice, type SceneSpec } from '../scene/sceneSpec.ts';
@@ -56,6 +56,7 @@ function info(prepared: PreparedRender, stats: RenderStats): RenderInfo {
     ...(stats.continuedFrom !== undefined ? { continuedFrom: stats.continuedFrom } : {}),
     ...(stats.resumedPixels !== undefined ? { resumedPixels: stats.resumedPixels } : {}),
     backend: prepared.backend,
+    ...(prepared.backendReason ? { backendReason: prepared.backendReason } : {}),
     precision: prepared.spec.precision,
     renderer: prepared.spec.renderer,
     notices: prepared.notices,
@@ -166,6 +167,19 @@ async function svg(prepared: PreparedRender): Promise<RenderResult<{ readonly sv
   return { ...info(prepared, { ms: performance.now() - start, compileMs: 0, tiles: 1 }), svg: text };
 }
 
+/**
+ * What `auto` picks on this device, measured at the first request that could draw with WebGPU (the probe
+ * loads neither renderer); a failed measurement leaves WebGL2, with its reason.
+ */
+function autoChoice(): Promise<AutoChoice> {
+  return import('../renderers/backendProbe.ts')
+    .then((probe) => probe.measureBackends())
+    .then(autoBackend, (error: unknown) => {
+      console.error('backend measurement failed', error);
+      return { backend: 'webgl2', reason: 'auto: webgl2, the measurement failed' } as const;
+    });
+}
+
 // One GPU context serves every request, so requests run one after another.
 let queue: Promise<unknown> = Promise.resolve();
 
@@ -174,6 +188,11 @@ function request<T>(run: (prepared: PreparedRender) => Promise<RenderResult<T>>)
     const job = queue.then(async (): Promise<RenderResult<T>> => {
       let prepared = prepareRender(doc, opts, dispatcher.device);
       if (!prepared.ok) return prepared;
+      const auto = autoMayPick(prepared.doc.settings.backend, prepared.spec) ? await autoChoice() : undefined;
+      if (auto) {
+        prepared = prepareRender(doc, opts, dispatcher.device, undefined, auto);
+        if (!prepared.ok) return prepared;
+      }
       // a deep view's limit is chosen in a worker: the page stays responsive meanwhile
       const { keyframe, width, height } = prepared.spec;
       let limit: IterationChoice | undefined;
@@ -184,12 +203,12 @@ function request<T>(run: (prepared: PreparedRender) => Promise<RenderResult<T>>)
         return { ok: false, error: describeRenderFailure(error, prepared.spec) };
       }
       if (limit) {
-        prepared = prepareRender(doc, opts, dispatcher.device, limit);
+        prepared = prepareRender(doc, opts, dispatcher.device, limit, auto);
         if (!prepared.ok) return prepared;
       }
       if (awaitsDevice(prepared.spec)) {
         const { device } = await dispatcher.renderer(prepared.backend);
-        prepared = prepareRender(doc, opts, device, limit);
+        prepared = prepareRender(doc, opts, device, limit, auto);
         if (!prepared.ok) return prepared;
       }
       try {

@@ -108,20 +108,75 @@ export class RenderDispatcher {
 /** `settings.backend`: `auto` lets the scene and the device decide; the others force a backend. */
 export type BackendRequest = 'auto' | 'webgl2' | 'webgpu';
 
+/** One small probe render's time on each backend of this device (`backendProbe.ts`); no adapter: undefined. */
+export interface BackendMeasure {
+  readonly webgl2Ms: number;
+  readonly webgpuMs: number | undefined;
+  /** the WebGL2 renderer or the WebGPU adapter is a software rasterizer (`isSoftwareGpu`) */
+  readonly software: boolean;
+}
+
+/** What `auto` picks for the views WebGPU draws, and why (the status bar and the render result say it). */
+export interface AutoChoice {
+  readonly backend: 'webgl2' | 'webgpu';
+  readonly reason: string;
+}
+
 /**
- * Which backend draws a scene: line drawings are Canvas2D's whatever is asked; `auto` and `webgl2` give
- * WebGL2; `webgpu` gives WebGPU where it draws the scene (complex plots in float32 or by perturbation, ray marching) and
- * otherwise a message, never a quiet fallback. Pure, and loads no backend: the adapter
- * itself is checked when the WebGPU renderer starts (`WebGPUUnavailableError`).
+ * `auto` picks WebGPU only where it measured clearly faster than WebGL2: the probe is one small scene, and
+ * WebGL2 is the path that draws every scene (df64 included). On a software rasterizer it never does: both
+ * backends run on the CPU there, and what the probe leaves out (compiling a scene's larger programs, the
+ * deep compute passes) costs WebGPU more.
+ */
+const WEBGPU_AT_MOST = 0.8;
+
+/** The backend `auto` picks from this device's measurement (undefined: none yet). Pure. */
+export function autoBackend(measure: BackendMeasure | undefined): AutoChoice {
+  if (!measure) return { backend: 'webgl2', reason: 'auto: webgl2, not measured yet' };
+  if (measure.webgpuMs === undefined) return { backend: 'webgl2', reason: 'auto: webgl2, no WebGPU adapter' };
+  const ratio = measure.webgpuMs / Math.max(measure.webgl2Ms, 1e-3);
+  const times = `${ratio.toFixed(2)}× webgl2`;
+  if (measure.software)
+    return { backend: 'webgl2', reason: `auto: webgl2, software rasterizer (webgpu measured ${times})` };
+  return ratio <= WEBGPU_AT_MOST
+    ? { backend: 'webgpu', reason: `auto: webgpu, measured ${times}` }
+    : { backend: 'webgl2', reason: `auto: webgl2, webgpu measured ${times}` };
+}
+
+/** Whether WebGPU draws the scene: complex plots in float32 or by perturbation, ray marching. */
+function webgpuDraws(spec: Pick<SceneSpec, 'renderer' | 'precision' | 'deep'>): boolean {
+  // a perturbation view's deltas run as compute passes (or on the CPU); double-float programs do not
+  return spec.renderer !== 'canvas2d' && (spec.deep !== undefined || spec.precision === 'f32');
+}
+
+/** Whether `auto` would ask the device's measurement for this scene (the others never load the probe). */
+export function autoMayPick(
+  requested: BackendRequest,
+  spec: Pick<SceneSpec, 'renderer' | 'precision' | 'deep'>,
+): boolean {
+  return requested === 'auto' && webgpuDraws(spec);
+}
+
+/**
+ * Which backend draws a scene: line drawings are Canvas2D's whatever is asked; `webgl2` gives WebGL2;
+ * `webgpu` gives WebGPU where it draws the scene and otherwise a message, never a quiet fallback; `auto`
+ * gives what `auto` (the device's measurement, `autoBackend`) picked where WebGPU draws the scene, else
+ * WebGL2, with the reason. Pure, and loads no backend: the adapter itself is checked when the WebGPU
+ * renderer starts (`WebGPUUnavailableError`).
  */
 export function chooseBackend(
   requested: BackendRequest,
   spec: Pick<SceneSpec, 'renderer' | 'precision' | 'deep'>,
-): { readonly backend: BackendId } | { readonly error: string } {
+  auto?: AutoChoice,
+): { readonly backend: BackendId; readonly reason?: string } | { readonly error: string } {
   if (spec.renderer === 'canvas2d') return { backend: 'canvas2d' };
-  if (requested !== 'webgpu') return { backend: 'webgl2' };
-  // a perturbation view's deltas run as compute passes (or on the CPU); double-float programs do not
-  if (!spec.deep && spec.precision !== 'f32')
+  if (requested === 'webgl2') return { backend: 'webgl2' };
+  if (requested === 'auto') {
+    if (!webgpuDraws(spec))
+      return { backend: 'webgl2', reason: `auto: webgl2, webgpu draws no ${spec.precision} views` };
+    return auto ?? autoBackend(undefined);
+  }
+  if (!webgpuDraws(spec))
     return {
       error: `webgpu draws float32 and perturbation views; this view needs ${spec.precision} (use backend webgl2 or auto, or precision f32 or perturbation)`,
     };

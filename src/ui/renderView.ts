@@ -2,7 +2,14 @@ import type { Keyframe } from '../document/schema.ts';
 import type { DocumentStore } from '../document/store.ts';
 import type { DeviceProfile } from '../precision/choose.ts';
 import type { DeepStats } from '../precision/pipeline/deepFrame.ts';
-import { chooseBackend, RenderDispatcher } from '../renderers/dispatch.ts';
+import {
+  autoBackend,
+  autoMayPick,
+  chooseBackend,
+  RenderDispatcher,
+  type AutoChoice,
+} from '../renderers/dispatch.ts';
+import { storedMeasure } from '../renderers/backendMeasure.ts';
 import type { BackendId, Renderer, RenderStats } from '../renderers/renderer.ts';
 import { describeRenderFailure } from '../renderers/failure.ts';
 import { DEFAULT_TILE_BUDGET } from '../renderers/tiles.ts';
@@ -40,6 +47,14 @@ export interface RenderStatus {
   readonly choosingLimit: boolean;
   /** the backend that draws `spec` (`settings.backend` and the scene decide) */
   readonly backend: BackendId | undefined;
+  /** with backend `auto`: why it drew (`autoBackend`) */
+  readonly backendReason: string | undefined;
+}
+
+/** `auto`'s choice from the last device's kept measurement, if any. */
+function lastAuto(): AutoChoice | undefined {
+  const kept = storedMeasure();
+  return kept ? autoBackend(kept) : undefined;
 }
 
 /** How long a lost GPU context may take to come back before the view says so (a GPU reset takes ~1 s). */
@@ -100,7 +115,14 @@ export class RenderView {
     gpuLost: false,
     choosingLimit: false,
     backend: undefined,
+    backendReason: undefined,
   };
+  /**
+   * What `auto` picks: from the last device's kept measurement until this page has measured (or checked
+   * that it is this device's); undefined: none kept, WebGL2 meanwhile.
+   */
+  #auto: AutoChoice | undefined = lastAuto();
+  #measuring = false;
   #lostTimer: ReturnType<typeof setTimeout> | undefined;
   readonly #statusListeners = new Set<(status: RenderStatus) => void>();
   #waiters: Waiter[] = [];
@@ -277,7 +299,7 @@ export class RenderView {
       const renderers: IdleRenderers = {
         device: () => this.#dispatcher.device,
         rendererFor: (spec) => {
-          const choice = chooseBackend(this.store.document.settings.backend, spec);
+          const choice = chooseBackend(this.store.document.settings.backend, spec, this.#auto);
           if ('error' in choice) return Promise.reject(new Error(`settings.backend: ${choice.error}`));
           return choice.backend === 'webgl2' ? this.#renderer() : this.#dispatcher.renderer(choice.backend);
         },
@@ -285,6 +307,31 @@ export class RenderView {
       this.#idleTasks.push(() => task(renderers).then(resolve, reject));
       queueMicrotask(() => void this.#pump());
     });
+  }
+
+  /**
+   * Measures the backends once the view is idle (the probe loads neither renderer, and returns the kept
+   * measurement while the device's names are those it was taken on); frames until then draw with the
+   * last kept choice, or WebGL2. Where the measurement picks another backend, the view is drawn again.
+   */
+  #measureBackends(): void {
+    if (this.#measuring) return;
+    this.#measuring = true;
+    const failed: AutoChoice = { backend: 'webgl2', reason: 'auto: webgl2, the measurement failed' };
+    void this.whenIdle(async () =>
+      autoBackend(await (await import('../renderers/backendProbe.ts')).measureBackends()),
+    )
+      .catch((error: unknown) => {
+        console.error('backend measurement failed', error);
+        return failed;
+      })
+      .then((choice) => {
+        const before = this.#auto?.backend ?? 'webgl2';
+        this.#auto = choice;
+        const auto = this.#status.backendReason !== undefined;
+        if (auto && choice.backend !== before) this.request('full');
+        else if (auto) this.#emit({ backendReason: choice.reason });
+      });
   }
 
   #renderer(): Promise<Renderer> {
@@ -448,9 +495,11 @@ export class RenderView {
     raise: LimitRaise | undefined,
   ): Promise<Pick<RenderStats, 'ms' | 'deep' | 'limit'> | undefined> {
     const onProgress = (done: number, total: number) => this.#emit({ progress: [done, total], quality });
-    const choice = chooseBackend(this.store.document.settings.backend, spec);
+    const requested = this.store.document.settings.backend;
+    const choice = chooseBackend(requested, spec, this.#auto);
     if ('error' in choice) throw new Error(`settings.backend: ${choice.error}`);
-    this.#emit({ backend: choice.backend });
+    this.#emit({ backend: choice.backend, backendReason: choice.reason });
+    if (autoMayPick(requested, spec)) this.#measureBackends();
     if (choice.backend === 'webgpu') {
       const renderer = await this.#dispatcher.renderer('webgpu');
       if (signal.aborted) return undefined;

@@ -17,6 +17,7 @@ export function statusBar(view: RenderView): HTMLElement {
   const time = el('span', { 'data-field': 'time' });
   const precision = el('span', { 'data-field': 'precision' });
   const backend = el('span', { 'data-field': 'backend' });
+  const backendReason = el('span', { 'data-field': 'backend-reason' });
   const size = el('span', { 'data-field': 'size' });
   const limit = el('span', { 'data-field': 'limit' });
   // error indicators of the shown perturbation frame
@@ -29,6 +30,7 @@ export function statusBar(view: RenderView): HTMLElement {
     time,
     precision,
     backend,
+    backendReason,
     limit,
     corrected,
     backward,
@@ -63,6 +65,7 @@ export function statusBar(view: RenderView): HTMLElement {
       ? `precision: ${PRECISION_LABELS[s.spec.precision] ?? s.spec.precision}`
       : '';
     backend.textContent = s.backend ? `backend: ${s.backend}` : '';
+    backendReason.textContent = s.backendReason ?? '';
     size.textContent = s.spec ? `${s.spec.width}×${s.spec.height}` : '';
     limit.textContent = s.spec?.limit ? describeLimit(s.spec.limit) : '';
     const lines = [...(s.error ? [s.error] : []), ...(s.spec?.notices ?? [])];

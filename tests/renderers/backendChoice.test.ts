@@ -1,0 +1,72 @@
+import { describe, expect, it } from 'vitest';
+import { autoBackend, autoMayPick, chooseBackend } from '../../src/renderers/dispatch.ts';
+
+const f32 = { renderer: 'webgl2', precision: 'f32', deep: undefined } as const;
+const df64 = { renderer: 'webgl2', precision: 'df64', deep: undefined } as const;
+const drawing = { renderer: 'canvas2d', precision: 'f32', deep: undefined } as const;
+
+describe('auto’s backend from the device’s measurement', () => {
+  it('picks WebGPU only where it measured clearly faster, and says by how much', () => {
+    expect(autoBackend({ webgl2Ms: 10, webgpuMs: 7, software: false })).toEqual({
+      backend: 'webgpu',
+      reason: 'auto: webgpu, measured 0.70× webgl2',
+    });
+    expect(autoBackend({ webgl2Ms: 10, webgpuMs: 8, software: false }).backend).toBe('webgpu');
+    expect(autoBackend({ webgl2Ms: 10, webgpuMs: 9, software: false })).toEqual({
+      backend: 'webgl2',
+      reason: 'auto: webgl2, webgpu measured 0.90× webgl2',
+    });
+    expect(autoBackend({ webgl2Ms: 10, webgpuMs: 25, software: false }).reason).toBe(
+      'auto: webgl2, webgpu measured 2.50× webgl2',
+    );
+  });
+
+  it('never picks WebGPU on a software rasterizer, and says what it measured there', () => {
+    expect(autoBackend({ webgl2Ms: 10, webgpuMs: 7, software: true })).toEqual({
+      backend: 'webgl2',
+      reason: 'auto: webgl2, software rasterizer (webgpu measured 0.70× webgl2)',
+    });
+  });
+
+  it('falls back to WebGL2 without an adapter or before a measurement', () => {
+    expect(autoBackend({ webgl2Ms: 10, webgpuMs: undefined, software: false })).toEqual({
+      backend: 'webgl2',
+      reason: 'auto: webgl2, no WebGPU adapter',
+    });
+    expect(autoBackend(undefined)).toEqual({ backend: 'webgl2', reason: 'auto: webgl2, not measured yet' });
+    // a probe too fast to time stays finite
+    expect(autoBackend({ webgl2Ms: 0, webgpuMs: 0, software: false }).backend).toBe('webgpu');
+  });
+});
+
+describe('the backend a scene gets', () => {
+  const picked = autoBackend({ webgl2Ms: 10, webgpuMs: 5, software: false });
+
+  it('auto: the measured choice where WebGPU draws the scene, else WebGL2 with the reason', () => {
+    expect(chooseBackend('auto', f32, picked)).toEqual(picked);
+    expect(chooseBackend('auto', f32)).toEqual(autoBackend(undefined));
+    expect(chooseBackend('auto', df64, picked)).toEqual({
+      backend: 'webgl2',
+      reason: 'auto: webgl2, webgpu draws no df64 views',
+    });
+    expect(chooseBackend('auto', drawing, picked)).toEqual({ backend: 'canvas2d' });
+  });
+
+  it('a forced backend ignores the measurement; a forced webgpu that cannot draw the view is a message', () => {
+    expect(chooseBackend('webgl2', f32, picked)).toEqual({ backend: 'webgl2' });
+    expect(chooseBackend('webgpu', f32, autoBackend({ webgl2Ms: 1, webgpuMs: 9, software: false }))).toEqual({
+      backend: 'webgpu',
+    });
+    expect(chooseBackend('webgpu', df64)).toEqual({
+      error: expect.stringMatching(/^webgpu draws float32 and perturbation views; this view needs df64/),
+    });
+  });
+
+  it('asks for a measurement only where auto could pick WebGPU', () => {
+    expect(autoMayPick('auto', f32)).toBe(true);
+    expect(autoMayPick('auto', df64)).toBe(false);
+    expect(autoMayPick('auto', drawing)).toBe(false);
+    expect(autoMayPick('webgl2', f32)).toBe(false);
+    expect(autoMayPick('webgpu', f32)).toBe(false);
+  });
+});
