@@ -115,11 +115,11 @@ test('the status bar says why auto drew with its backend, and the view follows t
 }) => {
   test.setTimeout(180_000);
   const backend = page.locator('.status-bar [data-field="backend"]');
-  const reason = page.locator('.status-bar [data-field="backend-reason"]');
+  const reason = (on: Page) => on.locator('.status-bar [data-field="backend"]').getAttribute('title');
   await page.goto('/');
   await waitRendered(page);
   // measured once the view is idle
-  await expect(reason).toHaveText(MEASURED, { timeout: 60_000 });
+  await expect.poll(() => reason(page), { timeout: 60_000 }).toMatch(MEASURED);
   const stored = await readStored(page);
   await writeStored(page, { key: stored!.key, measure: { webgl2Ms: 10, webgpuMs: 4, software: false } });
   // the next page draws its first frame with the kept choice: WebGL2's renderer never loads
@@ -128,9 +128,7 @@ test('the status bar says why auto drew with its backend, and the view follows t
   await next.goto('/');
   await waitRendered(next);
   await expect(next.locator('.status-bar [data-field="backend"]')).toHaveText('backend: webgpu');
-  await expect(next.locator('.status-bar [data-field="backend-reason"]')).toHaveText(
-    'auto: webgpu, measured 0.40× webgl2',
-  );
+  expect(await reason(next)).toBe('auto: webgpu, measured 0.40× webgl2');
   expect(loaded.filter((u) => /glRenderer|three/.test(u))).toEqual([]);
   // a forced backend has no reason to tell
   await page.evaluate(() => {
@@ -139,5 +137,5 @@ test('the status bar says why auto drew with its backend, and the view follows t
   });
   await waitRendered(page);
   await expect(backend).toHaveText('backend: webgl2');
-  await expect(reason).toHaveText('');
+  expect(await reason(page)).toBeNull();
 });

@@ -17,7 +17,6 @@ export function statusBar(view: RenderView): HTMLElement {
   const time = el('span', { 'data-field': 'time' });
   const precision = el('span', { 'data-field': 'precision' });
   const backend = el('span', { 'data-field': 'backend' });
-  const backendReason = el('span', { 'data-field': 'backend-reason' });
   const size = el('span', { 'data-field': 'size' });
   const limit = el('span', { 'data-field': 'limit' });
   // error indicators of the shown perturbation frame
@@ -30,7 +29,6 @@ export function statusBar(view: RenderView): HTMLElement {
     time,
     precision,
     backend,
-    backendReason,
     limit,
     corrected,
     backward,
@@ -65,7 +63,9 @@ export function statusBar(view: RenderView): HTMLElement {
       ? `precision: ${PRECISION_LABELS[s.spec.precision] ?? s.spec.precision}`
       : '';
     backend.textContent = s.backend ? `backend: ${s.backend}` : '';
-    backendReason.textContent = s.backendReason ?? '';
+    // why auto drew with it, on the field itself: a line more would take the view's room
+    if (s.backendReason) backend.title = s.backendReason;
+    else backend.removeAttribute('title');
     size.textContent = s.spec ? `${s.spec.width}×${s.spec.height}` : '';
     limit.textContent = s.spec?.limit ? describeLimit(s.spec.limit) : '';
     const lines = [...(s.error ? [s.error] : []), ...(s.spec?.notices ?? [])];
