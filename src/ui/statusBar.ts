@@ -63,6 +63,9 @@ export function statusBar(view: RenderView): HTMLElement {
       ? `precision: ${PRECISION_LABELS[s.spec.precision] ?? s.spec.precision}`
       : '';
     backend.textContent = s.backend ? `backend: ${s.backend}` : '';
+    // why auto drew with it, on the field itself: a line more would take the view's room
+    if (s.backendReason) backend.title = s.backendReason;
+    else backend.removeAttribute('title');
     size.textContent = s.spec ? `${s.spec.width}×${s.spec.height}` : '';
     limit.textContent = s.spec?.limit ? describeLimit(s.spec.limit) : '';
     const lines = [...(s.error ? [s.error] : []), ...(s.spec?.notices ?? [])];

@@ -193,6 +193,7 @@ export function gpuDeltaPasses(
 ): DeltaPasses {
   // a fixed budget (tests, exports) sizes every pass alike; else the measured pace does
   return {
+    backend: 'webgpu',
     iterate: (frame, orbit, tables, opts) => iterate(host, program(), frame, orbit, tables, opts, tileBudget),
   };
 }
@@ -314,6 +315,7 @@ async function iterate(
         if (left === 0) break;
       }
       donePixels += tilePixels;
+      if (host.lost()) throw new ContextLostError();
       const readStart = performance.now();
       const bytes = tilePixels * VEC4_BYTES;
       const encoder = device.createCommandEncoder();
