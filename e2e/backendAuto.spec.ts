@@ -16,12 +16,12 @@ const DOC = {
 
 interface Stored {
   key: string;
-  measure: { webgl2Ms: number; webgpuMs?: number; software: boolean };
+  measure: { software: true } | { software: false; webgl2Ms: number; webgpuMs?: number };
 }
 
 /** What auto says of a measurement: its pick, and WebGPU's time as a multiple of WebGL2's. */
 const MEASURED =
-  /^auto: (webgpu, measured|webgl2, webgpu measured|webgl2, software rasterizer \(webgpu measured) \d+\.\d\d× webgl2\)?$/;
+  /^auto: ((webgpu, measured|webgl2, webgpu measured) \d+\.\d\d× webgl2|webgl2, software rasterizer)$/;
 
 function scripts(page: Page): string[] {
   const urls: string[] = [];
@@ -58,13 +58,15 @@ test('auto draws with the backend it measured faster, says why, and loads only t
   expect(first.reason!.startsWith(`auto: ${first.backend},`)).toBe(true);
   expect(first.renderers).toEqual([first.backend]);
   const stored = await readStored(first.page);
-  expect(stored?.measure.webgl2Ms).toBeGreaterThan(0);
-  expect(stored?.measure.webgpuMs).toBeGreaterThan(0);
-  const ratio = (stored!.measure.webgpuMs! / stored!.measure.webgl2Ms).toFixed(2);
   test.info().annotations.push({ type: 'measured here', description: JSON.stringify(stored!.measure) });
-  // a software rasterizer draws with WebGL2 whatever it measured
-  expect(first.reason!.startsWith('auto: webgl2, software rasterizer')).toBe(stored!.measure.software);
-  expect(first.reason).toContain(`${ratio}× webgl2`);
+  const measure = stored!.measure;
+  // a software rasterizer draws with WebGL2 whatever a probe would say: nothing is timed there
+  expect(first.reason === 'auto: webgl2, software rasterizer').toBe(measure.software);
+  if (!measure.software) {
+    expect(measure.webgl2Ms).toBeGreaterThan(0);
+    expect(measure.webgpuMs).toBeGreaterThan(0);
+    expect(first.reason).toContain(`${(measure.webgpuMs! / measure.webgl2Ms).toFixed(2)}× webgl2`);
+  } else expect(Object.keys(measure)).toEqual(['software']);
 
   // the kept measurement decides, both ways, without measuring again
   await writeStored(first.page, {
@@ -81,12 +83,9 @@ test('auto draws with the backend it measured faster, says why, and loads only t
   const slower = await autoRender(context);
   expect([slower.backend, slower.reason]).toEqual(['webgl2', 'auto: webgl2, webgpu measured 2.00× webgl2']);
   expect(slower.renderers).toEqual(['webgl2']);
-  await writeStored(first.page, { key: stored!.key, measure: { webgl2Ms: 10, webgpuMs: 5, software: true } });
+  await writeStored(first.page, { key: stored!.key, measure: { software: true } });
   const software = await autoRender(context);
-  expect([software.backend, software.reason]).toEqual([
-    'webgl2',
-    'auto: webgl2, software rasterizer (webgpu measured 0.50× webgl2)',
-  ]);
+  expect([software.backend, software.reason]).toEqual(['webgl2', 'auto: webgl2, software rasterizer']);
 
   // another device's measurement is not this one's: measured again, and kept under this device's names
   await writeStored(first.page, {

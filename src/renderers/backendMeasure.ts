@@ -18,10 +18,13 @@ interface Stored {
 export function storedMeasure(key?: string): BackendMeasure | undefined {
   try {
     const value = JSON.parse(localStorage.getItem(MEASURE_KEY) ?? 'null') as Partial<Stored> | null;
-    const m = value?.measure;
-    if ((key !== undefined && value?.key !== key) || !m || typeof m.webgl2Ms !== 'number') return undefined;
+    const m = value?.measure as
+      Partial<{ webgl2Ms: unknown; webgpuMs: unknown; software: unknown }> | undefined;
+    if ((key !== undefined && value?.key !== key) || !m) return undefined;
+    if (m.software === true) return { software: true };
+    if (typeof m.webgl2Ms !== 'number') return undefined;
     const webgpuMs = typeof m.webgpuMs === 'number' ? m.webgpuMs : undefined;
-    return { webgl2Ms: m.webgl2Ms, webgpuMs, software: m.software === true };
+    return { software: false, webgl2Ms: m.webgl2Ms, webgpuMs };
   } catch {
     return undefined; // storage refused or a stale shape: measured again
   }

@@ -143,7 +143,8 @@ async function webgpuTime(device: GpuDevice): Promise<number> {
 
 /**
  * This device's measurement: the stored one while the device's names are those it was measured on, else
- * both backends timed now (WebGPU not at all where the browser offers no adapter).
+ * both backends timed now (WebGPU not at all where the browser offers no adapter, neither on a software
+ * rasterizer).
  */
 async function measure(): Promise<BackendMeasure> {
   const gl = webgl2Probe();
@@ -152,6 +153,11 @@ async function measure(): Promise<BackendMeasure> {
     const key = `${gl.name} | ${adapter ? adapterName(adapter) : 'no WebGPU adapter'}`;
     const known = storedMeasure(key);
     if (known) return known;
+    // without an adapter WebGL2 draws whatever the device is, and the reason says so
+    if (adapter !== null && (isSoftwareGpu(gl.name) || isSoftwareGpu(adapterName(adapter)))) {
+      storeMeasure(key, { software: true });
+      return { software: true };
+    }
     const webgl2Ms = await gl.time();
     let webgpuMs: number | undefined;
     if (adapter) {
@@ -162,8 +168,7 @@ async function measure(): Promise<BackendMeasure> {
         device.destroy();
       }
     }
-    const software = isSoftwareGpu(gl.name) || (adapter !== null && isSoftwareGpu(adapterName(adapter)));
-    const measured = { webgl2Ms, webgpuMs, software };
+    const measured = { software: false, webgl2Ms, webgpuMs } as const;
     storeMeasure(key, measured);
     return measured;
   } finally {

@@ -108,13 +108,14 @@ export class RenderDispatcher {
 /** `settings.backend`: `auto` lets the scene and the device decide; the others force a backend. */
 export type BackendRequest = 'auto' | 'webgl2' | 'webgpu';
 
-/** One small probe render's time on each backend of this device (`backendProbe.ts`); no adapter: undefined. */
-export interface BackendMeasure {
-  readonly webgl2Ms: number;
-  readonly webgpuMs: number | undefined;
-  /** the WebGL2 renderer or the WebGPU adapter is a software rasterizer (`isSoftwareGpu`) */
-  readonly software: boolean;
-}
+/**
+ * One small probe render's time on each backend of this device (`backendProbe.ts`); no adapter: undefined.
+ * Where the WebGL2 renderer or the WebGPU adapter is a software rasterizer (`isSoftwareGpu`) nothing is timed:
+ * `auto` keeps WebGL2 there whatever a probe would say (a browser without an adapter is timed on WebGL2 alone).
+ */
+export type BackendMeasure =
+  | { readonly software: true }
+  | { readonly software: false; readonly webgl2Ms: number; readonly webgpuMs: number | undefined };
 
 /** What `auto` picks for the views WebGPU draws, and why (the status bar and the render result say it). */
 export interface AutoChoice {
@@ -133,11 +134,10 @@ const WEBGPU_AT_MOST = 0.8;
 /** The backend `auto` picks from this device's measurement (undefined: none yet). Pure. */
 export function autoBackend(measure: BackendMeasure | undefined): AutoChoice {
   if (!measure) return { backend: 'webgl2', reason: 'auto: webgl2, not measured yet' };
+  if (measure.software) return { backend: 'webgl2', reason: 'auto: webgl2, software rasterizer' };
   if (measure.webgpuMs === undefined) return { backend: 'webgl2', reason: 'auto: webgl2, no WebGPU adapter' };
   const ratio = measure.webgpuMs / Math.max(measure.webgl2Ms, 1e-3);
   const times = `${ratio.toFixed(2)}× webgl2`;
-  if (measure.software)
-    return { backend: 'webgl2', reason: `auto: webgl2, software rasterizer (webgpu measured ${times})` };
   return ratio <= WEBGPU_AT_MOST
     ? { backend: 'webgpu', reason: `auto: webgpu, measured ${times}` }
     : { backend: 'webgl2', reason: `auto: webgl2, webgpu measured ${times}` };

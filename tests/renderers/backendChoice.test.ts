@@ -7,40 +7,40 @@ const drawing = { renderer: 'canvas2d', precision: 'f32', deep: undefined } as c
 
 describe('auto’s backend from the device’s measurement', () => {
   it('picks WebGPU only where it measured clearly faster, and says by how much', () => {
-    expect(autoBackend({ webgl2Ms: 10, webgpuMs: 7, software: false })).toEqual({
+    expect(autoBackend({ software: false, webgl2Ms: 10, webgpuMs: 7 })).toEqual({
       backend: 'webgpu',
       reason: 'auto: webgpu, measured 0.70× webgl2',
     });
-    expect(autoBackend({ webgl2Ms: 10, webgpuMs: 8, software: false }).backend).toBe('webgpu');
-    expect(autoBackend({ webgl2Ms: 10, webgpuMs: 9, software: false })).toEqual({
+    expect(autoBackend({ software: false, webgl2Ms: 10, webgpuMs: 8 }).backend).toBe('webgpu');
+    expect(autoBackend({ software: false, webgl2Ms: 10, webgpuMs: 9 })).toEqual({
       backend: 'webgl2',
       reason: 'auto: webgl2, webgpu measured 0.90× webgl2',
     });
-    expect(autoBackend({ webgl2Ms: 10, webgpuMs: 25, software: false }).reason).toBe(
+    expect(autoBackend({ software: false, webgl2Ms: 10, webgpuMs: 25 }).reason).toBe(
       'auto: webgl2, webgpu measured 2.50× webgl2',
     );
   });
 
-  it('never picks WebGPU on a software rasterizer, and says what it measured there', () => {
-    expect(autoBackend({ webgl2Ms: 10, webgpuMs: 7, software: true })).toEqual({
+  it('never picks WebGPU on a software rasterizer, and says so', () => {
+    expect(autoBackend({ software: true })).toEqual({
       backend: 'webgl2',
-      reason: 'auto: webgl2, software rasterizer (webgpu measured 0.70× webgl2)',
+      reason: 'auto: webgl2, software rasterizer',
     });
   });
 
   it('falls back to WebGL2 without an adapter or before a measurement', () => {
-    expect(autoBackend({ webgl2Ms: 10, webgpuMs: undefined, software: false })).toEqual({
+    expect(autoBackend({ software: false, webgl2Ms: 10, webgpuMs: undefined })).toEqual({
       backend: 'webgl2',
       reason: 'auto: webgl2, no WebGPU adapter',
     });
     expect(autoBackend(undefined)).toEqual({ backend: 'webgl2', reason: 'auto: webgl2, not measured yet' });
     // a probe too fast to time stays finite
-    expect(autoBackend({ webgl2Ms: 0, webgpuMs: 0, software: false }).backend).toBe('webgpu');
+    expect(autoBackend({ software: false, webgl2Ms: 0, webgpuMs: 0 }).backend).toBe('webgpu');
   });
 });
 
 describe('the backend a scene gets', () => {
-  const picked = autoBackend({ webgl2Ms: 10, webgpuMs: 5, software: false });
+  const picked = autoBackend({ software: false, webgl2Ms: 10, webgpuMs: 5 });
 
   it('auto: the measured choice where WebGPU draws the scene, else WebGL2 with the reason', () => {
     expect(chooseBackend('auto', f32, picked)).toEqual(picked);
@@ -54,7 +54,7 @@ describe('the backend a scene gets', () => {
 
   it('a forced backend ignores the measurement; a forced webgpu that cannot draw the view is a message', () => {
     expect(chooseBackend('webgl2', f32, picked)).toEqual({ backend: 'webgl2' });
-    expect(chooseBackend('webgpu', f32, autoBackend({ webgl2Ms: 1, webgpuMs: 9, software: false }))).toEqual({
+    expect(chooseBackend('webgpu', f32, autoBackend({ software: false, webgl2Ms: 1, webgpuMs: 9 }))).toEqual({
       backend: 'webgpu',
     });
     expect(chooseBackend('webgpu', df64)).toEqual({
