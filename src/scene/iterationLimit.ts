@@ -27,8 +27,10 @@ const FULL_VIEW_SCALE = 3;
 /** Auto stops raising once at most this share of the points not proven bounded reach the limit. */
 export const AUTO_AT_LIMIT_SHARE = 0.004;
 /**
- * A doubling that lets less than this share of all the points escape is fruitless (a share of the view, not
- * of the points still running, which interior points may be nearly all of).
+ * A doubling that lets less than this share of the points not proven bounded escape is fruitless (the
+ * share `AUTO_AT_LIMIT_SHARE` counts in; not of the points still running, which interior points not yet
+ * proven may be nearly all of). Where proofs take most of a view, the few points left open are what a
+ * doubling is judged by: two escapes among a hundred open points are not fruitless.
  */
 const STALL_SHARE = 0.004;
 /** Doublings past the start that a view with no point ended yet gets before its doublings count as stalls. */
@@ -129,7 +131,8 @@ export function autoChoice(
     // view's counts may all lie a few doublings past its start
     const settled = points - still.length;
     const counts = limit > start && (settled > 0 || limit > FREE_DOUBLINGS * start);
-    stalls = counts && escaped < STALL_SHARE * points ? stalls + 1 : 0;
+    const open = points - ends.filter((end) => end === 'proven').length;
+    stalls = counts && escaped < STALL_SHARE * open ? stalls + 1 : 0;
     // once most points have ended, one fruitless doubling is enough; before that, two in a row
     const stalled = stalls >= (2 * settled >= points ? 1 : 2);
     const fruitless = stalls;

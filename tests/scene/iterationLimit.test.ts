@@ -86,6 +86,15 @@ describe('autoChoice', () => {
     expect(choice.iterations).toBe(AUTO_LIMIT_FLOOR);
   });
 
+  it('judges a doubling by the points not proven bounded: a few slow escapers among them are not fruitless', () => {
+    // 90 % proven interior; of the 100 open points, 4 escape one by one over four doublings
+    const slow = [1500, 3000, 6000, 12_000];
+    const truth = [...Array<'proven'>(900).fill('proven'), ...spread(96, 5, 500), ...slow];
+    const choice = autoChoice(1000, truth.length, fakeProbe(truth).probe);
+    expect(choice.census).toMatchObject({ proven: 900, atLimit: 0 });
+    expect(choice.iterations).toBeGreaterThanOrEqual(12_000);
+  });
+
   it('stops after a doubling that frees almost nothing: unproven interior points cost no more', () => {
     // 30 % of the view bounded but not provably so, the rest escaping early
     const truth: number[] = [...spread(700, 10, 800), ...Array<number>(300).fill(Infinity)];
