@@ -1,6 +1,6 @@
 import { BLA_MAX_LEVELS, BLA_MIN_LEVEL } from '../pipeline/limits.ts';
 import { ZERO_EXP, type OrbitArrays, type ReferenceOrbit } from '../orbit/referenceOrbit.ts';
-import { RenderAborted, yieldToBrowser } from '../../core/work.ts';
+import { RenderAborted, SLICE_MS, yieldToBrowser } from '../../core/work.ts';
 
 /**
  * Bilinear approximation (BLA) of perturbation: l iterations of δ ← 2Zδ + δ² + δc starting at reference index
@@ -312,9 +312,6 @@ export function* mergeSlices<L>(
   });
   return { levels, counts, offset, total };
 }
-
-/** Time on the main thread between two turns for the browser while a table builds in slices. */
-const SLICE_MS = 8;
 
 /**
  * Runs a generator to its end, giving the browser a turn whenever SLICE_MS have passed at one of its yields.

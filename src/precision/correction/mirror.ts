@@ -3,10 +3,7 @@ import type { DeepPlan } from '../pipeline/plan.ts';
 import { pixelGeometry, pixelOffset, type DeepView } from '../pipeline/view.ts';
 import { perturbPixel } from '../kernels/pixelMirror.ts';
 import type { ReferenceOrbit } from '../orbit/referenceOrbit.ts';
-import { yieldToBrowser } from '../../core/work.ts';
-
-/** Main-thread work between yields: the page stays responsive while many pixels are corrected. */
-const SLICE_MS = 30;
+import { SLICE_MS, yieldToBrowser } from '../../core/work.ts';
 
 /**
  * The correction pass of a deep render: the GPU marks pixels whose backward error is too large (class + 2);

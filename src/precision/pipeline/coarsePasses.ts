@@ -1,7 +1,7 @@
 import type { RowsJob } from '../kernels/rowsJob.ts';
 import { CHECKPOINT } from '../kernels/doubleRows.ts';
 import { accumulator, renderRows, rowsRender, tally, type RowsOptions, type RowsRender } from './rowPool.ts';
-import { throwIfAborted, yieldToBrowser } from '../../core/work.ts';
+import { SLICE_MS, throwIfAborted, yieldToBrowser } from '../../core/work.ts';
 
 /**
  * Coarse-to-fine passes over an image of independent pixels: one pixel in 16×16 first, then the rest of the
@@ -103,9 +103,6 @@ export function gridOf(pixels: Float32Array, width: number, height: number, step
 /** Pixels placed from a pass's result between two looks at the clock. */
 const PLACE_CHUNK = 4096;
 
-/** Time placing pixels before the page gets a turn. */
-const PLACE_SLICE_MS = 8;
-
 /**
  * The job's whole image in coarse-to-fine passes (`job.only` must be unset): the same pixels and totals as
  * one `renderRows` call, with `onCoarse` shown between passes.
@@ -139,7 +136,7 @@ export async function renderCoarseToFine(job: RowsJob, opts: CoarseOptions): Pro
     // a fine pass places most of a screen's pixels: in slices, the page keeps its turns
     let since = performance.now();
     for (let q = 0; q < only.length; q++) {
-      if (q % PLACE_CHUNK === PLACE_CHUNK - 1 && performance.now() - since > PLACE_SLICE_MS) {
+      if (q % PLACE_CHUNK === PLACE_CHUNK - 1 && performance.now() - since > SLICE_MS) {
         await yieldToBrowser();
         throwIfAborted(opts.signal);
         since = performance.now();

@@ -8,7 +8,7 @@ import {
   type RowsResult,
 } from '../kernels/rowsJob.ts';
 import { CHECKPOINT, perturbRange } from '../kernels/doubleRows.ts';
-import { RenderAborted, yieldToBrowser } from '../../core/work.ts';
+import { RenderAborted, SLICE_MS, yieldToBrowser } from '../../core/work.ts';
 
 /**
  * Runs `perturbRange` over a job's pixels (the whole image, or the listed ones) in a pool of workers, one per
@@ -116,9 +116,6 @@ function jobUpdate(worker: Worker, job: RowsJob): JobUpdate {
  */
 const TRANSFER_BYTES = 2 ** 16;
 
-/** Time spent copying before the page gets a turn. */
-const COPY_SLICE_MS = 8;
-
 /**
  * The update with its large arrays copied, a few milliseconds of copies per task, and listed for transfer.
  * A part the job holds twice (the rebase orbit that is the main one) is copied once. Undefined when `live()`
@@ -141,7 +138,7 @@ async function transferable(
       for (const [key, array] of Object.entries(value)) {
         if (!(array instanceof Float64Array || array instanceof Int32Array)) continue;
         if (array.byteLength < TRANSFER_BYTES) continue;
-        if (performance.now() - since > COPY_SLICE_MS) {
+        if (performance.now() - since > SLICE_MS) {
           await yieldToBrowser();
           if (!live()) return undefined;
           since = performance.now();
