@@ -104,6 +104,11 @@ export interface Renderer {
   /** Draws the scene on the backend's canvas, resized to the scene's size. */
   renderToCanvas(spec: SceneSpec, opts?: RenderOptions): Promise<RenderStats>;
   /**
+   * Starts the GPU's part of a frame of `spec` ahead of it, drawing nothing (a deep view's coloring program
+   * compiles while its limit is still probed); a renderer with nothing to start leaves it out.
+   */
+  prepare?(spec: SceneSpec): void;
+  /**
    * Averages `samples` jittered renders on the canvas, the running mean shown after each (the ray march's
    * anti-aliasing); resolves with the samples drawn.
    */

@@ -10,6 +10,7 @@ import { rayMarchSchema } from '../renderMethods/rayMarch.ts';
 import { awaitsDevice, keyframeScene, type SceneSpec } from '../scene/sceneSpec.ts';
 import type { IterationChoice } from '../scene/iterationLimit.ts';
 import { frameRaise, type LimitRaise } from '../scene/limitRaise.ts';
+import { limitView, probesDeep } from '../scene/limitProbe.ts';
 import { resolveLimit } from '../scene/resolveLimit.ts';
 import { PreviewSize } from './previewSize.ts';
 import { framedKeyframe, sameFraming, UNFRAMED, type Framing } from './framing.ts';
@@ -308,6 +309,34 @@ export class RenderView {
     }
   }
 
+  /**
+   * A deep view's frame waits for the probe of its limit, then for the renderer (whose WebGL context is one
+   * long task of the browser's) and the workers of its orbit and pixels: these start beside the probe, which
+   * runs in a worker, instead of after it.
+   */
+  #prepareDeep(keyframe: Keyframe, size: { width: number; height: number }, signal: AbortSignal): void {
+    const view = limitView(keyframe, size);
+    if (!view || !probesDeep(view)) return;
+    void import('../precision/pipeline/deepFrame.ts').then(
+      (deep) => deep.prepareDeepFrame(),
+      () => undefined, // the frame's own import reports a failed load
+    );
+    if (!this.#gpu && !this.#context) {
+      // the drawing buffer is made at the frame's size: resized by the first image, it is made again
+      if (this.#glCanvas.width !== size.width) this.#glCanvas.width = size.width;
+      if (this.#glCanvas.height !== size.height) this.#glCanvas.height = size.height;
+    }
+    // the frame's own wait reports a failure
+    void this.#renderer().then(
+      (renderer) => {
+        // the scene at the limit the probe starts from: its coloring program is the final limit's
+        if (signal.aborted || renderer.contextLost || !renderer.prepare) return;
+        renderer.prepare(keyframeScene(keyframe, size, renderer.device));
+      },
+      () => undefined,
+    );
+  }
+
   #size(quality: Quality): { width: number; height: number } {
     if (this.#overrideSize && this.#override) return this.#overrideSize;
     const ratio = Math.min(window.devicePixelRatio || 1, 2);
@@ -352,7 +381,9 @@ export class RenderView {
         this.#emit({ choosingLimit: true });
         const probeStart = performance.now();
         try {
-          heldLimit = await resolveLimit(keyframe, size, controller.signal);
+          const probe = resolveLimit(keyframe, size, controller.signal);
+          this.#prepareDeep(keyframe, size, controller.signal);
+          heldLimit = await probe;
           performance.measure('chaos:limit-probe', { start: probeStart });
         } catch (error) {
           if (controller.signal.aborted) return;

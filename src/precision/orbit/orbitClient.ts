@@ -46,6 +46,14 @@ function getWorker(): Worker {
   return worker;
 }
 
+/**
+ * Starts the orbit's worker ahead of its first request (while a deep view's limit is probed), so its start
+ * and script load are not on the way to the first pixels. No-op without Worker.
+ */
+export function startOrbitWorker(): void {
+  if (typeof Worker !== 'undefined') getWorker();
+}
+
 function inWorker(request: OrbitRequest): { orbit: Promise<ReferenceOrbit>; cancel: () => void } {
   const id = nextId++;
   const orbit = new Promise<ReferenceOrbit>((resolve, reject) => {

@@ -1,7 +1,7 @@
 import { RenderAborted, throwIfAborted } from '../../core/work.ts';
 import { viewBlaSliced, type BlaPair, type ViewBla } from '../bla/linearBla.ts';
 import { correctUnreliable } from '../correction/mirror.ts';
-import { computeReferenceOrbit } from '../orbit/orbitClient.ts';
+import { computeReferenceOrbit, startOrbitWorker } from '../orbit/orbitClient.ts';
 import type { ReferenceOrbit } from '../orbit/referenceOrbit.ts';
 import type { CoarseImage } from './coarsePasses.ts';
 import type { DeepPlan } from './plan.ts';
@@ -445,6 +445,24 @@ async function continueDoubles(frame: DeepFrame, resume: Resume, opts: DeepOptio
   });
 }
 
+/**
+ * Starts what any deep frame's first pixels wait for before its scene is known (while the view's limit is
+ * probed and the renderer is made): the reference orbit's worker and the CPU's worker pool (its deltas, or
+ * its correction), with their scripts. Starting them again is a no-op.
+ */
+export function prepareDeepFrame(): void {
+  startOrbitWorker();
+  startPoolSoon();
+}
+
+/** The row pool started, its module loaded first; a failed load fails the step that needs the pool. */
+function startPoolSoon(): void {
+  void import('./rowPool.ts').then(
+    (pool) => pool.startPool(),
+    () => undefined,
+  );
+}
+
 /** The BLA tables of the plan's `orbit` for offsets up to 2^`logMaxDc`, built in slices; aborts as `planOrbit`. */
 function planTables(
   plan: DeepPlan,
@@ -492,13 +510,7 @@ async function computeChannels(
   const geometry = pixelGeometry(view);
   const start = performance.now();
   // the CPU's worker pool starts while the orbit runs: its deltas (or its correction) come next
-  if (plan.deltas === 'double' || plan.correction === 'pool') {
-    // a failed load fails the step that needs the pool, with its message
-    void import('./rowPool.ts').then(
-      (pool) => pool.startPool(),
-      () => undefined,
-    );
-  }
+  if (plan.deltas === 'double' || plan.correction === 'pool') startPoolSoon();
   // only double deltas take a reference off the view center (the GPU passes map pixels from the center)
   const ref: Reference | DeepReference =
     plan.deltas === 'double'

@@ -1,5 +1,5 @@
 import * as THREE from 'three';
-import { throwIfAborted } from '../../core/work.ts';
+import { SLICE_MS, throwIfAborted, yieldToBrowser } from '../../core/work.ts';
 import type { BlaTable, ViewBla } from '../../precision/bla/linearBla.ts';
 import { BLA_MAX_LEVELS } from '../../precision/pipeline/limits.ts';
 import type {
@@ -347,6 +347,60 @@ async function iterate(
 /** The colorize pass's own uniforms (`deep/colorize.glsl`), beside its program's. */
 export const COLORIZE_UNIFORMS = ['d_channels', 'd_step'] as const;
 
+/** `width`×`height` channels of `raw` as the host's channels texture, the last one disposed; not uploaded. */
+function channelsTexture(
+  host: PassHost,
+  raw: Float32Array,
+  width: number,
+  height: number,
+): THREE.DataTexture {
+  const res = resourcesOf(host);
+  res.channels?.texture.dispose();
+  const texture = new THREE.DataTexture(raw, width, height, THREE.RGBAFormat, THREE.FloatType);
+  texture.minFilter = THREE.NearestFilter;
+  texture.magFilter = THREE.NearestFilter;
+  texture.generateMipmaps = false;
+  res.channels = { raw, texture };
+  return texture;
+}
+
+/** Rows of channels uploaded between two looks at the clock. */
+const STAGE_ROWS = 16;
+
+/**
+ * Uploads a frame's channels (`raw`, the whole `size`) for `colorizeChannels`, in bands of rows with the page
+ * given its turns between them: one upload of a screen-size frame's float channels would be a long task.
+ * Rejects with an AbortError once `signal` fires.
+ */
+export async function stageChannels(
+  host: PassHost,
+  size: { readonly width: number; readonly height: number },
+  raw: Float32Array,
+  signal?: AbortSignal,
+): Promise<void> {
+  const res = resourcesOf(host);
+  if (res.channels?.raw === raw) return;
+  const { width, height } = size;
+  const texture = channelsTexture(host, raw, width, height);
+  // the storage first, then the rows: three.js uploads a texture's update ranges row by row
+  texture.source.dataReady = false;
+  texture.needsUpdate = true;
+  host.three.initTexture(texture);
+  texture.source.dataReady = true;
+  let since = performance.now();
+  for (let y = 0; y < height; y += STAGE_ROWS) {
+    if (performance.now() - since > SLICE_MS) {
+      await yieldToBrowser();
+      throwIfAborted(signal);
+      since = performance.now();
+    }
+    for (let row = y; row < Math.min(height, y + STAGE_ROWS); row++)
+      texture.addUpdateRange(row * width * 4, width * 4);
+    texture.needsUpdate = true;
+    host.three.initTexture(texture);
+  }
+}
+
 /**
  * Colors `raw` ([count, class, nu, trap] per pixel, rows from the top) into `target` (the canvas: null): the
  * frame's channels, or with `step` > 1 a coarse image's, one pixel per step×step block (its grid, about
@@ -363,18 +417,12 @@ export function colorizeChannels(
   const mat = host.passMaterial(program, COLORIZE_UNIFORMS);
   const res = resourcesOf(host);
   // the channels' arrays are never written once handed over, so the same array is the same texture
-  if (res.channels?.raw !== raw) {
-    res.channels?.texture.dispose();
-    const width = Math.ceil(size.width / step);
-    const height = Math.ceil(size.height / step);
-    const texture = new THREE.DataTexture(raw, width, height, THREE.RGBAFormat, THREE.FloatType);
-    texture.minFilter = THREE.NearestFilter;
-    texture.magFilter = THREE.NearestFilter;
-    texture.generateMipmaps = false;
+  let texture = res.channels?.raw === raw ? res.channels.texture : undefined;
+  if (!texture) {
+    texture = channelsTexture(host, raw, Math.ceil(size.width / step), Math.ceil(size.height / step));
     texture.needsUpdate = true;
-    res.channels = { raw, texture };
   }
-  mat.uniforms.d_channels!.value = res.channels.texture;
+  mat.uniforms.d_channels!.value = texture;
   mat.uniforms.d_step!.value = step;
   mat.uniforms.u_imageSize!.value = new THREE.Vector2(size.width, size.height);
   mat.uniforms.u_tileOrigin!.value = new THREE.Vector2(0, 0);

@@ -22,6 +22,7 @@ import { TilePace } from '../tilePace.ts';
 import { MAX_TILE_SIDE, placeTile, planTiles, type TileRect } from '../tiles.ts';
 import type { Accumulator } from './accumulate.ts';
 import { glDeviceProfile } from './device.ts';
+import { linkAhead } from './linkAhead.ts';
 import { fencePassed, FULL_SCREEN_TRIANGLE, FULL_SCREEN_VERTEX } from './fullScreen.ts';
 import { fitCanvas, passTarget, type PassHost, type Viewport } from './passes.ts';
 import { sceneProgram } from './sceneProgram.ts';
@@ -61,6 +62,8 @@ export class GLRenderer implements Renderer, PassHost {
   readonly #camera = new THREE.Camera();
   readonly #mesh: THREE.Mesh;
   readonly #programs = new Map<string, CachedProgram>();
+  /** programs (by source) whose link `#linkInBackground` waits for */
+  readonly #linking = new Map<string, Promise<void>>();
   #shaderError: string | undefined;
   #useCounter = 0;
   #lost = false;
@@ -139,7 +142,7 @@ export class GLRenderer implements Renderer, PassHost {
       const { channels, colorize } = await this.#deep(spec, opts, true);
       fitCanvas(this.three, spec.width, spec.height);
       const start = performance.now();
-      colorize(null);
+      await colorize(null);
       await this.finish();
       return deepRenderStats(channels, performance.now() - start, 0);
     }
@@ -362,7 +365,7 @@ export class GLRenderer implements Renderer, PassHost {
       const data = new Uint8Array(spec.width * spec.height * 4);
       let colored = start;
       try {
-        colorize(target);
+        await colorize(target);
         await this.finish();
         colored = performance.now();
         this.three.readRenderTargetPixels(target, 0, 0, spec.width, spec.height, data);
@@ -521,12 +524,13 @@ export class GLRenderer implements Renderer, PassHost {
     spec: SceneSpec,
     opts: RenderOptions,
     onScreen = false,
-  ): Promise<{ channels: DeepChannels; colorize: (target: THREE.WebGLRenderTarget | null) => void }> {
+  ): Promise<{
+    channels: DeepChannels;
+    colorize: (target: THREE.WebGLRenderTarget | null) => Promise<void>;
+  }> {
     const plan = spec.deep!;
-    const [{ deepChannels }, { glDeltaPasses, colorizeChannels, COLORIZE_UNIFORMS }] = await Promise.all([
-      import('../../precision/pipeline/deepFrame.ts'),
-      import('./deepRenderer.ts'),
-    ]);
+    const [{ deepChannels }, { glDeltaPasses, colorizeChannels, stageChannels, COLORIZE_UNIFORMS }] =
+      await Promise.all([import('../../precision/pipeline/deepFrame.ts'), import('./deepRenderer.ts')]);
     const frame = {
       plan,
       width: spec.width,
@@ -562,7 +566,7 @@ export class GLRenderer implements Renderer, PassHost {
           // a program that does not link fails the frame's own coloring, which reports it
         }
       };
-      this.#compilePass(first, COLORIZE_UNIFORMS).then(done, done);
+      this.#linkInBackground(first, COLORIZE_UNIFORMS).then(done, done);
     }
     const channels = await deepChannels(frame, passesOf(spec), {
       ...opts,
@@ -580,7 +584,11 @@ export class GLRenderer implements Renderer, PassHost {
     const color = GLRenderer.program(raise.spec, 'color');
     return {
       channels: raise.limited(channels),
-      colorize: (target) => colorizeChannels(this, color, spec, channels.pixels, target),
+      colorize: async (target) => {
+        // the whole frame's channels go up in slices, the coloring pass then draws them at once
+        await stageChannels(this, spec, channels.pixels, opts.signal);
+        colorizeChannels(this, color, spec, channels.pixels, target);
+      },
     };
   }
 
@@ -631,6 +639,18 @@ export class GLRenderer implements Renderer, PassHost {
    * Compiles a scene's color program without blocking the page (KHR_parallel_shader_compile, polled): a
    * ray-marching program takes seconds to link on a software GPU. The ms waited; 0 when it was compiled.
    */
+  prepare(spec: SceneSpec): void {
+    if (!spec.deep || spec.program === undefined || this.#lost) return;
+    // the coloring program of `#deep`, its link sent to the GPU process now: the first image finds it linked
+    const program = GLRenderer.program(spec, 'color');
+    void import('./deepRenderer.ts')
+      .then(({ COLORIZE_UNIFORMS }) => {
+        if (this.#lost) return;
+        return this.#linkInBackground(program, COLORIZE_UNIFORMS);
+      })
+      .catch(() => undefined); // the frame's own compile reports a failure
+  }
+
   precompile(spec: SceneSpec): Promise<number> {
     return this.#compilePass(GLRenderer.program(spec, 'color'));
   }
@@ -646,6 +666,43 @@ export class GLRenderer implements Renderer, PassHost {
     this.#mesh.material = cached.material;
     await this.three.compileAsync(this.#scene, this.#camera);
     return performance.now() - start;
+  }
+
+  /**
+   * Resolves once `program` (its material with `extra`) is compiled and linked, the page holding for none of
+   * it: polled where the browser compiles in the background, else waited for by a worker that links the
+   * same sources (`linkAhead.ts`), so the first use's synchronous check of the link finds it done.
+   */
+  #linkInBackground(program: AssembledProgram, extra: readonly string[]): Promise<void> {
+    const linking = this.#linking.get(program.source);
+    if (linking) return linking;
+    const gl = this.three.getContext();
+    const known = new Set(this.three.info.programs ?? []);
+    const compiling = this.#compilePass(program, extra);
+    // sent now, the link starts in the GPU process while the frame's first work runs
+    gl.flush();
+    // three.js deletes a program's shaders at its first use: their sources are read before
+    const fresh = (this.three.info.programs ?? [])
+      .filter((p) => !known.has(p))
+      .map((p) => ({
+        vertex: gl.getShaderSource(p.vertexShader),
+        fragment: gl.getShaderSource(p.fragmentShader),
+      }));
+    const background = this.three.extensions.has('KHR_parallel_shader_compile');
+    const done = compiling
+      .then(async () => {
+        if (background) return;
+        await Promise.all(
+          fresh.map(({ vertex, fragment }) =>
+            vertex !== null && fragment !== null
+              ? linkAhead({ vertex, fragment, attributes: [[0, 'position']] })
+              : undefined,
+          ),
+        );
+      })
+      .finally(() => this.#linking.delete(program.source));
+    this.#linking.set(program.source, done);
+    return done;
   }
 
   drawScene(
