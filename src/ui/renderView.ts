@@ -311,8 +311,8 @@ export class RenderView {
 
   /**
    * A deep view's frame waits for the probe of its limit, then for the renderer (whose WebGL context is one
-   * long task of the browser's) and the workers of its orbit and pixels: these start beside the probe, which
-   * runs in a worker, instead of after it.
+   * long task of the browser's), its coloring program and the workers of its orbit and pixels: the first
+   * deep frame starts these beside the probe, which runs in a worker, instead of after it.
    */
   #prepareDeep(keyframe: Keyframe, size: { width: number; height: number }, signal: AbortSignal): void {
     const view = limitView(keyframe, size);
@@ -321,7 +321,9 @@ export class RenderView {
       (deep) => deep.prepareDeepFrame(),
       () => undefined, // the frame's own import reports a failed load
     );
-    if (!this.#gpu && !this.#context) {
+    // past the first deep frame the renderer is made, and the frame compiles what it lacks itself
+    if (this.#gpu) return;
+    if (!this.#context) {
       // the drawing buffer is made at the frame's size: resized by the first image, it is made again
       if (this.#glCanvas.width !== size.width) this.#glCanvas.width = size.width;
       if (this.#glCanvas.height !== size.height) this.#glCanvas.height = size.height;
@@ -331,7 +333,9 @@ export class RenderView {
       (renderer) => {
         // the scene at the limit the probe starts from: its coloring program is the final limit's
         if (signal.aborted || renderer.contextLost || !renderer.prepare) return;
-        renderer.prepare(keyframeScene(keyframe, size, renderer.device));
+        const spec = keyframeScene(keyframe, size, renderer.device);
+        const choice = chooseBackend(this.store.document.settings.backend, spec);
+        if ('backend' in choice && choice.backend === 'webgl2') renderer.prepare(spec);
       },
       () => undefined,
     );

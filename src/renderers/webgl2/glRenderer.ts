@@ -22,7 +22,6 @@ import { TilePace } from '../tilePace.ts';
 import { MAX_TILE_SIDE, placeTile, planTiles, type TileRect } from '../tiles.ts';
 import type { Accumulator } from './accumulate.ts';
 import { glDeviceProfile } from './device.ts';
-import { linkAhead } from './linkAhead.ts';
 import { fencePassed, FULL_SCREEN_TRIANGLE, FULL_SCREEN_VERTEX } from './fullScreen.ts';
 import { fitCanvas, passTarget, type PassHost, type Viewport } from './passes.ts';
 import { sceneProgram } from './sceneProgram.ts';
@@ -62,8 +61,6 @@ export class GLRenderer implements Renderer, PassHost {
   readonly #camera = new THREE.Camera();
   readonly #mesh: THREE.Mesh;
   readonly #programs = new Map<string, CachedProgram>();
-  /** programs (by source) whose link `#linkInBackground` waits for */
-  readonly #linking = new Map<string, Promise<void>>();
   #shaderError: string | undefined;
   #useCounter = 0;
   #lost = false;
@@ -566,7 +563,7 @@ export class GLRenderer implements Renderer, PassHost {
           // a program that does not link fails the frame's own coloring, which reports it
         }
       };
-      this.#linkInBackground(first, COLORIZE_UNIFORMS).then(done, done);
+      this.#compileAhead(first, COLORIZE_UNIFORMS).then(done, done);
     }
     const channels = await deepChannels(frame, passesOf(spec), {
       ...opts,
@@ -635,22 +632,22 @@ export class GLRenderer implements Renderer, PassHost {
     return now;
   }
 
-  /**
-   * Compiles a scene's color program without blocking the page (KHR_parallel_shader_compile, polled): a
-   * ray-marching program takes seconds to link on a software GPU. The ms waited; 0 when it was compiled.
-   */
+  /** A deep spec's coloring program (`#deep`'s), its link sent to the GPU process ahead of the first image. */
   prepare(spec: SceneSpec): void {
     if (!spec.deep || spec.program === undefined || this.#lost) return;
-    // the coloring program of `#deep`, its link sent to the GPU process now: the first image finds it linked
     const program = GLRenderer.program(spec, 'color');
     void import('./deepRenderer.ts')
       .then(({ COLORIZE_UNIFORMS }) => {
         if (this.#lost) return;
-        return this.#linkInBackground(program, COLORIZE_UNIFORMS);
+        return this.#compileAhead(program, COLORIZE_UNIFORMS);
       })
       .catch(() => undefined); // the frame's own compile reports a failure
   }
 
+  /**
+   * Compiles a scene's color program without blocking the page (KHR_parallel_shader_compile, polled): a
+   * ray-marching program takes seconds to link on a software GPU. The ms waited; 0 when it was compiled.
+   */
   precompile(spec: SceneSpec): Promise<number> {
     return this.#compilePass(GLRenderer.program(spec, 'color'));
   }
@@ -669,40 +666,14 @@ export class GLRenderer implements Renderer, PassHost {
   }
 
   /**
-   * Resolves once `program` (its material with `extra`) is compiled and linked, the page holding for none of
-   * it: polled where the browser compiles in the background, else waited for by a worker that links the
-   * same sources (`linkAhead.ts`), so the first use's synchronous check of the link finds it done.
+   * `#compilePass` of a program the page first uses only later, its commands sent at once: the link runs in
+   * the GPU process meanwhile, and where the browser has no background compile to poll, the first use's
+   * synchronous check of it finds it further along.
    */
-  #linkInBackground(program: AssembledProgram, extra: readonly string[]): Promise<void> {
-    const linking = this.#linking.get(program.source);
-    if (linking) return linking;
-    const gl = this.three.getContext();
-    const known = new Set(this.three.info.programs ?? []);
+  #compileAhead(program: AssembledProgram, extra: readonly string[]): Promise<number> {
     const compiling = this.#compilePass(program, extra);
-    // sent now, the link starts in the GPU process while the frame's first work runs
-    gl.flush();
-    // three.js deletes a program's shaders at its first use: their sources are read before
-    const fresh = (this.three.info.programs ?? [])
-      .filter((p) => !known.has(p))
-      .map((p) => ({
-        vertex: gl.getShaderSource(p.vertexShader),
-        fragment: gl.getShaderSource(p.fragmentShader),
-      }));
-    const background = this.three.extensions.has('KHR_parallel_shader_compile');
-    const done = compiling
-      .then(async () => {
-        if (background) return;
-        await Promise.all(
-          fresh.map(({ vertex, fragment }) =>
-            vertex !== null && fragment !== null
-              ? linkAhead({ vertex, fragment, attributes: [[0, 'position']] })
-              : undefined,
-          ),
-        );
-      })
-      .finally(() => this.#linking.delete(program.source));
-    this.#linking.set(program.source, done);
-    return done;
+    this.three.getContext().flush();
+    return compiling;
   }
 
   drawScene(
