@@ -35,6 +35,7 @@ interface View {
 }
 
 const VIEWS: readonly View[] = [
+  { name: 'seahorse 1e-12, 5000 iterations', scale: '1e-12', iterations: 5000 },
   { name: 'seahorse 1e-14, auto limit', scale: '1e-14', iterations: undefined },
   { name: 'seahorse 1e-30, 50,000 iterations', scale: '1e-30', iterations: 50_000 },
 ];
@@ -141,7 +142,9 @@ async function sample(page: Page): Promise<Sample> {
   const full = timings.find((t) => t.name === 'chaos:full');
   if (!coarse || !full) throw new Error(`no coarse image or no full frame: ${timings.map((t) => t.name)}`);
   const ready = timings.find((t) => t.name === 'chaos:renderer-ready')?.start ?? full.start;
-  const from = ready;
+  // the render from its scene on: the renderer is made and the page starts beside the limit probe
+  const probe = timings.find((t) => t.name === 'chaos:limit-probe');
+  const from = Math.max(ready, probe ? end(probe) : ready);
   const to = end(full);
   const tasks = starting(thread.tasks, from, to);
   const contextTask = longest(within(thread.tasks, ready, ready));
@@ -162,13 +165,45 @@ async function sample(page: Page): Promise<Sample> {
   };
 }
 
-/** The long tasks of a sample's render, each with the app's last User Timing entry before it. */
+/** The app's last User Timing entry ending before `at`. */
+function lastTiming(s: Sample, at: number): string {
+  const before = s.thread.timings.filter((t) => t.start + t.duration <= at + 1).at(-1);
+  return before ? `${before.name} ${JSON.stringify(before.detail)}` : 'none';
+}
+
+/** Frames of a render longer than this are listed with their scripts and their rendering update. */
+const LISTED_FRAME_MS = 150;
+
+/**
+ * The long tasks of a sample's render, each with the app's last User Timing entry before it; and its
+ * longest animation frames and gaps, with what ran in them: a gap with no long frame in it is the
+ * compositor waiting (on the GPU process, on a starved core), not the page's own scripts.
+ */
 function describeLong(s: Sample): string[] {
-  return starting(s.thread.tasks, s.renderFrom, s.renderTo).map((task) => {
-    const before = s.thread.timings.filter((t) => t.start + t.duration <= task.start + 1).at(-1);
-    const after = before ? `${before.name} ${JSON.stringify(before.detail)}` : 'none';
-    return `  task at ${task.start.toFixed(0)} ms, ${task.duration.toFixed(0)} ms, after ${after}`;
-  });
+  const tasks = starting(s.thread.tasks, s.renderFrom, s.renderTo).map(
+    (task) =>
+      `  task at ${task.start.toFixed(0)} ms, ${task.duration.toFixed(0)} ms, after ${lastTiming(s, task.start)}`,
+  );
+  const frames = starting(s.thread.frames, s.renderFrom, s.renderTo)
+    .filter((f) => f.duration > LISTED_FRAME_MS)
+    .map((f) => {
+      const scripts = [...f.scripts]
+        .sort((a, b) => b.duration - a.duration)
+        .slice(0, 3)
+        .map((x) => `${x.invoker} ${x.source} ${x.duration.toFixed(0)}`)
+        .join('; ');
+      return (
+        `  frame at ${f.start.toFixed(0)} ms, ${f.duration.toFixed(0)} ms (rendering ${f.rendering.toFixed(0)}, ` +
+        `style and layout ${f.styleAndLayout.toFixed(0)}), after ${lastTiming(s, f.start)}: ${scripts || 'no script'}`
+      );
+    });
+  const gaps = starting(s.thread.gaps, s.renderFrom, s.renderTo)
+    .filter((g) => g.duration > LISTED_FRAME_MS)
+    .map(
+      (g) =>
+        `  gap at ${g.start.toFixed(0)} ms, ${g.duration.toFixed(0)} ms, after ${lastTiming(s, g.start)}`,
+    );
+  return [...tasks, ...frames, ...gaps];
 }
 
 interface ProfileNode {
@@ -300,10 +335,11 @@ async function main(): Promise<void> {
       'of it. The first coarse image is `chaos:deep-coarse` (the first pass colored on the canvas); its phases ' +
       'run each from the end of the one before (app start: navigation to the first frame asked for, the ' +
       'modules, the document and the panels; renderer: the WebGL context and three.js, which the orbit waits ' +
-      'for; tables: orbit to the first pass, the BLA tables and the job sent to the workers; paint: the first ' +
+      'for, made beside the probe, past its end; tables: orbit to the first pass, the BLA tables and the job sent to the workers; paint: the first ' +
       'pass to the colored image). Context task: ms of the one task that creates the WebGL context. Longest ' +
-      'task, long animation frame and gap between animation frames: ms, of those starting from the renderer ' +
-      'to the end of the first full frame; the last column lists every long task (over 50 ms) there, all runs.',
+      "task, long animation frame and gap between animation frames: ms, of those starting from the render's " +
+      "scene (the later of the limit probe's end and the renderer) to the end of the first full frame; the " +
+      'last column lists every long task (over 50 ms) there, all runs.',
     '',
     `| view | | limit | first coarse | ${PHASES.join(' | ')} | full frame | context task | longest task | longest frame | longest gap | long tasks |`,
     `|---|---|---|---|${PHASES.map(() => '---|').join('')}---|---|---|---|---|---|`,

@@ -50,12 +50,23 @@ test('a deep view from a link shows a coarse image first and holds the main thre
   expect(coarse!.start).toBeLessThan(finest!.start + finest!.duration);
   expect(coarse!.start).toBeLessThan(frameEnd);
 
-  // tasks from the renderer's start to the frame's end: creating the WebGL context before it is one
-  // synchronous call of the browser's, seconds long on a software GPU
-  const tasks = thread.tasks.filter((t) => t.start >= renderer!.start && t.start < frameEnd);
-  const durations = tasks.map((t) => Math.round(t.duration)).sort((a, b) => b - a);
+  // the render: from its scene (the probe of its limit done, beside which the page starts and the renderer
+  // is made, the WebGL context one synchronous call of the browser's, seconds long on a software GPU) to
+  // the frame's end
+  const [probe] = named('chaos:limit-probe');
+  expect(probe?.duration).toBeGreaterThan(0);
+  const renderStart = Math.max(renderer!.start, probe!.start + probe!.duration);
+  const during = <T extends { start: number }>(entries: readonly T[]) =>
+    entries.filter((t) => t.start >= renderStart && t.start < frameEnd);
+  const durations = during(thread.tasks)
+    .map((t) => Math.round(t.duration))
+    .sort((a, b) => b - a);
+  const gaps = during(thread.gaps).map((g) => Math.round(g.duration));
   test.info().annotations.push({ type: 'long tasks (ms)', description: durations.join(', ') || 'none' });
-  console.log(`long tasks during the render (ms): ${durations.join(', ') || 'none'}`);
+  console.log(
+    `long tasks during the render (ms): ${durations.join(', ') || 'none'}; ` +
+      `longest frame gap ${Math.max(0, ...gaps)} ms`,
+  );
   expect(Math.max(0, ...durations), `long tasks: ${durations.join(', ')}`).toBeLessThanOrEqual(
     LONGEST_TASK_MS,
   );
