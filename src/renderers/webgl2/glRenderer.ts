@@ -139,7 +139,7 @@ export class GLRenderer implements Renderer, PassHost {
       const { channels, colorize } = await this.#deep(spec, opts, true);
       fitCanvas(this.three, spec.width, spec.height);
       const start = performance.now();
-      colorize(null);
+      await colorize(null);
       await this.finish();
       return deepRenderStats(channels, performance.now() - start, 0);
     }
@@ -362,7 +362,7 @@ export class GLRenderer implements Renderer, PassHost {
       const data = new Uint8Array(spec.width * spec.height * 4);
       let colored = start;
       try {
-        colorize(target);
+        await colorize(target);
         await this.finish();
         colored = performance.now();
         this.three.readRenderTargetPixels(target, 0, 0, spec.width, spec.height, data);
@@ -521,12 +521,13 @@ export class GLRenderer implements Renderer, PassHost {
     spec: SceneSpec,
     opts: RenderOptions,
     onScreen = false,
-  ): Promise<{ channels: DeepChannels; colorize: (target: THREE.WebGLRenderTarget | null) => void }> {
+  ): Promise<{
+    channels: DeepChannels;
+    colorize: (target: THREE.WebGLRenderTarget | null) => Promise<void>;
+  }> {
     const plan = spec.deep!;
-    const [{ deepChannels }, { glDeltaPasses, colorizeChannels, COLORIZE_UNIFORMS }] = await Promise.all([
-      import('../../precision/pipeline/deepFrame.ts'),
-      import('./deepRenderer.ts'),
-    ]);
+    const [{ deepChannels }, { glDeltaPasses, colorizeChannels, stageChannels, COLORIZE_UNIFORMS }] =
+      await Promise.all([import('../../precision/pipeline/deepFrame.ts'), import('./deepRenderer.ts')]);
     const frame = {
       plan,
       width: spec.width,
@@ -562,7 +563,7 @@ export class GLRenderer implements Renderer, PassHost {
           // a program that does not link fails the frame's own coloring, which reports it
         }
       };
-      this.#compilePass(first, COLORIZE_UNIFORMS).then(done, done);
+      this.#compileAhead(first, COLORIZE_UNIFORMS).then(done, done);
     }
     const channels = await deepChannels(frame, passesOf(spec), {
       ...opts,
@@ -580,7 +581,11 @@ export class GLRenderer implements Renderer, PassHost {
     const color = GLRenderer.program(raise.spec, 'color');
     return {
       channels: raise.limited(channels),
-      colorize: (target) => colorizeChannels(this, color, spec, channels.pixels, target),
+      colorize: async (target) => {
+        // the whole frame's channels go up in slices, the coloring pass then draws them at once
+        await stageChannels(this, spec, channels.pixels, opts.signal);
+        colorizeChannels(this, color, spec, channels.pixels, target);
+      },
     };
   }
 
@@ -627,6 +632,18 @@ export class GLRenderer implements Renderer, PassHost {
     return now;
   }
 
+  /** A deep spec's coloring program (`#deep`'s), its link sent to the GPU process ahead of the first image. */
+  prepare(spec: SceneSpec): void {
+    if (!spec.deep || spec.program === undefined || this.#lost) return;
+    const program = GLRenderer.program(spec, 'color');
+    void import('./deepRenderer.ts')
+      .then(({ COLORIZE_UNIFORMS }) => {
+        if (this.#lost) return;
+        return this.#compileAhead(program, COLORIZE_UNIFORMS);
+      })
+      .catch(() => undefined); // the frame's own compile reports a failure
+  }
+
   /**
    * Compiles a scene's color program without blocking the page (KHR_parallel_shader_compile, polled): a
    * ray-marching program takes seconds to link on a software GPU. The ms waited; 0 when it was compiled.
@@ -646,6 +663,17 @@ export class GLRenderer implements Renderer, PassHost {
     this.#mesh.material = cached.material;
     await this.three.compileAsync(this.#scene, this.#camera);
     return performance.now() - start;
+  }
+
+  /**
+   * `#compilePass` of a program the page first uses only later, its commands sent at once: the link runs in
+   * the GPU process meanwhile, and where the browser has no background compile to poll, the first use's
+   * synchronous check of it finds it further along.
+   */
+  #compileAhead(program: AssembledProgram, extra: readonly string[]): Promise<number> {
+    const compiling = this.#compilePass(program, extra);
+    this.three.getContext().flush();
+    return compiling;
   }
 
   drawScene(
