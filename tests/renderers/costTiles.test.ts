@@ -20,6 +20,7 @@ function drawAll(
   opts: CostTileOptions,
   cost: (x: number, y: number) => number,
   covered?: Uint8Array,
+  fixedMs = 0,
 ): { tiles: TileRect[]; ms: number[] } {
   const tiles: TileRect[] = [];
   const ms: number[] = [];
@@ -30,8 +31,8 @@ function drawAll(
         t += cost(x, y);
         if (covered) covered[y * map.width + x]!++;
       }
-    // measured as it lands: the next tile is cut knowing it
-    map.record(tile, t);
+    // measured as it lands, with what every draw pays on top: the next tile is cut knowing it
+    map.record(tile, t + fixedMs);
     tiles.push(tile);
     ms.push(t);
   }
@@ -104,5 +105,26 @@ describe('tiles cut to a measured cost map', () => {
     const map = new CostMap(1000, 1000);
     for (const tile of costTiles(map, opts({ unseen: 0, maxPixels: 4096 })))
       expect(tile.width * tile.height).toBeLessThanOrEqual(4096);
+  });
+
+  it('count the fixed part every tile pays apart: one larger than the target does not cut the image into cells', () => {
+    const [width, height] = [1280, 800];
+    const map = new CostMap(width, height);
+    const cost = sceneCost(width, height);
+    const fixedMs = 40;
+    // a tile may grow by a bounded factor a sample while its cells' cost is unsure
+    for (let sample = 0; sample < 3; sample++) drawAll(map, opts(), cost, undefined, fixedMs);
+    const { tiles, ms } = drawAll(map, opts(), cost, undefined, fixedMs);
+    expect(map.fixedMs).toBeGreaterThanOrEqual(fixedMs);
+    expect(map.fixedMs).toBeLessThan(fixedMs + 25);
+    // the pixels' own time keeps to the target, as without a fixed part
+    for (let k = 0; k < tiles.length; k++) {
+      const cell = tiles[k]!.width <= COST_CELL && tiles[k]!.height <= COST_CELL;
+      if (!cell) expect(ms[k]).toBeLessThanOrEqual(25 * 1.0001);
+    }
+    const whole = ms.reduce((a, b) => a + b, 0);
+    expect(tiles.length).toBeLessThan((4 * whole) / 25 + 50);
+    // every cell a tile of its own, as when the fixed part counted as the pixels': some 4000
+    expect(tiles.length).toBeLessThan((width * height) / COST_CELL ** 2 / 4);
   });
 });
