@@ -13,7 +13,7 @@ import { MAX_TILE_SIDE, type TileRect } from './tiles.ts';
  */
 
 /** Side of a cost cell, px; tiles are cut on cell lines, so each measurement covers whole cells. */
-export const COST_CELL = 16;
+export const COST_CELL = 8;
 /** How many times the pixels of the tile its cells were timed in a tile may hold where their cost is unsure. */
 const GROWTH = 4;
 
