@@ -47,4 +47,14 @@ describe('tile pace', () => {
     deep.record(1e12, 10);
     expect(deep.budget()).toBe(DEFAULT_TILE_BUDGET);
   });
+
+  it('counts the fixed part every draw pays apart, so tiles do not shrink until each pays mostly it', () => {
+    // every draw costs 20 ms whatever its size, and the GPU does 1e5 pixel-iterations per ms besides
+    const took = (cost: number) => 20 + cost / 1e5;
+    const pace = new TilePace(true);
+    for (let k = 0; k < 40; k++) pace.record(pace.budget(), took(pace.budget()));
+    // counted whole, the fixed part would leave each tile a fifth of a target's worth of its own work
+    expect(pace.budget()).toBeGreaterThan(0.9 * 1e5 * TILE_TARGET_MS);
+    expect(pace.budget()).toBeLessThan(2.1 * 1e5 * TILE_TARGET_MS);
+  });
 });
