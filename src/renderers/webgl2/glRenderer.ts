@@ -150,14 +150,16 @@ export class GLRenderer implements Renderer, PassHost {
       const raised = await this.#raiseByCensus(spec, raise, rest);
       return { ...(await this.renderToCanvas(raised.spec, rest)), ...limitStats(raised) };
     }
+    // A fixed limit whose tiles would cost more than a draw may take is iterated in slices too, into the
+    // kept state (which a later, higher limit of the same view continues), so no draw outlasts the pace.
+    const sliced = this.#slicePlan(spec, 'color', opts);
+    if (sliced) return this.#keptToCanvas(spec, sliced, opts);
     const program = GLRenderer.program(spec, 'color');
     fitCanvas(this.three, spec.width, spec.height);
     this.three.setRenderTarget(null);
     this.three.setViewport(0, 0, spec.width, spec.height);
-    const tiles = planTiles(spec.width, spec.height, spec.pixelCost, {
-      budget: opts.tileBudget ?? this.pace.budget(),
-      maxSide: MAX_TILE_SIDE,
-    });
+    const budget = opts.tileBudget ?? this.pace.budget();
+    const tiles = planTiles(spec.width, spec.height, spec.pixelCost, { budget, maxSide: MAX_TILE_SIDE });
     const start = performance.now();
     const compileMs = (await this.precompile(spec)) + this.#prepare(program, spec);
     this.three.setScissorTest(true);
@@ -190,20 +192,20 @@ export class GLRenderer implements Renderer, PassHost {
       const gl = this.three.getContext() as WebGL2RenderingContext;
       for (const fence of fences) if (fence) gl.deleteSync(fence);
     }
+    const longest = Math.max(...tiles.map((tile) => tile.width * tile.height)) * spec.pixelCost;
+    markDraws({ draws: tiles.length, longest, budget });
     return { ms: performance.now() - start, compileMs, tiles: tiles.length };
   }
 
   /**
-   * A frame whose limit may be raised, on screen: every tile iterated in slices into the kept state and its
-   * output drawn on the canvas as it lands; each raise continues every tile and draws it again, so the canvas
-   * ends with the final limit's picture.
+   * A frame drawn in slices on screen (its limit may be raised, or its tiles would run long whole): every
+   * tile iterated in slices into the kept state and its output drawn on the canvas as it lands; each raise
+   * continues every tile and draws it again, so the canvas ends with the final limit's picture.
    */
   async #keptToCanvas(spec: SceneSpec, plan: SlicePlan, opts: RenderOptions): Promise<RenderStats> {
     fitCanvas(this.three, spec.width, spec.height);
-    const tiles = planTiles(spec.width, spec.height, plan.length, {
-      budget: opts.tileBudget ?? this.pace.budget(),
-      maxSide: MAX_TILE_SIDE,
-    });
+    const budget = opts.tileBudget ?? this.pace.budget();
+    const tiles = planTiles(spec.width, spec.height, plan.length, { budget, maxSide: MAX_TILE_SIDE });
     const start = performance.now();
     const show = (current: SceneSpec, frame: SlicedFrame, tile: TileRect) => {
       this.#slicer.outputUniforms(current, frame, undefined);
@@ -228,6 +230,7 @@ export class GLRenderer implements Renderer, PassHost {
     }
     await this.finish();
     const draws = run.draws + (batched ? tiles.length : 0);
+    markDraws({ draws, longest: run.frame.longest, budget });
     const stats = { ms: performance.now() - start, compileMs: run.compileMs, tiles: draws };
     return { ...stats, ...run.continued, ...limitStats(run) };
   }
@@ -628,11 +631,28 @@ export class GLRenderer implements Renderer, PassHost {
   }
 
   /**
-   * Compiles a scene's color program without blocking the page (KHR_parallel_shader_compile, polled): a
-   * ray-marching program takes seconds to link on a software GPU. The ms waited; 0 when it was compiled.
+   * Compiles a scene's color program without blocking the page (KHR_parallel_shader_compile, polled; its
+   * first draw waited for on a fence): a ray-marching program takes seconds to link on a software GPU. The
+   * ms waited.
    */
-  precompile(spec: SceneSpec): Promise<number> {
-    return this.#compilePass(GLRenderer.program(spec, 'color'));
+  async precompile(spec: SceneSpec): Promise<number> {
+    const program = GLRenderer.program(spec, 'color');
+    const start = performance.now();
+    await this.#compilePass(program);
+    const cached = this.#material(program);
+    if (cached.compiled) return performance.now() - start;
+    // A software GPU turns the program into machine code at its first draw: one pixel drawn and waited for
+    // on a fence, where `#prepare`'s read-back would hold the page for the whole translation.
+    this.#shaderError = undefined;
+    this.#mesh.material = cached.material;
+    this.#setUniforms(cached.material, program, spec, { x: 0, y: 0 });
+    this.three.setScissorTest(true);
+    this.three.setScissor(0, 0, 1, 1);
+    this.three.render(this.#scene, this.#camera);
+    this.three.setScissorTest(false);
+    await this.finish();
+    this.#checkCompiled(program, cached);
+    return performance.now() - start;
   }
 
   /**
@@ -830,6 +850,14 @@ function flipRows<T extends Uint8Array | Float32Array>(data: T, width: number, h
   for (let y = 0; y < height; y++)
     out.set(data.subarray((height - 1 - y) * row, (height - y) * row), y * row);
   return out;
+}
+
+/**
+ * A User Timing entry per frame drawn on the canvas: its draws, the planned cost (pixel-iterations) of the
+ * costliest and the budget one draw was planned to (what a watchdog, and the page's frames, wait behind).
+ */
+function markDraws(detail: { draws: number; longest: number; budget: number }): void {
+  performance.mark('chaos:frame-draws', { detail });
 }
 
 function wholeFrame(spec: SceneSpec): TileRect {

@@ -87,6 +87,8 @@ export interface SlicedFrame {
   readonly length: number;
   /** whether a draw of the frame has run, so the next ones time the GPU */
   timed: boolean;
+  /** the planned cost (pixels × iterations) of the costliest draw so far */
+  longest: number;
   /** every tile has been iterated (`Slicer.finish`): the state's current target holds the frame */
   finished: boolean;
 }
@@ -114,7 +116,7 @@ export class Slicer {
     Object.assign(state, { key, limit: undefined });
     const material = this.host.passMaterial(program, SLICE_UNIFORMS);
     material.uniforms.u_imageSize!.value = new THREE.Vector2(spec.width, spec.height);
-    return { material, from, length, timed: false, finished: false };
+    return { material, from, length, timed: false, finished: false, longest: 0 };
   }
 
   /**
@@ -146,6 +148,7 @@ export class Slicer {
       uniforms.u_tileOrigin!.value = new THREE.Vector2(0, 0);
       const write = read === 0 ? 1 : 0;
       this.host.drawPass(frame.material, state.targets[write], fullFrame(spec), tile);
+      frame.longest = Math.max(frame.longest, tile.width * tile.height * (end - first));
       const drawn = performance.now();
       await this.host.finish();
       // the program links on its first draw: that one times the compiler, not the GPU
