@@ -4,7 +4,8 @@
  * memory of the browser's processes and of this one; and the responsiveness of the app page during whole
  * renders (longest animation-frame gap, long animation frame and task, pointer-move latency). Writes
  * bench/results.md's `faults` section (a part run, `--exports-only` or `--renders-only`, writes its own
- * section). `npm run bench:faults [-- --sizes 8000,16000]`.
+ * section). `npm run bench:faults [-- --sizes 8000,16000]`; `--small-3d` watches the 3D render in a 640×400
+ * viewport (a quarter of the pixels), labelled so.
  */
 import { mkdtempSync, readdirSync, readFileSync, rmSync, statSync } from 'node:fs';
 import { open } from 'node:fs/promises';
@@ -30,6 +31,9 @@ const sizesArg = args[args.indexOf('--sizes') + 1];
 const SIZES = args.includes('--sizes') && sizesArg ? sizesArg.split(',').map(Number) : [8000, 16000, 32000];
 const SKIP_RESPONSIVENESS = args.includes('--exports-only');
 const SKIP_EXPORTS = args.includes('--renders-only');
+/** The viewport of the 2D and deep rows, and of the 3D row unless `--small-3d` asks for a quarter of it. */
+const VIEWPORT = { width: 1280, height: 800 };
+const BULB_VIEWPORT = args.includes('--small-3d') ? { width: 640, height: 400 } : VIEWPORT;
 
 /** Proportional set size of one process, bytes (0 once it is gone). */
 function pss(pid: number): number {
@@ -178,19 +182,24 @@ async function main(): Promise<void> {
       exports.push(row);
     }
     if (!SKIP_RESPONSIVENESS) {
-      const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
-      const page = await context.newPage();
-      page.setDefaultTimeout(0);
-      for (const [scene, doc] of [
-        ['2D, 20000 iterations', planeDocument(20_000)],
-        ['deep (perturbation)', deepDocument()],
-        ['3D, default Mandelbulb, 16 samples', bulbDocument()],
+      const bulbSize = `${BULB_VIEWPORT.width}×${BULB_VIEWPORT.height}`;
+      for (const [scene, doc, viewport] of [
+        ['2D, 20000 iterations', planeDocument(20_000), VIEWPORT],
+        ['deep (perturbation)', deepDocument(), VIEWPORT],
+        [
+          `3D, default Mandelbulb, 16 samples${BULB_VIEWPORT === VIEWPORT ? '' : `, ${bulbSize} viewport`}`,
+          bulbDocument(BULB_VIEWPORT.width, BULB_VIEWPORT.height),
+          BULB_VIEWPORT,
+        ],
       ] as const) {
+        const context = await browser.newContext({ viewport });
+        const page = await context.newPage();
+        page.setDefaultTimeout(0);
         const row = await responsivenessRow(page, app.url, scene, doc);
         console.log(JSON.stringify(row));
         responsiveness.push(row);
+        await context.close();
       }
-      await context.close();
     }
   } finally {
     await browser.close();
@@ -224,7 +233,7 @@ async function main(): Promise<void> {
   if (responsiveness.length) {
     lines.push(
       '',
-      'Whole renders in the app page at a 1280×800 viewport, a pointer move every 250 ms: the longest gap between ' +
+      `Whole renders in the app page at a 1280×800 viewport (unless the row names another), a pointer move every 250 ms: the longest gap between ` +
         'animation frames, the longest long-animation-frame and longtask entries, and the median time from a ' +
         'pointer move to the next frame.',
       '',
