@@ -120,8 +120,8 @@ export class Slicer {
   }
 
   /**
-   * Iterates one tile from the frame's start to the scene's `stateLimit`, a draw per slice, waiting for each;
-   * the draws it took.
+   * Iterates one tile from the frame's start to the scene's `stateLimit`, a draw per slice, two in flight (the
+   * GPU starts the next slice while the page learns the last one is done); the draws it took.
    */
   async iterate(
     spec: SceneSpec,
@@ -134,29 +134,46 @@ export class Slicer {
     const { uniforms } = frame.material;
     let read = state.current;
     const top = stateLimit(spec);
-    for (let first = frame.from; first < top; first += frame.length) {
-      throwIfAborted(signal);
-      // a lost context passes every fence at once: the slices left would spin without drawing
-      if (this.host.contextLost) throw new ContextLostError();
-      const end = Math.min(first + frame.length, top);
-      uniforms.s_first!.value = first;
-      uniforms.s_end!.value = end;
-      uniforms.s_save!.value = 1;
-      uniforms.s_stateOffset!.value = new THREE.Vector2(0, 0);
-      uniforms.s_state0!.value = state.targets[read].textures[0];
-      uniforms.s_state1!.value = state.targets[read].textures[1];
-      uniforms.u_tileOrigin!.value = new THREE.Vector2(0, 0);
-      const write = read === 0 ? 1 : 0;
-      this.host.drawPass(frame.material, state.targets[write], fullFrame(spec), tile);
-      frame.longest = Math.max(frame.longest, tile.width * tile.height * (end - first));
-      const drawn = performance.now();
-      await this.host.finish();
+    let inFlight: { done: Promise<void>; cost: number; queued: number } | undefined;
+    let lastDone = performance.now();
+    // a slice's time runs from when the GPU could start it (queued, or the one before it done) to its fence
+    const settle = async (slice: NonNullable<typeof inFlight>): Promise<void> => {
+      await slice.done;
+      const now = performance.now();
       // the program links on its first draw: that one times the compiler, not the GPU
-      if (frame.timed)
-        this.host.pace.record(tile.width * tile.height * (end - first), performance.now() - drawn);
+      if (frame.timed) this.host.pace.record(slice.cost, now - Math.max(lastDone, slice.queued));
       frame.timed = true;
-      read = write;
-      draws++;
+      lastDone = now;
+    };
+    try {
+      for (let first = frame.from; first < top; first += frame.length) {
+        throwIfAborted(signal);
+        // a lost context passes every fence at once: the slices left would spin without drawing
+        if (this.host.contextLost) throw new ContextLostError();
+        const end = Math.min(first + frame.length, top);
+        uniforms.s_first!.value = first;
+        uniforms.s_end!.value = end;
+        uniforms.s_save!.value = 1;
+        uniforms.s_stateOffset!.value = new THREE.Vector2(0, 0);
+        uniforms.s_state0!.value = state.targets[read].textures[0];
+        uniforms.s_state1!.value = state.targets[read].textures[1];
+        uniforms.u_tileOrigin!.value = new THREE.Vector2(0, 0);
+        const write = read === 0 ? 1 : 0;
+        this.host.drawPass(frame.material, state.targets[write], fullFrame(spec), tile);
+        const cost = tile.width * tile.height * (end - first);
+        frame.longest = Math.max(frame.longest, cost);
+        // `finish` places its fence at once, behind this slice
+        const slice = { done: this.host.finish(), cost, queued: performance.now() };
+        if (inFlight) await settle(inFlight);
+        inFlight = slice;
+        read = write;
+        draws++;
+      }
+      if (inFlight) await settle(inFlight);
+      inFlight = undefined;
+    } finally {
+      // an aborted tile leaves no slice queued in front of the next frame
+      if (inFlight) await inFlight.done.catch(() => undefined);
     }
     return draws;
   }
