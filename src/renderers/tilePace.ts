@@ -15,7 +15,7 @@ const SOFTWARE_GL_SLOWDOWN = 32;
 /** Smallest budget: a draw of a few pixels at the iteration cap still has to fit. */
 const MIN_BUDGET = DEFAULT_TILE_BUDGET / 1e5;
 /** The fixed part taken off a tile's time leaves it at least this share of it (see `record`). */
-const OWN_SHARE = 8;
+const OWN_SHARE = 2;
 
 /** One GPU's pace: each renderer keeps its own, measured on its own context. */
 export class TilePace {
