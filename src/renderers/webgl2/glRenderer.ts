@@ -150,10 +150,6 @@ export class GLRenderer implements Renderer, PassHost {
       const raised = await this.#raiseByCensus(spec, raise, rest);
       return { ...(await this.renderToCanvas(raised.spec, rest)), ...limitStats(raised) };
     }
-    // A fixed limit whose tiles would cost more than a draw may take is iterated in slices too, into the
-    // kept state (which a later, higher limit of the same view continues), so no draw outlasts the pace.
-    const sliced = this.#slicePlan(spec, 'color', opts);
-    if (sliced) return this.#keptToCanvas(spec, sliced, opts);
     const program = GLRenderer.program(spec, 'color');
     fitCanvas(this.three, spec.width, spec.height);
     this.three.setRenderTarget(null);
