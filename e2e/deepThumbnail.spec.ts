@@ -69,6 +69,15 @@ async function showWith(page: Page, keyframe: object, backend: string): Promise<
   return loaded;
 }
 
+/** A deep view opened from a link on WebGPU is made ready beside its limit probe without WebGL2. */
+test('a deep view opened on WebGPU loads no WebGL2 module', async ({ page }) => {
+  test.setTimeout(240_000);
+  await page.setViewportSize({ width: 480, height: 320 });
+  const loaded = await showWith(page, SEAHORSE_DEEP.keyframes[0]!, 'webgpu');
+  expect(loaded.some((u) => /gpuRenderer/.test(u))).toBe(true);
+  expect(loaded.filter((u) => /glRenderer|three/.test(u))).toEqual([]);
+});
+
 /**
  * A shallow keyframe's thumbnail is rendered small by the backend the document asks for: on WebGPU by the
  * WebGPU renderer (no WebGL2 module loads), the picture WebGL2 draws for it within 2/255.

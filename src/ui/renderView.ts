@@ -374,6 +374,9 @@ export class RenderView {
     );
     // past the first deep frame the renderer is made, and the frame compiles what it lacks itself
     if (this.#gpu) return;
+    // WebGPU draws every deep view it is given (`chooseBackend`): no WebGL2 renderer is made for one
+    const requested = this.store.document.settings.backend;
+    if (requested === 'webgpu' || (requested === 'auto' && this.#auto?.backend === 'webgpu')) return;
     if (!this.#context) {
       // the drawing buffer is made at the frame's size: resized by the first image, it is made again
       if (this.#glCanvas.width !== size.width) this.#glCanvas.width = size.width;
@@ -385,7 +388,7 @@ export class RenderView {
         // the scene at the limit the probe starts from: its coloring program is the final limit's
         if (signal.aborted || renderer.contextLost || !renderer.prepare) return;
         const spec = keyframeScene(keyframe, size, renderer.device);
-        const choice = chooseBackend(this.store.document.settings.backend, spec);
+        const choice = chooseBackend(this.store.document.settings.backend, spec, this.#auto);
         if ('backend' in choice && choice.backend === 'webgl2') renderer.prepare(spec);
       },
       () => undefined,
@@ -448,8 +451,15 @@ export class RenderView {
         }
       }
       spec = keyframeScene(keyframe, size, this.#dispatcher.device, held, heldLimit);
-      if (awaitsDevice(spec))
-        spec = keyframeScene(keyframe, size, (await this.#renderer()).device, held, heldLimit);
+      if (awaitsDevice(spec)) {
+        // the device of the backend that draws the view: a WebGPU view makes no WebGL2 renderer to ask
+        const choice = chooseBackend(this.store.document.settings.backend, spec, this.#auto);
+        const renderer =
+          'backend' in choice && choice.backend === 'webgpu'
+            ? await this.#dispatcher.renderer('webgpu')
+            : await this.#renderer();
+        spec = keyframeScene(keyframe, size, renderer.device, held, heldLimit);
+      }
       if (quality === 'full') {
         this.#levels = spec.viewLevels;
         this.#limit = spec.limit;
