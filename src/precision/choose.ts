@@ -165,7 +165,7 @@ export function choosePrecision(
     const pixel = pixelLog2(scale, height);
     if (capability.map?.steps !== undefined && pixel < MAP_MIN_PIXEL_LOG2) {
       const reach =
-        `perturbation of this formula reaches pixels of about ${formatPow10(MAP_MIN_PIXEL_LOG2 * Math.log10(2))}, ` +
+        `perturbation of this map reaches pixels of about ${formatPow10(MAP_MIN_PIXEL_LOG2 * Math.log10(2))}, ` +
         `and this view's are ${formatPow10(pixel * Math.log10(2))}: zoom out`;
       notices.push(f32Adequate ? `${reach}; using float32` : `${inadequate()}; ${reach}`);
       return { precision: 'f32', notices, marginLog10 };

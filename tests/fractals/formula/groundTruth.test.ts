@@ -92,7 +92,7 @@ describe('formula ground truth (MPFR)', () => {
     expect(spec.precision).toBe('f32');
     expect(spec.notices).toEqual([
       'float32 is inadequate here: a pixel spans 1e-298 float32 steps (needs ≥ 16), so counts are wrong; ' +
-        "perturbation of this formula reaches pixels of about 1e-304, and this view's are 1e-305: zoom out",
+        "perturbation of this map reaches pixels of about 1e-304, and this view's are 1e-305: zoom out",
     ]);
     // the built-in Mandelbrot's deltas go on, with an extended exponent
     expect(sceneOf({ ...ship, formula: 'z^2 + c', height: 36_000, width: 64_000 }).precision).toBe(
