@@ -350,12 +350,11 @@ test.describe('WebGPU on its own', () => {
     await render('channels', 0.5);
     const passes = (await hooks()).submits - before.submits;
     expect(passes, 'submits of one deep frame').toBeGreaterThan(4);
-    await page.evaluate(
-      (n) => {
-        (window as unknown as { __destroyAfter?: number }).__destroyAfter = n;
-      },
-      Math.floor(passes / 2),
-    );
+    // after its second submit: the pace sizes the passes by the machine's speed, so how many a frame takes
+    // varies from run to run, but never fewer than a few
+    await page.evaluate(() => {
+      (window as unknown as { __destroyAfter?: number }).__destroyAfter = 2;
+    });
     const hit = await render('channels');
     const after = await hooks();
     expect(after.devices).toBe(2);
