@@ -188,15 +188,13 @@ export class GLRenderer implements Renderer, PassHost {
       const gl = this.three.getContext() as WebGL2RenderingContext;
       for (const fence of fences) if (fence) gl.deleteSync(fence);
     }
-    const longest = Math.max(...tiles.map((tile) => tile.width * tile.height)) * spec.pixelCost;
-    markDraws({ draws: tiles.length, longest, budget });
     return { ms: performance.now() - start, compileMs, tiles: tiles.length };
   }
 
   /**
-   * A frame drawn in slices on screen (its limit may be raised, or its tiles would run long whole): every
-   * tile iterated in slices into the kept state and its output drawn on the canvas as it lands; each raise
-   * continues every tile and draws it again, so the canvas ends with the final limit's picture.
+   * A frame whose limit may be raised, on screen: every tile iterated in slices into the kept state and its
+   * output drawn on the canvas as it lands; each raise continues every tile and draws it again, so the canvas
+   * ends with the final limit's picture.
    */
   async #keptToCanvas(spec: SceneSpec, plan: SlicePlan, opts: RenderOptions): Promise<RenderStats> {
     fitCanvas(this.three, spec.width, spec.height);
@@ -226,7 +224,6 @@ export class GLRenderer implements Renderer, PassHost {
     }
     await this.finish();
     const draws = run.draws + (batched ? tiles.length : 0);
-    markDraws({ draws, longest: run.frame.longest, budget });
     const stats = { ms: performance.now() - start, compileMs: run.compileMs, tiles: draws };
     return { ...stats, ...run.continued, ...limitStats(run) };
   }
@@ -874,14 +871,6 @@ function flipRows<T extends Uint8Array | Float32Array>(data: T, width: number, h
   for (let y = 0; y < height; y++)
     out.set(data.subarray((height - 1 - y) * row, (height - y) * row), y * row);
   return out;
-}
-
-/**
- * A User Timing entry per frame drawn on the canvas: its draws, the planned cost (pixel-iterations) of the
- * costliest and the budget one draw was planned to (what a watchdog, and the page's frames, wait behind).
- */
-function markDraws(detail: { draws: number; longest: number; budget: number }): void {
-  performance.mark('chaos:frame-draws', { detail });
 }
 
 function wholeFrame(spec: SceneSpec): TileRect {

@@ -87,8 +87,6 @@ export interface SlicedFrame {
   readonly length: number;
   /** whether a draw of the frame has run, so the next ones time the GPU */
   timed: boolean;
-  /** the planned cost (pixels × iterations) of the costliest draw so far */
-  longest: number;
   /** every tile has been iterated (`Slicer.finish`): the state's current target holds the frame */
   finished: boolean;
 }
@@ -116,7 +114,7 @@ export class Slicer {
     Object.assign(state, { key, limit: undefined });
     const material = this.host.passMaterial(program, SLICE_UNIFORMS);
     material.uniforms.u_imageSize!.value = new THREE.Vector2(spec.width, spec.height);
-    return { material, from, length, timed: false, finished: false, longest: 0 };
+    return { material, from, length, timed: false, finished: false };
   }
 
   /**
@@ -161,7 +159,6 @@ export class Slicer {
         const write = read === 0 ? 1 : 0;
         this.host.drawPass(frame.material, state.targets[write], fullFrame(spec), tile);
         const cost = tile.width * tile.height * (end - first);
-        frame.longest = Math.max(frame.longest, cost);
         // `finish` places its fence at once, behind this slice
         const slice = { done: this.host.finish(), cost, queued: performance.now() };
         if (inFlight) await settle(inFlight);
