@@ -1,5 +1,6 @@
 import { yieldToBrowser } from '../core/work.ts';
-import { autoBackend, autoMayPick, offscreenDispatcher, type AutoChoice } from '../renderers/dispatch.ts';
+import { measuredAuto } from '../renderers/autoChoice.ts';
+import { autoMayPick, offscreenDispatcher } from '../renderers/dispatch.ts';
 import { describeRenderFailure } from '../renderers/failure.ts';
 import type { RenderOptions, RenderStats } from '../renderers/renderer.ts';
 import { awaitsDevice, type SceneSpec } from '../scene/sceneSpec.ts';
@@ -167,19 +168,6 @@ async function svg(prepared: PreparedRender): Promise<RenderResult<{ readonly sv
   return { ...info(prepared, { ms: performance.now() - start, compileMs: 0, tiles: 1 }), svg: text };
 }
 
-/**
- * What `auto` picks on this device, measured at the first request that could draw with WebGPU (the probe
- * loads neither renderer); a failed measurement leaves WebGL2, with its reason.
- */
-function autoChoice(): Promise<AutoChoice> {
-  return import('../renderers/backendProbe.ts')
-    .then((probe) => probe.measureBackends())
-    .then(autoBackend, (error: unknown) => {
-      console.error('backend measurement failed', error);
-      return { backend: 'webgl2', reason: 'auto: webgl2, the measurement failed' } as const;
-    });
-}
-
 // One GPU context serves every request, so requests run one after another.
 let queue: Promise<unknown> = Promise.resolve();
 
@@ -188,7 +176,10 @@ function request<T>(run: (prepared: PreparedRender) => Promise<RenderResult<T>>)
     const job = queue.then(async (): Promise<RenderResult<T>> => {
       let prepared = prepareRender(doc, opts, dispatcher.device);
       if (!prepared.ok) return prepared;
-      const auto = autoMayPick(prepared.doc.settings.backend, prepared.spec) ? await autoChoice() : undefined;
+      // measured at the first request that could draw with WebGPU
+      const auto = autoMayPick(prepared.doc.settings.backend, prepared.spec)
+        ? await measuredAuto()
+        : undefined;
       if (auto) {
         prepared = prepareRender(doc, opts, dispatcher.device, undefined, auto);
         if (!prepared.ok) return prepared;

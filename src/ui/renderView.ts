@@ -9,6 +9,7 @@ import {
   RenderDispatcher,
   type AutoChoice,
 } from '../renderers/dispatch.ts';
+import { measuredAuto } from '../renderers/autoChoice.ts';
 import { storedMeasure } from '../renderers/backendMeasure.ts';
 import type { BackendId, Renderer, RenderStats } from '../renderers/renderer.ts';
 import { describeRenderFailure } from '../renderers/failure.ts';
@@ -299,11 +300,7 @@ export class RenderView {
     return new Promise((resolve, reject) => {
       const renderers: IdleRenderers = {
         device: () => this.#dispatcher.device,
-        rendererFor: (spec) => {
-          const choice = chooseBackend(this.store.document.settings.backend, spec, this.#auto);
-          if ('error' in choice) return Promise.reject(new Error(`settings.backend: ${choice.error}`));
-          return choice.backend === 'webgl2' ? this.#renderer() : this.#dispatcher.renderer(choice.backend);
-        },
+        rendererFor: (spec) => this.#rendererOf(spec),
       };
       this.#idleTasks.push(() => task(renderers).then(resolve, reject));
       queueMicrotask(() => void this.#pump());
@@ -318,26 +315,25 @@ export class RenderView {
   #measureBackends(): void {
     if (this.#measuring) return;
     this.#measuring = true;
-    const failed: AutoChoice = { backend: 'webgl2', reason: 'auto: webgl2, the measurement failed' };
-    void this.whenIdle(async () =>
-      autoBackend(await (await import('../renderers/backendProbe.ts')).measureBackends()),
-    )
-      .catch((error: unknown) => {
-        console.error('backend measurement failed', error);
-        return failed;
-      })
-      .then((choice) => {
-        const before = this.#auto?.backend ?? 'webgl2';
-        this.#auto = choice;
-        const auto = this.#status.backendReason !== undefined;
-        if (auto && choice.backend !== before) this.request('full');
-        else if (auto) this.#emit({ backendReason: choice.reason });
-      });
+    void this.whenIdle(() => measuredAuto()).then((choice) => {
+      const before = this.#auto?.backend ?? 'webgl2';
+      this.#auto = choice;
+      const auto = this.#status.backendReason !== undefined;
+      if (auto && choice.backend !== before) this.request('full');
+      else if (auto) this.#emit({ backendReason: choice.reason });
+    });
   }
 
   #renderer(): Promise<Renderer> {
     this.#gpu ??= this.#createRenderer();
     return this.#gpu;
+  }
+
+  /** The renderer of the backend `settings.backend` gives the spec, as for the view's frames. */
+  #rendererOf(spec: Pick<SceneSpec, 'renderer' | 'precision' | 'deep'>): Promise<Renderer> {
+    const choice = chooseBackend(this.store.document.settings.backend, spec, this.#auto);
+    if ('error' in choice) return Promise.reject(new Error(`settings.backend: ${choice.error}`));
+    return choice.backend === 'webgl2' ? this.#renderer() : this.#dispatcher.renderer(choice.backend);
   }
 
   async #createRenderer(): Promise<Renderer> {
@@ -451,15 +447,9 @@ export class RenderView {
         }
       }
       spec = keyframeScene(keyframe, size, this.#dispatcher.device, held, heldLimit);
-      if (awaitsDevice(spec)) {
-        // the device of the backend that draws the view: a WebGPU view makes no WebGL2 renderer to ask
-        const choice = chooseBackend(this.store.document.settings.backend, spec, this.#auto);
-        const renderer =
-          'backend' in choice && choice.backend === 'webgpu'
-            ? await this.#dispatcher.renderer('webgpu')
-            : await this.#renderer();
-        spec = keyframeScene(keyframe, size, renderer.device, held, heldLimit);
-      }
+      // the device of the backend that draws the view: a WebGPU view makes no WebGL2 renderer to ask
+      if (awaitsDevice(spec))
+        spec = keyframeScene(keyframe, size, (await this.#rendererOf(spec)).device, held, heldLimit);
       if (quality === 'full') {
         this.#levels = spec.viewLevels;
         this.#limit = spec.limit;
