@@ -1,4 +1,5 @@
 import { Zlib } from 'fflate';
+import { SLICE_MS } from '../core/work.ts';
 
 /**
  * A PNG written as its rows arrive: 8-bit RGB (the renders are opaque), each row filtered with Sub and fed
@@ -17,10 +18,21 @@ export interface PngStreamOptions {
   readonly deflater?: Deflater;
   /** compressed bytes per IDAT chunk (the last one may be shorter) */
   readonly chunkBytes?: number;
-  /** awaited between slices of about this many input bytes, so a page can paint and answer meanwhile */
+  /**
+   * Slices of this many filtered bytes, `pause` awaited between them. Default: sized as it goes so that a
+   * slice's filtering and deflating take about `SLICE_MS` (the native stream deflates on the calling thread,
+   * at a speed that differs by machine and by load, so no fixed size keeps the page answering).
+   */
   readonly sliceBytes?: number;
   readonly pause?: () => Promise<void>;
+  /** the clock slices are timed by (tests drive it) */
+  readonly now?: () => number;
 }
+
+/** The first slice, before any is timed, and the bounds of a timed one. */
+const FIRST_SLICE_BYTES = 64 << 10;
+const MIN_SLICE_BYTES = 16 << 10;
+const MAX_SLICE_BYTES = 4 << 20;
 
 /** Receives the file's bytes in order; awaited, so a slow consumer holds the encoder back. */
 export type PngSink = (bytes: Uint8Array) => void | Promise<void>;
@@ -121,8 +133,13 @@ export class PngStream {
   readonly #sink: PngSink;
   readonly #zlib: ZlibStream;
   readonly #chunkBytes: number;
-  readonly #sliceRows: number;
+  /** rows per slice; undefined: timed */
+  readonly #fixedSliceRows: number | undefined;
+  #sliceBytes = FIRST_SLICE_BYTES;
   readonly #pause: (() => Promise<void>) | undefined;
+  readonly #now: () => number;
+  /** time spent waiting for the sink, which is not the page's work and so not a slice's cost */
+  #sinkMs = 0;
   /** compressed output not yet sent as an IDAT chunk */
   #pending: Uint8Array[] = [];
   #pendingBytes = 0;
@@ -142,9 +159,10 @@ export class PngStream {
     this.height = height;
     this.#sink = sink;
     this.#chunkBytes = Math.max(1024, opts.chunkBytes ?? 1 << 20);
-    const rowBytes = 1 + 3 * width;
-    this.#sliceRows = Math.max(1, Math.floor((opts.sliceBytes ?? 4 << 20) / rowBytes));
+    this.#fixedSliceRows =
+      opts.sliceBytes === undefined ? undefined : Math.max(1, Math.floor(opts.sliceBytes / (1 + 3 * width)));
     this.#pause = opts.pause;
+    this.#now = opts.now ?? (() => performance.now());
     const onData = async (data: Uint8Array) => {
       if (data.length === 0) return;
       this.#pending.push(data);
@@ -178,8 +196,11 @@ export class PngStream {
       );
     if (!this.#started) await this.#header();
     const rowOut = 1 + 3 * this.width;
-    for (let first = 0; first < rows; first += this.#sliceRows) {
-      const count = Math.min(this.#sliceRows, rows - first);
+    for (let first = 0; first < rows;) {
+      const sliceRows = this.#fixedSliceRows ?? Math.max(1, Math.floor(this.#sliceBytes / rowOut));
+      const count = Math.min(sliceRows, rows - first);
+      const start = this.#now();
+      const sinkBefore = this.#sinkMs;
       const filtered = new Uint8Array(count * rowOut);
       for (let r = 0; r < count; r++) {
         const src = (first + r) * rowIn;
@@ -197,12 +218,20 @@ export class PngStream {
           filtered[d + 2] = rgba[s + 2]! - rgba[s - 2]!;
         }
       }
+      first += count;
       this.#rowsWritten += count;
       const final = this.#rowsWritten === this.height;
       await this.#zlib.write(filtered, final);
       if (final) await this.#flush(true);
+      this.#resize(filtered.length, this.#now() - start - (this.#sinkMs - sinkBefore));
       if (this.#pause && this.#rowsWritten < this.height) await this.#pause();
     }
+  }
+
+  /** The next timed slice: the bytes this one's speed gets through in `SLICE_MS`, at most doubling. */
+  #resize(bytes: number, ms: number): void {
+    const next = ms > 0 ? (bytes * SLICE_MS) / ms : 2 * this.#sliceBytes;
+    this.#sliceBytes = Math.min(MAX_SLICE_BYTES, 2 * this.#sliceBytes, Math.max(MIN_SLICE_BYTES, next));
   }
 
   /** Writes the end of the file; every row must have been written. */
@@ -245,7 +274,9 @@ export class PngStream {
         else this.#pending[0] = head.subarray(take);
       }
       this.#pendingBytes -= size;
+      const start = this.#now();
       await this.#sink(pngChunk('IDAT', data));
+      this.#sinkMs += this.#now() - start;
     }
   }
 }

@@ -125,6 +125,47 @@ describe('streaming PNG encoder', () => {
     expect(pauses).toBe(9);
   });
 
+  it('sizes its slices by how long they take, not counting a slow sink', async () => {
+    const [width, height] = [1000, 800];
+    const rowOut = 1 + 3 * width;
+    const rgba = image(width, height);
+    for (const [bytesPerMs, sinkMs, expectedRows] of [
+      // 8 ms at 10 kB/ms: 80 kB, 26 rows of 3001 bytes
+      [10_000, 0, 26],
+      // a sink that takes 50 ms a chunk is waited for, not counted
+      [10_000, 50, 26],
+      // 8 ms at 1 kB/ms is 8 kB: held at the smallest slice, 16 kB (5 rows)
+      [1_000, 0, 5],
+    ] as const) {
+      let waited = 0;
+      const slices: number[] = [];
+      let last = 0;
+      const png: PngStream = new PngStream(
+        width,
+        height,
+        () => {
+          waited += sinkMs;
+        },
+        {
+          deflater: 'fflate',
+          level: 1,
+          chunkBytes: 4 << 10,
+          // a slice's cost is its filtered bytes at this speed; the sink's time is added on top
+          now: () => (png.rows * rowOut) / bytesPerMs + waited,
+          pause: async () => {
+            slices.push(png.rows - last);
+            last = png.rows;
+          },
+        },
+      );
+      await png.writeRows(rgba);
+      await png.end();
+      // the first slice, untimed, is 64 kB (21 rows); from the second on, each takes about 8 ms
+      expect(slices[0]).toBe(21);
+      expect(new Set(slices.slice(1, -1))).toEqual(new Set([expectedRows]));
+    }
+  });
+
   it('refuses rows that do not fit the image, by what is wrong', async () => {
     const png = new PngStream(4, 2, () => undefined);
     await expect(png.writeRows(new Uint8Array(15))).rejects.toThrow(
