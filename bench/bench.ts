@@ -1,7 +1,8 @@
 /**
  * `npm run bench`: the foundation benchmark (issue 2). In one browser run: the app's render time against a
  * minimal hand-written single-shader Mandelbrot, the compile time of every scene program, the time to the
- * first frame of the default scene, and XaoS (a native real-time zoomer) on the same machine.
+ * first frame of the default scene, and XaoS (a native real-time zoomer) on the same machine. `--formula`:
+ * only a user formula's generated program against the hand-written Mandelbrot (its own section).
  */
 import { execFileSync, spawnSync } from 'node:child_process';
 import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
@@ -96,6 +97,48 @@ function xaos(): { ms: number; startupMs: number } | undefined {
 }
 
 const fmt = (ms: number) => `${ms.toFixed(ms < 10 ? 1 : 0)} ms`;
+
+interface FormulaRow extends ViewCase {
+  builtInMs: number;
+  noInteriorMs: number;
+  generatedMs: number;
+}
+
+/** `--formula`: only the generated program against the hand-written one, into its own section. */
+async function formulaBench(): Promise<void> {
+  const result = await withDevPage(
+    { page: 'bench/gpu.html', ready: 'runFormulaBench', port: 5199 },
+    async (page) =>
+      (await page.evaluate(([v, r]) => window.runFormulaBench(v, r), [
+        [views[1]!, views[3]!],
+        REPEATS,
+      ] as const)) as { formula: string; rows: FormulaRow[] },
+  );
+  const lines = [
+    '## A user formula against the built-in (`npm run bench -- --formula`)',
+    '',
+    `Run ${new Date().toISOString()}. The Mandelbrot map typed as \`${result.formula}\` (its generated ` +
+      'program: `z^2 + c` itself is handed to the built-in program) against the hand-written Mandelbrot, and ' +
+      'against the built-in without its cardioid and bulb test (a shortcut only the built-in knows; both keep ' +
+      `periodicity checks). WebGL2, precision f32, median of ${REPEATS}, the three interleaved. Target: ` +
+      'generated / built-in ≤ 1.05.',
+    '',
+    '| view | size | iterations | built-in | built-in, no interior test | generated | generated / built-in | generated / no interior test |',
+    '|---|---|---|---|---|---|---|---|',
+    ...result.rows.map(
+      (r) =>
+        `| ${r.name} | ${r.width}×${r.height} | ${r.iterations} | ${fmt(r.builtInMs)} | ${fmt(r.noInteriorMs)} | ` +
+        `${fmt(r.generatedMs)} | ${(r.generatedMs / r.builtInMs).toFixed(2)} | ${(r.generatedMs / r.noInteriorMs).toFixed(2)} |`,
+    ),
+  ];
+  writeSection('bench/results.md', 'formula-cost', lines.join('\n'));
+  console.log(lines.join('\n'));
+}
+
+if (process.argv.includes('--formula')) {
+  await formulaBench();
+  process.exit(0);
+}
 
 const gpu = await gpuBench();
 const first = process.argv.includes('--gpu-only') ? undefined : await measureFirstFrame();

@@ -15,11 +15,11 @@ export interface ViewCase {
   readonly iterations: number;
 }
 
-function sceneOf(view: ViewCase) {
+function sceneOf(view: ViewCase, fractal: Record<string, unknown> = { type: 'mandelbrot' }) {
   const parsed = parseDocument({
     keyframes: [
       {
-        fractal: { type: 'mandelbrot', iterations: view.iterations },
+        fractal: { ...fractal, iterations: view.iterations },
         render: { center: view.center, scale: view.scale, precision: 'f32' },
       },
     ],
@@ -135,9 +135,45 @@ async function ablation(view: ViewCase, repeats: number) {
   return rows;
 }
 
+/**
+ * The Mandelbrot map typed as a formula, written out by components so that its normal form is not the power
+ * map (which the formula plugin hands to the built-in program): this is the generated program's cost.
+ */
+const WRITTEN_OUT = 're(z)^2 - im(z)^2 + 2*i*re(z)*im(z) + c';
+
+/**
+ * The hand-written built-in Mandelbrot against the generated program of the same map, interleaved; also the
+ * built-in without its cardioid and bulb test, which only the built-in knows (both keep periodicity checks).
+ */
+async function formulaComparison(views: readonly ViewCase[], repeats: number) {
+  const renderer = new GLRenderer(document.createElement('canvas'));
+  const rows = [];
+  for (const view of views) {
+    const scenes = {
+      builtIn: sceneOf(view),
+      noInterior: sceneOf(view, { type: 'mandelbrot', interiorCheck: false }),
+      generated: sceneOf(view, { type: 'formula', formula: WRITTEN_OUT }),
+    };
+    const ms = { builtIn: [] as number[], noInterior: [] as number[], generated: [] as number[] };
+    for (const spec of Object.values(scenes)) await renderer.renderToCanvas(spec);
+    for (let k = 0; k < repeats; k++)
+      for (const key of ['builtIn', 'noInterior', 'generated'] as const)
+        ms[key].push((await renderer.renderToCanvas(scenes[key])).ms);
+    rows.push({
+      ...view,
+      builtInMs: median(ms.builtIn),
+      noInteriorMs: median(ms.noInterior),
+      generatedMs: median(ms.generated),
+    });
+  }
+  renderer.dispose();
+  return { formula: WRITTEN_OUT, rows };
+}
+
 declare global {
   interface Window {
     runBench: (views: ViewCase[], repeats: number) => Promise<unknown>;
+    runFormulaBench: (views: readonly ViewCase[], repeats: number) => Promise<unknown>;
   }
 }
 
@@ -151,3 +187,5 @@ window.runBench = async (views, repeats) => ({
     return info && gl ? String(gl.getParameter(info.UNMASKED_RENDERER_WEBGL)) : 'unknown';
   })(),
 });
+
+window.runFormulaBench = formulaComparison;
