@@ -1,5 +1,6 @@
 import { expect, test, type BrowserContext, type Page } from '@playwright/test';
 import { canvasPixels, foldPanel, shareUrl, waitRendered } from './appHelpers.ts';
+import { CENSUS_MAX_PIXELS, censusSize } from '../src/scene/limitRaise.ts';
 import { callRender, float32s, openRenderPage, SEAHORSE } from './renderPageClient.ts';
 
 /**
@@ -41,6 +42,7 @@ interface Limit {
   readonly mode: string;
   readonly atLimit: number;
   readonly raisedFrom?: number;
+  readonly decidedAt?: { readonly width: number; readonly height: number };
 }
 
 async function channels(page: Page, d: unknown, slices?: number) {
@@ -117,6 +119,29 @@ test.describe('raising an auto limit from the frame', () => {
     let worst = 0;
     for (let k = 0; k < a.length; k++) worst = Math.max(worst, Math.abs(a[k]! - b[k]!));
     expect(worst).toBeLessThanOrEqual(1);
+  });
+
+  test('a frame too large to continue its pixels decides its limit on a smaller frame of its view, then draws once', async ({
+    page,
+  }) => {
+    test.slow();
+    await openRenderPage(page);
+    // just past the census size, so the frame draws at its final limit straight away
+    const big = { width: 1100, height: Math.ceil(CENSUS_MAX_PIXELS / 1100) + 40 };
+    const small = censusSize(big.width, big.height)!;
+    expect(small.width * small.height).toBeLessThanOrEqual(CENSUS_MAX_PIXELS);
+    const { scale, limit } = await raisedView(page, small);
+    const auto = await channels(page, doc('auto', big.width, big.height, scale));
+    // the limit is the smaller frame's, raised from the same probe
+    expect(auto.limit).toMatchObject({
+      mode: 'auto',
+      iterations: limit.iterations,
+      raisedFrom: limit.raisedFrom,
+    });
+    const fixed = await channels(page, doc(limit.iterations, big.width, big.height, scale), WHOLE);
+    let differ = 0;
+    for (let k = 0; k < fixed.values.length; k++) if (!Object.is(auto.values[k], fixed.values[k])) differ++;
+    expect(differ).toBe(0);
   });
 
   test('a fixed limit is never raised, and a frame that needs no raise keeps the probe’s limit', async ({

@@ -61,9 +61,13 @@ export interface RenderInfo {
   /**
    * escape-time views: the iteration limit used (auto's choice or the fixed one) and the share of the
    * frame's own pixels at it (the probe's where the backend does not tell it); `raisedFrom`: the limit the
-   * frame started at when its own pixels raised it
+   * frame started at when its own pixels raised it; `decidedAt`: the size of the same view whose pixels
+   * raised it, for a frame too large to continue its own (`scene/limitRaise.ts` `censusSize`)
    */
-  readonly limit?: LimitReport & { readonly raisedFrom?: number };
+  readonly limit?: LimitReport & {
+    readonly raisedFrom?: number;
+    readonly decidedAt?: { readonly width: number; readonly height: number };
+  };
 }
 
 export interface DeepRenderInfo {

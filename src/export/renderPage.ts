@@ -3,8 +3,8 @@ import { measuredAuto } from '../renderers/autoChoice.ts';
 import { autoMayPick, offscreenDispatcher } from '../renderers/dispatch.ts';
 import { describeRenderFailure } from '../renderers/failure.ts';
 import type { RenderOptions, RenderStats } from '../renderers/renderer.ts';
-import { awaitsDevice, type SceneSpec } from '../scene/sceneSpec.ts';
-import { frameRaise } from '../scene/limitRaise.ts';
+import { awaitsDevice, keyframeScene, type SceneSpec } from '../scene/sceneSpec.ts';
+import { censusSize, frameRaise } from '../scene/limitRaise.ts';
 import { resolveLimit } from '../scene/resolveLimit.ts';
 import { limitReport, type IterationChoice } from '../scene/iterationLimit.ts';
 import { blobToBase64, bytesToBase64 } from './base64.ts';
@@ -29,7 +29,16 @@ import type {
 // a renderer whose context was lost and not restored is replaced by a new one (and context) on the next request
 const dispatcher = offscreenDispatcher({ replaceLost: true });
 
-function info(prepared: PreparedRender, stats: RenderStats): RenderInfo {
+/** A prepared render whose auto limit was raised on a smaller frame of its view (`censusSize`) beforehand. */
+type PageRender = PreparedRender & { readonly decided?: CensusLimit };
+
+interface CensusLimit {
+  readonly limit: IterationChoice;
+  readonly raisedFrom?: number;
+  readonly decidedAt: { readonly width: number; readonly height: number };
+}
+
+function info(prepared: PageRender, stats: RenderStats): RenderInfo {
   const deep = stats.deep;
   return {
     ...(deep
@@ -61,12 +70,16 @@ function info(prepared: PreparedRender, stats: RenderStats): RenderInfo {
     precision: prepared.spec.precision,
     renderer: prepared.spec.renderer,
     notices: prepared.notices,
-    ...limitInfo(prepared.spec, stats),
+    ...limitInfo(prepared.spec, stats, prepared.decided),
   };
 }
 
 /** The limit the frame ended at with its own pixels' census where the backend told it, else the probe's. */
-function limitInfo(spec: SceneSpec, stats: RenderStats): Pick<RenderInfo, 'limit'> {
+function limitInfo(spec: SceneSpec, stats: RenderStats, decided?: CensusLimit): Pick<RenderInfo, 'limit'> {
+  if (decided) {
+    const raised = decided.raisedFrom !== undefined ? { raisedFrom: decided.raisedFrom } : {};
+    return { limit: { ...limitReport(decided.limit), ...raised, decidedAt: decided.decidedAt } };
+  }
   const choice = stats.limit ?? spec.limit;
   if (!choice) return {};
   const raised = stats.raisedFrom !== undefined ? { raisedFrom: stats.raisedFrom } : {};
@@ -77,8 +90,8 @@ function limitInfo(spec: SceneSpec, stats: RenderStats): Pick<RenderInfo, 'limit
  * What every render of the page passes: the forced slice length of a test, and for an auto limit its raise
  * from the frame's own pixels (a fixed limit is never raised: its frames draw as they always did).
  */
-function renderOptions(prepared: PreparedRender): RenderOptions {
-  const raise = frameRaise(prepared.spec);
+function renderOptions(prepared: PageRender): RenderOptions {
+  const raise = prepared.decided ? undefined : frameRaise(prepared.spec);
   return {
     ...(prepared.sliceIterations !== undefined ? { sliceIterations: prepared.sliceIterations } : {}),
     ...(raise ? { raise } : {}),
@@ -93,7 +106,7 @@ function gpuOnly(prepared: PreparedRender, what: string): RenderFailure | undefi
   };
 }
 
-async function png(prepared: PreparedRender): Promise<RenderResult<Base64Payload>> {
+async function png(prepared: PageRender): Promise<RenderResult<Base64Payload>> {
   const { renderPng } = await import('./png.ts');
   const { blob, stats } = await renderPng(await dispatcher.renderer(prepared.backend), prepared.spec, {
     ...renderOptions(prepared),
@@ -108,7 +121,7 @@ const SINK_BYTES = 4 << 20;
 type Sink = (base64: string) => Promise<unknown>;
 
 async function pngTo(
-  prepared: PreparedRender,
+  prepared: PageRender,
   sinkName: string,
 ): Promise<RenderResult<{ readonly bytes: number }>> {
   const sink = (window as unknown as Record<string, unknown>)[sinkName];
@@ -127,14 +140,14 @@ async function pngTo(
   return { ...info(prepared, stats), bytes };
 }
 
-async function rgba(prepared: PreparedRender): Promise<RenderResult<Base64Payload>> {
+async function rgba(prepared: PageRender): Promise<RenderResult<Base64Payload>> {
   const { pixels, stats } = await (
     await dispatcher.renderer(prepared.backend)
   ).renderPixels(prepared.spec, renderOptions(prepared));
   return { ...info(prepared, stats), base64: await bytesToBase64(pixels!) };
 }
 
-async function raw(prepared: PreparedRender): Promise<RenderResult<Base64Payload>> {
+async function raw(prepared: PageRender): Promise<RenderResult<Base64Payload>> {
   const refused = gpuOnly(prepared, 'raw export');
   if (refused) return refused;
   const renderer = await dispatcher.renderer(prepared.backend);
@@ -146,7 +159,7 @@ async function raw(prepared: PreparedRender): Promise<RenderResult<Base64Payload
   return { ...info(prepared, stats), base64: await bytesToBase64(bytes) };
 }
 
-async function channels(prepared: PreparedRender): Promise<RenderResult<Base64Payload>> {
+async function channels(prepared: PageRender): Promise<RenderResult<Base64Payload>> {
   const refused = gpuOnly(prepared, 'channel export');
   if (refused) return refused;
   const { pixels, stats } = await (
@@ -155,7 +168,7 @@ async function channels(prepared: PreparedRender): Promise<RenderResult<Base64Pa
   return { ...info(prepared, stats), base64: await bytesToBase64(float32LE(pixels)) };
 }
 
-async function svg(prepared: PreparedRender): Promise<RenderResult<{ readonly svg: string }>> {
+async function svg(prepared: PageRender): Promise<RenderResult<{ readonly svg: string }>> {
   const renderer = await dispatcher.renderer(prepared.backend);
   if (!renderer.renderSvg) {
     return {
@@ -171,7 +184,27 @@ async function svg(prepared: PreparedRender): Promise<RenderResult<{ readonly sv
 // One GPU context serves every request, so requests run one after another.
 let queue: Promise<unknown> = Promise.resolve();
 
-function request<T>(run: (prepared: PreparedRender) => Promise<RenderResult<T>>) {
+/**
+ * The auto limit of a frame too large to continue its pixels (`censusSize`), raised on the same view at the
+ * census size; undefined for the others, which raise their own limit as they draw.
+ */
+async function censusLimit(prepared: PageRender): Promise<CensusLimit | undefined> {
+  const { spec } = prepared;
+  const size = censusSize(spec.width, spec.height);
+  if (!size || spec.deep || spec.renderer !== 'webgl2' || spec.limit?.mode !== 'auto') return undefined;
+  const small = keyframeScene(spec.keyframe, size, spec.device, spec.viewLevels, spec.limit);
+  const raise = frameRaise(small);
+  const renderer = await dispatcher.renderer(prepared.backend);
+  const { stats } = await renderer.renderRaw(small, {
+    ...(prepared.sliceIterations !== undefined ? { sliceIterations: prepared.sliceIterations } : {}),
+    ...(raise ? { raise } : {}),
+  });
+  if (!stats.limit) return undefined;
+  const raised = stats.raisedFrom !== undefined ? { raisedFrom: stats.raisedFrom } : {};
+  return { limit: stats.limit, ...raised, decidedAt: size };
+}
+
+function request<T>(run: (prepared: PageRender) => Promise<RenderResult<T>>) {
   return (doc: unknown, opts?: RenderRequestOptions): Promise<RenderResult<T>> => {
     const job = queue.then(async (): Promise<RenderResult<T>> => {
       let prepared = prepareRender(doc, opts, dispatcher.device);
@@ -203,6 +236,12 @@ function request<T>(run: (prepared: PreparedRender) => Promise<RenderResult<T>>)
         if (!prepared.ok) return prepared;
       }
       try {
+        const census = await censusLimit(prepared);
+        if (census) {
+          const decided = prepareRender(doc, opts, prepared.spec.device, census.limit, auto);
+          if (!decided.ok) return decided;
+          return await run({ ...decided, decided: census });
+        }
         return await run(prepared);
       } catch (error) {
         // the error's own text is for the console; the caller's user reads what failed and what to do

@@ -67,6 +67,26 @@ export function limitRaiser(rebuild: (limit: IterationChoice) => SceneSpec): Lim
 }
 
 /**
+ * Frames larger than this decide their auto limit on the same view at this many pixels, then draw once at
+ * it: a frame this large cannot keep its pixels' state to continue them, so each raise would draw it all
+ * again, and the share of a view at the limit is a share of its area, alike at both sizes.
+ */
+export const CENSUS_MAX_PIXELS = 1 << 20;
+
+/** The size a frame of `width`×`height` decides its limit at, or undefined where it does so itself. */
+export function censusSize(
+  width: number,
+  height: number,
+): { readonly width: number; readonly height: number } | undefined {
+  if (width * height <= CENSUS_MAX_PIXELS) return undefined;
+  const shrink = Math.sqrt(CENSUS_MAX_PIXELS / (width * height));
+  return {
+    width: Math.max(1, Math.floor(width * shrink)),
+    height: Math.max(1, Math.floor(height * shrink)),
+  };
+}
+
+/**
  * The raise of a frame of `spec` whose limit is auto, or undefined for a fixed limit (never raised, so its
  * frames draw as they always did): the same view and size at each raised limit, holding the frame's count
  * levels so its colors do not jump.
