@@ -80,6 +80,9 @@ interface ExportRow {
   nodePeak: number;
   fileBytes: number;
   note: string;
+  maxFrameGap: number;
+  task: number;
+  inputMedian: number;
 }
 
 async function exportRow(browser: Browser, url: string, size: number, dir: string): Promise<ExportRow> {
@@ -102,9 +105,15 @@ async function exportRow(browser: Browser, url: string, size: number, dir: strin
   };
   const timer = setInterval(sample, 200);
   const doc = JSON.stringify({ settings: { width: size, height: size }, keyframes: [{}] });
+  await startProbe(page);
   const start = performance.now();
-  const result = await page.evaluate((d) => window.chaosRender!.pngTo(d, 'benchSink'), doc);
+  const rendering = page.evaluate((d) => window.chaosRender!.pngTo(d, 'benchSink'), doc);
+  let finished = false;
+  void rendering.finally(() => (finished = true));
+  while (!finished) await moveInput(page, 1000);
+  const result = await rendering;
   const ms = performance.now() - start;
+  const probe = await stopProbe(page);
   clearInterval(timer);
   sample();
   await file.close();
@@ -123,7 +132,19 @@ async function exportRow(browser: Browser, url: string, size: number, dir: strin
   } else note = result.error;
   const fileBytes = statSync(path).size;
   rmSync(path, { force: true });
-  return { size, ok, ms, renderMs: result.ok ? result.renderMs : 0, browserPeak, nodePeak, fileBytes, note };
+  return {
+    size,
+    ok,
+    ms,
+    renderMs: result.ok ? result.renderMs : 0,
+    browserPeak,
+    nodePeak,
+    fileBytes,
+    note,
+    maxFrameGap: probe.maxFrameGap,
+    task: probe.longestTask,
+    inputMedian: median(probe.inputMs),
+  };
 }
 
 interface ResponsivenessRow {
@@ -219,14 +240,16 @@ async function main(): Promise<void> {
       'Exports: the default scene as a PNG streamed band by band from render.html into a file (`pngTo`), then read ' +
         'back and checked (every CRC, every row) by an independent decoder; peak memory is the proportional set ' +
         'size (PSS: shared pages divided among the processes sharing them) of all the browser\u2019s processes and, ' +
-        'apart, of the Node process writing the file.',
+        'apart, of the Node process writing the file. The render page is watched as the app page is below (a ' +
+        'pointer move every 250 ms): the longest gap between animation frames, the longest task, the input median.',
       '',
-      '| export | result | wall time | render time | peak memory, browser | peak memory, Node | file |',
-      '|---|---|---|---|---|---|---|',
+      '| export | result | wall time | render time | peak memory, browser | peak memory, Node | file | longest frame gap | longest task | input median |',
+      '|---|---|---|---|---|---|---|---|---|---|',
       ...exports.map(
         (r) =>
           `| ${r.size}×${r.size} | ${r.ok ? 'ok' : 'FAILED'}: ${r.note} | ${(r.ms / 1000).toFixed(1)} s | ` +
-          `${(r.renderMs / 1000).toFixed(1)} s | ${mb(r.browserPeak)} | ${mb(r.nodePeak)} | ${mb(r.fileBytes)} |`,
+          `${(r.renderMs / 1000).toFixed(1)} s | ${mb(r.browserPeak)} | ${mb(r.nodePeak)} | ${mb(r.fileBytes)} | ` +
+          `${r.maxFrameGap.toFixed(0)} ms | ${r.task.toFixed(0)} ms | ${r.inputMedian.toFixed(0)} ms |`,
       ),
     );
   }
