@@ -32,8 +32,9 @@ export async function loadGmp(): Promise<GMPFunctions> {
 
 /**
  * The maps the ground truth writes out by hand (independent of the code it checks), all from z0 = 0 on the
- * parameter plane: Mandelbrot z ← z² + c, Burning Ship z ← (|Re z| + i|Im z|)² + c, Tricorn z ← conj(z)² + c,
- * and a hybrid of two Mandelbrot steps then one Burning Ship step.
+ * parameter plane: Mandelbrot z ← z² + c (or the multibrot z^p + c, `MpfrView.power`), Burning Ship
+ * z ← (|Re z| + i|Im z|)² + c, Tricorn z ← conj(z)² + c, and a hybrid of two Mandelbrot steps then one
+ * Burning Ship step.
  */
 export type MpfrMap = 'mandelbrot' | 'burningShip' | 'tricorn' | 'mandelbrotBurningShip';
 
@@ -46,6 +47,8 @@ export interface MpfrView {
   readonly height: number;
   readonly maxiter: number;
   readonly bailout: number;
+  /** the multibrot z ← z^power + c in place of z² + c (the `mandelbrot` map only; 2 when absent) */
+  readonly power?: number;
 }
 
 export interface MpfrCounter {
@@ -81,8 +84,11 @@ export function mpfrVars(g: GMPFunctions, count: number, prec: number): { vars: 
 }
 
 export function mpfrCounter(g: GMPFunctions, view: MpfrView, prec: number): MpfrCounter {
-  const { vars, clear } = mpfrVars(g, 10, prec);
-  const [x, y, cx, cy, xx, yy, xy, r2, px, py] = vars as [
+  const { vars, clear } = mpfrVars(g, 13, prec);
+  const [x, y, cx, cy, xx, yy, xy, r2, px, py, rx, ry, t] = vars as [
+    number,
+    number,
+    number,
     number,
     number,
     number,
@@ -95,8 +101,33 @@ export function mpfrCounter(g: GMPFunctions, view: MpfrView, prec: number): Mpfr
     number,
   ];
   const limit = view.bailout * view.bailout;
+  const power = view.power ?? 2;
+  if (power !== 2 && (view.map !== 'mandelbrot' || !Number.isInteger(power) || power < 2)) {
+    throw new Error(`power ${power}: only the mandelbrot map takes a power, an integer ≥ 2`);
+  }
+  /** z ← z^power + c by repeated complex multiplication (each product rounded once at `prec` bits) */
+  const multibrotStep = () => {
+    g.mpfr_set(rx, x, RNDN);
+    g.mpfr_set(ry, y, RNDN);
+    for (let k = 1; k < power; k++) {
+      // (rx + i·ry)·(x + i·y)
+      g.mpfr_mul(t, rx, x, RNDN);
+      g.mpfr_mul(xx, ry, y, RNDN);
+      g.mpfr_sub(t, t, xx, RNDN);
+      g.mpfr_mul(xy, rx, y, RNDN);
+      g.mpfr_mul(yy, ry, x, RNDN);
+      g.mpfr_add(ry, xy, yy, RNDN);
+      g.mpfr_set(rx, t, RNDN);
+    }
+    g.mpfr_add(x, rx, cx, RNDN);
+    g.mpfr_add(y, ry, cy, RNDN);
+  };
   /** the step of the map, in place; `k` is the 0-based step number (for the hybrid's phase) */
   const step = (k: number) => {
+    if (power !== 2) {
+      multibrotStep();
+      return;
+    }
     const ship = view.map === 'burningShip' || (view.map === 'mandelbrotBurningShip' && k % 3 === 2);
     g.mpfr_sqr(xx, x, RNDN);
     g.mpfr_sqr(yy, y, RNDN);

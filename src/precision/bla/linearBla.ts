@@ -3,13 +3,20 @@ import { ZERO_EXP, type OrbitArrays, type ReferenceOrbit } from '../orbit/refere
 import { RenderAborted, SLICE_MS, yieldToBrowser } from '../../core/work.ts';
 
 /**
- * Bilinear approximation (BLA) of perturbation: l iterations of δ ← 2Zδ + δ² + δc starting at reference index
- * s collapse into one step δ ← A·δ + B·δc, valid while |δ| < R. The entries are merged in a binary tree: level k
+ * Bilinear approximation (BLA) of perturbation: l iterations of δ ← 2Zδ + δ² + δc (z² + c; z^p + c below)
+ * starting at reference index s collapse into one step δ ← A·δ + B·δc, valid while |δ| < R. The entries are merged in a binary tree: level k
  * holds the steps of length 2^k starting at s = 1 + j·2^k (index 0 of an orbit from zero has Z = 0, where the
  * step is purely quadratic).
  *
  * Validity (why "provably"): a single step drops δ², which is below ε·|2Zδ| whenever |δ| < ε·|Z| (R_1 = ε|Z|,
- * a factor 2 to spare). Merging x then y keeps every constituent step inside its own radius:
+ * a factor 2 to spare). For z^p + c (the multibrots) the same holds with A = p·Z^(p−1) and
+ * R_1 = ε|Z|/(p − 1), shrunk by the tail factor below. The step drops Σ_{k≥2} C(p,k)·Z^(p−k)·δ^k; over its linear
+ * term p·Z^(p−1)·δ that is Σ_{k≥2} (C(p,k)/p)·t^(k−1) with t = |δ|/|Z|, whose first term is (p − 1)·t/2 and whose
+ * terms then shrink by (p − k)/(k + 1)·t ≤ (p − 2)·t/3 each, so it is at most ((p − 1)t/2) / (1 − (p − 2)t/3).
+ * At t = ε·k/(p − 1) with k = 1 − (p − 2)ε/(3(p − 1)) that is ≤ ε/2 (since k·(2 − k) ≤ 1): the relative error
+ * the power-2 entries accept, exactly, at every power (k = 1 and the bound is exact for p = 2). This is the
+ * validity radius of "Bivariate linear approximation" (Claude Heiland-Allen), made rigorous for the dropped
+ * higher powers of δ. Merging x then y keeps every constituent step inside its own radius:
  *   A = A_y·A_x,  B = A_y·B_x + B_y,  R = min(R_x, (R_y − |B_x|·|δc|max) / |A_x|),
  * with |δc|max the largest pixel offset of the image. With ε equal to the unit roundoff of the deltas, the
  * dropped terms are no larger than the rounding a plain step commits anyway.
@@ -172,8 +179,8 @@ function log2Minus(a: number, b: number): number {
 
 /**
  * The BLA tree of one orbit. `parameterPlane`: the step adds δc (B = 1); on the dynamical plane it does not (B = 0).
- * `logMaxDc`: log2 of the largest |δc| of the image. The entries linearize z² + c (A = 2Z): for another
- * power the table is empty and no step skips (z³'s would need A = 3Z² and its own radius).
+ * `logMaxDc`: log2 of the largest |δc| of the image. The entries linearize z^p + c (A = p·Z^(p−1), the radius
+ * above), any integer power p ≥ 2.
  */
 export function buildBla(
   orbit: OrbitArrays,
@@ -190,7 +197,11 @@ function* blaSlices(
   logMaxDc: number,
   power: number,
 ): Generator<void, BlaTable> {
-  const L = power === 2 ? orbit.length : 0;
+  const p = Math.round(power);
+  const L = p >= 2 ? orbit.length : 0;
+  // log2 of R_1/|Z|, less log2 ε: 1/(p − 1) and the tail factor k(ε) (see above; both 1 for p = 2)
+  const shrink32 = -Math.log2(p - 1) + Math.log2(1 - ((p - 2) * 2 ** LOG_EPS32) / (3 * (p - 1)));
+  const shrink64 = -Math.log2(p - 1) + Math.log2(1 - ((p - 2) * 2 ** LOG_EPS64) / (3 * (p - 1)));
   // level 0: one step from s = 1 + j to s + 1, for s + 1 ≤ L − 1
   const n = Math.max(0, L - 2);
   const cur = level(n);
@@ -199,12 +210,20 @@ function* blaSlices(
     const zx = orbit.mx[s]!;
     const zy = orbit.my[s]!;
     const ze = orbit.e[s]!;
-    put(cur.ax, cur.ay, cur.ae, j, 2 * zx, 2 * zy, ze);
+    // Z^(p−1) on the mantissas (each of magnitude below 2√2: p ≤ 32 factors stay far inside the double range)
+    let rx = zx;
+    let ry = zy;
+    for (let k = 2; k < p; k++) {
+      const t = rx * zx - ry * zy;
+      ry = rx * zy + ry * zx;
+      rx = t;
+    }
+    put(cur.ax, cur.ay, cur.ae, j, p * rx, p * ry, (p - 1) * ze);
     if (parameterPlane) put(cur.bx, cur.by, cur.be, j, 1, 0, 0);
     else put(cur.bx, cur.by, cur.be, j, 0, 0, ZERO_EXP);
     const logZ = log2Abs(zx, zy, ze);
-    cur.r32[j] = LOG_EPS32 + logZ;
-    cur.r64[j] = LOG_EPS64 + logZ;
+    cur.r32[j] = LOG_EPS32 + shrink32 + logZ;
+    cur.r64[j] = LOG_EPS64 + shrink64 + logZ;
     const next = s + 1;
     cur.minZ[j] = Math.hypot(orbit.mx[next]!, orbit.my[next]!) * 2 ** orbit.e[next]!;
     if (j % MERGE_SLICE === MERGE_SLICE - 1) yield;

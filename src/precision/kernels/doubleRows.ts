@@ -572,7 +572,10 @@ function quadratic(
   }
 }
 
-/** z^p + c for p ≥ 3: the perturbation step by Horner in δ; no BLA (`buildBla`) and no direct phase. */
+/**
+ * z^p + c for p ≥ 3: the perturbation step by Horner in δ, and the linear table's skips (`buildBla`: A = p·Z^(p−1))
+ * at the aligned lookup points, applied as the quadratic loop's linear ones are; no direct phase, no checkpoints.
+ */
 function higherPower(job: RowsJob, start: number, end: number, totals: Totals): void {
   const { maxiter } = job;
   const paramPlane = job.parameterPlane;
@@ -584,10 +587,13 @@ function higherPower(job: RowsJob, start: number, end: number, totals: Totals): 
     let zx = job.main.x;
     let zy = job.main.y;
     let last = job.main.length - 1;
+    // the lookup's arrays in locals, swapped at a rebase (as in `quadratic`)
+    let { bla, levels, count: bCount, offset: bOffset, r2: bR2 } = lookup(null, job.blaMain);
     let m = 0;
     let it = 0;
     let dx = paramPlane ? 0 : dcx;
     let dy = paramPlane ? 0 : dcy;
+    let d2 = dx * dx + dy * dy;
     // D = dz/dc (parameter plane, D_0 = 0) or dz/dz_0 (dynamical plane, D_0 = 1)
     let Dx = paramPlane ? 0 : 1;
     let Dy = 0;
@@ -598,70 +604,100 @@ function higherPower(job: RowsJob, start: number, end: number, totals: Totals): 
     let r2 = wx * wx + wy * wy;
     let trap2 = paramPlane ? Infinity : r2;
     let count = !paramPlane && r2 > b2 ? 0 : -1;
+    skipBound = Infinity;
     while (count < 0 && it < maxiter) {
       steps++;
-      const Zx = zx[m]!;
-      const Zy = zy[m]!;
-      // D ← p z^(p−1) D (+ 1)
-      if (it === 0 && paramPlane) {
-        Dx = 1;
-        Dy = 0;
+      const s = m - 1;
+      const level = m > 0 && levels > 0 ? longestSkip(levels, bCount, bOffset, bR2, s, it, maxiter, d2) : -1;
+      if (level >= 0 && bla !== null) {
+        // δ ← A·δ + B·δc, D ← A·D + B (dynamical plane: B = 0)
+        const e = bOffset[level]! + (s >> (BLA_MIN_LEVEL + level));
+        const ax = bla.ax[e]!;
+        const ay = bla.ay[e]!;
+        const bx = bla.bx[e]!;
+        const by = bla.by[e]!;
+        const tx = ax * dx - ay * dy;
+        const ty = ax * dy + ay * dx;
+        const cx = bx * dcx - by * dcy;
+        const cy = bx * dcy + by * dcx;
+        const ex = ax * Dx - ay * Dy;
+        Dy = ax * Dy + ay * Dx + by;
+        Dx = ex + bx;
+        dx = tx + cx;
+        dy = ty + cy;
+        beta2 += (bla.weight[level]! * (tx * tx + ty * ty + cx * cx + cy * cy)) / (Dx * Dx + Dy * Dy);
+        const tz = bla.minZ2[e]!;
+        if (tz < trap2) trap2 = tz;
+        const skip = 1 << (BLA_MIN_LEVEL + level);
+        m += skip;
+        it += skip;
       } else {
-        let px = p;
-        let py = 0;
-        for (let k = 1; k < p; k++) {
-          const t = px * wx - py * wy;
-          py = px * wy + py * wx;
-          px = t;
+        const Zx = zx[m]!;
+        const Zy = zy[m]!;
+        // D ← p z^(p−1) D (+ 1)
+        if (it === 0 && paramPlane) {
+          Dx = 1;
+          Dy = 0;
+        } else {
+          let px = p;
+          let py = 0;
+          for (let k = 1; k < p; k++) {
+            const t = px * wx - py * wy;
+            py = px * wy + py * wx;
+            px = t;
+          }
+          const nx = px * Dx - py * Dy;
+          Dy = px * Dy + py * Dx;
+          Dx = paramPlane ? nx + 1 : nx;
         }
-        const nx = px * Dx - py * Dy;
-        Dy = px * Dy + py * Dx;
-        Dx = paramPlane ? nx + 1 : nx;
-      }
-      // z^p − Z^p = δ·Σ_k binom(p, k) Z^(p−k) δ^(k−1), by Horner in δ
-      let accx = 1;
-      let accy = 0;
-      for (let k = p - 1; k >= 1; k--) {
-        let zpx = coef[k]!;
-        let zpy = 0;
-        for (let n = 0; n < p - k; n++) {
-          const t = zpx * Zx - zpy * Zy;
-          zpy = zpx * Zy + zpy * Zx;
-          zpx = t;
+        // z^p − Z^p = δ·Σ_k binom(p, k) Z^(p−k) δ^(k−1), by Horner in δ
+        let accx = 1;
+        let accy = 0;
+        for (let k = p - 1; k >= 1; k--) {
+          let zpx = coef[k]!;
+          let zpy = 0;
+          for (let n = 0; n < p - k; n++) {
+            const t = zpx * Zx - zpy * Zy;
+            zpy = zpx * Zy + zpy * Zx;
+            zpx = t;
+          }
+          const tx = dx * accx - dy * accy;
+          accy = zpy + dx * accy + dy * accx;
+          accx = zpx + tx;
         }
-        const tx = dx * accx - dy * accy;
-        accy = zpy + dx * accy + dy * accx;
-        accx = zpx + tx;
+        const sx = dx * accx - dy * accy;
+        const sy = dx * accy + dy * accx;
+        beta2 += (STEP_WEIGHT * p * p * (sx * sx + sy * sy)) / (Dx * Dx + Dy * Dy);
+        dx = paramPlane ? sx + dcx : sx;
+        dy = paramPlane ? sy + dcy : sy;
+        m++;
+        it++;
       }
-      const sx = dx * accx - dy * accy;
-      const sy = dx * accy + dy * accx;
-      beta2 += (STEP_WEIGHT * p * p * (sx * sx + sy * sy)) / (Dx * Dx + Dy * Dy);
-      dx = paramPlane ? sx + dcx : sx;
-      dy = paramPlane ? sy + dcy : sy;
-      m++;
-      it++;
       // z = Z_m + δ: escape, then rebase (not after the last iteration: it would only add rounding)
       const Wx = zx[m]!;
       const Wy = zy[m]!;
       wx = Wx + dx;
       wy = Wy + dy;
       r2 = wx * wx + wy * wy;
+      d2 = dx * dx + dy * dy;
       if (r2 < trap2) trap2 = r2;
       if (r2 > b2) {
         count = it;
         break;
       }
       if (it >= maxiter) break;
-      if (m === last || r2 < dx * dx + dy * dy) {
+      if (m === last || r2 < d2) {
         beta2 += (REBASE_WEIGHT * (Wx * Wx + Wy * Wy + r2)) / (Dx * Dx + Dy * Dy);
         dx = wx;
         dy = wy;
+        d2 = r2;
         zx = job.rebase.x;
         zy = job.rebase.y;
         last = job.rebase.length - 1;
+        ({ bla, levels, count: bCount, offset: bOffset, r2: bR2 } = lookup(null, job.blaRebase));
         m = 0;
       }
     }
-    totals.pixel(q, count, r2, trap2, beta2, steps, 0);
+    totals.pixel(q, count, r2, trap2, beta2, steps, 0, skipBound);
   }
 }

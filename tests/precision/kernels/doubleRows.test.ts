@@ -56,7 +56,7 @@ function builtView(c: CaseView, power: number): ReturnType<typeof buildView> {
 /** A view's rows job and what `perturbPixel` needs to iterate the same pixels. */
 function setup(c: CaseView, radius: BlaRadius | 'none', power = 2, direct = true, quadratic = false) {
   const { view, g, orbit: powered, mandel, main, rebase, plain, quadTables } = builtView(c, power);
-  const blaOf = (t: typeof main) => (radius === 'none' || power !== 2 ? null : plainBla(t, radius));
+  const blaOf = (t: typeof main) => (radius === 'none' ? null : plainBla(t, radius));
   // the whole pass's tables (doubleDeltas.ts): quadratic where built, the linear ones left out there
   const { main: quadMain, rebase: quadRebase } = quadratic ? quadTables() : { main: null, rebase: null };
   const job: RowsJob = {
@@ -81,7 +81,7 @@ function setup(c: CaseView, radius: BlaRadius | 'none', power = 2, direct = true
   };
   const params = { plane: casePlane(c), power, maxiter: c.maxiter, bailout: c.bailout };
   const options = {
-    ...(radius === 'strict' && power === 2 ? { bla: { main, rebase } } : {}),
+    ...(radius === 'strict' ? { bla: { main, rebase } } : {}),
     pixel: { mant: g.mant, exp: g.exp },
   };
   const mirror = (i: number, j: number) =>
@@ -424,7 +424,7 @@ describe('doubleDeltaChannels', () => {
 });
 
 describe('a multibrot (power 3) deep view', () => {
-  it('gets no BLA table (its entries linearize z² + c), and renders without one', async () => {
+  it('gets its own BLA table (A = 3Z²), and renders with it the counts of step-by-step iteration', async () => {
     const c: CaseView = {
       fractal: 'mandelbrot',
       center: ['0.3', '0.69035550507008536'],
@@ -435,10 +435,9 @@ describe('a multibrot (power 3) deep view', () => {
       bailout: 2,
     };
     const { view, g, orbit, params, plan } = deepCase(c, 'perturbation-f64', 3);
-    expect(buildBla(orbit.main, true, -30, 3).levels).toBe(0);
-    expect(buildBla(orbit.main, true, -30, 2).levels).toBeGreaterThan(0);
+    expect(buildBla(orbit.main, true, -30, 3).levels).toBeGreaterThan(0);
     const result = await doubleDeltaChannels(view, plan, orbit, false);
-    expect(result.blaLevels).toBe(0);
+    expect(result.blaLevels).toBeGreaterThan(0);
     expect(result.pixels.some((v) => Number.isNaN(v))).toBe(false);
     for (const [i, j] of [
       [0, 0],
