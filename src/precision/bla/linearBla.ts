@@ -4,9 +4,9 @@ import { RenderAborted, SLICE_MS, yieldToBrowser } from '../../core/work.ts';
 
 /**
  * Bilinear approximation (BLA) of perturbation: l iterations of δ ← 2Zδ + δ² + δc (z² + c; z^p + c below)
- * starting at reference index s collapse into one step δ ← A·δ + B·δc, valid while |δ| < R. The entries are merged in a binary tree: level k
- * holds the steps of length 2^k starting at s = 1 + j·2^k (index 0 of an orbit from zero has Z = 0, where the
- * step is purely quadratic).
+ * starting at reference index s collapse into one step δ ← A·δ + B·δc, valid while |δ| < R. The entries are
+ * merged in a binary tree: level k holds the steps of length 2^k starting at s = 1 + j·2^k (index 0 of an orbit
+ * from zero has Z = 0, where the step is purely quadratic).
  *
  * Validity (why "provably"): a single step drops δ², which is below ε·|2Zδ| whenever |δ| < ε·|Z| (R_1 = ε|Z|,
  * a factor 2 to spare). For z^p + c (the multibrots) the same holds with A = p·Z^(p−1) and
