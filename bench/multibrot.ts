@@ -1,5 +1,5 @@
 /**
- * `npx tsx bench/multibrot.ts [--runs 3]`: BLA for the multibrots (z^p + c, p ≥ 3) against none, written to the
+ * `npx tsx bench/multibrot.ts [--runs 5]`: BLA for the multibrots (z^p + c, p ≥ 3) against none, written to the
  * `multibrot` section of `bench/results.md`. The deep views of `tests/fixtures/multibrot-reference.json`
  * (`scripts/multibrot-reference.ts`), powers 3 and 4 at 1e-20 and 1e-30, on their 200 MPFR samples:
  * - double deltas: the `perturbation-f64` rows kernel (`precision/kernels/doubleRows.ts`) over the sample
@@ -27,7 +27,7 @@ function flag(name: string): string | undefined {
   return k >= 0 ? process.argv[k + 1] : undefined;
 }
 
-const runs = Number(flag('runs') ?? 3);
+const runs = Number(flag('runs') ?? 5);
 
 interface Measured {
   readonly ms: number;
@@ -52,10 +52,19 @@ const lines = [
   `Run ${new Date().toISOString()}, Node, one thread, ${runs} runs per row (medians). 640×360 views on the`,
   'boundary of z³ + c and z⁴ + c; error on their 200 MPFR samples (stable ones). Steps: loop steps (a BLA skip',
   'or one iteration) per iteration. Speed-up: per-sample time without BLA over with it, same view and mode.',
+  "The float32 algorithm's times are its CPU mirror's: on a GPU its steps per iteration carry over, not its times.",
   '',
   '| view | mode | BLA | exact | within one | flips | steps / iteration | per sample | speed-up |',
   '| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |',
 ];
+// a first pass over every kernel, untimed: the first case's rows would otherwise carry the JIT's warm-up
+for (const c of multibrotCases()) {
+  const s = multibrotSetup(c);
+  for (const bla of [false, true]) {
+    multibrotRows(s, bla);
+    multibrotFloat32(s, c, bla);
+  }
+}
 for (const c of multibrotCases()) {
   const s = multibrotSetup(c);
   const modes = [
