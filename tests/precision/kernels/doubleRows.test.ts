@@ -111,6 +111,18 @@ function small(id: string, width = 24, height = 14, maxiter?: number): CaseView 
   return { ...c, width, height, maxiter: maxiter ?? c.maxiter };
 }
 
+/** A deep cubic Julia view: z ← z³ + i/2 beside its repelling fixed point z* ≈ 1.0652 − 0.2119i (|3z*²| ≈ 3.5). */
+const JULIA3: CaseView = {
+  fractal: 'julia',
+  c: ['0', '0.5'],
+  center: ['1.065241302353329', '-0.21192689953489163'],
+  scale: '1e-30',
+  width: 24,
+  height: 14,
+  maxiter: 2000,
+  bailout: 2,
+};
+
 describe('double-delta rows against the per-pixel mirror', () => {
   const views: [string, CaseView, number][] = [
     ['seahorse 1e-14', small('pub-seahorse-1e-14'), 2],
@@ -122,6 +134,8 @@ describe('double-delta rows against the per-pixel mirror', () => {
       { ...small('pub-full', 20, 12), maxiter: 300, center: ['0.5', '0.6'], scale: '1e-3' },
       3,
     ],
+    // beside the repelling fixed point of z³ + i/2: its table has no δc term (B = 0), the rebase orbit its own
+    ['Julia p = 3, 1e-30', JULIA3, 3],
   ];
   for (const radius of ['strict', 'none'] as const) {
     for (const [name, c, power] of views) {
@@ -220,6 +234,19 @@ describe('loose BLA radii', () => {
     expect(loose.steps).toBeLessThan(strict.steps / 3);
     expect(loose.backwardMax).toBeGreaterThan(strict.backwardMax * 100);
     expect(loose.backwardMax).toBeLessThan(BACKWARD_LIMIT);
+  });
+
+  it('of z³ + c on the dynamical plane (no δc term, rebases to the critical orbit) skip most steps and keep the counts', () => {
+    const run = (radius: BlaRadius | 'none') => {
+      const { job } = setup(JULIA3, radius, 3);
+      const out = new Float32Array(JULIA3.width * JULIA3.height * 4);
+      return { r: perturbRows(job, 0, JULIA3.height, out), out };
+    };
+    const plain = run('none');
+    const loose = run('loose');
+    expect(loose.r.flagged).toBe(0);
+    expect(loose.r.steps).toBeLessThan(plain.r.steps / 2);
+    expectAgrees(JULIA3, loose.out, plain.out, 0.95);
   });
 
   for (const c of referenceCases()) {
