@@ -15,10 +15,11 @@ import type { QuadBla } from '../bla/quadBla.ts';
  * (below) both round alike and give the same counts (a test holds them to it). What it saves is the
  * mirror's per-operation bookkeeping (`npm run bench:accuracy` times both).
  *
- * BLA radius: the table's float32 radii R = 2^-24·|Z| (`BlaRadius` 'loose'), not the double ones (2^-53·|Z|),
- * under which a skip is valid only while δ < 1e-16, so at moderate depths they skip almost nothing. A skip then drops terms up to 2^-24 of its linear terms, and the
- * backward error counts them: a skip of l iterations drops, at each constituent step k, at most ε·|2Z_k δ_k|,
- * which the rest of the skip multiplies to ε·|A·δ| (A_{k+1→end} · 2Z_k · A_{s→k} = A), so the whole skip
+ * BLA radius: the table's float32 radii R = 2^-24·|Z| (`BlaRadius` 'loose'; z^p + c: 2^-24·|Z|/(p − 1)), not
+ * the double ones (2^-53·|Z|), under which a skip is valid only while δ < 1e-16, so at moderate depths they skip
+ * almost nothing. A skip then drops terms up to 2^-24 of its linear terms, and the backward error counts them:
+ * a skip of l iterations drops, at each constituent step k, at most ε·|a_k δ_k| (a_k = 2Z_k, or p·Z_k^(p−1)),
+ * which the rest of the skip multiplies to ε·|A·δ| (A_{k+1→end} · a_k · A_{s→k} = A), so the whole skip
  * errs by ε·√l·|A·δ + B·δc| with the constituent errors added in quadrature like roundings. A pixel whose β
  * passes `BACKWARD_LIMIT` is flagged (class + 2) and the correction pass recomputes it with the strict table.
  * Looser radii save few steps and multiply the backward error, until most pixels are flagged.
