@@ -249,6 +249,41 @@ describe('loose BLA radii', () => {
     expectAgrees(JULIA3, loose.out, plain.out, 0.95);
   });
 
+  // stiff powers inside an attracting fixed point (multiplier ≈ 0.6): A = p·Z^(p−1) spans many binades a step,
+  // and a skip's product shrinks below the double range over the orbit
+  for (const [power, center] of [
+    [5, ['0.5732018934753635', '0.1773121239968037']],
+    [32, ['0.8598028402130454', '0.2659681859952056']],
+  ] as const) {
+    it(`of z^${power} + c inside its set at 1e-14: finite entries, skips nearly every step, nothing escapes`, () => {
+      const c: CaseView = {
+        fractal: 'mandelbrot',
+        center,
+        scale: '1e-14',
+        width: 24,
+        height: 14,
+        maxiter: 3000,
+        bailout: 2,
+      };
+      const run = (radius: BlaRadius | 'none') => {
+        const { job, tables } = setup(c, radius, power);
+        const out = new Float32Array(c.width * c.height * 4);
+        return { r: perturbRows(job, 0, c.height, out), out, tables };
+      };
+      const plain = run('none');
+      const loose = run('loose');
+      const t = loose.tables.main;
+      expect(t.levels).toBeGreaterThan(5);
+      for (const arr of [t.ax, t.ay, t.bx, t.by, t.logR32])
+        expect(arr.every((v) => !Number.isNaN(v))).toBe(true);
+      expect(loose.out.some((v) => Number.isNaN(v))).toBe(false);
+      expect(loose.r.flagged).toBe(0);
+      expect(loose.r.steps).toBeLessThan(0.05 * plain.r.steps);
+      expectAgrees(c, loose.out, plain.out, 0.999);
+      for (let k = 0; k < c.width * c.height; k++) expect(loose.out[4 * k]).toBe(-1);
+    });
+  }
+
   for (const c of referenceCases()) {
     it(`${c.id}: every stable MPFR sample is exact through the whole perturbation-f64 pass`, async () => {
       // the sample pixels only: a 1-row image per sample would change |δc|max, so iterate rows of the view
