@@ -56,7 +56,7 @@ function builtView(c: CaseView, power: number): ReturnType<typeof buildView> {
 /** A view's rows job and what `perturbPixel` needs to iterate the same pixels. */
 function setup(c: CaseView, radius: BlaRadius | 'none', power = 2, direct = true, quadratic = false) {
   const { view, g, orbit: powered, mandel, main, rebase, plain, quadTables } = builtView(c, power);
-  const blaOf = (t: typeof main) => (radius === 'none' || power !== 2 ? null : plainBla(t, radius));
+  const blaOf = (t: typeof main) => (radius === 'none' ? null : plainBla(t, radius));
   // the whole pass's tables (doubleDeltas.ts): quadratic where built, the linear ones left out there
   const { main: quadMain, rebase: quadRebase } = quadratic ? quadTables() : { main: null, rebase: null };
   const job: RowsJob = {
@@ -81,7 +81,7 @@ function setup(c: CaseView, radius: BlaRadius | 'none', power = 2, direct = true
   };
   const params = { plane: casePlane(c), power, maxiter: c.maxiter, bailout: c.bailout };
   const options = {
-    ...(radius === 'strict' && power === 2 ? { bla: { main, rebase } } : {}),
+    ...(radius === 'strict' ? { bla: { main, rebase } } : {}),
     pixel: { mant: g.mant, exp: g.exp },
   };
   const mirror = (i: number, j: number) =>
@@ -111,6 +111,18 @@ function small(id: string, width = 24, height = 14, maxiter?: number): CaseView 
   return { ...c, width, height, maxiter: maxiter ?? c.maxiter };
 }
 
+/** A deep cubic Julia view: z ← z³ + i/2 beside its repelling fixed point z* ≈ 1.0652 − 0.2119i (|3z*²| ≈ 3.5). */
+const JULIA3: CaseView = {
+  fractal: 'julia',
+  c: ['0', '0.5'],
+  center: ['1.065241302353329', '-0.21192689953489163'],
+  scale: '1e-30',
+  width: 24,
+  height: 14,
+  maxiter: 2000,
+  bailout: 2,
+};
+
 describe('double-delta rows against the per-pixel mirror', () => {
   const views: [string, CaseView, number][] = [
     ['seahorse 1e-14', small('pub-seahorse-1e-14'), 2],
@@ -122,6 +134,8 @@ describe('double-delta rows against the per-pixel mirror', () => {
       { ...small('pub-full', 20, 12), maxiter: 300, center: ['0.5', '0.6'], scale: '1e-3' },
       3,
     ],
+    // beside the repelling fixed point of z³ + i/2: its table has no δc term (B = 0), the rebase orbit its own
+    ['Julia p = 3, 1e-30', JULIA3, 3],
   ];
   for (const radius of ['strict', 'none'] as const) {
     for (const [name, c, power] of views) {
@@ -221,6 +235,54 @@ describe('loose BLA radii', () => {
     expect(loose.backwardMax).toBeGreaterThan(strict.backwardMax * 100);
     expect(loose.backwardMax).toBeLessThan(BACKWARD_LIMIT);
   });
+
+  it('of z³ + c on the dynamical plane (no δc term, rebases to the critical orbit) skip most steps and keep the counts', () => {
+    const run = (radius: BlaRadius | 'none') => {
+      const { job } = setup(JULIA3, radius, 3);
+      const out = new Float32Array(JULIA3.width * JULIA3.height * 4);
+      return { r: perturbRows(job, 0, JULIA3.height, out), out };
+    };
+    const plain = run('none');
+    const loose = run('loose');
+    expect(loose.r.flagged).toBe(0);
+    expect(loose.r.steps).toBeLessThan(plain.r.steps / 2);
+    expectAgrees(JULIA3, loose.out, plain.out, 0.95);
+  });
+
+  // stiff powers inside an attracting fixed point (multiplier ≈ 0.6): A = p·Z^(p−1) spans many binades a step,
+  // and a skip's product shrinks below the double range over the orbit
+  for (const [power, center] of [
+    [5, ['0.5732018934753635', '0.1773121239968037']],
+    [32, ['0.8598028402130454', '0.2659681859952056']],
+  ] as const) {
+    it(`of z^${power} + c inside its set at 1e-14: finite entries, skips nearly every step, nothing escapes`, () => {
+      const c: CaseView = {
+        fractal: 'mandelbrot',
+        center,
+        scale: '1e-14',
+        width: 24,
+        height: 14,
+        maxiter: 3000,
+        bailout: 2,
+      };
+      const run = (radius: BlaRadius | 'none') => {
+        const { job, tables } = setup(c, radius, power);
+        const out = new Float32Array(c.width * c.height * 4);
+        return { r: perturbRows(job, 0, c.height, out), out, tables };
+      };
+      const plain = run('none');
+      const loose = run('loose');
+      const t = loose.tables.main;
+      expect(t.levels).toBeGreaterThan(5);
+      for (const arr of [t.ax, t.ay, t.bx, t.by, t.logR32])
+        expect(arr.every((v) => !Number.isNaN(v))).toBe(true);
+      expect(loose.out.some((v) => Number.isNaN(v))).toBe(false);
+      expect(loose.r.flagged).toBe(0);
+      expect(loose.r.steps).toBeLessThan(0.05 * plain.r.steps);
+      expectAgrees(c, loose.out, plain.out, 0.999);
+      for (let k = 0; k < c.width * c.height; k++) expect(loose.out[4 * k]).toBe(-1);
+    });
+  }
 
   for (const c of referenceCases()) {
     it(`${c.id}: every stable MPFR sample is exact through the whole perturbation-f64 pass`, async () => {
@@ -424,7 +486,7 @@ describe('doubleDeltaChannels', () => {
 });
 
 describe('a multibrot (power 3) deep view', () => {
-  it('gets no BLA table (its entries linearize z² + c), and renders without one', async () => {
+  it('gets its own BLA table (A = 3Z²), and renders with it the counts of step-by-step iteration', async () => {
     const c: CaseView = {
       fractal: 'mandelbrot',
       center: ['0.3', '0.69035550507008536'],
@@ -435,10 +497,9 @@ describe('a multibrot (power 3) deep view', () => {
       bailout: 2,
     };
     const { view, g, orbit, params, plan } = deepCase(c, 'perturbation-f64', 3);
-    expect(buildBla(orbit.main, true, -30, 3).levels).toBe(0);
-    expect(buildBla(orbit.main, true, -30, 2).levels).toBeGreaterThan(0);
+    expect(buildBla(orbit.main, true, -30, 3).levels).toBeGreaterThan(0);
     const result = await doubleDeltaChannels(view, plan, orbit, false);
-    expect(result.blaLevels).toBe(0);
+    expect(result.blaLevels).toBeGreaterThan(0);
     expect(result.pixels.some((v) => Number.isNaN(v))).toBe(false);
     for (const [i, j] of [
       [0, 0],
