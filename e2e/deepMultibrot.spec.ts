@@ -6,14 +6,16 @@ import { multibrotCase } from '../tests/support/multibrotCases.ts';
 /**
  * The GPU float32 deltas of the multibrots with their own BLA tables (A = p·Z^(p−1)), in SwiftShader, against
  * the MPFR ground truth of `tests/fixtures/multibrot-reference.json`: on WebGL2 z³ + c at 1e-30
- * (extended-exponent deltas) and z⁴ + c at 1e-20 (plain float32 deltas), on WebGPU the latter. Forced
+ * (extended-exponent deltas), and with CHAOS_E2E_LONG z⁴ + c at 1e-20 (plain float32 deltas) on both. Forced
  * `perturbation`: on software GL, auto would run the deltas on the CPU.
  */
-// WebGPU's software adapter takes minutes over the view: CHAOS_E2E_LONG=1 adds it
+// Each view takes minutes of software GPU (WebGPU's adapter more): CHAOS_E2E_LONG=1 adds the plain float32
+// deltas' view on both backends; the CPU mirror of the float32 algorithm checks it in every run
 const RUNS: readonly (readonly [string, 'webgl2' | 'webgpu'])[] = [
   ['multibrot3-1e-30', 'webgl2'],
-  ['multibrot4-1e-20', 'webgl2'],
-  ...(process.env.CHAOS_E2E_LONG ? [['multibrot4-1e-20', 'webgpu'] as const] : []),
+  ...(process.env.CHAOS_E2E_LONG
+    ? [['multibrot4-1e-20', 'webgl2'] as const, ['multibrot4-1e-20', 'webgpu'] as const]
+    : []),
 ];
 
 for (const [id, backend] of RUNS) {
