@@ -278,7 +278,7 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
     void import('./playback.ts').then(({ mountPlayback }) =>
       mountPlayback(playbackSlot, {
         store,
-        showFrame: (keyframe, size) => view.showFrame(keyframe, size),
+        showFrame: (keyframe, size, { frame }) => view.showFrame(keyframe, size, frame),
         release: () => void view.showFrame(undefined),
       }),
     );

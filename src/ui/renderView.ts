@@ -16,6 +16,7 @@ import { describeRenderFailure } from '../renderers/failure.ts';
 import { DEFAULT_TILE_BUDGET } from '../renderers/tiles.ts';
 import { rayMarchSchema } from '../renderMethods/rayMarch.ts';
 import { awaitsDevice, keyframeScene, type SceneSpec } from '../scene/sceneSpec.ts';
+import { frameLevels } from '../scene/frameLevels.ts';
 import type { IterationChoice } from '../scene/iterationLimit.ts';
 import { frameRaise, type LimitRaise } from '../scene/limitRaise.ts';
 import { limitView, probesDeep } from '../scene/limitProbe.ts';
@@ -104,6 +105,8 @@ export class RenderView {
   /** the iteration limit of the last full frame, held while the view moves likewise */
   #limit: IterationChoice | undefined;
   #overrideSize: { width: number; height: number } | undefined;
+  /** the animation frame the override is, whose levels it is colored with (`frameLevels`) */
+  #overrideFrame: number | undefined;
   #status: RenderStatus = {
     state: 'rendering',
     quality: 'full',
@@ -240,11 +243,17 @@ export class RenderView {
 
   /**
    * Shows a frame between keyframes instead of the selected keyframe (playback), optionally at a reduced
-   * size; resolves once it is drawn. `undefined` returns to the selected keyframe.
+   * size; resolves once it is drawn. `frame`: the animation's frame it is, whose fitted palette then follows
+   * the frames around it as the video's does. `undefined` returns to the selected keyframe.
    */
-  showFrame(keyframe: Keyframe | undefined, size?: { width: number; height: number }): Promise<void> {
+  showFrame(
+    keyframe: Keyframe | undefined,
+    size?: { width: number; height: number },
+    frame?: number,
+  ): Promise<void> {
     this.#override = keyframe;
     this.#overrideSize = keyframe ? size : undefined;
+    this.#overrideFrame = keyframe ? frame : undefined;
     this.request('full');
     return this.whenRendered().then(() => undefined);
   }
@@ -427,7 +436,7 @@ export class RenderView {
     try {
       const size = this.#size(quality);
       if (quality === 'full') this.#fullSize = size;
-      const held = quality === 'preview' ? this.#levels : undefined;
+      let held = quality === 'preview' ? this.#levels : undefined;
       const keyframe = this.#drawnKeyframe();
       // a preview keeps the settled frame's limit; a full frame's deep probe runs in a worker meanwhile
       let heldLimit = this.#limit;
@@ -439,6 +448,9 @@ export class RenderView {
           this.#prepareDeep(keyframe, size, controller.signal);
           heldLimit = await probe;
           performance.measure('chaos:limit-probe', { start: probeStart });
+          // a playback frame's palette follows the frames around it, as the video's does
+          if (this.#overrideFrame !== undefined)
+            held = await frameLevels(this.store.document, this.#overrideFrame, size, controller.signal);
         } catch (error) {
           if (controller.signal.aborted) return;
           throw error;

@@ -3,6 +3,7 @@ import type { ChaosDocument } from '../../document/schema.ts';
 import { offscreenDispatcher } from '../../renderers/dispatch.ts';
 import { resolveLimit } from '../../scene/resolveLimit.ts';
 import { frameRaise } from '../../scene/limitRaise.ts';
+import { frameLevels } from '../../scene/frameLevels.ts';
 import { awaitsDevice, keyframeScene } from '../../scene/sceneSpec.ts';
 import type { VideoConfig } from './videoConfig.ts';
 
@@ -27,9 +28,11 @@ export function createFrameRenderer(doc: ChaosDocument, config: VideoConfig): Fr
       const keyframe = sampleFrame(doc, frame);
       // every interpolated frame chooses its own limit (a deep one's in a worker), raised by its own pixels
       const limit = await resolveLimit(keyframe, size, signal);
-      let spec = keyframeScene(keyframe, size, dispatcher.device, undefined, limit);
+      // a fitted palette reads the levels of the frame and its neighbours, so its colors do not flicker
+      const levels = await frameLevels(doc, frame, size, signal);
+      let spec = keyframeScene(keyframe, size, dispatcher.device, levels, limit);
       const renderer = await dispatcher.rendererFor(spec);
-      if (awaitsDevice(spec)) spec = keyframeScene(keyframe, size, renderer.device, undefined, limit);
+      if (awaitsDevice(spec)) spec = keyframeScene(keyframe, size, renderer.device, levels, limit);
       const raise = frameRaise(spec);
       const { pixels } = await renderer.renderPixels(spec, {
         ...(signal ? { signal } : {}),
