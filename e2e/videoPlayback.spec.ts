@@ -13,14 +13,24 @@ import { demux } from './videoClient.ts';
  * shows `sample(doc, t)`; "Export video" downloads the clip with a progress bar, and Cancel stops it.
  */
 
-function animation(width: number, height: number, framesPerKeyframe: number): ChaosDocument {
+/**
+ * `cycle`: the palette cycles instead of fitting the view. A fitted palette follows the frames around the one
+ * shown (`scene/frameLevels.ts`), as the video's does, so no still has a frame's colors but the first and last.
+ */
+function animation(width: number, height: number, framesPerKeyframe: number, cycle = false): ChaosDocument {
+  const shader = cycle ? { shader: { type: 'smooth', fit: 'cycle' } } : {};
   const parsed = parseDocument({
     settings: { width, height, fps: 10, framesPerKeyframe },
     keyframes: [
-      { fractal: { type: 'mandelbrot', iterations: 150 }, render: { center: ['-0.5', '0'], scale: '2.5' } },
+      {
+        fractal: { type: 'mandelbrot', iterations: 150 },
+        render: { center: ['-0.5', '0'], scale: '2.5' },
+        ...shader,
+      },
       {
         fractal: { type: 'mandelbrot', iterations: 150 },
         render: { center: ['-0.7453', '0.1127'], scale: '0.05', rotation: 0.5 },
+        ...shader,
       },
     ],
   });
@@ -77,7 +87,7 @@ test.describe('playback', () => {
   test('scrub shows the sampled frame at reduced size; releasing returns to the keyframe', async ({
     page,
   }) => {
-    const doc = animation(320, 240, 10);
+    const doc = animation(320, 240, 10, true);
     await openApp(page, doc);
     const full = await canvasPixels(page);
     const slider = page.getByRole('slider', { name: 'Animation time' });
