@@ -185,7 +185,7 @@ async function zoomVideo(zoom: Zoom): Promise<VideoFrame[]> {
     const keyframe = sampleFrame(doc, n);
     const spec = keyframeScene(keyframe, size, undefined, undefined, await resolveLimit(keyframe, size));
     const { channels } = await render(spec, complexPlotSchema.parse(keyframe.render).scale);
-    const video = await frameLevels(doc, n, size);
+    const video = await frameLevels(doc, n, spec);
     frames.push({
       spec,
       channels,

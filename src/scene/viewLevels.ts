@@ -27,8 +27,11 @@ const MAX_COLUMNS = 48;
 const MAX_WORK = 4e6;
 /** Relative spacing of grid points below which doubles no longer tell them apart. */
 const DOUBLE_RESOLVES = 2 ** -49;
-/** Recent views: a settling view asks again at full size, a playing animation revisits none. */
-const CACHE_SIZE = 8;
+/**
+ * Recent views: a settling view asks again at full size, and an animation's frame, sampled first as a
+ * neighbour of the frames before it (`scene/frameLevels.ts`), asks again as itself.
+ */
+const CACHE_SIZE = 24;
 const cache = new Map<string, readonly number[] | undefined>();
 
 export interface PlaneFrame {

@@ -448,9 +448,11 @@ export class RenderView {
           this.#prepareDeep(keyframe, size, controller.signal);
           heldLimit = await probe;
           performance.measure('chaos:limit-probe', { start: probeStart });
-          // a playback frame's palette follows the frames around it, as the video's does
-          if (this.#overrideFrame !== undefined)
-            held = await frameLevels(this.store.document, this.#overrideFrame, size, controller.signal);
+          if (this.#overrideFrame !== undefined) {
+            // a playback frame's palette follows the frames around it, as the video's does
+            const still = keyframeScene(keyframe, size, this.#dispatcher.device, undefined, heldLimit);
+            held = await frameLevels(this.store.document, this.#overrideFrame, still, controller.signal);
+          }
         } catch (error) {
           if (controller.signal.aborted) return;
           throw error;

@@ -28,6 +28,11 @@ function zoom(
   return parsed.doc;
 }
 
+/** Frame `n`'s levels in the video, from its scene as a still of it has it. */
+async function levelsOf(doc: ChaosDocument, n: number): Promise<readonly number[] | undefined> {
+  return frameLevels(doc, n, await resolvedScene(sampleFrame(doc, n), SIZE));
+}
+
 const rising = (levels: readonly number[]) =>
   levels.length === FIT_BINS + 1 &&
   levels.every(Number.isFinite) &&
@@ -40,7 +45,7 @@ describe('frame levels', () => {
       Array.from({ length: timeline(doc).frames }, async (_, n) => {
         // each frame as a still of its view: its own scene, its own levels
         const spec = await resolvedScene(sampleFrame(doc, n), SIZE);
-        return { spec, channels: referenceChannels(spec), smoothed: await frameLevels(doc, n, SIZE) };
+        return { spec, channels: referenceChannels(spec), smoothed: await frameLevels(doc, n, spec) };
       }),
     );
     const own = frames.map((f) => f.spec.viewLevels);
@@ -75,10 +80,10 @@ describe('frame levels', () => {
     const single: ChaosDocument = { ...still, keyframes: still.keyframes.slice(0, 1) };
     const own = (await resolvedScene(single.keyframes[0]!, SIZE)).viewLevels;
     expect(own).toBeDefined();
-    expect(await frameLevels(single, 0, SIZE)).toEqual(own);
+    expect(await levelsOf(single, 0)).toEqual(own);
     const held = zoom(SEAHORSE, ['1e-4', '1e-4'], 2 * LEVELS_RADIUS);
     for (const n of [0, LEVELS_RADIUS, 2 * LEVELS_RADIUS - 1]) {
-      const levels = await frameLevels(held, n, SIZE);
+      const levels = await levelsOf(held, n);
       levels!.forEach((level, k) => expect(level).toBeCloseTo(own![k]!, 12));
     }
   });
@@ -86,10 +91,10 @@ describe('frame levels', () => {
   it('give no levels to a view with none, and steady ones across a jump of the limit', async () => {
     // every point of this zoom lies in the main cardioid: nothing escapes, and the coloring cycles
     const inside = zoom(['-0.1', '0'], ['0.01', '0.001'], 5);
-    for (let n = 0; n < 5; n++) expect(await frameLevels(inside, n, SIZE)).toBeUndefined();
+    for (let n = 0; n < 5; n++) expect(await levelsOf(inside, n)).toBeUndefined();
     // a fixed limit steps from 100 to 5000 halfway: the levels rise with it, finite and in order
     const jump = zoom(SEAHORSE, ['1e-3', '1e-4'], 9, [100, 5000]);
-    const levels = await Promise.all(Array.from({ length: 9 }, (_, n) => frameLevels(jump, n, SIZE)));
+    const levels = await Promise.all(Array.from({ length: 9 }, (_, n) => levelsOf(jump, n)));
     expect(levels.every((l) => l && rising(l))).toBe(true);
     expect(levels[8]![FIT_BINS]!).toBeGreaterThan(levels[0]![FIT_BINS]!);
   });

@@ -28,9 +28,10 @@ export function createFrameRenderer(doc: ChaosDocument, config: VideoConfig): Fr
       const keyframe = sampleFrame(doc, frame);
       // every interpolated frame chooses its own limit (a deep one's in a worker), raised by its own pixels
       const limit = await resolveLimit(keyframe, size, signal);
-      // a fitted palette reads the levels of the frame and its neighbours, so its colors do not flicker
-      const levels = await frameLevels(doc, frame, size, signal);
-      let spec = keyframeScene(keyframe, size, dispatcher.device, levels, limit);
+      let spec = keyframeScene(keyframe, size, dispatcher.device, undefined, limit);
+      // a fitted palette reads the levels of the frame and those around it, so its colors do not flicker
+      const levels = await frameLevels(doc, frame, spec, signal);
+      if (levels) spec = keyframeScene(keyframe, size, dispatcher.device, levels, limit);
       const renderer = await dispatcher.rendererFor(spec);
       if (awaitsDevice(spec)) spec = keyframeScene(keyframe, size, renderer.device, levels, limit);
       const raise = frameRaise(spec);

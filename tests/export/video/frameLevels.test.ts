@@ -44,9 +44,10 @@ describe('video frames', () => {
       await frames.render(n);
       const levels = drawn.at(-1)!.viewLevels;
       expect(levels).toBeDefined();
-      expect(levels).toEqual(await frameLevels(doc, n, size));
+      const still = await resolvedScene(sampleFrame(doc, n), size);
+      expect(levels).toEqual(await frameLevels(doc, n, still));
       // between its ends, a frame's levels are not those of its still
-      const own = (await resolvedScene(sampleFrame(doc, n), size)).viewLevels;
+      const own = still.viewLevels;
       if (n === 0 || n === last) expect(levels).toEqual(own);
       else expect(levels).not.toEqual(own);
     }
