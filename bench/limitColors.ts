@@ -177,15 +177,23 @@ interface VideoFrame {
   readonly levels: { readonly own?: readonly number[]; readonly video?: readonly number[] };
 }
 
-async function zoomVideo(zoom: Zoom): Promise<VideoFrame[]> {
+/** The frames, and the milliseconds spent on their still scenes (limit probe, own levels) and video levels. */
+async function zoomVideo(
+  zoom: Zoom,
+): Promise<{ frames: VideoFrame[]; ms: { still: number; levels: number } }> {
   const doc = zoomDocument(zoom, 'view');
   const size = { width: zoom.width, height: zoom.height };
   const frames: VideoFrame[] = [];
+  const ms = { still: 0, levels: 0 };
   for (let n = 0; n < timeline(doc).frames; n++) {
     const keyframe = sampleFrame(doc, n);
+    let start = performance.now();
     const spec = keyframeScene(keyframe, size, undefined, undefined, await resolveLimit(keyframe, size));
+    ms.still += performance.now() - start;
     const { channels } = await render(spec, complexPlotSchema.parse(keyframe.render).scale);
+    start = performance.now();
     const video = await frameLevels(doc, n, spec);
+    ms.levels += performance.now() - start;
     frames.push({
       spec,
       channels,
@@ -197,7 +205,7 @@ async function zoomVideo(zoom: Zoom): Promise<VideoFrame[]> {
       levels: { ...(spec.viewLevels ? { own: spec.viewLevels } : {}), ...(video ? { video } : {}) },
     });
   }
-  return frames;
+  return { frames, ms };
 }
 
 const mean = (v: readonly number[]) => v.reduce((a, b) => a + b, 0) / v.length;
@@ -218,7 +226,7 @@ async function slowZooms(): Promise<string[]> {
     '',
   ];
   for (const zoom of SLOW) {
-    const frames = await zoomVideo(zoom);
+    const { frames, ms } = await zoomVideo(zoom);
     const factor = 10 ** ((zoom.from - zoom.to) / (zoom.frames - 1));
     const at = outward(factor, { width: zoom.width, height: zoom.height });
     const steps = { own: [] as number[], video: [] as number[], cycled: [] as number[] };
@@ -261,7 +269,10 @@ async function slowZooms(): Promise<string[]> {
         `${mean(steps.cycled).toFixed(2)}. Flicker: refit ${mean(flicker.own).toFixed(2)}, video ` +
         `${mean(flicker.video).toFixed(2)} (${((100 * mean(flicker.video)) / mean(flicker.own)).toFixed(0)} %); ` +
         `its noise: refit ${noise.own.toFixed(2)}, video ${noise.video.toFixed(2)} ` +
-        `(${((100 * noise.video) / noise.own).toFixed(0)} %).`,
+        `(${((100 * noise.video) / noise.own).toFixed(0)} %). CPU per frame, in order as the export goes: ` +
+        `its still's scene (limit probe, own levels) ${(ms.still / frames.length).toFixed(0)} ms, the video's ` +
+        `levels ${(ms.levels / frames.length).toFixed(0)} ms more (a neighbour sampled; the still's own ` +
+        'levels are then often the neighbour sampling of the frames before, cached).',
       '',
     );
     console.log(lines.at(-2));

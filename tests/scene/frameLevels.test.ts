@@ -4,7 +4,13 @@ import { sampleFrame, timeline } from '../../src/document/animation/timeline.ts'
 import { parseDocument } from '../../src/document/document.ts';
 import type { ChaosDocument } from '../../src/document/schema.ts';
 import { frameLevels, LEVELS_RADIUS, smoothLevels } from '../../src/scene/frameLevels.ts';
-import { levelsApart, paletteFlicker, paletteJitter, referenceChannels } from '../support/paletteFlicker.ts';
+import {
+  colorsWith,
+  levelsApart,
+  paletteFlicker,
+  paletteJitter,
+  referenceChannels,
+} from '../support/paletteFlicker.ts';
 import { SEAHORSE } from '../support/referenceCases.ts';
 import { resolvedScene } from '../support/resolvedScene.ts';
 
@@ -88,10 +94,18 @@ describe('frame levels', () => {
     }
   });
 
-  it('give no levels to a view with none, and steady ones across a jump of the limit', async () => {
+  it('give no levels to a view with none, one level to a view of one count, steady ones across a jump of the limit', async () => {
     // every point of this zoom lies in the main cardioid: nothing escapes, and the coloring cycles
     const inside = zoom(['-0.1', '0'], ['0.01', '0.001'], 5);
     for (let n = 0; n < 5; n++) expect(await levelsOf(inside, n)).toBeUndefined();
+    // far outside the set every point escapes at once: all one level, and colors that are numbers
+    const outside = zoom(['10', '10'], ['0.01', '0.001'], 5);
+    for (let n = 0; n < 5; n++) {
+      const spec = await resolvedScene(sampleFrame(outside, n), SIZE);
+      const levels = await frameLevels(outside, n, spec);
+      expect(levels && rising(levels) && levels.every((level) => level === levels[0])).toBe(true);
+      expect(colorsWith(spec, referenceChannels(spec), levels).every(Number.isFinite)).toBe(true);
+    }
     // a fixed limit steps from 100 to 5000 halfway: the levels rise with it, finite and in order
     const jump = zoom(SEAHORSE, ['1e-3', '1e-4'], 9, [100, 5000]);
     const levels = await Promise.all(Array.from({ length: 9 }, (_, n) => levelsOf(jump, n)));
