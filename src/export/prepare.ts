@@ -3,6 +3,7 @@ import { parseDocument, parseJson } from '../document/document.ts';
 import type { ChaosDocument } from '../document/schema.ts';
 import { formatIssues } from '../document/errors.ts';
 import type { DeviceProfile } from '../precision/choose.ts';
+import type { Df64Check } from '../renderers/df64Check.ts';
 import { chooseBackend, type AutoChoice } from '../renderers/dispatch.ts';
 import type { BackendId } from '../renderers/renderer.ts';
 import type { IterationChoice } from '../scene/iterationLimit.ts';
@@ -45,7 +46,8 @@ const optionsSchema = z.strictObject({
  * message naming the problem. Pure: no DOM, no GPU, so the command line and the page agree on every check;
  * `device` is the renderer's, once one has started; `limit` the scene's iteration limit, where a deep view's
  * was resolved beforehand (`resolveLimit` on the prepared spec's keyframe and size); `auto` what `auto`
- * picked from the device's measurement (`autoMayPick` tells when the caller needs one).
+ * picked from the device's measurement (`autoMayPick` tells when the caller needs one); `df64` the WebGPU
+ * adapter's df64 self-test verdict, for a df64 view (`df64CheckWanted` tells when).
  */
 export function prepareRender(
   input: unknown,
@@ -53,6 +55,7 @@ export function prepareRender(
   device?: DeviceProfile,
   limit?: IterationChoice,
   auto?: AutoChoice,
+  df64?: Df64Check,
 ): PreparedRender | RenderFailure {
   let json = input;
   if (typeof input === 'string') {
@@ -106,7 +109,7 @@ export function prepareRender(
         `got ${spec.width}×${spec.height}`,
     );
   }
-  const choice = chooseBackend(doc.settings.backend, spec, auto);
+  const choice = chooseBackend(doc.settings.backend, spec, auto, df64);
   if ('error' in choice) return fail(`settings.backend: ${choice.error}`);
   const slices = opts.data.sliceIterations;
   return {

@@ -1,6 +1,6 @@
 import { yieldToBrowser } from '../core/work.ts';
-import { measuredAuto } from '../renderers/autoChoice.ts';
-import { autoMayPick, offscreenDispatcher } from '../renderers/dispatch.ts';
+import { df64Verdict, measuredAuto } from '../renderers/autoChoice.ts';
+import { autoMayPick, df64CheckWanted, offscreenDispatcher } from '../renderers/dispatch.ts';
 import { describeRenderFailure } from '../renderers/failure.ts';
 import type { RenderOptions, RenderStats } from '../renderers/renderer.ts';
 import { awaitsDevice, type SceneSpec } from '../scene/sceneSpec.ts';
@@ -197,9 +197,15 @@ function request<T>(run: (prepared: PreparedRender) => Promise<RenderResult<T>>)
         prepared = prepareRender(doc, opts, dispatcher.device, limit, auto);
         if (!prepared.ok) return prepared;
       }
+      let device = dispatcher.device;
       if (awaitsDevice(prepared.spec)) {
-        const { device } = await dispatcher.renderer(prepared.backend);
+        ({ device } = await dispatcher.renderer(prepared.backend));
         prepared = prepareRender(doc, opts, device, limit, auto);
+        if (!prepared.ok) return prepared;
+      }
+      // a df64 view for WebGPU: the adapter's self-test decides (run at the first such request)
+      if (df64CheckWanted(prepared.doc.settings.backend, prepared.spec, auto)) {
+        prepared = prepareRender(doc, opts, device, limit, auto, await df64Verdict());
         if (!prepared.ok) return prepared;
       }
       try {

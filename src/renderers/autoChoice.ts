@@ -1,3 +1,4 @@
+import type { Df64Check } from './df64Check.ts';
 import { autoBackend, type AutoChoice } from './dispatch.ts';
 
 /**
@@ -10,5 +11,19 @@ export function measuredAuto(): Promise<AutoChoice> {
     .then(autoBackend, (error: unknown) => {
       console.error('backend measurement failed', error);
       return { backend: 'webgl2', reason: 'auto: webgl2, the measurement failed' } as const;
+    });
+}
+
+/**
+ * The df64 self-test's verdict on the adapter WebGPU draws with (`webgpu/df64SelfTest.ts`, loaded here
+ * only, for a df64 view `df64CheckWanted` names); undefined without an adapter, or where the test could not
+ * run (a forced `webgpu` then finds out when its renderer runs it, `auto` keeps WebGL2).
+ */
+export function df64Verdict(): Promise<Df64Check | undefined> {
+  return import('./webgpu/df64SelfTest.ts')
+    .then((test) => test.checkedDf64())
+    .catch((error: unknown) => {
+      console.error('df64 self-test failed to run', error);
+      return undefined;
     });
 }

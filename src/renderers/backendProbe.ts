@@ -3,13 +3,13 @@ import type { BackendMeasure } from './dispatch.ts';
 import { isSoftwareGpu } from './softwareGpu.ts';
 import { glDeviceProfile } from './webgl2/device.ts';
 import {
+  adapterName,
   BUFFER_COPY_DST,
   BUFFER_MAP_READ,
   MAP_READ,
   navigatorGpu,
   TEXTURE_COPY_SRC,
   TEXTURE_RENDER_ATTACHMENT,
-  type GpuAdapter,
   type GpuDevice,
 } from './webgpu/gpuTypes.ts';
 
@@ -91,11 +91,6 @@ function webgl2Probe(): { name: string; time: () => Promise<number>; release: ()
     });
   const release = () => gl.getExtension('WEBGL_lose_context')?.loseContext();
   return { name: glDeviceProfile(gl).renderer, time, release };
-}
-
-function adapterName(adapter: GpuAdapter): string {
-  const info = adapter.info;
-  return info ? [info.vendor, info.architecture, info.description].filter(Boolean).join(' ') : 'adapter';
 }
 
 /** The probe drawn into a texture by WebGPU and read back. */

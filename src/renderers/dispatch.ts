@@ -1,5 +1,6 @@
 import type { DeviceProfile } from '../precision/choose.ts';
 import type { SceneSpec } from '../scene/sceneSpec.ts';
+import { df64Refusal, type Df64Check } from './df64Check.ts';
 import type { BackendId, Renderer } from './renderer.ts';
 
 /**
@@ -125,7 +126,7 @@ export interface AutoChoice {
 
 /**
  * `auto` picks WebGPU only where it measured clearly faster than WebGL2: the probe is one small scene, and
- * WebGL2 is the path that draws every scene (df64 included). On a software rasterizer it never does: both
+ * WebGL2 is the path that draws every scene (df64 on any device). On a software rasterizer it never does: both
  * backends run on the CPU there, and what the probe leaves out (compiling a scene's larger programs, the
  * deep compute passes) costs WebGPU more.
  */
@@ -143,43 +144,74 @@ export function autoBackend(measure: BackendMeasure | undefined): AutoChoice {
     : { backend: 'webgl2', reason: `auto: webgl2, webgpu measured ${times}` };
 }
 
-/** Whether WebGPU draws the scene: complex plots in float32 or by perturbation, ray marching. */
-function webgpuDraws(spec: Pick<SceneSpec, 'renderer' | 'precision' | 'deep'>): boolean {
-  // a perturbation view's deltas run as compute passes (or on the CPU); double-float programs do not
-  return spec.renderer !== 'canvas2d' && (spec.deep !== undefined || spec.precision === 'f32');
+type DispatchedSpec = Pick<SceneSpec, 'renderer' | 'precision' | 'deep'>;
+
+/**
+ * Whether WebGPU draws the scene: complex plots in float32, by perturbation (deltas as compute passes or on
+ * the CPU) or in df64 (where the adapter passed the df64 self-test), ray marching.
+ */
+function webgpuDraws(spec: DispatchedSpec): boolean {
+  return (
+    spec.renderer !== 'canvas2d' && (spec.deep !== undefined || spec.precision === 'f32' || isDf64(spec))
+  );
 }
 
+const isDf64 = (spec: DispatchedSpec): boolean => spec.deep === undefined && spec.precision === 'df64';
+
 /** Whether `auto` would ask the device's measurement for this scene (the others never load the probe). */
-export function autoMayPick(
-  requested: BackendRequest,
-  spec: Pick<SceneSpec, 'renderer' | 'precision' | 'deep'>,
-): boolean {
+export function autoMayPick(requested: BackendRequest, spec: DispatchedSpec): boolean {
   return requested === 'auto' && webgpuDraws(spec);
+}
+
+/**
+ * Whether the choice needs the adapter's df64 self-test (`webgpu/df64SelfTest.ts`, loaded then only): a
+ * df64 view that WebGPU is asked for, or that `auto`'s measurement would give it. Never a float32 frame.
+ */
+export function df64CheckWanted(
+  requested: BackendRequest,
+  spec: DispatchedSpec,
+  auto: AutoChoice | undefined,
+): boolean {
+  return (
+    spec.renderer !== 'canvas2d' &&
+    isDf64(spec) &&
+    (requested === 'webgpu' || (requested === 'auto' && auto?.backend === 'webgpu'))
+  );
 }
 
 /**
  * Which backend draws a scene: line drawings are Canvas2D's whatever is asked; `webgl2` gives WebGL2;
  * `webgpu` gives WebGPU where it draws the scene and otherwise a message, never a quiet fallback; `auto`
  * gives what `auto` (the device's measurement, `autoBackend`) picked where WebGPU draws the scene, else
- * WebGL2, with the reason. Pure, and loads no backend: the adapter itself is checked when the WebGPU
- * renderer starts (`WebGPUUnavailableError`).
+ * WebGL2, with the reason. A df64 view goes to WebGPU only on an adapter that passed the df64 self-test
+ * (`df64`, its verdict; undefined: not run yet): a forced `webgpu` on one that failed gets a message naming
+ * the operation, `auto` gives WebGL2 until the test passed. Pure, and loads no backend: the adapter itself
+ * is checked when the WebGPU renderer starts (`WebGPUUnavailableError`), and the WebGPU renderer runs the
+ * self-test itself before a df64 frame the verdict was not known for.
  */
 export function chooseBackend(
   requested: BackendRequest,
-  spec: Pick<SceneSpec, 'renderer' | 'precision' | 'deep'>,
+  spec: DispatchedSpec,
   auto?: AutoChoice,
+  df64?: Df64Check,
 ): { readonly backend: BackendId; readonly reason?: string } | { readonly error: string } {
   if (spec.renderer === 'canvas2d') return { backend: 'canvas2d' };
   if (requested === 'webgl2') return { backend: 'webgl2' };
   if (requested === 'auto') {
     if (!webgpuDraws(spec))
       return { backend: 'webgl2', reason: `auto: webgl2, webgpu draws no ${spec.precision} views` };
-    return auto ?? autoBackend(undefined);
+    const picked = auto ?? autoBackend(undefined);
+    if (!isDf64(spec) || picked.backend !== 'webgpu') return picked;
+    if (!df64) return { backend: 'webgl2', reason: 'auto: webgl2, the df64 self-test of webgpu has not run' };
+    if (!df64.passed)
+      return { backend: 'webgl2', reason: `auto: webgl2, webgpu failed its df64 self-test (${df64.failed})` };
+    return { backend: 'webgpu', reason: `${picked.reason}, df64 self-test passed` };
   }
   if (!webgpuDraws(spec))
     return {
-      error: `webgpu draws float32 and perturbation views; this view needs ${spec.precision} (use backend webgl2 or auto, or precision f32 or perturbation)`,
+      error: `webgpu draws float32, df64 and perturbation views; this view needs ${spec.precision} (use backend webgl2 or auto, or precision f32 or perturbation)`,
     };
+  if (isDf64(spec) && df64 && !df64.passed) return { error: df64Refusal(df64) };
   return { backend: 'webgpu' };
 }
 

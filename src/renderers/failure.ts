@@ -12,7 +12,7 @@ export interface FailureContext {
 
 interface FailureKind {
   readonly matches: (error: unknown, text: string) => boolean;
-  readonly message: (context: FailureContext) => string;
+  readonly message: (context: FailureContext, text: string) => string;
 }
 
 const sizeOf = ({ width, height }: FailureContext): string =>
@@ -34,6 +34,12 @@ const KINDS: readonly FailureKind[] = [
     message: () =>
       'The render failed: this browser offers no WebGPU adapter, and the document asks for the webgpu ' +
       'backend. Choose the backend auto or webgl2 in the Render tab (--backend auto on the command line).',
+  },
+  {
+    // the adapter failed the df64 self-test: the error says which operation, in the user's words already
+    matches: (error) => error instanceof Error && error.name === 'WebGPUDf64Error',
+    message: (_, text) =>
+      `The render failed: the document asks for the webgpu backend, and ${text.replace(/^WebGPUDf64Error: /, '')}.`,
   },
   {
     matches: (error) => error instanceof Error && error.name === 'WebGPUValidationError',
@@ -80,5 +86,8 @@ const UNKNOWN =
 /** The user's message for a failed render; the error's own text is left to the console. */
 export function describeRenderFailure(error: unknown, context: FailureContext = {}): string {
   const text = error instanceof Error ? `${error.name}: ${error.message}` : String(error);
-  return (KINDS.find((kind) => kind.matches(error, text)) ?? { message: () => UNKNOWN }).message(context);
+  return (KINDS.find((kind) => kind.matches(error, text)) ?? { message: () => UNKNOWN }).message(
+    context,
+    text,
+  );
 }

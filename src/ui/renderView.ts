@@ -6,10 +6,12 @@ import {
   autoBackend,
   autoMayPick,
   chooseBackend,
+  df64CheckWanted,
   RenderDispatcher,
   type AutoChoice,
 } from '../renderers/dispatch.ts';
-import { measuredAuto } from '../renderers/autoChoice.ts';
+import { df64Verdict, measuredAuto } from '../renderers/autoChoice.ts';
+import type { Df64Check } from '../renderers/df64Check.ts';
 import { storedMeasure } from '../renderers/backendMeasure.ts';
 import type { BackendId, Renderer, RenderStats } from '../renderers/renderer.ts';
 import { describeRenderFailure } from '../renderers/failure.ts';
@@ -125,6 +127,8 @@ export class RenderView {
    */
   #auto: AutoChoice | undefined = lastAuto();
   #measuring = false;
+  /** the WebGPU adapter's df64 self-test verdict, asked for by the first df64 view WebGPU may draw */
+  #df64: Promise<Df64Check | undefined> | undefined;
   #lostTimer: ReturnType<typeof setTimeout> | undefined;
   readonly #statusListeners = new Set<(status: RenderStatus) => void>();
   #waiters: Waiter[] = [];
@@ -330,10 +334,23 @@ export class RenderView {
   }
 
   /** The renderer of the backend `settings.backend` gives the spec, as for the view's frames. */
-  #rendererOf(spec: Pick<SceneSpec, 'renderer' | 'precision' | 'deep'>): Promise<Renderer> {
-    const choice = chooseBackend(this.store.document.settings.backend, spec, this.#auto);
-    if ('error' in choice) return Promise.reject(new Error(`settings.backend: ${choice.error}`));
+  async #rendererOf(spec: Pick<SceneSpec, 'renderer' | 'precision' | 'deep'>): Promise<Renderer> {
+    const choice = await this.#choose(spec);
+    if ('error' in choice) throw new Error(`settings.backend: ${choice.error}`);
     return choice.backend === 'webgl2' ? this.#renderer() : this.#dispatcher.renderer(choice.backend);
+  }
+
+  /** `chooseBackend` for the view, with the df64 self-test's verdict where the spec needs it (run once). */
+  async #choose(
+    spec: Pick<SceneSpec, 'renderer' | 'precision' | 'deep'>,
+  ): Promise<ReturnType<typeof chooseBackend>> {
+    const requested = this.store.document.settings.backend;
+    if (!df64CheckWanted(requested, spec, this.#auto)) return chooseBackend(requested, spec, this.#auto);
+    this.#df64 ??= df64Verdict().then((check) => {
+      if (!check) this.#df64 = undefined; // not run: asked again by the next df64 frame
+      return check;
+    });
+    return chooseBackend(requested, spec, this.#auto, await this.#df64);
   }
 
   async #createRenderer(): Promise<Renderer> {
@@ -531,7 +548,8 @@ export class RenderView {
   ): Promise<Pick<RenderStats, 'ms' | 'deep' | 'limit'> | undefined> {
     const onProgress = (done: number, total: number) => this.#emit({ progress: [done, total], quality });
     const requested = this.store.document.settings.backend;
-    const choice = chooseBackend(requested, spec, this.#auto);
+    const choice = await this.#choose(spec);
+    if (signal.aborted) return undefined;
     if ('error' in choice) throw new Error(`settings.backend: ${choice.error}`);
     this.#emit({ backend: choice.backend, backendReason: choice.reason });
     if (autoMayPick(requested, spec)) this.#measureBackends();

@@ -60,9 +60,24 @@ describe('prepareRender', () => {
   });
 
   it('refuses a forced webgpu for a view WebGPU does not draw, naming the way out, never falling back', () => {
-    expect(error(doc, { backend: 'webgpu', keyframe: 1 })).toBe(
-      'settings.backend: webgpu draws float32 and perturbation views; this view needs df64 (use backend webgl2 or auto, or precision f32 or perturbation)',
+    // a df64 view is WebGPU's where the adapter passed the df64 self-test, and refused where it failed
+    const df64 = prepareRender(doc, { backend: 'webgpu', keyframe: 1 });
+    expect(df64).toMatchObject({ ok: true, backend: 'webgpu', spec: { precision: 'df64' } });
+    const failed = { passed: false, failed: 'twoSum', detail: 'case 1' } as const;
+    const refused = prepareRender(
+      doc,
+      { backend: 'webgpu', keyframe: 1 },
+      undefined,
+      undefined,
+      undefined,
+      failed,
     );
+    expect(refused).toEqual({
+      ok: false,
+      error:
+        'settings.backend: webgpu failed its df64 self-test on this adapter: twoSum was not exact (case 1), so ' +
+        'its compiler does not keep float-float arithmetic; use backend webgl2 or auto, or precision f32 or perturbation',
+    });
     // a perturbation view is WebGPU's too: its deltas run as compute passes
     const deep = prepareRender({
       settings: { backend: 'webgpu' },

@@ -246,3 +246,97 @@ describe('deep WGSL modules', () => {
     expect(wgslErrors(source, 'broken deep')).toContain('kk');
   });
 });
+
+/** The df64 views' WGSL modules (float-float arithmetic, drawn where the adapter passed the self-test). */
+const DF64_VIEWS: Readonly<Record<string, Record<string, unknown>>> = {
+  'mandelbrot p2 smooth': { fractal: { type: 'mandelbrot' } },
+  'mandelbrot p5 no periodicity': { fractal: { type: 'mandelbrot', power: 5, periodicity: false } },
+  'mandelbrot p2 trap': { fractal: { type: 'mandelbrot' }, shader: { type: 'orbitTrap' } },
+  'julia p2 smooth': { fractal: { type: 'julia' } },
+  'julia p4 trap': { fractal: { type: 'julia', power: 4 }, shader: { type: 'orbitTrap' } },
+  'julia p3 random': { fractal: { type: 'julia', power: 3 }, shader: { type: 'random' } },
+};
+
+function df64Keyframe(keyframe: Record<string, unknown>): Record<string, unknown> {
+  const render = {
+    method: 'complexPlot',
+    precision: 'df64',
+    center: ['-0.7436438870371587', '0.13182590420531'],
+  };
+  return { shader: { type: 'smooth' }, ...keyframe, render: { ...render, scale: '1e-10' } };
+}
+
+describe('df64 WGSL modules', () => {
+  const mandelbrot = wgslProgramOf(df64Keyframe(DF64_VIEWS['mandelbrot p2 smooth']!));
+
+  it('a df64 module holds the df64 chunks and no float32 fractal, mapping or deep code', () => {
+    for (const output of ['color', 'raw'] as const) {
+      const program = wgslProgramOf(df64Keyframe(DF64_VIEWS['julia p4 trap']!), output);
+      expect(program.chunks).toEqual(
+        expect.arrayContaining([
+          'complex/df64',
+          'fractal/escapeDf64',
+          'fractal/juliaDf64',
+          'method/complexPlotDf64',
+        ]),
+      );
+      for (const chunk of ['fractal/julia', 'fractal/escapeLoop', 'method/complexPlot', 'complex/math'])
+        expect(program.chunks).not.toContain(chunk);
+      expect(program.chunks.filter((c) => c.startsWith('deep/'))).toEqual([]);
+      expect(program.source).not.toMatch(/^\s*#/m);
+      expect(program.source).not.toMatch(/fn fractal\(|fn escapeStep|Delta|perturb/);
+      expect(program.uniformDecls!.map((d) => d.name)).toEqual(
+        expect.arrayContaining(['d_one', 'r_centerDf', 'f_cDf']),
+      );
+      for (const name of Object.keys(program.uniforms))
+        expect(
+          program.uniformDecls!.map((d) => d.name),
+          name,
+        ).toContain(name);
+    }
+    // the interior check in df64, and each error-free transform through the runtime `one`
+    expect(mandelbrot.source).toContain('df64Less(df64Mul(q, df64Add(q, xq)), 0.25 * y2)');
+    expect(mandelbrot.source.match(/\* u\.d_one/g)).toHaveLength(3);
+  });
+
+  it('a float32 module holds no df64 code', () => {
+    for (const keyframe of [
+      { fractal: { type: 'mandelbrot' }, shader: { type: 'smooth' } },
+      { fractal: { type: 'julia', power: 4 }, shader: { type: 'orbitTrap' } },
+    ]) {
+      const program = wgslProgramOf(keyframe);
+      expect(program.chunks.filter((c) => /Df64|df64/.test(c))).toEqual([]);
+      expect(program.source).not.toMatch(/twoSum|twoProd|cdf\w+\(|d_one|fractalDf64/);
+    }
+  });
+
+  it.skipIf(!nagaWgslAvailable)('naga validates every df64 module, color and raw', () => {
+    const failures: string[] = [];
+    for (const [name, keyframe] of Object.entries(DF64_VIEWS))
+      for (const output of ['color', 'raw'] as const) {
+        const error = wgslErrors(
+          wgslProgramOf(df64Keyframe(keyframe), output).source,
+          `df64 ${name} ${output}`,
+        );
+        if (error) failures.push(error);
+      }
+    expect(failures.join('\n')).toBe('');
+  });
+
+  it.skipIf(!tintAvailable)('tint (the browser compiler) accepts every df64 module, color and raw', () => {
+    const failures: string[] = [];
+    for (const [name, keyframe] of Object.entries(DF64_VIEWS))
+      for (const output of ['color', 'raw'] as const) {
+        const source = wgslProgramOf(df64Keyframe(keyframe), output).source;
+        const error = wgslErrors(source, `df64 ${name} ${output}`, 'tint');
+        if (error) failures.push(error);
+      }
+    expect(failures.join('\n')).toBe('');
+  });
+
+  it.skipIf(!nagaWgslAvailable)('naga reports a broken df64 module', () => {
+    const source = mandelbrot.source.replace('let bb = s * u.d_one - a;', 'let bb = s * u.d_one - aa;');
+    expect(source).not.toBe(mandelbrot.source);
+    expect(wgslErrors(source, 'broken df64')).toContain('aa');
+  });
+});

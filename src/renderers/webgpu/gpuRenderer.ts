@@ -13,6 +13,7 @@ import {
   type RenderOptions,
   type RenderStats,
 } from '../renderer.ts';
+import { df64Refusal } from '../df64Check.ts';
 import { censusOptions, limitStats, raiseByRendering, rawCensus, type RaisedFrame } from '../limitCensus.ts';
 import { stateKey, stateLimit } from '../slicePlan.ts';
 import { jitteredScene, sampleJitter } from '../sampleJitter.ts';
@@ -20,6 +21,7 @@ import { isSoftwareGpu } from '../softwareGpu.ts';
 import { TilePace } from '../tilePace.ts';
 import { MAX_TILE_SIDE, placeTile, planTiles, type TileRect } from '../tiles.ts';
 import {
+  adapterName,
   BUFFER_COPY_DST,
   BUFFER_MAP_READ,
   BUFFER_UNIFORM,
@@ -54,6 +56,11 @@ export class WebGPUUnavailableError extends Error {
 /** A module that does not compile, or a pipeline or command the device rejects: the device's own words. */
 export class WebGPUValidationError extends Error {
   override name = 'WebGPUValidationError';
+}
+
+/** A df64 view on an adapter whose compiler failed the df64 self-test (`df64SelfTest.ts`). */
+export class WebGPUDf64Error extends Error {
+  override name = 'WebGPUDf64Error';
 }
 
 /** One adapter and device; `lost` turns true once the device is gone (never submitted to again). */
@@ -93,13 +100,6 @@ async function acquire(): Promise<GpuContext> {
       (event as Event & { error?: { message?: string } }).error?.message ?? 'unknown error';
   });
   return context;
-}
-
-function adapterName(adapter: GpuAdapter): string {
-  const info = adapter.info;
-  return info
-    ? [info.vendor, info.architecture, info.description].filter(Boolean).join(' ')
-    : 'WebGPU adapter';
 }
 
 /** The two targets: RGBA8 colors; RGBA32F raw channels, and colors that are averaged before they are rounded. */
@@ -538,6 +538,16 @@ export class GPURenderer implements Renderer {
     this.#restoreListeners.clear();
   }
 
+  /**
+   * Draws a df64 view only where the adapter passed the df64 self-test (run once on this device, or kept):
+   * the dispatcher refuses a failed adapter before; this is the renderer's own guarantee.
+   */
+  async #df64Passed(context: GpuContext): Promise<void> {
+    const { adapterDf64Check } = await import('./df64SelfTest.ts');
+    const check = await adapterDf64Check(context.adapter, context.device);
+    if (!check.passed) throw new WebGPUDf64Error(df64Refusal(check));
+  }
+
   /** The live context, a new one once the device is lost. */
   async #live(): Promise<GpuContext> {
     if (!this.#context.lost) return this.#context;
@@ -575,14 +585,15 @@ export class GPURenderer implements Renderer {
     if (!spec.program)
       throw new Error(`backend webgpu: render method ${spec.method.id} draws no pixels on the GPU`);
     if (spec.deep) return this.#renderDeep(spec, output, target, opts, sink);
-    if (spec.precision !== 'f32')
+    if (spec.precision !== 'f32' && spec.precision !== 'df64')
       throw new Error(
-        `backend webgpu: draws float32 and perturbation views; this view needs ${spec.precision} (use webgl2 or auto)`,
+        `backend webgpu: draws float32, df64 and perturbation views; this view needs ${spec.precision} (use webgl2 or auto)`,
       );
     const program = GPURenderer.program(spec, output);
     const { format, bytes } = FORMATS[target];
     const start = performance.now();
     let context = await this.#live();
+    if (spec.precision === 'df64') await this.#df64Passed(context);
     const maxSide = Math.min(context.device.limits.maxTextureDimension2D, MAX_TILE_SIDE);
     const tiles = planTiles(spec.width, spec.height, spec.pixelCost, {
       budget: opts.tileBudget ?? this.pace.budget(),

@@ -142,3 +142,11 @@ export function navigatorGpu(): Gpu | undefined {
   const nav = globalThis.navigator as (Navigator & { gpu?: Gpu }) | undefined;
   return nav?.gpu;
 }
+
+/** An adapter's name (vendor, architecture, description): what its kept measurements are stored under. */
+export function adapterName(adapter: GpuAdapter): string {
+  const info = adapter.info;
+  return info
+    ? [info.vendor, info.architecture, info.description].filter(Boolean).join(' ')
+    : 'WebGPU adapter';
+}
