@@ -2,7 +2,7 @@
  * `npm run bench:webgpu`: the WebGPU backend against the WebGL2 one in one browser run (render.html in
  * headless Chromium, both on the software adapter here): each escape-time scene's pipeline-ready time, the
  * full and escape-heavy views at 1080p in float32, and a minimal hand-written WGSL Mandelbrot on the same
- * views. Every figure includes reading the RGBA image back, for all three. Writes bench/results.md's
+ * views; two df64 views and the df64 self-test. Every figure includes reading the RGBA image back, for all three. Writes bench/results.md's
  * `webgpu` section.
  */
 import { join } from 'node:path';
@@ -42,6 +42,31 @@ const VIEWS: readonly View[] = [
     width: 1280,
     height: 720,
     iterations: 1000,
+  },
+];
+
+/**
+ * df64 views (forced precision df64), drawn by WebGPU where the adapter passed its df64 self-test: the
+ * seahorse valley at 1e-10 and a Julia set's boundary at 1e-7, where float32 resolves nothing.
+ */
+const DF64_VIEWS: readonly (View & { readonly fractal: Record<string, unknown> })[] = [
+  {
+    name: 'df64 seahorse 1e-10',
+    fractal: { type: 'mandelbrot' },
+    center: ['-0.7436438870371587', '0.131825904205312'],
+    scale: '1e-10',
+    width: 640,
+    height: 360,
+    iterations: 2000,
+  },
+  {
+    name: 'df64 Julia boundary 1e-7',
+    fractal: { type: 'julia', c: [-0.8, 0.156] },
+    center: ['-0.288', '-0.2353333333333333'],
+    scale: '1e-7',
+    width: 640,
+    height: 360,
+    iterations: 2000,
   },
 ];
 
@@ -100,6 +125,18 @@ function documentOf(view: View): unknown {
       {
         fractal: { type: 'mandelbrot', iterations: view.iterations },
         render: { method: 'complexPlot', center: view.center, scale: view.scale, precision: 'f32' },
+      },
+    ],
+  };
+}
+
+function df64DocumentOf(view: (typeof DF64_VIEWS)[number]): unknown {
+  return {
+    settings: { width: view.width, height: view.height },
+    keyframes: [
+      {
+        fractal: { ...view.fractal, iterations: view.iterations },
+        render: { method: 'complexPlot', center: view.center, scale: view.scale, precision: 'df64' },
       },
     ],
   };
@@ -279,6 +316,38 @@ const run = await withRenderPage(
       }
       speed.push(row);
     }
+    // the first df64 view WebGPU is asked for runs the adapter's self-test (timed by the page)
+    const df64: { view: View; webgl2: number[]; webgpu: number[]; compileMs: number | undefined }[] = [];
+    for (const view of DF64_VIEWS) {
+      const doc = df64DocumentOf(view);
+      const row = {
+        view,
+        webgl2: [] as number[],
+        webgpu: [] as number[],
+        compileMs: undefined as number | undefined,
+      };
+      await appMs(page, doc, 'webgl2');
+      // the first WebGPU render builds the df64 pipeline; an adapter that failed the self-test refuses the
+      // view, and its row says so
+      const first = await page.evaluate(([text]) => window.chaosRender!.rgba(text, { backend: 'webgpu' }), [
+        JSON.stringify(doc),
+      ] as const);
+      const refused = !first.ok;
+      if (first.ok) row.compileMs = first.compileMs;
+      for (let k = 0; k < REPEATS; k++) {
+        row.webgl2.push(await appMs(page, doc, 'webgl2'));
+        if (!refused) row.webgpu.push(await appMs(page, doc, 'webgpu'));
+      }
+      df64.push(row);
+    }
+    const selfTest = await page.evaluate(() => {
+      const entry = performance.getEntriesByName('chaos:df64-self-test')[0];
+      const kept = localStorage.getItem('chaos:webgpu-df64');
+      return {
+        ms: entry?.duration,
+        verdict: kept ? (JSON.parse(kept) as { check: unknown }).check : undefined,
+      };
+    });
     const bulb = { webgl2: [] as number[], webgpu: [] as number[] };
     await appMs(page, BULB, 'webgl2');
     await appMs(page, BULB, 'webgpu');
@@ -286,7 +355,7 @@ const run = await withRenderPage(
       bulb.webgl2.push(await appMs(page, BULB, 'webgl2'));
       bulb.webgpu.push(await appMs(page, BULB, 'webgpu'));
     }
-    return { adapter, compile, speed, bulb };
+    return { adapter, compile, speed, bulb, df64, selfTest };
   },
   join(ROOT, 'dist-bench-webgpu'),
 );
@@ -308,6 +377,20 @@ ${run.speed
 | Mandelbulb (ray march, one light) | 640×480 | 10 | ${f(median(run.bulb.webgl2))} | ${f(median(run.bulb.webgpu))} | — | ${(median(run.bulb.webgpu) / median(run.bulb.webgl2)).toFixed(2)} | — |
 
 Targets: WebGPU within 1.5× of WebGL2; overhead against the minimal WGSL shader ≤ 5 % on the escape-heavy view (ratio ≤ 1.05). The minimal shader draws once; the app draws in watchdog-sized tiles (sized by the tile pace, each read back), which is where its overhead goes. The machine is shared: runs differ by up to 5×, so only ratios within a run mean anything.
+
+df64 (float-float) views, forced precision df64: WebGPU draws them only where the adapter passed its df64 self-test (error-free transforms and a df64 chain compared bit for bit). Self-test here: ${JSON.stringify(run.selfTest.verdict)}, ${run.selfTest.ms === undefined ? 'not timed' : f(run.selfTest.ms)} (compute module, pipeline, one dispatch and read-back, once per adapter).
+
+| view | size | iterations | WebGL2 | WebGPU | WebGPU / WebGL2 | WebGPU pipeline ready |
+|---|---|---|---|---|---|---|
+${run.df64
+  .map((r) => {
+    const a = median(r.webgl2);
+    if (!r.webgpu.length)
+      return `| ${r.view.name} | ${r.view.width}×${r.view.height} | ${r.view.iterations} | ${f(a)} | refused | — | — |`;
+    const b = median(r.webgpu);
+    return `| ${r.view.name} | ${r.view.width}×${r.view.height} | ${r.view.iterations} | ${f(a)} | ${f(b)} | ${(b / a).toFixed(2)} | ${f(r.compileMs ?? NaN)} |`;
+  })
+  .join('\n')}
 
 Pipeline ready (shader module and \`createRenderPipelineAsync\` for WebGPU, compile and link for WebGL2), the first render of each scene's color program (every escape-time and ray-marched fractal × coloring at its defaults), 64×36: slowest WebGPU scene ${f(worst)} (target ≤ 300 ms).
 

@@ -568,7 +568,7 @@ function colorsClose(a: Uint8Array, b: Uint8Array): number {
   return close / (a.length / 4);
 }
 
-test('the command line’s --backend webgpu draws with WebGPU and says so; a view it cannot draw fails', async () => {
+test('the command line’s --backend webgpu draws with WebGPU and says so, a df64 view behind the adapter’s self-test', async () => {
   test.setTimeout(180_000);
   const dir = mkdtempSync(join(tmpdir(), 'chaos-webgpu-cli-'));
   const doc = join(dir, 'scene.json');
@@ -597,12 +597,12 @@ test('the command line’s --backend webgpu draws with WebGPU and says so; a vie
       ],
     }),
   );
-  const refused = await cli([doc, '--out', out, '--backend', 'webgpu']);
-  expect(refused.code).not.toBe(0);
-  expect(refused.json).toMatchObject({
-    ok: false,
-    error: expect.stringMatching(
-      /^--backend: webgpu draws float32 and perturbation views; this view needs df64/,
-    ),
-  });
+  // drawn where the adapter passed its df64 self-test (`webgpuDf64.spec.ts` reports which), else refused
+  const df64 = await cli([doc, '--out', out, '--width', '64', '--height', '36', '--backend', 'webgpu']);
+  if (df64.code === 0) expect(df64.json).toMatchObject({ ok: true, backend: 'webgpu', precision: 'df64' });
+  else
+    expect(df64.json).toMatchObject({
+      ok: false,
+      error: expect.stringMatching(/webgpu failed its df64 self-test on this adapter: \w+ was not exact/),
+    });
 });

@@ -106,6 +106,11 @@ export class RenderDispatcher {
   }
 }
 
+/** A backend `chooseBackend` refused, thrown by a view that draws: its message is the refusal, for the user. */
+export class BackendChoiceError extends Error {
+  override name = 'BackendChoiceError';
+}
+
 /** `settings.backend`: `auto` lets the scene and the device decide; the others force a backend. */
 export type BackendRequest = 'auto' | 'webgl2' | 'webgpu';
 

@@ -36,6 +36,11 @@ const KINDS: readonly FailureKind[] = [
       'backend. Choose the backend auto or webgl2 in the Render tab (--backend auto on the command line).',
   },
   {
+    // the document's backend refused for this view (`chooseBackend`): the refusal names the way out
+    matches: (error) => error instanceof Error && error.name === 'BackendChoiceError',
+    message: (_, text) => `The render failed: ${text.replace(/^BackendChoiceError: /, '')}.`,
+  },
+  {
     // the adapter failed the df64 self-test: the error says which operation, in the user's words already
     matches: (error) => error instanceof Error && error.name === 'WebGPUDf64Error',
     message: (_, text) =>

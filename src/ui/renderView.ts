@@ -5,6 +5,7 @@ import type { DeepStats } from '../precision/pipeline/deepFrame.ts';
 import {
   autoBackend,
   autoMayPick,
+  BackendChoiceError,
   chooseBackend,
   df64CheckWanted,
   RenderDispatcher,
@@ -336,7 +337,7 @@ export class RenderView {
   /** The renderer of the backend `settings.backend` gives the spec, as for the view's frames. */
   async #rendererOf(spec: Pick<SceneSpec, 'renderer' | 'precision' | 'deep'>): Promise<Renderer> {
     const choice = await this.#choose(spec);
-    if ('error' in choice) throw new Error(`settings.backend: ${choice.error}`);
+    if ('error' in choice) throw new BackendChoiceError(`settings.backend: ${choice.error}`);
     return choice.backend === 'webgl2' ? this.#renderer() : this.#dispatcher.renderer(choice.backend);
   }
 
@@ -550,7 +551,7 @@ export class RenderView {
     const requested = this.store.document.settings.backend;
     const choice = await this.#choose(spec);
     if (signal.aborted) return undefined;
-    if ('error' in choice) throw new Error(`settings.backend: ${choice.error}`);
+    if ('error' in choice) throw new BackendChoiceError(`settings.backend: ${choice.error}`);
     this.#emit({ backend: choice.backend, backendReason: choice.reason });
     if (autoMayPick(requested, spec)) this.#measureBackends();
     if (choice.backend === 'webgpu') {

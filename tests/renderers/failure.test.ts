@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { RenderAborted } from '../../src/core/work.ts';
+import { df64Refusal } from '../../src/renderers/df64Check.ts';
 import { describeRenderFailure } from '../../src/renderers/failure.ts';
 import { ContextLostError } from '../../src/renderers/renderer.ts';
 import { ShaderAssemblyError } from '../../src/shaders/assemble.ts';
@@ -62,6 +63,32 @@ describe('render failure messages', () => {
       expectNoInternals(message, error);
     });
   }
+
+  it('words an adapter that failed the df64 self-test in the refusal’s own words: the operation, the way out', () => {
+    const refusal = df64Refusal({
+      passed: false,
+      failed: 'twoSum',
+      detail: 'case 1: got (1, 0), exact (1, 1e-9)',
+    });
+    const error = Object.assign(new Error(refusal), { name: 'WebGPUDf64Error' });
+    expect(describeRenderFailure(error)).toBe(
+      'The render failed: the document asks for the webgpu backend, and webgpu failed its df64 self-test on ' +
+        'this adapter: twoSum was not exact (case 1: got (1, 0), exact (1, 1e-9)), so its compiler does not ' +
+        'keep float-float arithmetic; use backend webgl2 or auto, or precision f32 or perturbation.',
+    );
+  });
+
+  it('words a backend the document forces and the view refused in the refusal’s own words', () => {
+    const error = Object.assign(
+      new Error('settings.backend: webgpu failed its df64 self-test on this adapter'),
+      {
+        name: 'BackendChoiceError',
+      },
+    );
+    expect(describeRenderFailure(error)).toBe(
+      'The render failed: settings.backend: webgpu failed its df64 self-test on this adapter.',
+    );
+  });
 
   it('names the size only when it is known', () => {
     expect(describeRenderFailure(new RangeError('Invalid typed array length: 4096000000'))).toBe(

@@ -188,9 +188,11 @@ export function adapterDf64Check(adapter: GpuAdapter, device?: GpuDevice): Promi
   let run = running.get(key);
   if (!run) {
     run = (async () => {
+      const start = performance.now();
       const own = device ? undefined : await adapter.requestDevice();
       try {
         const check = await runDf64SelfTest(device ?? own!);
+        performance.measure('chaos:df64-self-test', { start });
         storeDf64Check(key, check);
         return check;
       } finally {
