@@ -159,30 +159,62 @@ test('where the adapter passed: df64 counts on WebGPU equal WebGL2’s, Mandelbr
   }
 });
 
-test('where the adapter passed: WebGPU df64 meets the reference as WebGL2 df64 does (pub-seahorse-1e-5)', async ({
-  page,
-}) => {
+/** The reference cases in df64's range (a pixel spans many df64 steps there). */
+const DF64_CASES = ['pub-full', 'pub-julia', 'pub-seahorse-1e-5'] as const;
+
+test('where the adapter passed: WebGPU df64 meets the reference as WebGL2 df64 does', async ({ page }) => {
   test.setTimeout(300_000);
   const { check } = await verdict(page);
-  const c = referenceCase('pub-seahorse-1e-5');
-  const out = await callRender(page, 'raw', caseDocument(c), { precision: 'df64', backend: 'webgpu' });
+  for (const id of DF64_CASES) {
+    const c = referenceCase(id);
+    const out = await callRender(page, 'raw', caseDocument(c), { precision: 'df64', backend: 'webgpu' });
+    if (!check.passed) {
+      expect(!out.ok && out.error).toContain(`${check.failed} was not exact`);
+      continue;
+    }
+    if (!out.ok) throw new Error(out.error);
+    expect([out.backend, out.precision]).toEqual(['webgpu', 'df64']);
+    expect(out.notices).toEqual([]);
+    const raw = float32s(out.base64);
+    expect(raw.length).toBe(c.width * c.height * 2);
+    expect(raw.some(Number.isNaN)).toBe(false);
+    const { stable, exact, flips } = compareCounts(c.samples, (s) => raw[(s.j * c.width + s.i) * 2]!);
+    console.log(
+      `WebGPU df64 ${id}: ${(exact * 100).toFixed(1)} % of ${stable} stable samples exact, ${flips} flips, ${out.renderMs.toFixed(0)} ms`,
+    );
+    // the WebGL2 df64 threshold (df64.spec.ts)
+    expect(stable).toBeGreaterThan(0);
+    expect(exact).toBeGreaterThanOrEqual(0.99);
+  }
+});
+
+test('where the adapter passed: twoSum(0.25, 1e-9) keeps its low part in a WebGPU render', async ({
+  page,
+}) => {
+  const { check } = await verdict(page);
+  // 2×1 pixels of a view 2e-9 high: the right pixel's point is twoSum(0.25, 1e-9), which float32 rounds to
+  // 0.25, where the orbit never escapes; c = 1/4 + ε escapes after about π/√ε iterations
+  const cusp = df64Doc(
+    { type: 'mandelbrot', iterations: 200000 },
+    { center: ['0.25', '0'], scale: '2e-9' },
+    2,
+    1,
+  );
+  const gpu = await callRender(page, 'channels', cusp, { backend: 'webgpu' });
   if (!check.passed) {
-    expect(!out.ok && out.error).toContain(`${check.failed} was not exact`);
+    expect(!gpu.ok && gpu.error).toContain(`${check.failed} was not exact`);
     return;
   }
-  if (!out.ok) throw new Error(out.error);
-  expect([out.backend, out.precision]).toEqual(['webgpu', 'df64']);
-  expect(out.notices).toEqual([]);
-  const raw = float32s(out.base64);
-  expect(raw.length).toBe(c.width * c.height * 2);
-  expect(raw.some(Number.isNaN)).toBe(false);
-  const { stable, exact, flips } = compareCounts(c.samples, (s) => raw[(s.j * c.width + s.i) * 2]!);
-  console.log(
-    `WebGPU df64 pub-seahorse-1e-5: ${(exact * 100).toFixed(1)} % of ${stable} stable samples exact, ${flips} flips, ${out.renderMs.toFixed(0)} ms`,
-  );
-  // the WebGL2 df64 threshold (df64.spec.ts)
-  expect(stable).toBeGreaterThan(0);
-  expect(exact).toBeGreaterThanOrEqual(0.99);
+  const gl = await callRender(page, 'channels', cusp, { backend: 'webgl2' });
+  if (!gpu.ok || !gl.ok) throw new Error(gpu.ok ? (gl.ok ? '' : gl.error) : gpu.error);
+  const [a, b] = [float32s(gpu.base64), float32s(gl.base64)];
+  expect(a[0]).toBe(-1);
+  const count = a[4]!;
+  expect(count).toBeGreaterThan(0);
+  expect(count).toBe(b[4]);
+  const lowPart = (Math.PI / count) ** 2;
+  expect(lowPart).toBeGreaterThan(0.99e-9);
+  expect(lowPart).toBeLessThan(1.01e-9);
 });
 
 test('an adapter that failed the df64 self-test: a forced webgpu is refused naming the operation, auto keeps WebGL2', async ({
