@@ -160,12 +160,12 @@ test('where the adapter passed: df64 counts on WebGPU equal WebGL2’s, Mandelbr
 });
 
 /** The reference cases in df64's range (a pixel spans many df64 steps there). */
-const DF64_CASES = ['pub-full', 'pub-julia', 'pub-seahorse-1e-5'] as const;
+const DF64_REFERENCE_CASES = ['pub-full', 'pub-julia', 'pub-seahorse-1e-5'] as const;
 
 test('where the adapter passed: WebGPU df64 meets the reference as WebGL2 df64 does', async ({ page }) => {
   test.setTimeout(300_000);
   const { check } = await verdict(page);
-  for (const id of DF64_CASES) {
+  for (const id of DF64_REFERENCE_CASES) {
     const c = referenceCase(id);
     const out = await callRender(page, 'raw', caseDocument(c), { precision: 'df64', backend: 'webgpu' });
     if (!check.passed) {
