@@ -77,7 +77,7 @@ describe('judging the read-back results', () => {
     }
     const check = judgeDf64(results);
     expect(check).toMatchObject({ passed: false, failed: 'twoSum' });
-    expect(!check.passed && check.detail).toMatch(/^case 1: got \([^)]*, 0\.00000000\), exact \(/);
+    expect(!check.passed && check.detail).toMatch(/^case 1: got \([^)]*, 0\.00000000\), expected \(/);
     expect(!check.passed && df64Refusal(check)).toMatch(
       /^webgpu failed its df64 self-test on this adapter: twoSum/,
     );

@@ -106,7 +106,7 @@ export function judgeDf64(results: Float32Array, cases: readonly Df64Case[] = DF
         return {
           passed: false,
           failed: name,
-          detail: `case ${k + 1}: got ${show(got)}, exact ${show(expected)}`,
+          detail: `case ${k + 1}: got ${show(got)}, expected ${show(expected)}`,
         };
     }
     at += width;
