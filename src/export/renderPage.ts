@@ -237,14 +237,17 @@ function request<T>(run: (prepared: PageRender) => Promise<RenderResult<T>>) {
         if (!prepared.ok) return prepared;
       }
       // a df64 view for WebGPU: the adapter's self-test decides (run at the first such request)
-      if (df64CheckWanted(prepared.doc.settings.backend, prepared.spec, auto)) {
-        prepared = prepareRender(doc, opts, device, limit, auto, await df64Verdict());
+      const df64 = df64CheckWanted(prepared.doc.settings.backend, prepared.spec, auto)
+        ? await df64Verdict()
+        : undefined;
+      if (df64) {
+        prepared = prepareRender(doc, opts, device, limit, auto, df64);
         if (!prepared.ok) return prepared;
       }
       try {
         const census = await censusLimit(prepared);
         if (census) {
-          const decided = prepareRender(doc, opts, prepared.spec.device, census.limit, auto);
+          const decided = prepareRender(doc, opts, device, census.limit, auto, df64);
           if (!decided.ok) return decided;
           return await run({ ...decided, decided: census });
         }
