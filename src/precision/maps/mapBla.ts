@@ -34,6 +34,8 @@ export const ENTRY = 11;
 export interface MapBla {
   /** levels[k] holds skips of 2^(k + 1) steps from s = 1 + j·2^(k + 1) */
   readonly levels: readonly Float64Array[];
+  /** the largest R₀ of level 0, which bounds every skip's radius (a merge's is no larger than its parts') */
+  readonly reach: number;
 }
 
 /** A node's value and its Jacobian: columns ∂/∂zx, ∂/∂zy, ∂/∂cx, ∂/∂cy, each a complex (re, im) pair. */
@@ -245,7 +247,10 @@ export function buildMapBla(
     levels.push(next);
     cur = next;
   }
-  return { levels };
+  let reach = 0;
+  const first = levels[0];
+  if (first) for (let o = 8; o < first.length; o += ENTRY) reach = Math.max(reach, first[o]!);
+  return { levels, reach };
 }
 
 /** Entry i of `next` as entry x then entry y of `cur`; whether it is valid. */

@@ -36,7 +36,15 @@ export type DeltaStep = (
   out: Float64Array,
 ) => void;
 
-export function compileDeltaStep(expr: MapExpr): DeltaStep {
+/** A step's instructions over registers (0 is z, 1 is c, then constants and nodes) and its result register. */
+interface Program {
+  readonly code: readonly Instruction[];
+  readonly constants: readonly (readonly [number, number, number])[];
+  readonly registers: number;
+  readonly result: number;
+}
+
+function program(expr: MapExpr): Program {
   const code: Instruction[] = [];
   const constants: [number, number, number][] = [];
   let next = 2;
@@ -76,6 +84,186 @@ export function compileDeltaStep(expr: MapExpr): DeltaStep {
     }
   };
   const result = emit(expr);
+  return { code, constants, registers: next, result };
+}
+
+/**
+ * One step's delta as a function of its own: straight-line code generated from the instructions, with
+ * constants folded and the terms of exact zeros (a constant's delta, re/im/abs's imaginary part) dropped,
+ * so a step costs what a hand-written one does. Where the page forbids generated code (a content security
+ * policy without 'unsafe-eval'), the instructions are interpreted instead (`interpretDeltaStep`).
+ */
+export function compileDeltaStep(expr: MapExpr): DeltaStep {
+  const p = program(expr);
+  const source = sourceOf(p);
+  if (source === undefined) return interpret(p);
+  try {
+    return (new Function(source) as () => DeltaStep)();
+  } catch (error) {
+    if (error instanceof EvalError) return interpret(p);
+    throw error;
+  }
+}
+
+/** The same step, interpreted: what a page that forbids generated code runs. */
+export function interpretDeltaStep(expr: MapExpr): DeltaStep {
+  return interpret(program(expr));
+}
+
+/**
+ * The source `compileDeltaStep` makes a function of, or undefined where it interprets instead (a constant
+ * folds to a number with no source form, beyond the double range).
+ */
+export function deltaStepSource(expr: MapExpr): string | undefined {
+  return sourceOf(program(expr));
+}
+
+/** What the generated source may hold: names, numbers, operators, the templates' punctuation and quotes. */
+const SOURCE_ALPHABET = /^[A-Za-z0-9_\s.,;:=+\-*/()[\]{}<>?"]*$/;
+
+class NoSourceForm extends Error {}
+
+function sourceOf(p: Program): string | undefined {
+  let source: string;
+  try {
+    source = generate(p);
+  } catch (error) {
+    if (error instanceof NoSourceForm) return undefined;
+    throw error;
+  }
+  // the templates hold nothing else: a guard against one that would
+  return SOURCE_ALPHABET.test(source) ? source : undefined;
+}
+
+/**
+ * A part of a register in generated code: a number known when the code is made, or the name of a variable.
+ * The source holds only these names (made here from register indices), numbers formatted here and the fixed
+ * templates below: nothing of a formula's text reaches it.
+ */
+type Part = number | string;
+
+function generate(p: Program): string {
+  const lines: string[] = [];
+  let temps = 0;
+  const lit = (v: number): string => {
+    if (!Number.isFinite(v)) throw new NoSourceForm();
+    return Object.is(v, -0) ? '(-0)' : v < 0 ? `(${String(v)})` : String(v);
+  };
+  const text = (a: Part): string => (typeof a === 'number' ? lit(a) : a);
+  // a compound expression becomes a variable, so every operand below is a name or a number
+  const bind = (e: Part): Part => {
+    if (typeof e === 'number' || /^[a-z]+[0-9]*$/.test(e)) return e;
+    const name = `t${temps++}`;
+    lines.push(`const ${name} = ${e};`);
+    return name;
+  };
+  const mul = (a: Part, b: Part): Part => {
+    if (typeof a === 'number' && typeof b === 'number') return a * b;
+    if (a === 0 || b === 0) return 0;
+    if (a === 1) return b;
+    if (b === 1) return a;
+    return `(${text(a)} * ${text(b)})`;
+  };
+  const add = (a: Part, b: Part): Part => {
+    if (typeof a === 'number' && typeof b === 'number') return a + b;
+    if (a === 0) return b;
+    if (b === 0) return a;
+    return `(${text(a)} + ${text(b)})`;
+  };
+  const neg = (a: Part): Part => (typeof a === 'number' ? -a : `(-${a})`);
+  const sub = (a: Part, b: Part): Part => {
+    if (typeof a === 'number' && typeof b === 'number') return a - b;
+    if (b === 0) return a;
+    if (a === 0) return neg(b);
+    return `(${text(a)} - ${text(b)})`;
+  };
+  // per register: reference value (x, y) and delta (p, q)
+  const regs: { x: Part; y: Part; p: Part; q: Part }[] = [
+    { x: 'zx', y: 'zy', p: 'dx', q: 'dy' },
+    { x: 'cx', y: 'cy', p: 'dcx', q: 'dcy' },
+  ];
+  for (const [reg, re, im] of p.constants) regs[reg] = { x: re, y: im, p: 0, q: 0 };
+  for (const { op, dst, a, b } of p.code) {
+    const A = regs[a]!;
+    const B = regs[b]!;
+    let x: Part;
+    let y: Part;
+    let dp: Part;
+    let dq: Part;
+    switch (op) {
+      case 'add':
+      case 'sub': {
+        const f = op === 'add' ? add : sub;
+        [x, y, dp, dq] = [f(A.x, B.x), f(A.y, B.y), f(A.p, B.p), f(A.q, B.q)];
+        break;
+      }
+      case 'mul': {
+        x = sub(mul(A.x, B.x), mul(A.y, B.y));
+        y = add(mul(A.x, B.y), mul(A.y, B.x));
+        // A·δb + δa·(B + δb)
+        const sx = bind(add(B.x, B.p));
+        const sy = bind(add(B.y, B.q));
+        dp = add(sub(mul(A.x, B.p), mul(A.y, B.q)), sub(mul(A.p, sx), mul(A.q, sy)));
+        dq = add(add(mul(A.x, B.q), mul(A.y, B.p)), add(mul(A.p, sy), mul(A.q, sx)));
+        break;
+      }
+      case 'sqr': {
+        x = sub(mul(A.x, A.x), mul(A.y, A.y));
+        y = mul(mul(2, A.x), A.y);
+        // δa·(2A + δa)
+        const sx = bind(add(mul(2, A.x), A.p));
+        const sy = bind(add(mul(2, A.y), A.q));
+        dp = sub(mul(A.p, sx), mul(A.q, sy));
+        dq = add(mul(A.p, sy), mul(A.q, sx));
+        break;
+      }
+      case 'neg':
+        [x, y, dp, dq] = [neg(A.x), neg(A.y), neg(A.p), neg(A.q)];
+        break;
+      case 're':
+        [x, y, dp, dq] = [A.x, 0, A.p, 0];
+        break;
+      case 'im':
+        [x, y, dp, dq] = [A.y, 0, A.q, 0];
+        break;
+      case 'conj':
+        [x, y, dp, dq] = [A.x, neg(A.y), A.p, neg(A.q)];
+        break;
+      case 'abs': {
+        x = typeof A.x === 'number' ? Math.abs(A.x) : `Math.abs(${A.x})`;
+        y = 0;
+        dq = 0;
+        dp = A.p === 0 ? 0 : diffabsText(text(A.x), text(A.p));
+        break;
+      }
+    }
+    regs[dst] = { x: bind(x), y: bind(y), p: bind(dp), q: bind(dq) };
+  }
+  const out = regs[p.result]!;
+  // only what the delta needs: reference values feed it only through products
+  const needed = new Set([text(out.p), text(out.q)]);
+  const kept: string[] = [];
+  for (let k = lines.length - 1; k >= 0; k--) {
+    const line = lines[k]!;
+    if (!needed.has(line.slice(6, line.indexOf(' ', 6)))) continue;
+    kept.unshift(line);
+    for (const name of line.slice(line.indexOf('=')).match(/t[0-9]+/g) ?? []) needed.add(name);
+  }
+  return [
+    '"use strict";',
+    'return function deltaStep(zx, zy, dx, dy, cx, cy, dcx, dcy, out) {',
+    ...kept,
+    `out[0] = ${text(out.p)};`,
+    `out[1] = ${text(out.q)};`,
+    '};',
+  ].join('\n');
+}
+
+/** diffabs as an expression over two names or numbers. */
+const diffabsText = (X: string, d: string): string =>
+  `(${X} >= 0 ? (${X} + ${d} >= 0 ? ${d} : -(2 * ${X} + ${d})) : (${X} + ${d} > 0 ? 2 * ${X} + ${d} : -${d}))`;
+
+function interpret({ code, constants, registers: next, result }: Program): DeltaStep {
   // per register: reference value (X, Y) and delta (P, Q)
   const X = new Float64Array(next);
   const Y = new Float64Array(next);
@@ -219,17 +407,23 @@ export function perturbMapPoint(
   let zx = 0;
   let zy = 0;
   const levels = bla?.levels ?? [];
+  // no skip from any index holds a δ this large (`MapBla.reach`): most steps of a pixel far from its
+  // reference try none
+  const reach = levels.length > 0 ? bla!.reach : 0;
   const dcNorm = Math.abs(dcx) + Math.abs(dcy);
+  const X = orbit.x;
+  const Y = orbit.y;
+  // (n − 1) mod period, the step about to apply, kept as a counter
+  let phase = 0;
   for (let n = 1; n <= maxiter; n++) {
-    let skipped = false;
-    if (m > 0 && levels.length > 0) {
-      const norm = Math.abs(dx) + Math.abs(dy);
+    let o = -1;
+    let k = 0;
+    const norm = Math.abs(dx) + Math.abs(dy);
+    if (norm < reach && m > 0) {
       // up the levels whose grid m − 1 lies on while the radius holds δ: a longer skip from the same start
       // has a radius no larger (it merges the shorter one first), so the first failure ends the search
       const tz = m - 1 === 0 ? 31 : 31 - Math.clz32((m - 1) & -(m - 1));
       const top = Math.min(tz - 1, levels.length - 1);
-      let o = -1;
-      let k = 0;
       for (; k <= top; k++) {
         const l = 2 << k;
         if (m + l > last || n - 1 + l > maxiter) break;
@@ -238,46 +432,46 @@ export function perturbMapPoint(
         if (at >= table.length || !(norm < table[at + 8]! - table[at + 10]! * dcNorm)) break;
         o = at;
       }
-      if (o >= 0) {
-        const table = levels[k - 1]!;
-        const l = 1 << k;
-        const ex = table[o]! * dx + table[o + 1]! * dy + table[o + 4]! * dcx + table[o + 5]! * dcy;
-        dy = table[o + 2]! * dx + table[o + 3]! * dy + table[o + 6]! * dcx + table[o + 7]! * dcy;
-        dx = ex;
-        const trap = table[o + 9]!;
-        if (trap * trap < minR2) minR2 = trap * trap;
-        m += l;
-        n += l - 1;
-        skipped = true;
-      }
     }
-    if (!skipped) {
-      steps[(n - 1) % period]!(orbit.x[m]!, orbit.y[m]!, dx, dy, cx, cy, dcx, dcy, out);
+    if (o >= 0) {
+      const table = levels[k - 1]!;
+      const l = 1 << k;
+      const ex = table[o]! * dx + table[o + 1]! * dy + table[o + 4]! * dcx + table[o + 5]! * dcy;
+      dy = table[o + 2]! * dx + table[o + 3]! * dy + table[o + 6]! * dcx + table[o + 7]! * dcy;
+      dx = ex;
+      const trap = table[o + 9]!;
+      if (trap * trap < minR2) minR2 = trap * trap;
+      m += l;
+      n += l - 1;
+      phase = (phase + l) % period;
+    } else {
+      steps[phase]!(X[m]!, Y[m]!, dx, dy, cx, cy, dcx, dcy, out);
       dx = out[0]!;
       dy = out[1]!;
       m++;
+      if (++phase === period) phase = 0;
     }
-    zx = orbit.x[m]! + dx;
-    zy = orbit.y[m]! + dy;
+    zx = X[m]! + dx;
+    zy = Y[m]! + dy;
     const r2 = zx * zx + zy * zy;
     if (r2 < minR2) minR2 = r2;
-    if (r2 > limit || !Number.isFinite(r2)) {
+    // past the bailout, or not finite
+    if (!(r2 <= limit)) {
       count = n;
       break;
     }
     // Rebase onto the reference's start where z is smaller than δ: there δ = z loses nothing. A hybrid
     // rebases only at phase 0 (its steps restart there); a reference that ends elsewhere is rejoined at the
     // same phase, z = Z_p + δ, which keeps only z's absolute precision (a lasting reference avoids it).
-    const p = n % period;
-    if (p === 0 && (m >= last || r2 < dx * dx + dy * dy)) {
+    if (phase === 0 && (m >= last || r2 < dx * dx + dy * dy)) {
       dx = zx;
       dy = zy;
       m = 0;
     } else if (m >= last) {
-      if (p > last) break;
-      dx = zx - orbit.x[p]!;
-      dy = zy - orbit.y[p]!;
-      m = p;
+      if (phase > last) break;
+      dx = zx - X[phase]!;
+      dy = zy - Y[phase]!;
+      m = phase;
     }
   }
   result.count = count;

@@ -1,0 +1,147 @@
+import fc from 'fast-check';
+import { afterEach, describe, expect, it, vi } from 'vitest';
+import { formulaForm } from '../../../src/fractals/escape/formula/formula.ts';
+import { notPerturbable } from '../../../src/precision/maps/mapExpr.ts';
+import {
+  compileDeltaStep,
+  deltaStepSource,
+  interpretDeltaStep,
+  type DeltaStep,
+} from '../../../src/precision/maps/mapPerturbation.ts';
+import { seededRandom } from '../../support/random.ts';
+
+/**
+ * The delta step as generated code (`compileDeltaStep`) against the interpreter of the same instructions: the
+ * same delta for the same inputs, source made only of the generator's own words, and the interpreter where a
+ * page forbids generated code.
+ */
+
+const FORMULAS = [
+  '(abs(re(z)) + i*abs(im(z)))^2 + c',
+  'conj(z)^2 + c',
+  'z^2 + c',
+  '(abs(re(z)) + i*im(z))^2 + c',
+  '(re(z) - i*abs(im(z)))^2 + c',
+  'abs(re(z^2)) + i*im(z^2) + c',
+  '(abs(re(z)) + i*abs(im(z)))^5 - (0.5 - 0.25*i)*z + c',
+  '-2.5*conj(z)^3 + 1e-7*i*z + c',
+];
+
+/** A random input with δ sometimes as large as Z, so that the sign cases of abs cross the fold. */
+function inputs(random: () => number): Parameters<DeltaStep> {
+  const value = () => (random() - 0.5) * 4;
+  const delta = () => (random() - 0.5) * 10 ** (-30 * random()) * (random() < 0.3 ? 4 : 1);
+  return [
+    value(),
+    value(),
+    delta(),
+    delta(),
+    value(),
+    value(),
+    delta() * 1e-3,
+    delta() * 1e-3,
+    new Float64Array(2),
+  ];
+}
+
+/** The two steps' deltas at `n` random inputs: equal (+0 and −0 alike), or both not finite. */
+function compare(formula: string, n: number, random: () => number): void {
+  for (const step of formulaForm(formula).formula.steps) {
+    const generated = compileDeltaStep(step);
+    const interpreted = interpretDeltaStep(step);
+    for (let k = 0; k < n; k++) {
+      const args = inputs(random);
+      const mine: Parameters<DeltaStep> = [...args.slice(0, 8), new Float64Array(2)] as Parameters<DeltaStep>;
+      generated(...args);
+      interpreted(...mine);
+      const [a, b] = [args[8], mine[8]];
+      // non-finite either way is an escape either way (a dropped 0·∞ may leave NaN finite)
+      const agree = (a[0] === b[0] && a[1] === b[1]) || !(isFinite(a[0]! + a[1]!) || isFinite(b[0]! + b[1]!));
+      expect(agree, `${formula} at ${args.slice(0, 8).join(', ')}: ${a.join(', ')} vs ${b.join(', ')}`).toBe(
+        true,
+      );
+    }
+  }
+}
+
+/** Words generated source may hold: its template's and its variables. */
+const WORDS =
+  /^(?:use|strict|return|function|deltaStep|const|Math|abs|out|zx|zy|dx|dy|cx|cy|dcx|dcy|t[0-9]+|e)$/;
+
+describe('generated delta steps', () => {
+  afterEach(() => {
+    vi.unstubAllGlobals();
+  });
+
+  it('give the delta of the interpreted instructions, across the folds too', () => {
+    const random = seededRandom(17);
+    for (const formula of FORMULAS) compare(formula, 2000, random);
+  });
+
+  it('drop what a delta does not need: no reference value is computed for its own sake', () => {
+    const source = deltaStepSource(formulaForm('(abs(re(z)) + i*abs(im(z)))^2 + c').formula.steps[0]!)!;
+    // |X| and |Y|, their two sign cases, the two sums 2|X| + δ, the product's parts and the sums with δc:
+    // the reference's own square is never formed
+    expect(source.match(/^const /gm)).toHaveLength(10);
+    expect(source).not.toMatch(/zx \* zx|zy \* zy/);
+    expect(source.slice(source.indexOf('{'))).not.toMatch(/\bc[xy]\b/);
+  });
+
+  it('are made of their own words for every formula of the grammar, and agree with the interpreter', () => {
+    const grammar: fc.Arbitrary<string> = fc.letrec<{ e: string }>((tie) => ({
+      e: fc.oneof(
+        { depthSize: 'small', withCrossShrink: true },
+        fc.constantFrom('z', 'c', 'i', '2', '0.25', '1e-3', '1e30', '-7'),
+        fc.tuple(tie('e'), fc.constantFrom('+', '-', '*'), tie('e')).map(([a, op, b]) => `${a} ${op} ${b}`),
+        fc.tuple(tie('e'), fc.integer({ min: 1, max: 9 })).map(([a, n]) => `(${a})^${n}`),
+        tie('e').map((a) => `conj(${a})`),
+        tie('e').map((a) => `abs(re(${a}))`),
+        tie('e').map((a) => `im(${a})`),
+        tie('e').map((a) => `-(${a})`),
+      ),
+    })).e;
+    const random = seededRandom(5);
+    let generated = 0;
+    fc.assert(
+      fc.property(grammar, (text) => {
+        let steps;
+        try {
+          steps = formulaForm(`${text} + c`).formula.steps;
+        } catch {
+          // refused by the parser (its own test covers the messages)
+          return;
+        }
+        if (notPerturbable(steps)) return;
+        for (const step of steps) {
+          const source = deltaStepSource(step);
+          if (source === undefined) continue;
+          generated++;
+          for (const word of source.match(/[A-Za-z_][A-Za-z_0-9]*/g) ?? [])
+            expect(word, `${word} in the step of ${text}`).toMatch(WORDS);
+        }
+        compare(`${text} + c`, 4, random);
+      }),
+      { numRuns: 600, seed: 17 },
+    );
+    expect(generated).toBeGreaterThan(400);
+  });
+
+  it('fall back to the interpreter where constants fold beyond the double range', () => {
+    // 1e30 to the 11th power overflows: no source form, and the interpreter still runs the step
+    const step = formulaForm('(1e30)^11*z + c').formula.steps[0]!;
+    expect(deltaStepSource(step)).toBeUndefined();
+    const out = new Float64Array(2);
+    compileDeltaStep(step)(0.5, 0, 1e-30, 0, 0, 0, 0, 0, out);
+    expect(out[0]).toBe(Infinity);
+  });
+
+  it('interpret where the page forbids generated code (a content security policy)', () => {
+    const refused: string[] = [];
+    vi.stubGlobal('Function', function refuse(source: string) {
+      refused.push(source);
+      throw new EvalError('Refused to evaluate a string as JavaScript');
+    });
+    compare('(abs(re(z)) + i*abs(im(z)))^2 + c', 50, seededRandom(3));
+    expect(refused.length).toBeGreaterThan(0);
+  });
+});
