@@ -95,14 +95,17 @@ function program(expr: MapExpr): Program {
  */
 export function compileDeltaStep(expr: MapExpr): DeltaStep {
   const p = program(expr);
-  const source = sourceOf(p);
-  if (source === undefined) return interpret(p);
+  const body = bodyOf(p);
+  if (body === undefined) return interpret(p);
+  let step: DeltaStep;
   try {
-    return (new Function(source) as () => DeltaStep)();
+    step = (new Function(stepSource(body)) as () => DeltaStep)();
   } catch (error) {
     if (error instanceof EvalError) return interpret(p);
     throw error;
   }
+  bodies.set(step, body);
+  return step;
 }
 
 /** The same step, interpreted: what a page that forbids generated code runs. */
@@ -115,24 +118,50 @@ export function interpretDeltaStep(expr: MapExpr): DeltaStep {
  * folds to a number with no source form, beyond the double range).
  */
 export function deltaStepSource(expr: MapExpr): string | undefined {
-  return sourceOf(program(expr));
+  const body = bodyOf(program(expr));
+  return body && stepSource(body);
 }
 
-/** What the generated source may hold: names, numbers, operators, the templates' punctuation and quotes. */
-const SOURCE_ALPHABET = /^[A-Za-z0-9_\s.,;:=+\-*/()[\]{}<>?"]*$/;
+/**
+ * A step as generated code: statements over the inputs zx, zy (the reference Z), dx, dy (δ), cx, cy (C),
+ * dcx, dcy (δc), and the expressions of the new δ.
+ */
+interface StepBody {
+  readonly lines: readonly string[];
+  readonly p: string;
+  readonly q: string;
+}
+
+/** Each generated step's body, for the point loops that inline it (`pointLoopOf`). */
+const bodies = new WeakMap<DeltaStep, StepBody>();
+
+const stepSource = (body: StepBody): string =>
+  [
+    'return function deltaStep(zx, zy, dx, dy, cx, cy, dcx, dcy, out) {',
+    ...body.lines,
+    `out[0] = ${body.p};`,
+    `out[1] = ${body.q};`,
+    '};',
+  ].join('\n');
+
+/**
+ * What generated source may hold: names, numbers, operators and punctuation; no quote, backslash or
+ * backtick, so no string of any kind.
+ */
+const SOURCE_ALPHABET = /^[A-Za-z0-9_\s.,;:=+\-*/%&|!()[\]{}<>?]*$/;
 
 class NoSourceForm extends Error {}
 
-function sourceOf(p: Program): string | undefined {
-  let source: string;
+function bodyOf(p: Program): StepBody | undefined {
+  let body: StepBody;
   try {
-    source = generate(p);
+    body = generate(p);
   } catch (error) {
     if (error instanceof NoSourceForm) return undefined;
     throw error;
   }
   // the templates hold nothing else: a guard against one that would
-  return SOURCE_ALPHABET.test(source) ? source : undefined;
+  return [...body.lines, body.p, body.q].every((line) => SOURCE_ALPHABET.test(line)) ? body : undefined;
 }
 
 /**
@@ -142,7 +171,7 @@ function sourceOf(p: Program): string | undefined {
  */
 type Part = number | string;
 
-function generate(p: Program): string {
+function generate(p: Program): StepBody {
   const lines: string[] = [];
   let temps = 0;
   const lit = (v: number): string => {
@@ -249,14 +278,7 @@ function generate(p: Program): string {
     kept.unshift(line);
     for (const name of line.slice(line.indexOf('=')).match(/t[0-9]+/g) ?? []) needed.add(name);
   }
-  return [
-    '"use strict";',
-    'return function deltaStep(zx, zy, dx, dy, cx, cy, dcx, dcy, out) {',
-    ...kept,
-    `out[0] = ${text(out.p)};`,
-    `out[1] = ${text(out.q)};`,
-    '};',
-  ].join('\n');
+  return { lines: kept, p: text(out.p), q: text(out.q) };
 }
 
 /** diffabs as an expression over two names or numbers. */
@@ -375,6 +397,139 @@ export interface MapPointResult {
   minR2: number;
 }
 
+/** A generated point loop (`pointLoopOf`): perturbMapPoint's loop with the map's steps inline. */
+type PointLoop = (
+  X: Float64Array,
+  Y: Float64Array,
+  cx: number,
+  cy: number,
+  last: number,
+  levels: readonly Float64Array[],
+  reach: number,
+  dcx: number,
+  dcy: number,
+  maxiter: number,
+  limit: number,
+  result: MapPointResult,
+) => number;
+
+const loops = new WeakMap<readonly DeltaStep[], PointLoop | null>();
+
+/**
+ * perturbMapPoint's loop as one generated function with the steps' bodies inline, where every step was
+ * generated (none interpreted or wrapped): the step costs no call and its reference loads stay in registers.
+ * It is the loop below statement for statement (a test holds the two to the same counts, last z and trap).
+ */
+function pointLoopOf(steps: readonly DeltaStep[]): PointLoop | null {
+  const known = loops.get(steps);
+  if (known !== undefined) return known;
+  const source = pointLoopSource(steps);
+  let loop: PointLoop | null = null;
+  if (source !== undefined)
+    try {
+      loop = (new Function(source) as () => PointLoop)();
+    } catch (error) {
+      if (!(error instanceof EvalError)) throw error;
+    }
+  loops.set(steps, loop);
+  return loop;
+}
+
+/** The source of the point loop of these steps, or undefined where one of them was not generated. */
+export function pointLoopSource(steps: readonly DeltaStep[]): string | undefined {
+  const found = steps.map((step) => bodies.get(step));
+  if (!found.every((b) => b !== undefined)) return undefined;
+  const inline = (b: StepBody) => [...b.lines, `ex = ${b.p};`, `ey = ${b.q};`].join('\n');
+  const apply =
+    found.length === 1
+      ? `{\n${inline(found[0]!)}\n}`
+      : `switch (phase) {\n${found.map((b, k) => `case ${k}: {\n${inline(b)}\nbreak;\n}`).join('\n')}\n}`;
+  const source = POINT_LOOP.replace('PERIOD', String(steps.length))
+    .replace('ENTRY', String(ENTRY))
+    .replace('STEP', apply);
+  return SOURCE_ALPHABET.test(source) ? source : undefined;
+}
+
+/** The template of a point loop: STEP sets ex, ey from zx, zy (Z_m), dx, dy, cx, cy, dcx, dcy. */
+const POINT_LOOP = `return function pointLoop(X, Y, cx, cy, last, levels, reach, dcx, dcy, maxiter, limit, result) {
+const period = PERIOD;
+const top0 = levels.length - 1;
+const dcNorm = Math.abs(dcx) + Math.abs(dcy);
+let m = 0;
+let dx = 0;
+let dy = 0;
+let minR2 = Infinity;
+let count = -1;
+let wx = 0;
+let wy = 0;
+let phase = 0;
+for (let n = 1; n <= maxiter; n++) {
+let o = -1;
+let k = 0;
+const norm = Math.abs(dx) + Math.abs(dy);
+if (norm < reach && m > 0) {
+const tz = m - 1 === 0 ? 31 : 31 - Math.clz32((m - 1) & -(m - 1));
+const top = Math.min(tz - 1, top0);
+for (; k <= top; k++) {
+const l = 2 << k;
+if (m + l > last || n - 1 + l > maxiter) break;
+const table = levels[k];
+const at = ((m - 1) >> (k + 1)) * ENTRY;
+if (at >= table.length || !(norm < table[at + 8] - table[at + 10] * dcNorm)) break;
+o = at;
+}
+}
+if (o >= 0) {
+const table = levels[k - 1];
+const l = 1 << k;
+const sx = table[o] * dx + table[o + 1] * dy + table[o + 4] * dcx + table[o + 5] * dcy;
+dy = table[o + 2] * dx + table[o + 3] * dy + table[o + 6] * dcx + table[o + 7] * dcy;
+dx = sx;
+const trap = table[o + 9];
+if (trap * trap < minR2) minR2 = trap * trap;
+m += l;
+n += l - 1;
+phase = (phase + l) % period;
+} else {
+const zx = X[m];
+const zy = Y[m];
+let ex = 0;
+let ey = 0;
+STEP
+dx = ex;
+dy = ey;
+m++;
+if (++phase === period) phase = 0;
+}
+wx = X[m] + dx;
+wy = Y[m] + dy;
+const r2 = wx * wx + wy * wy;
+if (r2 < minR2) minR2 = r2;
+if (!(r2 <= limit)) {
+count = n;
+break;
+}
+if (phase === 0 && (m >= last || r2 < dx * dx + dy * dy)) {
+dx = wx;
+dy = wy;
+m = 0;
+} else if (m >= last) {
+if (phase > last) break;
+dx = wx - X[phase];
+dy = wy - Y[phase];
+m = phase;
+}
+}
+result.count = count;
+result.zx = wx;
+result.zy = wy;
+result.minR2 = minR2;
+return count;
+};`;
+
+/** No BLA levels: the loops' `levels` when a point has no table. */
+const NO_LEVELS: readonly Float64Array[] = [];
+
 /**
  * The escape count of the point at offset (dcx, dcy) from the view's center, by perturbation about `orbit`,
  * z₀ = 0: the first n in 1..maxiter with |z_n| > bailout, else −1. With `bla` (`mapBla.ts`, built for this
@@ -391,8 +546,31 @@ export function perturbMapPoint(
   result: MapPointResult = { count: -1, zx: 0, zy: 0, minR2: Infinity },
   bla?: MapBla,
 ): number {
-  const period = steps.length;
   const limit = bailout * bailout;
+  const levels = bla?.levels ?? NO_LEVELS;
+  // no skip from any index holds a δ this large (`MapBla.reach`): most steps of a pixel far from its
+  // reference try none
+  const reach = levels.length > 0 ? bla!.reach : 0;
+  const loop = pointLoopOf(steps);
+  if (loop) {
+    const [cx, cy] = orbit.c;
+    const [ox, oy] = orbit.offset;
+    return loop(
+      orbit.x,
+      orbit.y,
+      cx,
+      cy,
+      orbit.length - 1,
+      levels,
+      reach,
+      dcx - ox,
+      dcy - oy,
+      maxiter,
+      limit,
+      result,
+    );
+  }
+  const period = steps.length;
   const out = new Float64Array(2);
   const [cx, cy] = orbit.c;
   const last = orbit.length - 1;
@@ -406,10 +584,6 @@ export function perturbMapPoint(
   let count = -1;
   let zx = 0;
   let zy = 0;
-  const levels = bla?.levels ?? [];
-  // no skip from any index holds a δ this large (`MapBla.reach`): most steps of a pixel far from its
-  // reference try none
-  const reach = levels.length > 0 ? bla!.reach : 0;
   const dcNorm = Math.abs(dcx) + Math.abs(dcy);
   const X = orbit.x;
   const Y = orbit.y;

@@ -1,13 +1,20 @@
 import fc from 'fast-check';
 import { afterEach, describe, expect, it, vi } from 'vitest';
+import { pixelOffsetUnits } from '../../../src/core/pixelContract.ts';
 import { formulaForm } from '../../../src/fractals/escape/formula/formula.ts';
+import { mapReferences, referenceFor } from '../../../src/precision/maps/mapBla.ts';
 import { notPerturbable } from '../../../src/precision/maps/mapExpr.ts';
 import {
   compileDeltaStep,
   deltaStepSource,
   interpretDeltaStep,
+  perturbMapPoint,
+  pointLoopSource,
   type DeltaStep,
+  type MapPointResult,
 } from '../../../src/precision/maps/mapPerturbation.ts';
+import { pixelGeometry } from '../../../src/precision/pipeline/view.ts';
+import { formulaCase } from '../../support/formulaCases.ts';
 import { seededRandom } from '../../support/random.ts';
 
 /**
@@ -65,8 +72,12 @@ function compare(formula: string, n: number, random: () => number): void {
 }
 
 /** Words generated source may hold: its template's and its variables. */
-const WORDS =
-  /^(?:use|strict|return|function|deltaStep|const|Math|abs|out|zx|zy|dx|dy|cx|cy|dcx|dcy|t[0-9]+|e)$/;
+const WORDS = /^(?:return|function|deltaStep|const|Math|abs|out|zx|zy|dx|dy|cx|cy|dcx|dcy|t[0-9]+|e)$/;
+const LOOP_WORDS = new RegExp(
+  `${WORDS.source}|^(?:pointLoop|X|Y|last|levels|reach|maxiter|limit|result|let|for|if|else|break|switch|case|` +
+    `Infinity|length|clz32|period|top0|top|dcNorm|m|wx|wy|phase|n|o|k|norm|tz|l|table|at|sx|trap|ex|ey|r2|count|` +
+    `minR2|min)$`,
+);
 
 describe('generated delta steps', () => {
   afterEach(() => {
@@ -119,6 +130,9 @@ describe('generated delta steps', () => {
           for (const word of source.match(/[A-Za-z_][A-Za-z_0-9]*/g) ?? [])
             expect(word, `${word} in the step of ${text}`).toMatch(WORDS);
         }
+        const loop = pointLoopSource(steps.map(compileDeltaStep));
+        for (const word of loop?.match(/[A-Za-z_][A-Za-z_0-9]*/g) ?? [])
+          expect(word, `${word} in the point loop of ${text}`).toMatch(LOOP_WORDS);
         compare(`${text} + c`, 4, random);
       }),
       { numRuns: 600, seed: 17 },
@@ -144,4 +158,62 @@ describe('generated delta steps', () => {
     compare('(abs(re(z)) + i*abs(im(z)))^2 + c', 50, seededRandom(3));
     expect(refused.length).toBeGreaterThan(0);
   });
+});
+
+describe('generated point loops', () => {
+  /** Every sample's result by the generated loop and by the plain loop (steps wrapped, so not inlined). */
+  function both(id: string, withBla: boolean) {
+    const c = formulaCase(id);
+    const steps = formulaForm(c.formula).formula.steps;
+    const pixel = Number(c.scale) / c.height;
+    const refs = mapReferences(
+      {
+        steps,
+        center: c.center,
+        maxiter: c.maxiter,
+        bailout: c.bailout,
+        bits: pixelGeometry({ ...c, rotation: 0 }).bits,
+      },
+      (c.width / 2) * pixel,
+      (c.height / 2) * pixel,
+    );
+    const center = [Number(c.center[0]), Number(c.center[1])] as const;
+    const deltas = steps.map(compileDeltaStep);
+    const wrapped = deltas.map(
+      (step): DeltaStep =>
+        (...args) =>
+          step(...args),
+    );
+    const run = (s: readonly DeltaStep[]) =>
+      c.samples.map(({ i, j }) => {
+        const [u, v] = pixelOffsetUnits(i, j, c.width, c.height, 1, 0);
+        const ref = withBla ? referenceFor(refs, center, u * pixel, v * pixel) : refs.main;
+        const result: MapPointResult = { count: -1, zx: 0, zy: 0, minR2: Infinity };
+        perturbMapPoint(
+          s,
+          ref.orbit,
+          u * pixel,
+          v * pixel,
+          c.maxiter,
+          c.bailout,
+          result,
+          withBla ? ref.bla : undefined,
+        );
+        return result;
+      });
+    // the generated loop serves the generated steps; the wrapped ones have no source and take the plain loop
+    expect(pointLoopSource(deltas)).toBeDefined();
+    expect(pointLoopSource(wrapped)).toBeUndefined();
+    return { inline: run(deltas), plain: run(wrapped) };
+  }
+
+  for (const id of ['bench-ship-1e-30', 'hybrid-1e-20', 'tricorn-1e-12'])
+    it(`run the plain loop's arithmetic with the steps inline: ${id}`, () => {
+      for (const withBla of [false, true]) {
+        const { inline, plain } = both(id, withBla);
+        expect(inline).toEqual(plain);
+        // not a loop that ends at once: counts vary, and some pixels stay bounded or escape late
+        expect(new Set(inline.map((r) => r.count)).size).toBeGreaterThan(20);
+      }
+    });
 });
