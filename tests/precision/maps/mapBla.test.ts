@@ -39,10 +39,14 @@ function blaStats(c: FormulaCase) {
   });
   const run = (withBla: boolean) => {
     calls = 0;
+    // the iterations of the samples that escape, and the steps they took (the rest were skipped)
+    let escaping = 0;
+    let escapingCalls = 0;
     const stats = compareCounts(c.samples, (s) => {
       const [u, v] = pixelOffsetUnits(s.i, s.j, c.width, c.height, 1, 0);
       const ref = withBla ? referenceFor(refs, center, u * pixel, v * pixel) : refs.main;
-      return perturbMapPoint(
+      const before = calls;
+      const count = perturbMapPoint(
         counted,
         ref.orbit,
         u * pixel,
@@ -52,8 +56,13 @@ function blaStats(c: FormulaCase) {
         undefined,
         withBla ? ref.bla : undefined,
       );
+      if (count >= 0) {
+        escaping += count;
+        escapingCalls += calls - before;
+      }
+      return count;
     });
-    return { stats, calls };
+    return { stats, calls, escapingSkipped: 1 - escapingCalls / escaping };
   };
   return { refs, plain: run(false), skipping: run(true) };
 }
@@ -99,16 +108,22 @@ describe('bilinear approximation of formula maps', () => {
     expect([...(j?.b ?? [])]).toEqual([2, 0, 0, 2]);
   });
 
-  const cases = [
-    'ship-1e-12',
-    'ship-1e-40',
-    'tricorn-1e-12',
-    'hybrid-1e-20',
-    'bench-ship-1e-30',
-    'bench-mandelbrot-1e-30',
-    'ship-1e-300',
-  ];
-  for (const id of cases) {
+  /**
+   * Per case, the least share of the escaping samples' iterations that skips must take (measured a little
+   * above it). Bounded samples of Burning Ship beside the real axis wander a chaotic real orbit with δ soon
+   * as large as Z, where no linear step holds, so their share is nearly nothing: the escaping ones show
+   * whether skips work. At 1e-12 none holds (|δc| exceeds ε·|Z|).
+   */
+  const cases: Record<string, number> = {
+    'ship-1e-12': 0,
+    'ship-1e-40': 0.55,
+    'tricorn-1e-12': 0,
+    'hybrid-1e-20': 0.03,
+    'bench-ship-1e-30': 0.4,
+    'bench-mandelbrot-1e-30': 0.4,
+    'ship-1e-300': 0.9,
+  };
+  for (const [id, share] of Object.entries(cases)) {
     it(`skips steps and still matches the MPFR ground truth: ${id}`, () => {
       const { refs, plain, skipping } = blaStats(formulaCase(id));
       expect(refs.main.bla?.levels.length, id).toBeGreaterThan(0);
@@ -117,8 +132,9 @@ describe('bilinear approximation of formula maps', () => {
       expect(skipping.stats.exact, id).toBeGreaterThanOrEqual(0.95);
       expect(skipping.stats.within1, id).toBeGreaterThanOrEqual(0.99);
       // at 1e-12 no skip holds (|δc| exceeds ε·|Z|); deeper, a skip replaces steps
-      if (id.endsWith('1e-12')) expect(skipping.calls, id).toBe(plain.calls);
-      else expect(skipping.calls, id).toBeLessThan(plain.calls);
+      if (share === 0) expect(skipping.calls, id).toBe(plain.calls);
+      else expect(skipping.escapingSkipped, id).toBeGreaterThanOrEqual(share);
+      expect(plain.escapingSkipped, id).toBe(0);
     });
   }
 });
