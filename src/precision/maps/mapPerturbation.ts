@@ -167,7 +167,7 @@ function bodyOf(p: Program): StepBody | undefined {
 /**
  * A part of a register in generated code: a number known when the code is made, or the name of a variable.
  * The source holds only these names (made here from register indices), numbers formatted here and the fixed
- * templates below: nothing of a formula's text reaches it.
+ * templates below: no text a user typed reaches it.
  */
 type Part = number | string;
 
