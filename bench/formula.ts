@@ -167,6 +167,8 @@ const lines = [
   '| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |',
 ];
 const perSample = new Map<string, number>();
+/** per view, the share of iterations BLA skips took: over all samples, over the escaping ones */
+const skipShares = new Map<string, { all: number; escaping: number }>();
 for (const id of ['bench-ship-1e-30', 'bench-mandelbrot-1e-30']) {
   const c = formulaCase(id);
   for (const row of rows(c)) {
@@ -184,11 +186,19 @@ for (const id of ['bench-ship-1e-30', 'bench-mandelbrot-1e-30']) {
           step(...args);
         });
       let iterations = 0;
+      let escaping = 0;
+      let escapingCalls = 0;
       for (const s of c.samples) {
+        const before = calls;
         const n = row.countWith(counted, s.i, s.j);
         iterations += n < 0 ? c.maxiter : n;
+        if (n >= 0) {
+          escaping += n;
+          escapingCalls += calls - before;
+        }
       }
       skipped = `${(100 * (1 - calls / iterations)).toFixed(1)} %`;
+      skipShares.set(row.view, { all: 1 - calls / iterations, escaping: 1 - escapingCalls / escaping });
     }
     const frame = row.setupMs + sample * c.width * c.height;
     lines.push(
@@ -226,7 +236,10 @@ if (!process.argv.includes('--no-frame')) {
     ['Mandelbrot as a formula', 'bench-mandelbrot-1e-30', false],
     ['Burning Ship as a formula', 'bench-ship-1e-30', false],
   ];
-  const measured = new Map<string, { cpu: number; perIteration: number }>();
+  const measured = new Map<
+    string,
+    { cpu: number; perIteration: number; iterations: number; bounded: number }
+  >();
   for (const [label, id, builtIn] of frames) {
     const c = formulaCase(id);
     const plan: DeepPlan = {
@@ -255,7 +268,7 @@ if (!process.argv.includes('--no-frame')) {
       iterations += n < 0 ? c.maxiter : n;
     }
     const perIteration = (cpu * 1e6) / iterations;
-    measured.set(label, { cpu, perIteration });
+    measured.set(label, { cpu, perIteration, iterations, bounded: bounded / (width * height) });
     frameLines.push(
       `| ${label} | ${(cpu / 1000).toFixed(2)} s | ${(wallMs / 1000).toFixed(2)} s | ${(channels.stats.referenceMs / 1000).toFixed(2)} s | ${((100 * bounded) / (width * height)).toFixed(1)} % | ${(iterations / 1e6).toFixed(1)} M | ${perIteration.toFixed(1)} ns |`,
     );
@@ -265,6 +278,13 @@ if (!process.argv.includes('--no-frame')) {
   summary.push(
     `Whole frame: Burning Ship / built-in Mandelbrot ${(ship.cpu / builtIn.cpu).toFixed(1)}× in CPU time, ` +
       `${(ship.perIteration / builtIn.perIteration).toFixed(1)}× per iteration.`,
+  );
+  const shares = skipShares.get('bench-ship-1e-30')!;
+  summary.push(
+    `Target: the Burning Ship frame within 3× of the built-in Mandelbrot's: ${ship.cpu <= 3 * builtIn.cpu ? '**pass**' : '**not met**'}. ` +
+      `It iterates ${(ship.iterations / builtIn.iterations).toFixed(1)}× as often: ${(100 * ship.bounded).toFixed(1)} % of its pixels stay bounded, ` +
+      'each on a chaotic real orbit beside the axis whose δ soon grows as large as Z, where no linear skip holds; ' +
+      `BLA takes ${(100 * shares.all).toFixed(1)} % of the samples' iterations, ${(100 * shares.escaping).toFixed(1)} % of the escaping samples'.`,
   );
 }
 lines.push(
