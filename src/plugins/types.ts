@@ -37,7 +37,8 @@ export interface ShaderPart {
 /** One generated chunk in each shading language: a GPU program is GLSL or WGSL, and either may be asked. */
 export interface GeneratedText {
   readonly glsl: string;
-  readonly wgsl: string;
+  /** absent for a program only WebGL2 draws (df64): assembling it as WGSL fails, naming the chunk */
+  readonly wgsl?: string;
 }
 
 export type RenderMethodId = 'complexPlot' | 'rayMarch' | 'draw';

@@ -108,10 +108,45 @@ export function cdfPowi(z: ComplexDf64, n: number): ComplexDf64 {
   return r;
 }
 
+/** a / b, as `df64Div` in `shaders/complex/df64Div.glsl`: the high parts' quotient and one correction. */
+export function df64Div(a: Df64, b: Df64): Df64 {
+  const q1 = f(a[0] / b[0]);
+  const r = df64Add(a, neg(df64Mul([q1, 0], b)));
+  return quickTwoSum(q1, f(r[0] / b[0]));
+}
+
+/** a / b, as `cdfDiv`: a·conj(b) / |b|² scaled by a power of two near 1/max(|Re b|, |Im b|); b = 0 gives 0. */
+export function cdfDiv(a: ComplexDf64, b: ComplexDf64): ComplexDf64 {
+  const s = Math.max(Math.abs(b[0][0]), Math.abs(b[1][0]));
+  if (s === 0)
+    return [
+      [0, 0],
+      [0, 0],
+    ];
+  const k = 2 ** -Math.min(126, Math.max(-126, Math.floor(Math.log2(s))));
+  const sa = [scale(k, a[0]), scale(k, a[1])] as const;
+  const sb = [scale(k, b[0]), scale(k, b[1])] as const;
+  const d = df64Add(df64Sqr(sb[0]), df64Sqr(sb[1]));
+  const re = df64Add(df64Mul(sa[0], sb[0]), df64Mul(sa[1], sb[1]));
+  const im = df64Add(df64Mul(sa[1], sb[0]), neg(df64Mul(sa[0], sb[1])));
+  return [df64Div(re, d), df64Div(im, d)];
+}
+
+/**
+ * A map's df64 step in place of z^power + c: z ← step(z, c, n) at the 1-based iteration n, with `logPower`
+ * the log of its growth exponent (the smooth count's divisor, as the program's ESCAPE_LOG_POWER).
+ */
+export interface Df64Map {
+  step(z: ComplexDf64, c: ComplexDf64, n: number): ComplexDf64;
+  readonly logPower: number;
+}
+
 export interface Df64Params {
   readonly plane: DeepPlane;
   /** integer ≥ 2 */
   readonly power: number;
+  /** a step other than z^power + c (then `power` and `interiorCheck` are not read) */
+  readonly map?: Df64Map;
   readonly maxiter: number;
   readonly bailout: number;
   /** the fixed c of the dynamical plane */
@@ -167,14 +202,14 @@ export function df64Pixel(
   const p = Math.round(params.power);
   const b2 = f(params.bailout * params.bailout);
   const logBailout = f(Math.log(params.bailout));
-  const logPower = f(Math.log(p));
+  const logPower = f(params.map ? params.map.logPower : Math.log(p));
   const paramPlane = params.plane === 'parameter';
   const c: ComplexDf64 = paramPlane
     ? point
     : [splitDouble(params.c?.[0] ?? 0), splitDouble(params.c?.[1] ?? 0)];
   const bounded: Df64Channels = { count: -1, cls: 1, nu: -1, trap: 0 };
 
-  if (paramPlane && params.interiorCheck && p === 2) {
+  if (paramPlane && !params.map && params.interiorCheck && p === 2) {
     const xq = df64Add(c[0], [-0.25, 0]);
     const y2 = df64Sqr(c[1]);
     const q = df64Add(df64Sqr(xq), y2);
@@ -206,7 +241,7 @@ export function df64Pixel(
   let since = 0;
   let window = 8;
   for (let n = 1; n <= params.maxiter; n++) {
-    z = cdfAdd(cdfPowi(z, p), c);
+    z = params.map ? params.map.step(z, c, n) : cdfAdd(cdfPowi(z, p), c);
     const r2raw = f(f(z[0][0] * z[0][0]) + f(z[1][0] * z[1][0]));
     // an overflow (inf, or NaN from inf − inf) counts as the largest float, as in the shader
     const r2 = r2raw <= FLOAT_MAX ? r2raw : FLOAT_MAX;

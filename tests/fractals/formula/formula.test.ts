@@ -215,13 +215,14 @@ describe('formula CPU references', () => {
     expect(bounded).toBeGreaterThan(50);
   });
 
-  it('other maps are perturbed as opcodes on the CPU; division and the dynamical plane are not', () => {
+  it('other maps are perturbed as opcodes on the CPU and drawn in df64; division and the dynamical plane are not perturbed', () => {
     const ship = formula.deep!(
       formula.schema.parse({ type: 'formula', formula: FORMULA_PRESETS.burningShip, iterations: 1000 }),
     );
     if (typeof ship === 'string') throw new Error(ship);
     expect(ship.map.steps).toEqual(formulaForm(FORMULA_PRESETS.burningShip!).formula.steps);
-    expect(ship.df64).toBeUndefined();
+    // and drawn in df64 by the program generated from the same steps
+    expect(ship.df64?.({ needs: [] }).chunks).toContain('fractal/formulaDf64');
     const divides = formula.deep!(formula.schema.parse({ type: 'formula', formula: 'z^2 / (z + 1) + c' }));
     expect(divides).toBe(
       'this formula cannot be perturbed: perturbation takes sums, products and powers, not division',

@@ -75,12 +75,14 @@ describe('formula ground truth (MPFR)', () => {
     expect(swapped.exact).toBeLessThan(0.9);
   });
 
-  it('auto renders the full views in float32 and the deeper ones by double deltas', () => {
+  it('auto renders the full views in float32, df64 where it resolves the view, and the deeper ones by deltas', () => {
     for (const c of formulaCases()) {
       const spec = sceneOf(c);
       // z^2 + c is the built-in map, whose deltas auto runs on the GPU
       const deep = c.formula === 'z^2 + c' ? 'perturbation' : 'perturbation-f64';
-      expect(spec.precision, c.id).toBe(c.id.endsWith('-full') ? 'f32' : deep);
+      // the GPU is taken as hardware until a renderer reports one: df64 reaches 1e-4, not 1e-12
+      const expected = c.id.endsWith('-full') ? 'f32' : c.id === 'tricorn-1e-4' ? 'df64' : deep;
+      expect(spec.precision, c.id).toBe(expected);
       if (c.id.endsWith('-full')) expect(spec.notices, c.id).toEqual([]);
     }
   });

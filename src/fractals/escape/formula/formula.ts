@@ -16,6 +16,9 @@ import { notPerturbable } from '../../../precision/maps/mapExpr.ts';
 import { orbitShaderSlots } from '../orbit.ts';
 import { compileStep } from './evaluate.ts';
 import { formulaChunk } from './glsl.ts';
+import { formulaDf64Chunk } from './df64.ts';
+import type { GeneratedChunk } from './stepCode.ts';
+import { complexDf64Uniform } from '../../../precision/df64/scene.ts';
 import { formulaWgslChunk } from './wgsl.ts';
 import { logPower, normalForm, type NormalForm } from './normalForm.ts';
 import { FormulaError, parseFormula } from './parse.ts';
@@ -134,6 +137,31 @@ function generatedPart(p: FormulaParams, form: NormalForm, ctx: FractalContext):
   };
 }
 
+/** Generated df64 chunks by plane and normal form, as `chunks`; GLSL only, since WebGPU draws no df64 view. */
+const df64Chunks = new Map<string, GeneratedChunk>();
+
+/** The generated df64 program part of a normal form: the float32 part's channels, in df64 arithmetic. */
+function generatedDf64Part(p: FormulaParams, form: NormalForm, ctx: FractalContext): ShaderPart {
+  const cacheKey = `${p.plane}|${form.key}`;
+  let chunk = df64Chunks.get(cacheKey);
+  if (!chunk) {
+    chunk = formulaDf64Chunk(form, p.plane);
+    if (df64Chunks.size >= FORMS_KEPT) df64Chunks.delete(df64Chunks.keys().next().value!);
+    df64Chunks.set(cacheKey, chunk);
+  }
+  return {
+    chunks: [...chunk.needs, 'fractal/formulaDf64'],
+    generatedChunks: { 'fractal/formulaDf64': { glsl: chunk.text } },
+    defines: { F_PERIODICITY: p.periodicity && form.formula.steps.length === 1 },
+    slots: orbitShaderSlots(ctx.needs),
+    uniforms: {
+      d_one: 1,
+      ...escapeUniforms(p),
+      ...(p.plane === 'dynamical' ? { f_cDf: complexDf64Uniform(p.c[0], p.c[1]) } : {}),
+    },
+  };
+}
+
 /**
  * The CPU reference of the generated program, in double precision, step by step in the same order. An exact
  * repeat of the orbit (one-step formulas) proves the point bounded: no higher limit changes its count.
@@ -231,6 +259,7 @@ export const formula: EscapeFractalPlugin<typeof formulaSchema> = {
         bailout: p.bailout,
         steps: form.formula.steps,
       },
+      df64: (ctx) => generatedDf64Part(p, form, ctx),
     };
   },
   reference: (p, ctx) => {
