@@ -118,7 +118,8 @@ export type MapExpr =
 
 /** What an escape-time fractal offers past float32. */
 export interface DeepSupport {
-  readonly map: DeepMap;
+  /** The map the deep pipeline perturbs, or why it cannot perturb it (the df64 part may still draw it). */
+  readonly map: DeepMap | string;
   /**
    * The fractal's df64 (float-float) program part for the coloring's needs, interior tests included; the
    * pixel mapping is the pipeline's. Absent: no df64, so `auto` goes from float32 to perturbation.

@@ -121,7 +121,7 @@ export interface ChoiceContext {
 export function choosePrecision(
   requested: string,
   /** the fractal's deep-zoom support (a map's steps, where it has them), or why it has none */
-  capability: (Pick<DeepSupport, 'df64'> & { readonly map?: Pick<DeepMap, 'steps'> }) | string,
+  capability: (Pick<DeepSupport, 'df64'> & { readonly map?: Pick<DeepMap, 'steps'> | string }) | string,
   center: readonly [string, string],
   scale: string,
   height: number,
@@ -160,6 +160,12 @@ export function choosePrecision(
     if (typeof capability === 'string') {
       if (!f32Adequate) notices.push(`${inadequate()}; ${capability}`);
       else notices.push(`${capability}; using float32`);
+      return { precision: 'f32', notices, marginLog10 };
+    }
+    if (typeof capability.map === 'string') {
+      // a map that cannot be perturbed: df64 is auto's one way past float32, on any GPU
+      if (!forced && capability.df64 && df64Adequate) return { precision: 'df64', notices, marginLog10 };
+      notices.push(f32Adequate ? `${capability.map}; using float32` : `${inadequate()}; ${capability.map}`);
       return { precision: 'f32', notices, marginLog10 };
     }
     const pixel = pixelLog2(scale, height);

@@ -99,7 +99,9 @@ function mapProbe(
 /** Perturbation on the grid, for views deeper than doubles resolve; undefined where the fractal has none. */
 const deepProbe: DeepProbe = ({ fractal, params, ctx, frame }, g) => {
   const support = fractal.deep?.(fractal.withLimit(params, 1));
-  if (support === undefined || typeof support === 'string') return undefined;
+  if (support === undefined || typeof support === 'string' || typeof support.map === 'string')
+    return undefined;
+  const map = support.map;
   const view: DeepView = {
     center: frame.center,
     scale: frame.scale,
@@ -108,7 +110,7 @@ const deepProbe: DeepProbe = ({ fractal, params, ctx, frame }, g) => {
     height: g.rows,
   };
   const geometry = pixelGeometry(view);
-  const { plane, power, bailout, steps } = support.map;
+  const { plane, power, bailout, steps } = map;
   const interior = (limit: number) => insideComponent(fractal, params, ctx, frame, limit);
   if (steps) return mapProbe(steps, bailout, frame, g, geometry, interior);
   return (limit, indices) => {
@@ -117,7 +119,7 @@ const deepProbe: DeepProbe = ({ fractal, params, ctx, frame }, g) => {
       plane,
       power,
       center: frame.center,
-      ...(support.map.c ? { c: support.map.c } : {}),
+      ...(map.c ? { c: map.c } : {}),
       maxiter: limit,
       bailout,
       bits: geometry.bits,

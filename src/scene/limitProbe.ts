@@ -136,7 +136,7 @@ function deepGrid(view: LimitView, start: number): Grid | undefined {
 export function probesDeep(view: LimitView): boolean {
   if (!deepGrid(view, startLimit(view))) return false;
   const support = view.fractal.deep?.(view.fractal.withLimit(view.params, 1));
-  return support !== undefined && typeof support !== 'string';
+  return support !== undefined && typeof support !== 'string' && typeof support.map !== 'string';
 }
 
 /**

@@ -157,12 +157,17 @@ export function keyframeScene(
       device ? { device } : {},
     );
     // a map given as opcodes is perturbed with double deltas on the CPU only
-    const cpuOnly = typeof support !== 'string' && support.map.steps !== undefined;
+    const map = typeof support === 'string' ? undefined : support.map;
+    const cpuOnly = typeof map !== 'string' && map?.steps !== undefined;
     precision = cpuOnly && choice.precision === 'perturbation' ? 'perturbation-f64' : choice.precision;
     notices.push(...choice.notices);
     const mode = precision;
-    if ((mode === 'perturbation' || mode === 'perturbation-f64') && typeof support !== 'string')
-      deep = deepPlan(support.map, { ...render, height: size.height }, mode);
+    if (
+      (mode === 'perturbation' || mode === 'perturbation-f64') &&
+      map !== undefined &&
+      typeof map !== 'string'
+    )
+      deep = deepPlan(map, { ...render, height: size.height }, mode);
     if (choice.precision === 'df64' && typeof support !== 'string' && support.df64)
       df64 = {
         fractal: support.df64({ needs: coloring.needs }),

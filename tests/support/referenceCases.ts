@@ -83,6 +83,7 @@ export function seahorseTarget(width: number, height: number): CaseView {
 export function casePlane(c: Pick<CaseView, 'fractal'>): DeepPlane {
   const support = supportOf({ type: c.fractal });
   if (typeof support === 'string') throw new Error(`${c.fractal}: ${support}`);
+  if (typeof support.map === 'string') throw new Error(`${c.fractal}: ${support.map}`);
   return support.map.plane;
 }
 

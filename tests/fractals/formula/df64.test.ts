@@ -28,6 +28,17 @@ import { programOf } from '../../shaders/scenePrograms.ts';
  */
 const SPELLED_MANDELBROT = 'z^2 + re(c) + i*im(c)';
 
+/** Maps with divisions of every kind, constants float32 cannot fold, and a real-valued step. */
+const STIFF = {
+  overflowingFold: '1e30*1e30*z^2 + c',
+  byZero: 'z^2/0 + c',
+  byComplex: 'z^2/(z + 1e30*1e30*i) + c',
+  realByComplex: 're(z)/(z + 1) + z^2 + c',
+  complexByReal: '(z^3 + c)/(1 + abs(re(z)))',
+  realByReal: 'im(z)/(1 + re(z)*re(z)) + z^2 + c',
+  realResult: 'abs(re(z))^2 + im(z)*im(z) + re(c)',
+};
+
 function keyframe(fractal: Record<string, unknown>, render: Record<string, unknown>, shader = 'smooth') {
   return {
     fractal: { type: 'formula', ...fractal },
@@ -153,6 +164,30 @@ describe('generated df64 programs', () => {
     expect(software.precision).toBe('perturbation-f64');
   });
 
+  it('a map perturbation cannot take (division, the dynamical plane) goes to df64 in auto where df64 resolves the view', () => {
+    const software = { softwareGl: true, renderer: 'SwiftShader' };
+    for (const fractal of [
+      { formula: 'z^2 / (z + 1) + c' },
+      { formula: FORMULA_PRESETS.tricorn, plane: 'dynamical', c: [-0.1, 0.65] },
+    ]) {
+      const at = (scale: string) => {
+        const parsed = parseDocument({ keyframes: [keyframe(fractal, { center: ['-0.2', '0.3'], scale })] });
+        if (!parsed.ok) throw new Error(parsed.errors.join('; '));
+        // on a software rasterizer too: no deltas run for such a map, so df64 is the only way past float32
+        return keyframeScene(parsed.doc.keyframes[0]!, { width: 64, height: 36 }, software);
+      };
+      const shallow = at('1e-7');
+      expect(shallow.precision, fractal.formula).toBe('df64');
+      expect(shallow.notices).toEqual([]);
+      expect(shallow.program?.raw.some((p) => p.chunks.includes('fractal/formulaDf64'))).toBe(true);
+      const deep = at('1e-13');
+      expect(deep.precision).toBe('f32');
+      expect(deep.notices.join(' ')).toMatch(
+        /^float32 is inadequate here.*; this formula cannot be perturbed: /,
+      );
+    }
+  });
+
   it('has no WGSL text: assembling its chunk for WebGPU fails naming it', () => {
     const render = { center: ['-0.5', '0'], scale: '1e-7', precision: 'df64' };
     const fractalPart = sceneOf(keyframe({ formula: FORMULA_PRESETS.tricorn }, render)).program!.raw[0]!;
@@ -178,20 +213,22 @@ describe('generated df64 programs', () => {
   });
 
   it.skipIf(!nagaAvailable)(
-    'validate with naga: every preset and the hybrid, with and without an orbit trap',
+    'validate with naga: every preset, the hybrid and stiff maps, both planes, with and without an orbit trap',
     () => {
       const render = { center: ['-1.7', '0.01'], scale: '1e-7', precision: 'df64' };
       const failures: string[] = [];
       let validated = 0;
-      for (const [name, formula] of Object.entries({ ...FORMULA_PRESETS, spelled: SPELLED_MANDELBROT }))
-        for (const shader of ['smooth', 'orbitTrap']) {
-          const spec = sceneOf(keyframe({ formula }, render, shader), 64, 36);
-          expect(spec.precision, name).toBe('df64');
-          failures.push(...sceneNagaErrors(spec, `${name} ${shader}`));
-          validated++;
-        }
+      const formulas = { ...FORMULA_PRESETS, spelled: SPELLED_MANDELBROT, ...STIFF };
+      for (const [name, formula] of Object.entries(formulas))
+        for (const plane of ['parameter', 'dynamical'])
+          for (const shader of ['smooth', 'orbitTrap']) {
+            const spec = sceneOf(keyframe({ formula, plane }, render, shader), 64, 36);
+            expect(spec.precision, name).toBe('df64');
+            failures.push(...sceneNagaErrors(spec, `${name} ${plane} ${shader}`));
+            validated++;
+          }
       expect(failures.join('\n')).toBe('');
-      expect(validated).toBe(2 * (Object.keys(FORMULA_PRESETS).length + 1));
+      expect(validated).toBe(4 * Object.keys(formulas).length);
     },
   );
 });

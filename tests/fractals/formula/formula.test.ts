@@ -219,20 +219,34 @@ describe('formula CPU references', () => {
     const ship = formula.deep!(
       formula.schema.parse({ type: 'formula', formula: FORMULA_PRESETS.burningShip, iterations: 1000 }),
     );
-    if (typeof ship === 'string') throw new Error(ship);
+    if (typeof ship === 'string' || typeof ship.map === 'string') throw new Error(String(ship));
     expect(ship.map.steps).toEqual(formulaForm(FORMULA_PRESETS.burningShip!).formula.steps);
     // and drawn in df64 by the program generated from the same steps
     expect(ship.df64?.({ needs: [] }).chunks).toContain('fractal/formulaDf64');
-    const divides = formula.deep!(formula.schema.parse({ type: 'formula', formula: 'z^2 / (z + 1) + c' }));
-    expect(divides).toBe(
+    const divides = formula.deep!(
+      formula.schema.parse({ type: 'formula', formula: 'z^2 / (z + 1) + c', iterations: 1000 }),
+    );
+    if (typeof divides === 'string') throw new Error(divides);
+    expect(divides.map).toBe(
       'this formula cannot be perturbed: perturbation takes sums, products and powers, not division',
     );
     const julia = formula.deep!(
-      formula.schema.parse({ type: 'formula', formula: FORMULA_PRESETS.tricorn, plane: 'dynamical' }),
+      formula.schema.parse({
+        type: 'formula',
+        formula: FORMULA_PRESETS.tricorn,
+        plane: 'dynamical',
+        iterations: 1000,
+      }),
     );
-    expect(julia).toBe(
+    if (typeof julia === 'string') throw new Error(julia);
+    expect(julia.map).toBe(
       'this formula cannot be perturbed: perturbation of a formula takes the parameter plane',
     );
+    // neither is perturbed, but both are drawn in df64
+    for (const support of [divides, julia])
+      expect(support.df64?.({ needs: [] }).chunks).toContain('fractal/formulaDf64');
+    expect(divides.df64?.({ needs: [] }).chunks).toContain('complex/df64Div');
+    expect(julia.df64?.({ needs: [] }).uniforms).toHaveProperty('f_cDf');
   });
 
   it('auto past float32: double deltas for an opcode map, and a notice where a formula cannot be perturbed', () => {

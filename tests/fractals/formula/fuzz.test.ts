@@ -1,6 +1,7 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { formulaForm } from '../../../src/fractals/escape/formula/formula.ts';
+import { formulaDf64Chunk } from '../../../src/fractals/escape/formula/df64.ts';
 import { formulaChunk } from '../../../src/fractals/escape/formula/glsl.ts';
 import { FormulaError } from '../../../src/fractals/escape/formula/parse.ts';
 import { formulaWgslChunk } from '../../../src/fractals/escape/formula/wgsl.ts';
@@ -121,12 +122,34 @@ const ALLOWED_WORDS = new Set([
   'u',
   'escapeStep',
   'escapeLogPower',
+  // df64
+  'vec4',
+  'xy',
+  'zw',
+  'in',
+  'df64',
+  'df64Add',
+  'df64Mul',
+  'df64Sqr',
+  'df64Div',
+  'cdfAdd',
+  'cdfMul',
+  'cdfSqr',
+  'cdfDiv',
+  'f_cDf',
+  'd_one',
+  'fractalDf64',
+  'escapeDf64',
+  'DF64_STEP',
+  'formulaDf64Hybrid',
 ]);
 
 /** Each generator, with the characters its language's chunk may hold (WGSL adds `:` of its declarations). */
 const GENERATORS = [
   { generate: formulaChunk, alphabet: /^[A-Za-z0-9_ .,;()={}+\-*/%<>#^\n]*$/ },
   { generate: formulaWgslChunk, alphabet: /^[A-Za-z0-9_ .,;:()={}+\-*/%<>#^\n]*$/ },
+  // df64 adds the conditional of abs() and the dynamical plane's test of z₀
+  { generate: formulaDf64Chunk, alphabet: /^[A-Za-z0-9_ .,;:?!()={}+\-*/%<>#^\n]*$/ },
 ];
 
 function check(text: string): 'refused' | 'accepted' {
@@ -145,7 +168,7 @@ function check(text: string): 'refused' | 'accepted' {
     for (const { generate, alphabet } of GENERATORS) {
       const { text: chunk } = generate(form, plane);
       for (const word of chunk.match(/[A-Za-z_][A-Za-z_0-9]*/g) ?? []) {
-        if (/^(t|formulaStep)\d+$/.test(word) || ALLOWED_WORDS.has(word)) continue;
+        if (/^(t|formulaStep|formulaDf64Step)\d+$/.test(word) || ALLOWED_WORDS.has(word)) continue;
         throw new Error(`generated word ${JSON.stringify(word)} from ${JSON.stringify(text)}`);
       }
       // the generator's alphabet only: no quote, backslash, backtick, bracket or other character of the input
@@ -229,6 +252,27 @@ describe('formula fuzzing', () => {
     }
     expect(failures.join('\n')).toBe('');
   });
+
+  it.skipIf(!nagaAvailable)(
+    'a sample of random grammar formulas, on both planes, gives df64 GLSL that naga validates',
+    () => {
+      const samples = fc.sample(grammarText, { numRuns: 60, seed: 11 });
+      const failures: string[] = [];
+      let validated = 0;
+      for (const [k, text] of samples.entries()) {
+        if (check(text) !== 'accepted') continue;
+        const plane = k % 2 ? 'dynamical' : 'parameter';
+        const render = { method: 'complexPlot', center: ['-0.2', '0.3'], scale: '1e-7', precision: 'df64' };
+        const program = programOf({ fractal: { type: 'formula', formula: text, plane }, render }, 'raw');
+        expect(program.chunks).toContain('fractal/formulaDf64');
+        const error = nagaErrors(program.source, `df64 sample ${k}`);
+        if (error) failures.push(`${text}\n${error}`);
+        validated++;
+      }
+      expect(failures.join('\n')).toBe('');
+      expect(validated).toBeGreaterThan(45);
+    },
+  );
 
   // The WGSL twin, through both validators: tint is the compiler the browser runs.
   for (const tool of ['naga', 'tint'] as const)

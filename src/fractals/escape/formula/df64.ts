@@ -156,8 +156,10 @@ function df64Literal(x: number): string {
 function glslOf(ins: Df64Instruction, name: (value: number) => string): string {
   const op = ins.op;
   if (op.op === 'const') {
+    // times d_one: a GPU compiler that sees a df64 operand's value rewrites the error-free products around
+    // it (as it would fold (a + b) − a), and the step's products by constants lose their low parts
     const re = df64Literal(op.re);
-    return ins.real ? re : `vec4(${re}, ${df64Literal(op.im)})`;
+    return ins.real ? `${re} * d_one` : `vec4(${re}, ${df64Literal(op.im)}) * d_one`;
   }
   const a = name(op.a);
   switch (op.op) {

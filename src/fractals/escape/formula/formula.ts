@@ -250,7 +250,8 @@ export const formula: EscapeFractalPlugin<typeof formulaSchema> = {
       p.plane === 'dynamical'
         ? 'perturbation of a formula takes the parameter plane'
         : notPerturbable(form.formula.steps);
-    if (why) return `this formula cannot be perturbed: ${why}`;
+    const df64 = (ctx: FractalContext) => generatedDf64Part(p, form, ctx);
+    if (why) return { map: `this formula cannot be perturbed: ${why}`, df64 };
     return {
       map: {
         plane: 'parameter',
@@ -259,7 +260,7 @@ export const formula: EscapeFractalPlugin<typeof formulaSchema> = {
         bailout: p.bailout,
         steps: form.formula.steps,
       },
-      df64: (ctx) => generatedDf64Part(p, form, ctx),
+      df64,
     };
   },
   reference: (p, ctx) => {
