@@ -152,12 +152,12 @@ function df64Literal(x: number): string {
   return `vec2(${glslFloat(hi)}, ${glslFloat(lo)})`;
 }
 
-/** The GLSL expression of one operation, on the values named `names`. */
+/** The GLSL expression of one operation, its operands written as `name` calls them. */
 function glslOf(ins: Df64Instruction, name: (value: number) => string): string {
   const op = ins.op;
   if (op.op === 'const') {
-    // times d_one: a GPU compiler that sees a df64 operand's value rewrites the error-free products around
-    // it (as it would fold (a + b) − a), and the step's products by constants lose their low parts
+    // times d_one: a GPU compiler that sees a df64 operand's value may rewrite the error-free products
+    // around it (as it may fold (a + b) − a into b), and products by a constant then lose their low parts
     const re = df64Literal(op.re);
     return ins.real ? `${re} * d_one` : `vec4(${re}, ${df64Literal(op.im)}) * d_one`;
   }
