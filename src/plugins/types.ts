@@ -37,7 +37,8 @@ export interface ShaderPart {
 /** One generated chunk in each shading language: a GPU program is GLSL or WGSL, and either may be asked. */
 export interface GeneratedText {
   readonly glsl: string;
-  readonly wgsl: string;
+  /** absent for a program only WebGL2 draws (df64): assembling it as WGSL fails, naming the chunk */
+  readonly wgsl?: string;
 }
 
 export type RenderMethodId = 'complexPlot' | 'rayMarch' | 'draw';
@@ -117,7 +118,8 @@ export type MapExpr =
 
 /** What an escape-time fractal offers past float32. */
 export interface DeepSupport {
-  readonly map: DeepMap;
+  /** The map the deep pipeline perturbs, or why it cannot perturb it (the df64 part may still draw it). */
+  readonly map: DeepMap | string;
   /**
    * The fractal's df64 (float-float) program part for the coloring's needs, interior tests included; the
    * pixel mapping is the pipeline's. Absent: no df64, so `auto` goes from float32 to perturbation.
