@@ -149,7 +149,21 @@ export function autoBackend(measure: BackendMeasure | undefined): AutoChoice {
     : { backend: 'webgl2', reason: `auto: webgl2, webgpu measured ${times}` };
 }
 
-type DispatchedSpec = Pick<SceneSpec, 'renderer' | 'precision' | 'deep'>;
+type DispatchedSpec = Pick<SceneSpec, 'renderer' | 'precision' | 'deep' | 'program'>;
+
+/** The chunks a scene's program generates with no WGSL text (a generator may write GLSL alone). */
+function glslOnly(spec: DispatchedSpec): string[] {
+  const parts = spec.program ? [...spec.program.color, ...spec.program.raw] : [];
+  return [
+    ...new Set(
+      parts.flatMap((part) =>
+        Object.entries(part.generatedChunks ?? {})
+          .filter(([, texts]) => texts.wgsl === undefined)
+          .map(([name]) => name),
+      ),
+    ),
+  ];
+}
 
 /**
  * Whether WebGPU draws the scene: complex plots in float32, by perturbation (deltas as compute passes or on
@@ -202,9 +216,12 @@ export function chooseBackend(
 ): { readonly backend: BackendId; readonly reason?: string } | { readonly error: string } {
   if (spec.renderer === 'canvas2d') return { backend: 'canvas2d' };
   if (requested === 'webgl2') return { backend: 'webgl2' };
+  const unwritten = glslOnly(spec);
   if (requested === 'auto') {
     if (!webgpuDraws(spec))
       return { backend: 'webgl2', reason: `auto: webgl2, webgpu draws no ${spec.precision} views` };
+    if (unwritten.length)
+      return { backend: 'webgl2', reason: `auto: webgl2, ${unwritten.join(', ')} is written in GLSL only` };
     const picked = auto ?? autoBackend(undefined);
     if (!isDf64(spec) || picked.backend !== 'webgpu') return picked;
     if (!df64) return { backend: 'webgl2', reason: 'auto: webgl2, the df64 self-test of webgpu has not run' };
@@ -215,6 +232,10 @@ export function chooseBackend(
   if (!webgpuDraws(spec))
     return {
       error: `webgpu draws float32, df64 and perturbation views; this view needs ${spec.precision} (use backend webgl2 or auto, or precision f32 or perturbation)`,
+    };
+  if (unwritten.length)
+    return {
+      error: `webgpu cannot draw this view: its program's ${unwritten.join(', ')} is written in GLSL only (use backend webgl2 or auto, or precision f32)`,
     };
   if (isDf64(spec) && df64 && !df64.passed) return { error: df64Refusal(df64) };
   return { backend: 'webgpu' };

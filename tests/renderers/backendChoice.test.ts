@@ -1,6 +1,8 @@
 import { describe, expect, it } from 'vitest';
 import type { Df64Check } from '../../src/renderers/df64Check.ts';
 import { autoBackend, autoMayPick, chooseBackend, df64CheckWanted } from '../../src/renderers/dispatch.ts';
+import { parseDocument } from '../../src/document/document.ts';
+import { keyframeScene } from '../../src/scene/sceneSpec.ts';
 
 const f32 = { renderer: 'webgl2', precision: 'f32', deep: undefined } as const;
 const df64 = { renderer: 'webgl2', precision: 'df64', deep: undefined } as const;
@@ -113,5 +115,37 @@ describe('the backend a scene gets', () => {
     expect(autoMayPick('auto', drawing)).toBe(false);
     expect(autoMayPick('webgl2', f32)).toBe(false);
     expect(autoMayPick('webgpu', f32)).toBe(false);
+  });
+});
+
+describe('a program a generator wrote in GLSL alone', () => {
+  const scene = (precision: 'f32' | 'df64') => {
+    const parsed = parseDocument({
+      keyframes: [
+        {
+          fractal: { type: 'formula', formula: '(abs(re(z)) + i*abs(im(z)))^2 + c', iterations: 200 },
+          render: { center: ['-1.75', '-0.03'], scale: '1e-6', precision },
+        },
+      ],
+    });
+    if (!parsed.ok) throw new Error(parsed.errors.join('; '));
+    return keyframeScene(parsed.doc.keyframes[0]!, { width: 64, height: 36 });
+  };
+
+  it('is never given to WebGPU: forced, it is refused naming the chunk; auto keeps WebGL2 and says why', () => {
+    const spec = scene('df64');
+    expect(spec.precision).toBe('df64');
+    expect(chooseBackend('webgpu', spec, undefined, passed)).toEqual({
+      error:
+        "webgpu cannot draw this view: its program's fractal/formulaDf64 is written in GLSL only (use backend webgl2 or auto, or precision f32)",
+    });
+    const faster = { backend: 'webgpu', reason: 'auto: webgpu, measured 0.50× webgl2' } as const;
+    expect(chooseBackend('auto', spec, faster, passed)).toEqual({
+      backend: 'webgl2',
+      reason: 'auto: webgl2, fractal/formulaDf64 is written in GLSL only',
+    });
+    // the same formula's float32 program is written in both languages
+    expect(chooseBackend('webgpu', scene('f32'))).toEqual({ backend: 'webgpu' });
+    expect(chooseBackend('auto', scene('f32'), faster)).toEqual(faster);
   });
 });
