@@ -1,6 +1,6 @@
 import { expect, test, type BrowserContext, type Page } from '@playwright/test';
 import { canvasPixels, foldPanel, shareUrl, waitRendered } from './appHelpers.ts';
-import { CENSUS_MAX_PIXELS, censusSize } from '../src/scene/limitRaise.ts';
+import { CENSUS_PIXELS, censusSize, MAX_SLICED_PIXELS } from '../src/scene/limitRaise.ts';
 import { callRender, float32s, openRenderPage, SEAHORSE } from './renderPageClient.ts';
 
 /**
@@ -126,10 +126,10 @@ test.describe('raising an auto limit from the frame', () => {
   }) => {
     test.slow();
     await openRenderPage(page);
-    // just past the census size, so the frame draws at its final limit straight away
-    const big = { width: 1100, height: Math.ceil(CENSUS_MAX_PIXELS / 1100) + 40 };
-    const small = censusSize(big.width, big.height)!;
-    expect(small.width * small.height).toBeLessThanOrEqual(CENSUS_MAX_PIXELS);
+    // just past the largest frame whose state is kept, so the frame draws at its final limit straight away
+    const big = { width: 1500, height: Math.ceil(MAX_SLICED_PIXELS / 1500) + 20 };
+    const small = censusSize(big.width, big.height);
+    expect(small.width * small.height).toBeLessThanOrEqual(CENSUS_PIXELS);
     const { scale, limit } = await raisedView(page, small);
     const auto = await channels(page, doc('auto', big.width, big.height, scale));
     // the limit is the smaller frame's, raised from the same probe

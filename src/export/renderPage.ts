@@ -4,7 +4,7 @@ import { autoMayPick, df64CheckWanted, offscreenDispatcher } from '../renderers/
 import { describeRenderFailure } from '../renderers/failure.ts';
 import type { RenderOptions, RenderStats } from '../renderers/renderer.ts';
 import { awaitsDevice, keyframeScene, type SceneSpec } from '../scene/sceneSpec.ts';
-import { censusSize, frameRaise } from '../scene/limitRaise.ts';
+import { censusSize, frameRaise, MAX_SLICED_PIXELS } from '../scene/limitRaise.ts';
 import { resolveLimit } from '../scene/resolveLimit.ts';
 import { limitReport, type IterationChoice } from '../scene/iterationLimit.ts';
 import { blobToBase64, bytesToBase64 } from './base64.ts';
@@ -190,8 +190,10 @@ let queue: Promise<unknown> = Promise.resolve();
  */
 async function censusLimit(prepared: PageRender): Promise<CensusLimit | undefined> {
   const { spec } = prepared;
+  // a frame the backends keep the state of raises its own limit, continuing the pixels at it
+  if (spec.width * spec.height <= MAX_SLICED_PIXELS) return undefined;
+  if (spec.deep || spec.renderer !== 'webgl2' || spec.limit?.mode !== 'auto') return undefined;
   const size = censusSize(spec.width, spec.height);
-  if (!size || spec.deep || spec.renderer !== 'webgl2' || spec.limit?.mode !== 'auto') return undefined;
   const small = keyframeScene(spec.keyframe, size, spec.device, spec.viewLevels, spec.limit);
   const raise = frameRaise(small);
   const renderer = await dispatcher.renderer(prepared.backend);

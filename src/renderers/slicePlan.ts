@@ -1,6 +1,7 @@
 import type { ShaderPart } from '../plugins/types.ts';
 import { assemble } from '../shaders/assemble.ts';
 import { chunkLibraries } from '../shaders/library.ts';
+import { MAX_SLICED_PIXELS } from '../scene/limitRaise.ts';
 import type { OutputMode, SceneSpec } from '../scene/sceneSpec.ts';
 
 /**
@@ -11,8 +12,6 @@ import type { OutputMode, SceneSpec } from '../scene/sceneSpec.ts';
 
 /** Slice ends are multiples of this: the unrolled loop checks periodicity between 32-iteration chunks. */
 export const SLICE_ALIGN = 32;
-/** Largest frame drawn in slices: its state takes 32 bytes a pixel (two float vectors), twice on WebGL2. */
-export const MAX_SLICED_PIXELS = 1 << 21;
 /** A sliced tile is never smaller than this: below it, a draw's fixed cost dominates. */
 const MIN_SLICED_TILE_PIXELS = 128 * 128;
 /** Fewest iterations of a slice the budget chooses: fewer, and each draw's wait for its fence dominates. */

@@ -67,19 +67,24 @@ export function limitRaiser(rebuild: (limit: IterationChoice) => SceneSpec): Lim
 }
 
 /**
- * Frames larger than this decide their auto limit on the same view at this many pixels, then draw once at
- * it: a frame this large cannot keep its pixels' state to continue them, so each raise would draw it all
+ * The largest frame whose pixels' state a backend keeps between slices, so that a raise continues it: the
+ * state takes 32 bytes a pixel (two float vectors), twice on WebGL2.
+ */
+export const MAX_SLICED_PIXELS = 1 << 21;
+
+/**
+ * How many pixels a frame too large to keep its pixels' state decides its auto limit at: the same view,
+ * smaller, raised there, then drawn once at its limit. Each raise of the frame itself would draw it all
  * again, and the share of a view at the limit is a share of its area, alike at both sizes.
  */
-export const CENSUS_MAX_PIXELS = 1 << 20;
+export const CENSUS_PIXELS = 1 << 20;
 
-/** The size a frame of `width`×`height` decides its limit at, or undefined where it does so itself. */
+/** The same view's size at about `CENSUS_PIXELS`, for a frame of `width`×`height`. */
 export function censusSize(
   width: number,
   height: number,
-): { readonly width: number; readonly height: number } | undefined {
-  if (width * height <= CENSUS_MAX_PIXELS) return undefined;
-  const shrink = Math.sqrt(CENSUS_MAX_PIXELS / (width * height));
+): { readonly width: number; readonly height: number } {
+  const shrink = Math.sqrt(CENSUS_PIXELS / (width * height));
   return {
     width: Math.max(1, Math.floor(width * shrink)),
     height: Math.max(1, Math.floor(height * shrink)),

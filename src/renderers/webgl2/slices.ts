@@ -8,9 +8,9 @@ import type { OutputMode, SceneSpec } from '../../scene/sceneSpec.ts';
 import { ContextLostError } from '../renderer.ts';
 import type { TileRect } from '../tiles.ts';
 import { passTarget, type PassHost } from './passes.ts';
+import { MAX_SLICED_PIXELS } from '../../scene/limitRaise.ts';
 import {
   keptSliceLength,
-  MAX_SLICED_PIXELS,
   SLICE_ALIGN,
   SLICED_LOOP,
   sliceableParts,
