@@ -166,13 +166,12 @@ function glslOnly(spec: DispatchedSpec): string[] {
 }
 
 /**
- * Whether WebGPU draws the scene: complex plots in float32, by perturbation (deltas as compute passes or on
- * the CPU) or in df64 (where the adapter passed the df64 self-test), ray marching.
+ * Whether WebGPU draws the scene: every escape-time and ray-marched one (float32, df64 where the adapter
+ * passed the df64 self-test, perturbation with its deltas as compute passes or on the CPU), unless a chunk
+ * of its program was generated in GLSL alone.
  */
 function webgpuDraws(spec: DispatchedSpec): boolean {
-  return (
-    spec.renderer !== 'canvas2d' && (spec.deep !== undefined || spec.precision === 'f32' || isDf64(spec))
-  );
+  return spec.renderer !== 'canvas2d' && glslOnly(spec).length === 0;
 }
 
 const isDf64 = (spec: DispatchedSpec): boolean => spec.deep === undefined && spec.precision === 'df64';
@@ -192,7 +191,7 @@ export function df64CheckWanted(
   auto: AutoChoice | undefined,
 ): boolean {
   return (
-    spec.renderer !== 'canvas2d' &&
+    webgpuDraws(spec) &&
     isDf64(spec) &&
     (requested === 'webgpu' || (requested === 'auto' && auto?.backend === 'webgpu'))
   );
@@ -218,8 +217,6 @@ export function chooseBackend(
   if (requested === 'webgl2') return { backend: 'webgl2' };
   const unwritten = glslOnly(spec);
   if (requested === 'auto') {
-    if (!webgpuDraws(spec))
-      return { backend: 'webgl2', reason: `auto: webgl2, webgpu draws no ${spec.precision} views` };
     if (unwritten.length)
       return { backend: 'webgl2', reason: `auto: webgl2, ${unwritten.join(', ')} is written in GLSL only` };
     const picked = auto ?? autoBackend(undefined);
@@ -229,10 +226,6 @@ export function chooseBackend(
       return { backend: 'webgl2', reason: `auto: webgl2, webgpu failed its df64 self-test (${df64.failed})` };
     return { backend: 'webgpu', reason: `${picked.reason}, df64 self-test passed` };
   }
-  if (!webgpuDraws(spec))
-    return {
-      error: `webgpu draws float32, df64 and perturbation views; this view needs ${spec.precision} (use backend webgl2 or auto, or precision f32 or perturbation)`,
-    };
   if (unwritten.length)
     return {
       error: `webgpu cannot draw this view: its program's ${unwritten.join(', ')} is written in GLSL only (use backend webgl2 or auto, or precision f32)`,

@@ -137,7 +137,7 @@ function generatedPart(p: FormulaParams, form: NormalForm, ctx: FractalContext):
   };
 }
 
-/** Generated df64 chunks by plane and normal form, as `chunks`; GLSL only, since WebGPU draws no df64 view. */
+/** Generated df64 chunks by plane and normal form, as `chunks`; GLSL alone, so WebGPU is never given them. */
 const df64Chunks = new Map<string, GeneratedChunk>();
 
 /** The generated df64 program part of a normal form: the float32 part's channels, in df64 arithmetic. */
