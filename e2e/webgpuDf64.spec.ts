@@ -253,7 +253,7 @@ test('an adapter that failed the df64 self-test: a forced webgpu is refused nami
       (k) => (JSON.parse(localStorage.getItem(k) ?? 'null') as { key: string } | null)?.key,
       MEASURE_KEY,
     );
-    expect(key).toBeDefined();
+    expect(typeof key).toBe('string');
     const faster = { key, measure: { software: false, webgl2Ms: 10, webgpuMs: 5 } };
     await p.evaluate(([k, v]) => localStorage.setItem(k, JSON.stringify(v)), [MEASURE_KEY, faster] as const);
     const fresh = await context.newPage();

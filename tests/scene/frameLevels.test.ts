@@ -85,7 +85,7 @@ describe('frame levels', () => {
     const still = zoom(SEAHORSE, ['1e-4', '1e-4'], 2);
     const single: ChaosDocument = { ...still, keyframes: still.keyframes.slice(0, 1) };
     const own = (await resolvedScene(single.keyframes[0]!, SIZE)).viewLevels;
-    expect(own).toBeDefined();
+    expect(own!.length).toBeGreaterThan(1);
     expect(await levelsOf(single, 0)).toEqual(own);
     const held = zoom(SEAHORSE, ['1e-4', '1e-4'], 2 * LEVELS_RADIUS);
     for (const n of [0, LEVELS_RADIUS, 2 * LEVELS_RADIUS - 1]) {

@@ -43,7 +43,7 @@ describe('video frames', () => {
     for (let n = 0; n <= last; n++) {
       await frames.render(n);
       const levels = drawn.at(-1)!.viewLevels;
-      expect(levels).toBeDefined();
+      expect(levels!.length).toBeGreaterThan(1);
       const still = await resolvedScene(sampleFrame(doc, n), size);
       expect(levels).toEqual(await frameLevels(doc, n, still));
       // between its ends, a frame's levels are not those of its still

@@ -202,7 +202,7 @@ describe('generated point loops', () => {
         return result;
       });
     // the generated loop serves the generated steps; the wrapped ones have no source and take the plain loop
-    expect(pointLoopSource(deltas)).toBeDefined();
+    expect(typeof pointLoopSource(deltas)).toBe('string');
     expect(pointLoopSource(wrapped)).toBeUndefined();
     return { inline: run(deltas), plain: run(wrapped) };
   }
