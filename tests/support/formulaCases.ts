@@ -1,5 +1,8 @@
 import { readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
+import { formulaForm } from '../../src/fractals/escape/formula/formula.ts';
+import { mapReferences } from '../../src/precision/maps/mapBla.ts';
+import { pixelGeometry } from '../../src/precision/pipeline/view.ts';
 import type { ReferenceSample } from './referenceCases.ts';
 
 /**
@@ -49,4 +52,26 @@ export function formulaCaseDocument(
       },
     ],
   };
+}
+
+/**
+ * A formula case's map as the deep pipeline perturbs it at the case's own size: its steps, the pixel's side,
+ * the center as doubles, and the reference orbits with their BLA tables (`mapReferences`).
+ */
+export function caseReferences(c: FormulaCase) {
+  const steps = formulaForm(c.formula).formula.steps;
+  const pixel = Number(c.scale) / c.height;
+  const refs = mapReferences(
+    {
+      steps,
+      center: c.center,
+      maxiter: c.maxiter,
+      bailout: c.bailout,
+      bits: pixelGeometry({ ...c, rotation: 0 }).bits,
+    },
+    (c.width / 2) * pixel,
+    (c.height / 2) * pixel,
+  );
+  const center = [Number(c.center[0]), Number(c.center[1])] as const;
+  return { steps, pixel, refs, center };
 }

@@ -2,7 +2,7 @@ import fc from 'fast-check';
 import { afterEach, describe, expect, it, vi } from 'vitest';
 import { pixelOffsetUnits } from '../../../src/core/pixelContract.ts';
 import { formulaForm } from '../../../src/fractals/escape/formula/formula.ts';
-import { mapReferences, referenceFor } from '../../../src/precision/maps/mapBla.ts';
+import { referenceFor } from '../../../src/precision/maps/mapBla.ts';
 import { notPerturbable } from '../../../src/precision/maps/mapExpr.ts';
 import {
   compileDeltaStep,
@@ -13,8 +13,7 @@ import {
   type DeltaStep,
   type MapPointResult,
 } from '../../../src/precision/maps/mapPerturbation.ts';
-import { pixelGeometry } from '../../../src/precision/pipeline/view.ts';
-import { formulaCase } from '../../support/formulaCases.ts';
+import { caseReferences, formulaCase } from '../../support/formulaCases.ts';
 import { seededRandom } from '../../support/random.ts';
 
 /**
@@ -164,20 +163,7 @@ describe('generated point loops', () => {
   /** Every sample's result by the generated loop and by the plain loop (steps wrapped, so not inlined). */
   function both(id: string, withBla: boolean) {
     const c = formulaCase(id);
-    const steps = formulaForm(c.formula).formula.steps;
-    const pixel = Number(c.scale) / c.height;
-    const refs = mapReferences(
-      {
-        steps,
-        center: c.center,
-        maxiter: c.maxiter,
-        bailout: c.bailout,
-        bits: pixelGeometry({ ...c, rotation: 0 }).bits,
-      },
-      (c.width / 2) * pixel,
-      (c.height / 2) * pixel,
-    );
-    const center = [Number(c.center[0]), Number(c.center[1])] as const;
+    const { steps, pixel, refs, center } = caseReferences(c);
     const deltas = steps.map(compileDeltaStep);
     const wrapped = deltas.map(
       (step): DeltaStep =>

@@ -1,16 +1,15 @@
 import { describe, expect, it } from 'vitest';
 import { pixelOffsetUnits } from '../../../src/core/pixelContract.ts';
 import { formulaForm } from '../../../src/fractals/escape/formula/formula.ts';
-import { mapReferences, referenceFor, stepJacobian } from '../../../src/precision/maps/mapBla.ts';
+import { referenceFor, stepJacobian } from '../../../src/precision/maps/mapBla.ts';
 import { stableFolds } from '../../../src/precision/maps/mapSigns.ts';
 import {
   compileDeltaStep,
   perturbMapPoint,
   type DeltaStep,
 } from '../../../src/precision/maps/mapPerturbation.ts';
-import { pixelGeometry } from '../../../src/precision/pipeline/view.ts';
 import { compareCounts } from '../../support/compareCounts.ts';
-import { formulaCase, type FormulaCase } from '../../support/formulaCases.ts';
+import { caseReferences, formulaCase, type FormulaCase } from '../../support/formulaCases.ts';
 
 /** Bilinear approximation of non-holomorphic maps (`precision/maps/mapBla.ts`) against the MPFR ground truth. */
 
@@ -18,20 +17,7 @@ const SHIP = '(abs(re(z)) + i*abs(im(z)))^2 + c';
 const stepOf = (formula: string) => formulaForm(formula).formula.steps[0]!;
 
 function blaStats(c: FormulaCase) {
-  const steps = formulaForm(c.formula).formula.steps;
-  const pixel = Number(c.scale) / c.height;
-  const refs = mapReferences(
-    {
-      steps,
-      center: c.center,
-      maxiter: c.maxiter,
-      bailout: c.bailout,
-      bits: pixelGeometry({ ...c, rotation: 0 }).bits,
-    },
-    (c.width / 2) * pixel,
-    (c.height / 2) * pixel,
-  );
-  const center = [Number(c.center[0]), Number(c.center[1])] as const;
+  const { steps, pixel, refs, center } = caseReferences(c);
   let calls = 0;
   const counted: DeltaStep[] = steps.map(compileDeltaStep).map((step): DeltaStep => (...args) => {
     calls++;
