@@ -1,5 +1,9 @@
 import { expect, test, type Page } from '@playwright/test';
+import { formulaDf64Map } from '../src/fractals/escape/formula/df64Mirror.ts';
+import { formulaForm } from '../src/fractals/escape/formula/formula.ts';
+import { df64Offset, df64Pixel, type Df64Params } from '../src/precision/df64/arithmetic.ts';
 import { compareCounts } from '../tests/support/compareCounts.ts';
+import { formulaCase, formulaCaseDocument } from '../tests/support/formulaCases.ts';
 import { canvasPixels, differingFraction, distinctColors, waitRendered } from './appHelpers.ts';
 import { callRender, caseDocument, float32s, openRenderPage, referenceCase } from './renderPageClient.ts';
 
@@ -186,6 +190,63 @@ test('where the adapter passed: WebGPU df64 meets the reference as WebGL2 df64 d
     expect(stable).toBeGreaterThan(0);
     expect(exact).toBeGreaterThanOrEqual(0.99);
   }
+});
+
+test('where the adapter passed: a formula’s generated df64 program draws on WebGPU, to the MPFR ground truth and the CPU mirror', async ({
+  page,
+}) => {
+  test.setTimeout(300_000);
+  const { check } = await verdict(page);
+  // Tricorn and the Mandelbrot–Burning Ship hybrid where df64 resolves the view
+  for (const id of ['tricorn-1e-4', 'hybrid-full']) {
+    const c = formulaCase(id);
+    const out = await callRender(page, 'raw', formulaCaseDocument(c, 'df64'), { backend: 'webgpu' });
+    if (!check.passed) {
+      expect(!out.ok && out.error).toContain(`${check.failed} was not exact`);
+      continue;
+    }
+    if (!out.ok) throw new Error(out.error);
+    expect([out.backend, out.precision, out.notices]).toEqual(['webgpu', 'df64', []]);
+    const raw = float32s(out.base64);
+    const stats = compareCounts(c.samples, (s) => raw[(s.j * c.width + s.i) * 2]!);
+    console.log(
+      `WebGPU df64 ${id}: ${(stats.exact * 100).toFixed(1)} % of ${stats.stable} stable samples exact, ${stats.flips} flips, ${out.renderMs.toFixed(0)} ms`,
+    );
+    expect(stats.flips, id).toBe(0);
+    expect(stats.exact, id).toBeGreaterThanOrEqual(0.95);
+    expect(stats.within1, id).toBeGreaterThanOrEqual(0.99);
+  }
+  if (!check.passed) return;
+  // a dividing map on the dynamical plane (df64Div, the fixed c as a df64 uniform) against the CPU mirror
+  const [width, height] = [48, 27];
+  const view = { center: ['-0.288', '-0.2353'], scale: '1e-1' } as const;
+  const formula = '(z^2 + c) / (1 + 0.01*re(z))';
+  const fixed = [-0.8, 0.156] as const;
+  const fractal = { type: 'formula', formula, plane: 'dynamical', c: fixed, iterations: 400 };
+  const out = await callRender(page, 'raw', df64Doc(fractal, view, width, height), { backend: 'webgpu' });
+  if (!out.ok) throw new Error(out.error);
+  expect([out.backend, out.precision]).toEqual(['webgpu', 'df64']);
+  const raw = float32s(out.base64);
+  const params: Df64Params = {
+    plane: 'dynamical',
+    power: 2,
+    map: formulaDf64Map(formulaForm(formula)),
+    maxiter: 400,
+    bailout: 2,
+    c: fixed,
+    periodicity: true,
+  };
+  let same = 0;
+  const counts = new Set<number>();
+  for (let j = 0; j < height; j++)
+    for (let i = 0; i < width; i++) {
+      const cpu = df64Pixel(params, view.center, df64Offset(i, j, width, height, view.scale)).count;
+      counts.add(cpu);
+      if (raw[(j * width + i) * 2] === cpu) same++;
+    }
+  expect(counts.size).toBeGreaterThan(100);
+  // exact but for a last-bit tie or two, as on WebGL2 (formulaDf64.spec.ts)
+  expect(same / (width * height)).toBeGreaterThanOrEqual(0.995);
 });
 
 test('where the adapter passed: twoSum(0.25, 1e-9) keeps its low part in a WebGPU render', async ({

@@ -34,11 +34,13 @@ export interface ShaderPart {
   readonly generatedChunks?: Readonly<Record<string, GeneratedText>>;
 }
 
-/** One generated chunk in each shading language: a GPU program is GLSL or WGSL, and either may be asked. */
+/**
+ * One generated chunk in each shading language: a GPU program is GLSL or WGSL, and either may be asked, so a
+ * generator writes both (what WebGL2 draws, WebGPU draws too).
+ */
 export interface GeneratedText {
   readonly glsl: string;
-  /** absent for a program only WebGL2 draws (df64): assembling it as WGSL fails, naming the chunk */
-  readonly wgsl?: string;
+  readonly wgsl: string;
 }
 
 export type RenderMethodId = 'complexPlot' | 'rayMarch' | 'draw';

@@ -149,29 +149,14 @@ export function autoBackend(measure: BackendMeasure | undefined): AutoChoice {
     : { backend: 'webgl2', reason: `auto: webgl2, webgpu measured ${times}` };
 }
 
-type DispatchedSpec = Pick<SceneSpec, 'renderer' | 'precision' | 'deep' | 'program'>;
-
-/** The chunks a scene's program generates with no WGSL text (a generator may write GLSL alone). */
-function glslOnly(spec: DispatchedSpec): string[] {
-  const parts = spec.program ? [...spec.program.color, ...spec.program.raw] : [];
-  return [
-    ...new Set(
-      parts.flatMap((part) =>
-        Object.entries(part.generatedChunks ?? {})
-          .filter(([, texts]) => texts.wgsl === undefined)
-          .map(([name]) => name),
-      ),
-    ),
-  ];
-}
+type DispatchedSpec = Pick<SceneSpec, 'renderer' | 'precision' | 'deep'>;
 
 /**
  * Whether WebGPU draws the scene: every escape-time and ray-marched one (float32, df64 where the adapter
- * passed the df64 self-test, perturbation with its deltas as compute passes or on the CPU), unless a chunk
- * of its program was generated in GLSL alone.
+ * passed the df64 self-test, perturbation with its deltas as compute passes or on the CPU).
  */
 function webgpuDraws(spec: DispatchedSpec): boolean {
-  return spec.renderer !== 'canvas2d' && glslOnly(spec).length === 0;
+  return spec.renderer !== 'canvas2d';
 }
 
 const isDf64 = (spec: DispatchedSpec): boolean => spec.deep === undefined && spec.precision === 'df64';
@@ -215,10 +200,7 @@ export function chooseBackend(
 ): { readonly backend: BackendId; readonly reason?: string } | { readonly error: string } {
   if (spec.renderer === 'canvas2d') return { backend: 'canvas2d' };
   if (requested === 'webgl2') return { backend: 'webgl2' };
-  const unwritten = glslOnly(spec);
   if (requested === 'auto') {
-    if (unwritten.length)
-      return { backend: 'webgl2', reason: `auto: webgl2, ${unwritten.join(', ')} is written in GLSL only` };
     const picked = auto ?? autoBackend(undefined);
     if (!isDf64(spec) || picked.backend !== 'webgpu') return picked;
     if (!df64) return { backend: 'webgl2', reason: 'auto: webgl2, the df64 self-test of webgpu has not run' };
@@ -226,10 +208,6 @@ export function chooseBackend(
       return { backend: 'webgl2', reason: `auto: webgl2, webgpu failed its df64 self-test (${df64.failed})` };
     return { backend: 'webgpu', reason: `${picked.reason}, df64 self-test passed` };
   }
-  if (unwritten.length)
-    return {
-      error: `webgpu cannot draw this view: its program's ${unwritten.join(', ')} is written in GLSL only (use backend webgl2 or auto, or precision f32)`,
-    };
   if (isDf64(spec) && df64 && !df64.passed) return { error: df64Refusal(df64) };
   return { backend: 'webgpu' };
 }

@@ -50,8 +50,6 @@ export function assemble(library: ChunkLibrary, input: AssembleInput): Assembled
   for (const part of input.parts) {
     for (const [name, texts] of Object.entries(part.generatedChunks ?? {})) {
       const text = texts[input.language];
-      // no text in this language: the chunk counts as missing (`chunkText` names it)
-      if (text === undefined) continue;
       if (generated.has(name) && generated.get(name) !== text)
         throw new ShaderAssemblyError(`generated chunk ${name} given two texts`);
       generated.set(name, text);

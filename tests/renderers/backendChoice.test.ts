@@ -118,7 +118,7 @@ describe('the backend a scene gets', () => {
   });
 });
 
-describe('a program a generator wrote in GLSL alone', () => {
+describe('a program a generator writes', () => {
   const scene = (precision: 'f32' | 'df64') => {
     const parsed = parseDocument({
       keyframes: [
@@ -132,19 +132,20 @@ describe('a program a generator wrote in GLSL alone', () => {
     return keyframeScene(parsed.doc.keyframes[0]!, { width: 64, height: 36 });
   };
 
-  it('is never given to WebGPU: forced, it is refused naming the chunk; auto keeps WebGL2 and says why', () => {
+  it('is drawn by WebGPU like a built-in one: its df64 program behind the self-test, its float32 one as measured', () => {
     const spec = scene('df64');
     expect(spec.precision).toBe('df64');
-    expect(chooseBackend('webgpu', spec, undefined, passed)).toEqual({
-      error:
-        "webgpu cannot draw this view: its program's fractal/formulaDf64 is written in GLSL only (use backend webgl2 or auto, or precision f32)",
+    expect(spec.program?.raw.some((p) => p.chunks.includes('fractal/formulaDf64'))).toBe(true);
+    expect(chooseBackend('webgpu', spec, undefined, passed)).toEqual({ backend: 'webgpu' });
+    expect(chooseBackend('webgpu', spec, undefined, failed)).toEqual({
+      error: expect.stringMatching(/twoProd/),
     });
     const faster = { backend: 'webgpu', reason: 'auto: webgpu, measured 0.50× webgl2' } as const;
     expect(chooseBackend('auto', spec, faster, passed)).toEqual({
-      backend: 'webgl2',
-      reason: 'auto: webgl2, fractal/formulaDf64 is written in GLSL only',
+      backend: 'webgpu',
+      reason: 'auto: webgpu, measured 0.50× webgl2, df64 self-test passed',
     });
-    // the same formula's float32 program is written in both languages
+    expect(df64CheckWanted('webgpu', spec, undefined)).toBe(true);
     expect(chooseBackend('webgpu', scene('f32'))).toEqual({ backend: 'webgpu' });
     expect(chooseBackend('auto', scene('f32'), faster)).toEqual(faster);
   });

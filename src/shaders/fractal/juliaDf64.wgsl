@@ -5,7 +5,7 @@
 #uniform f_bailout2: f32;
 #uniform f_logBailout: f32;
 
-fn df64Step(w: vec4f, c: vec4f) -> vec4f { return cdfAdd(cdfPowi(w, F_POWER), c); }
+fn df64Step(w: vec4f, c: vec4f, n: i32) -> vec4f { return cdfAdd(cdfPowi(w, F_POWER), c); }
 fn df64LogPower() -> f32 { return log(f32(F_POWER)); }
 
 fn fractalDf64(point: vec4f) -> Channels {

@@ -7,13 +7,12 @@ import { FORMULA_PRESETS } from '../../../src/fractals/escape/formula/presets.ts
 import { df64MarginLog10, AUTO_F32_MARGIN } from '../../../src/precision/choose.ts';
 import { df64Offset, df64Pixel, type Df64Params } from '../../../src/precision/df64/arithmetic.ts';
 import { keyframeScene } from '../../../src/scene/sceneSpec.ts';
-import { assemble, ShaderAssemblyError } from '../../../src/shaders/assemble.ts';
-import { chunkLibraries } from '../../../src/shaders/library.ts';
 import { compareCounts } from '../../support/compareCounts.ts';
 import { formulaCase, formulaCaseDocument, type FormulaCase } from '../../support/formulaCases.ts';
 import { referenceCases } from '../../support/referenceCases.ts';
 import { nagaAvailable, sceneNagaErrors } from '../../shaders/nagaGlsl.ts';
-import { programOf } from '../../shaders/scenePrograms.ts';
+import { nagaWgslAvailable, tintAvailable, wgslErrors } from '../../shaders/nagaWgsl.ts';
+import { programOf, wgslProgramOf } from '../../shaders/scenePrograms.ts';
 
 /**
  * The formula fractal in df64: a program generated from the normal form, operation by operation on the
@@ -45,6 +44,14 @@ function keyframe(fractal: Record<string, unknown>, render: Record<string, unkno
     render: { method: 'complexPlot', ...render },
     shader: { type: shader },
   };
+}
+
+/** A generated call with the languages' spellings made one: vector types and the uniform access. */
+function unspell(call: string): string {
+  return call
+    .replace(/\bvec([24])f\b/g, 'vec$1')
+    .replace(/\bu\.d_one\b/g, 'd_one')
+    .replace(/\s+/g, ' ');
 }
 
 /** The generated step function of an assembled df64 program. */
@@ -188,14 +195,36 @@ describe('generated df64 programs', () => {
     }
   });
 
-  it('has no WGSL text: assembling its chunk for WebGPU fails naming it', () => {
-    const render = { center: ['-0.5', '0'], scale: '1e-7', precision: 'df64' };
-    const fractalPart = sceneOf(keyframe({ formula: FORMULA_PRESETS.tricorn }, render)).program!.raw[0]!;
-    const parts = [{ ...fractalPart, chunks: ['fractal/formulaDf64'] }];
-    expect(assemble(chunkLibraries.glsl, { language: 'glsl', parts }).source).toContain('fractalDf64(');
-    expect(() => assemble(chunkLibraries.wgsl, { language: 'wgsl', parts })).toThrow(
-      new ShaderAssemblyError('missing wgsl chunk "fractal/formulaDf64" (needed by the scene)'),
-    );
+  it('has a WGSL twin: the same operations in the same order, the division helpers only where it divides', () => {
+    const render = { center: ['-1.7', '0.01'], scale: '1e-7', precision: 'df64' };
+    const glslStep = (source: string) => stepOf(source).replace(/\s+/g, ' ');
+    const wgslStep = (source: string) => {
+      const start = source.indexOf('fn formulaDf64Step0(');
+      expect(start).toBeGreaterThan(0);
+      return source.slice(start, source.indexOf('fn df64Step(', start)).replace(/\s+/g, ' ');
+    };
+    // the calls of each step, in order, with their operands: the languages differ only in how they spell
+    // types, declarations and selections
+    const calls = (step: string) => step.match(/\b(?:cdf|df64)[A-Z][A-Za-z]*\([^;]*/g) ?? [];
+    for (const formula of [FORMULA_PRESETS.burningShip!, 'z^3 + 0.5*z + c', ...Object.values(STIFF)]) {
+      const k = keyframe({ formula }, render);
+      const glsl = programOf(k, 'raw');
+      const wgsl = wgslProgramOf(k, 'raw');
+      expect(wgsl.chunks, formula).toEqual(glsl.chunks);
+      expect(calls(wgslStep(wgsl.source)).map(unspell), formula).toEqual(
+        calls(glslStep(glsl.source)).map(unspell),
+      );
+    }
+    const ship = wgslProgramOf(keyframe({ formula: FORMULA_PRESETS.burningShip }, render), 'raw');
+    expect(ship.chunks).not.toContain('complex/df64Div');
+    expect(ship.source).toContain('select(');
+    const divides = wgslProgramOf(keyframe({ formula: 'z^2 / (z + 1) + c' }, render), 'raw');
+    expect(divides.chunks).toContain('complex/df64Div');
+    expect(divides.source).toContain('fn cdfDiv(');
+    // a hybrid picks its step by the loop's iteration number
+    const hybrid = wgslProgramOf(keyframe({ formula: FORMULA_PRESETS.mandelbrotBurningShip }, render), 'raw');
+    expect(hybrid.source).toContain('z = df64Step(z, c, n);');
+    expect(hybrid.source).toMatch(/let k: i32 = \(n - 1\) % \d;/);
   });
 
   it('the orbit trap channel is computed in df64 as in float32', () => {
@@ -232,6 +261,36 @@ describe('generated df64 programs', () => {
     },
   );
 });
+
+for (const tool of ['naga', 'tint'] as const)
+  describe.skipIf(!(tool === 'naga' ? nagaWgslAvailable : tintAvailable))(
+    `${tool} validates the WGSL`,
+    () => {
+      it(
+        'every preset, the hybrid and stiff maps, both planes, with and without an orbit trap',
+        { timeout: 600_000 },
+        () => {
+          const render = { center: ['-1.7', '0.01'], scale: '1e-7', precision: 'df64' };
+          const failures: string[] = [];
+          let validated = 0;
+          const formulas = { ...FORMULA_PRESETS, spelled: SPELLED_MANDELBROT, ...STIFF };
+          for (const [name, formula] of Object.entries(formulas))
+            for (const plane of ['parameter', 'dynamical'])
+              for (const shader of ['smooth', 'orbitTrap']) {
+                const k = keyframe({ formula, plane }, render, shader);
+                const program = wgslProgramOf(k, 'raw');
+                // a preset that is a built-in map (z² + c) is drawn by that map's own df64 program
+                expect(program.chunks, name).toContain('fractal/escapeDf64');
+                const error = wgslErrors(program.source, `${name} ${plane} ${shader}`, tool);
+                if (error) failures.push(error);
+                validated++;
+              }
+          expect(failures.join('\n')).toBe('');
+          expect(validated).toBe(4 * Object.keys(formulas).length);
+        },
+      );
+    },
+  );
 
 describe('df64 formulas against the MPFR ground truth (CPU mirror)', () => {
   for (const id of ['ship-full', 'tricorn-full', 'hybrid-full', 'tricorn-1e-4', 'ship-1e-12'])

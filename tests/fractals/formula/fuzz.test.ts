@@ -1,7 +1,7 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { formulaForm } from '../../../src/fractals/escape/formula/formula.ts';
-import { formulaDf64Chunk } from '../../../src/fractals/escape/formula/df64.ts';
+import { formulaDf64Chunk, formulaDf64WgslChunk } from '../../../src/fractals/escape/formula/df64.ts';
 import { formulaChunk } from '../../../src/fractals/escape/formula/glsl.ts';
 import { FormulaError } from '../../../src/fractals/escape/formula/parse.ts';
 import { formulaWgslChunk } from '../../../src/fractals/escape/formula/wgsl.ts';
@@ -142,6 +142,11 @@ const ALLOWED_WORDS = new Set([
   'escapeDf64',
   'DF64_STEP',
   'formulaDf64Hybrid',
+  // df64 in WGSL
+  'vec4f',
+  'select',
+  'df64Step',
+  'df64LogPower',
 ]);
 
 /** Each generator, with the characters its language's chunk may hold (WGSL adds `:` of its declarations). */
@@ -150,6 +155,7 @@ const GENERATORS = [
   { generate: formulaWgslChunk, alphabet: /^[A-Za-z0-9_ .,;:()={}+\-*/%<>#^\n]*$/ },
   // df64 adds the conditional of abs() and the dynamical plane's test of z₀
   { generate: formulaDf64Chunk, alphabet: /^[A-Za-z0-9_ .,;:?!()={}+\-*/%<>#^\n]*$/ },
+  { generate: formulaDf64WgslChunk, alphabet: /^[A-Za-z0-9_ .,;:!()={}+\-*/%<>#^\n]*$/ },
 ];
 
 function check(text: string): 'refused' | 'accepted' {

@@ -1,5 +1,6 @@
 import { isReal, type Expr } from './ast.ts';
 import { glslFloat } from './glsl.ts';
+import { wgslFloat } from './wgsl.ts';
 import { logPower, type NormalForm } from './normalForm.ts';
 import type { GeneratedChunk } from './stepCode.ts';
 import { splitDouble } from '../../../precision/df64/scene.ts';
@@ -146,20 +147,59 @@ export function df64Code(expr: Expr): Df64Code {
   return { code, result, divides };
 }
 
-/** A df64 literal: a double as its float32 hi and lo parts. */
-function df64Literal(x: number): string {
-  const [hi, lo] = splitDouble(x);
-  return `vec2(${glslFloat(hi)}, ${glslFloat(lo)})`;
+/** How one shading language spells what the df64 lowering writes. */
+interface Df64Syntax {
+  readonly vec2: string;
+  readonly vec4: string;
+  readonly int: string;
+  readonly float: (x: number) => string;
+  /** `cond ? yes : no`, both sides evaluated (their values are plain arithmetic) */
+  readonly select: (cond: string, yes: string, no: string) => string;
+  readonly declare: (type: string, name: string, value: string) => string;
+  /** a uniform by name */
+  readonly uniform: (name: string) => string;
+  /** the step function's head, `name(z, c)` returning a complex df64, with `extra` parameters after c */
+  readonly head: (name: string, extra: string) => string;
 }
 
-/** The GLSL expression of one operation, its operands written as `name` calls them. */
-function glslOf(ins: Df64Instruction, name: (value: number) => string): string {
+const GLSL_DF64: Df64Syntax = {
+  vec2: 'vec2',
+  vec4: 'vec4',
+  int: 'int',
+  float: glslFloat,
+  select: (cond, yes, no) => `${cond} ? ${yes} : ${no}`,
+  declare: (type, name, value) => `  ${type} ${name} = ${value};`,
+  uniform: (name) => name,
+  head: (name, extra) => `vec4 ${name}(vec4 z, vec4 c${extra ? `, int ${extra}` : ''}) {`,
+};
+
+const WGSL_DF64: Df64Syntax = {
+  vec2: 'vec2f',
+  vec4: 'vec4f',
+  int: 'i32',
+  float: wgslFloat,
+  select: (cond, yes, no) => `select(${no}, ${yes}, ${cond})`,
+  declare: (type, name, value) => `  let ${name}: ${type} = ${value};`,
+  uniform: (name) => `u.${name}`,
+  head: (name, extra) => `fn ${name}(z: vec4f, c: vec4f${extra ? `, ${extra}: i32` : ''}) -> vec4f {`,
+};
+
+/** A df64 literal: a double as its float32 hi and lo parts. */
+function df64Literal(x: number, syntax: Df64Syntax): string {
+  const [hi, lo] = splitDouble(x);
+  return `${syntax.vec2}(${syntax.float(hi)}, ${syntax.float(lo)})`;
+}
+
+/** The expression of one operation, its operands written as `name` calls them. */
+function expressionOf(ins: Df64Instruction, name: (value: number) => string, syntax: Df64Syntax): string {
+  const { vec4 } = syntax;
   const op = ins.op;
   if (op.op === 'const') {
     // times d_one: a GPU compiler that sees a df64 operand's value may rewrite the error-free products
     // around it (as it may fold (a + b) − a into b), and products by a constant then lose their low parts
-    const re = df64Literal(op.re);
-    return ins.real ? `${re} * d_one` : `vec4(${re}, ${df64Literal(op.im)}) * d_one`;
+    const re = df64Literal(op.re, syntax);
+    const one = syntax.uniform('d_one');
+    return ins.real ? `${re} * ${one}` : `${vec4}(${re}, ${df64Literal(op.im, syntax)}) * ${one}`;
   }
   const a = name(op.a);
   switch (op.op) {
@@ -171,17 +211,17 @@ function glslOf(ins: Df64Instruction, name: (value: number) => string): string {
       return ins.real ? `df64Div(${a}, ${name(op.b)})` : `cdfDiv(${a}, ${name(op.b)})`;
     case 'addReal': {
       const b = name(op.b);
-      return `vec4(df64Add(${a}, ${b}.xy), ${b}.zw)`;
+      return `${vec4}(df64Add(${a}, ${b}.xy), ${b}.zw)`;
     }
     case 'parts':
-      return `vec4(${a}, ${name(op.b)})`;
+      return `${vec4}(${a}, ${name(op.b)})`;
     case 'scale': {
       const b = name(op.b);
-      return `vec4(df64Mul(${a}, ${b}.xy), df64Mul(${a}, ${b}.zw))`;
+      return `${vec4}(df64Mul(${a}, ${b}.xy), df64Mul(${a}, ${b}.zw))`;
     }
     case 'divReal': {
       const b = name(op.b);
-      return `vec4(df64Div(${a}.xy, ${b}), df64Div(${a}.zw, ${b}))`;
+      return `${vec4}(df64Div(${a}.xy, ${b}), df64Div(${a}.zw, ${b}))`;
     }
     case 'sqr':
       return ins.real ? `df64Sqr(${a})` : `cdfSqr(${a})`;
@@ -193,22 +233,22 @@ function glslOf(ins: Df64Instruction, name: (value: number) => string): string {
       return `${a}.zw`;
     // a normalized df64 has the sign of its high part
     case 'abs':
-      return `${a}.x < 0.0 ? -${a} : ${a}`;
+      return syntax.select(`${a}.x < 0.0`, `-${a}`, a);
     case 'conj':
-      return `vec4(${a}.xy, -${a}.zw)`;
+      return `${vec4}(${a}.xy, -${a}.zw)`;
     case 'complex':
-      return `vec4(${a}, 0.0, 0.0)`;
+      return `${vec4}(${a}, 0.0, 0.0)`;
     case 'imaginary':
-      return `vec4(0.0, 0.0, ${a})`;
+      return `${vec4}(0.0, 0.0, ${a})`;
     case 'timesI':
-      return `vec4(-${a}.zw, ${a}.xy)`;
+      return `${vec4}(-${a}.zw, ${a}.xy)`;
   }
 }
 
-/** The GLSL function `name(z, c)` of one step. */
-function stepFunction(step: Df64Code, name: string): string[] {
+/** The function `name(z, c)` of one step. */
+function stepFunction(step: Df64Code, name: string, syntax: Df64Syntax): string[] {
   const valueName = (v: number) => (v === 0 ? 'z' : v === 1 ? 'c' : `t${v - 2}`);
-  const lines = [`vec4 ${name}(vec4 z, vec4 c) {`];
+  const lines = [syntax.head(name, '')];
   // values the result depends on: an operand folded into another operation (the constant i) is left out
   const used = new Set([step.result]);
   for (let k = step.code.length - 1; k >= 0; k--) {
@@ -218,9 +258,25 @@ function stepFunction(step: Df64Code, name: string): string[] {
     if ('b' in op) used.add(op.b);
   }
   step.code.forEach((ins, k) => {
-    if (used.has(k + 2)) lines.push(`  ${ins.real ? 'vec2' : 'vec4'} t${k} = ${glslOf(ins, valueName)};`);
+    if (!used.has(k + 2)) return;
+    const type = ins.real ? syntax.vec2 : syntax.vec4;
+    lines.push(syntax.declare(type, `t${k}`, expressionOf(ins, valueName, syntax)));
   });
   lines.push(`  return ${valueName(step.result)};`, '}');
+  return lines;
+}
+
+/**
+ * A hybrid's step by the df64 escape loop's 1-based iteration number `n`: `formulaDf64Hybrid(z, c, n)`
+ * over the steps' functions `formulaDf64Step0`….
+ */
+function hybridFunction(steps: number, syntax: Df64Syntax): string[] {
+  const lines = [
+    syntax.head('formulaDf64Hybrid', 'n'),
+    syntax.declare(syntax.int, 'k', `(n - 1) % ${steps}`),
+  ];
+  for (let k = 0; k < steps - 1; k++) lines.push(`  if (k == ${k}) { return formulaDf64Step${k}(z, c); }`);
+  lines.push(`  return formulaDf64Step${steps - 1}(z, c);`, '}');
   return lines;
 }
 
@@ -234,12 +290,10 @@ export function formulaDf64Chunk(form: NormalForm, plane: 'parameter' | 'dynamic
   const out: string[] = [`// Generated in df64 from the normal form ${form.key}`];
   out.push('uniform int f_iterations;', 'uniform float f_bailout2;', 'uniform float f_logBailout;');
   if (plane === 'dynamical') out.push('uniform vec4 f_cDf;');
-  steps.forEach((s, k) => out.push(...stepFunction(s, `formulaDf64Step${k}`)));
+  steps.forEach((s, k) => out.push(...stepFunction(s, `formulaDf64Step${k}`, GLSL_DF64)));
   if (steps.length === 1) out.push('#define DF64_STEP(w) formulaDf64Step0(w, c)');
   else {
-    out.push('vec4 formulaDf64Hybrid(vec4 z, vec4 c, int n) {', `  int k = (n - 1) % ${steps.length};`);
-    for (let k = 0; k < steps.length - 1; k++) out.push(`  if (k == ${k}) return formulaDf64Step${k}(z, c);`);
-    out.push(`  return formulaDf64Step${steps.length - 1}(z, c);`, '}');
+    out.push(...hybridFunction(steps.length, GLSL_DF64));
     // `n` is the df64 escape loop's 1-based iteration number
     out.push('#define DF64_STEP(w) formulaDf64Hybrid(w, c, n)');
   }
@@ -269,8 +323,55 @@ export function formulaDf64Chunk(form: NormalForm, plane: 'parameter' | 'dynamic
     );
   }
   out.push('#include <fractal/escapeDf64>', '  return ch;', '}');
-  return {
-    text: out.join('\n') + '\n',
-    needs: ['complex/df64', ...(steps.some((s) => s.divides) ? ['complex/df64Div'] : [])],
-  };
+  return { text: out.join('\n') + '\n', needs: needsOf(steps) };
+}
+
+/**
+ * The WGSL `fractalDf64()` chunk of a normal form, the twin of `formulaDf64Chunk`: the same operations in
+ * the same order, with `df64Step(z, c, n)` and `df64LogPower()` for the WGSL df64 escape loop.
+ */
+export function formulaDf64WgslChunk(form: NormalForm, plane: 'parameter' | 'dynamical'): GeneratedChunk {
+  const steps = form.formula.steps.map(df64Code);
+  const out: string[] = [`// Generated in df64 from the normal form ${form.key}`];
+  out.push('#uniform f_iterations: i32;', '#uniform f_bailout2: f32;', '#uniform f_logBailout: f32;');
+  if (plane === 'dynamical') out.push('#uniform f_cDf: vec4f;');
+  steps.forEach((s, k) => out.push(...stepFunction(s, `formulaDf64Step${k}`, WGSL_DF64)));
+  if (steps.length === 1)
+    out.push('fn df64Step(w: vec4f, c: vec4f, n: i32) -> vec4f { return formulaDf64Step0(w, c); }');
+  else {
+    out.push(...hybridFunction(steps.length, WGSL_DF64));
+    out.push('fn df64Step(w: vec4f, c: vec4f, n: i32) -> vec4f { return formulaDf64Hybrid(w, c, n); }');
+  }
+  out.push(`fn df64LogPower() -> f32 { return ${wgslFloat(logPower(form))}; }`);
+  if (plane === 'parameter') {
+    out.push(
+      'fn fractalDf64(c: vec4f) -> Channels {',
+      '  var ch = Channels(-1.0, 1.0, -1.0, 0.0);',
+      '  var z = vec4f(0.0);',
+      '#slot orbit_init',
+    );
+  } else {
+    out.push(
+      'fn fractalDf64(point: vec4f) -> Channels {',
+      '  var ch = Channels(-1.0, 1.0, -1.0, 0.0);',
+      '  let c = u.f_cDf;',
+      '  var z = point;',
+      '  let r2 = z.x * z.x + z.z * z.z;',
+      '#slot orbit_init',
+      '#slot orbit_step',
+      '  if (!(r2 <= u.f_bailout2)) {',
+      '    ch.count = 0.0;',
+      '    ch.cls = 0.0;',
+      '    ch.nu = -log(0.5 * log(r2) / u.f_logBailout) / df64LogPower();',
+      '    return ch;',
+      '  }',
+    );
+  }
+  out.push('#include <fractal/escapeDf64>', '  return ch;', '}');
+  return { text: out.join('\n') + '\n', needs: needsOf(steps) };
+}
+
+/** The chunks a df64 step calls into: the df64 functions, and the division where a step divides. */
+function needsOf(steps: readonly Df64Code[]): string[] {
+  return ['complex/df64', ...(steps.some((s) => s.divides) ? ['complex/df64Div'] : [])];
 }

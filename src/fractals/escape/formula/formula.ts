@@ -16,8 +16,7 @@ import { notPerturbable } from '../../../precision/maps/mapExpr.ts';
 import { orbitShaderSlots } from '../orbit.ts';
 import { compileStep } from './evaluate.ts';
 import { formulaChunk } from './glsl.ts';
-import { formulaDf64Chunk } from './df64.ts';
-import type { GeneratedChunk } from './stepCode.ts';
+import { formulaDf64Chunk, formulaDf64WgslChunk } from './df64.ts';
 import { complexDf64Uniform } from '../../../precision/df64/scene.ts';
 import { formulaWgslChunk } from './wgsl.ts';
 import { logPower, normalForm, type NormalForm } from './normalForm.ts';
@@ -137,21 +136,26 @@ function generatedPart(p: FormulaParams, form: NormalForm, ctx: FractalContext):
   };
 }
 
-/** Generated df64 chunks by plane and normal form, as `chunks`; GLSL alone, so WebGPU is never given them. */
-const df64Chunks = new Map<string, GeneratedChunk>();
+/** Generated df64 chunks by plane and normal form, as `chunks`. */
+const df64Chunks = new Map<string, FormulaChunks>();
 
 /** The generated df64 program part of a normal form: the float32 part's channels, in df64 arithmetic. */
 function generatedDf64Part(p: FormulaParams, form: NormalForm, ctx: FractalContext): ShaderPart {
   const cacheKey = `${p.plane}|${form.key}`;
   let chunk = df64Chunks.get(cacheKey);
   if (!chunk) {
-    chunk = formulaDf64Chunk(form, p.plane);
+    const glsl = formulaDf64Chunk(form, p.plane);
+    const wgsl = formulaDf64WgslChunk(form, p.plane);
+    chunk = {
+      texts: { glsl: glsl.text, wgsl: wgsl.text },
+      needs: [...new Set([...glsl.needs, ...wgsl.needs])],
+    };
     if (df64Chunks.size >= FORMS_KEPT) df64Chunks.delete(df64Chunks.keys().next().value!);
     df64Chunks.set(cacheKey, chunk);
   }
   return {
     chunks: [...chunk.needs, 'fractal/formulaDf64'],
-    generatedChunks: { 'fractal/formulaDf64': { glsl: chunk.text } },
+    generatedChunks: { 'fractal/formulaDf64': chunk.texts },
     defines: { F_PERIODICITY: p.periodicity && form.formula.steps.length === 1 },
     slots: orbitShaderSlots(ctx.needs),
     uniforms: {
