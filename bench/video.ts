@@ -7,24 +7,11 @@ import { join } from 'node:path';
 import { ROOT, withRenderPage } from '../cli/app.ts';
 import type { VideoResult } from '../src/export/renderApi.ts';
 import { writeSection } from './results.ts';
+import { VIDEO_DOCUMENT, VIDEO_FPS, VIDEO_SECONDS } from './videoDocument.ts';
 
-const FPS = 30;
-const SECONDS = 3;
-const DOC = {
-  // Two keyframes FPS·SECONDS − 1 frames apart: FPS·SECONDS frames in all.
-  settings: { width: 1280, height: 720, fps: FPS, framesPerKeyframe: FPS * SECONDS - 1, bitrate: 8_000_000 },
-  keyframes: [
-    {
-      fractal: { type: 'mandelbrot', iterations: 256 },
-      render: { method: 'complexPlot', center: ['-0.5', '0'], scale: '2.5' },
-    },
-    {
-      fractal: { type: 'mandelbrot', iterations: 256 },
-      render: { method: 'complexPlot', center: ['-0.7453', '0.1127'], scale: '0.01' },
-      easing: 'smooth',
-    },
-  ],
-};
+const FPS = VIDEO_FPS;
+const SECONDS = VIDEO_SECONDS;
+const DOC = VIDEO_DOCUMENT;
 
 type Ok = Extract<VideoResult, { ok: true }>;
 

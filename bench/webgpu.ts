@@ -2,15 +2,19 @@
  * `npm run bench:webgpu`: the WebGPU backend against the WebGL2 one in one browser run (render.html in
  * headless Chromium, both on the software adapter here): each escape-time scene's pipeline-ready time, the
  * full and escape-heavy views at 1080p in float32, and a minimal hand-written WGSL Mandelbrot on the same
- * views; two df64 views and the df64 self-test. Every figure includes reading the RGBA image back, for all three. Writes bench/results.md's
- * `webgpu` section.
+ * views; two df64 views and the df64 self-test; a 1e-14 and a 1e-30 view in forced GPU perturbation (float32
+ * deltas on the GPU: compute passes on WebGPU, fragment passes on WebGL2); the video benchmark's 90 frames at
+ * 720p. Every figure includes reading the RGBA image back. Writes bench/results.md's `webgpu` section.
  */
 import { join } from 'node:path';
 import type { Page } from '@playwright/test';
 import { ROOT, withRenderPage } from '../cli/app.ts';
 import { colorings, fractals } from '../src/registry/registry.ts';
+import type { VideoResult } from '../src/export/renderApi.ts';
+import { SEAHORSE } from '../tests/support/referenceCases.ts';
 import { writeSection } from './results.ts';
 import { median } from './stats.ts';
+import { VIDEO_DOCUMENT } from './videoDocument.ts';
 
 const REPEATS = 3;
 
@@ -67,6 +71,29 @@ const DF64_VIEWS: readonly (View & { readonly fractal: Record<string, unknown> }
     width: 640,
     height: 360,
     iterations: 2000,
+  },
+];
+
+/**
+ * Deep views in forced `perturbation` (the GPU delta path, not the CPU's double deltas): the seahorse point
+ * at 1e-14 (plain float32 deltas) and at 1e-30 (extended-exponent deltas).
+ */
+const PERTURBATION_VIEWS: readonly View[] = [
+  {
+    name: 'perturbation seahorse 1e-14',
+    center: SEAHORSE,
+    scale: '1e-14',
+    width: 640,
+    height: 360,
+    iterations: 5000,
+  },
+  {
+    name: 'perturbation seahorse 1e-30',
+    center: SEAHORSE,
+    scale: '1e-30',
+    width: 640,
+    height: 360,
+    iterations: 20000,
   },
 ];
 
@@ -142,13 +169,40 @@ function df64DocumentOf(view: (typeof DF64_VIEWS)[number]): unknown {
   };
 }
 
-async function appMs(page: Page, doc: unknown, backend: string): Promise<number> {
+function perturbationDocumentOf(view: View): unknown {
+  return {
+    settings: { width: view.width, height: view.height },
+    keyframes: [
+      {
+        fractal: { type: 'mandelbrot', iterations: view.iterations },
+        render: { method: 'complexPlot', center: view.center, scale: view.scale, precision: 'perturbation' },
+      },
+    ],
+  };
+}
+
+type VideoOk = Extract<VideoResult, { ok: true }>;
+
+/** The video benchmark's animation drawn by `backend` and encoded by WebCodecs, frames first. */
+async function videoRun(page: Page, backend: string): Promise<VideoOk> {
+  const doc = { ...VIDEO_DOCUMENT, settings: { ...VIDEO_DOCUMENT.settings, backend } };
+  const result = await page.evaluate(
+    ([d]) => window.chaosRender!.video(d, { encoder: 'webcodecs', separateStages: true }),
+    [JSON.stringify(doc)] as const,
+  );
+  if (!result.ok) throw new Error(`video on ${backend}: ${result.error}`);
+  return result;
+}
+
+async function appMs(page: Page, doc: unknown, backend: string, precision?: string): Promise<number> {
   const result = await page.evaluate(([text, b]) => window.chaosRender!.rgba(text, { backend: b }), [
     JSON.stringify(doc),
     backend,
   ] as const);
   if (!result.ok) throw new Error(result.error);
   if (result.backend !== backend) throw new Error(`drawn by ${result.backend}, not ${backend}`);
+  if (precision && result.precision !== precision)
+    throw new Error(`drawn in ${result.precision}, not ${precision}`);
   return result.renderMs;
 }
 
@@ -355,7 +409,20 @@ const run = await withRenderPage(
       bulb.webgl2.push(await appMs(page, BULB, 'webgl2'));
       bulb.webgpu.push(await appMs(page, BULB, 'webgpu'));
     }
-    return { adapter, compile, speed, bulb, df64, selfTest };
+    const perturbation: { view: View; webgl2: number[]; webgpu: number[] }[] = [];
+    for (const view of PERTURBATION_VIEWS) {
+      const doc = perturbationDocumentOf(view);
+      const row = { view, webgl2: [] as number[], webgpu: [] as number[] };
+      await appMs(page, doc, 'webgl2', 'perturbation');
+      await appMs(page, doc, 'webgpu', 'perturbation');
+      for (let k = 0; k < REPEATS; k++) {
+        row.webgl2.push(await appMs(page, doc, 'webgl2', 'perturbation'));
+        row.webgpu.push(await appMs(page, doc, 'webgpu', 'perturbation'));
+      }
+      perturbation.push(row);
+    }
+    const video = { webgl2: await videoRun(page, 'webgl2'), webgpu: await videoRun(page, 'webgpu') };
+    return { adapter, compile, speed, bulb, df64, selfTest, perturbation, video };
   },
   join(ROOT, 'dist-bench-webgpu'),
 );
@@ -389,6 +456,28 @@ ${run.df64
       return `| ${r.view.name} | ${r.view.width}×${r.view.height} | ${r.view.iterations} | ${f(a)} | refused | — | — |`;
     const b = median(r.webgpu);
     return `| ${r.view.name} | ${r.view.width}×${r.view.height} | ${r.view.iterations} | ${f(a)} | ${f(b)} | ${(b / a).toFixed(2)} | ${f(r.compileMs ?? NaN)} |`;
+  })
+  .join('\n')}
+
+Deep views in forced perturbation (float32 deltas on the GPU, BLA, backward error; flagged pixels corrected on the CPU), the seahorse point −0.743643887037158704752191506114774 + 0.131825904205311970493132056385139i:
+
+| view | size | iterations | WebGL2 | WebGPU | WebGPU / WebGL2 |
+|---|---|---|---|---|---|
+${run.perturbation
+  .map((r) => {
+    const [a, b] = [median(r.webgl2), median(r.webgpu)];
+    return `| ${r.view.name} | ${r.view.width}×${r.view.height} | ${r.view.iterations} | ${f(a)} | ${f(b)} | ${(b / a).toFixed(2)} |`;
+  })
+  .join('\n')}
+
+Video: the video benchmark's animation (\`bench/videoDocument.ts\`: ${run.video.webgl2.frames} frames, ${run.video.webgl2.width}×${run.video.webgl2.height}), frames rendered first, then encoded by WebCodecs; one run each. Frames reach the encoder as read-back RGBA on both backends: the app makes no \`VideoFrame\` from a canvas.
+
+| backend | frames | render | encode | render / frame |
+|---|---|---|---|---|
+${(['webgl2', 'webgpu'] as const)
+  .map((b) => {
+    const v = run.video[b];
+    return `| ${b} | ${v.frames} | ${f(v.renderMs)} | ${f(v.encodeMs)} | ${(v.renderMs / v.frames).toFixed(1)} ms |`;
   })
   .join('\n')}
 

@@ -2,6 +2,7 @@ import { writeFile } from 'node:fs/promises';
 import { resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 import { timeline } from '../src/document/animation/timeline.ts';
+import { BACKENDS } from '../src/document/schema.ts';
 import type { EncoderChoice } from '../src/export/video/exportVideo.ts';
 import type { VideoFormat } from '../src/export/video/videoConfig.ts';
 import type { VideoRequestOptions } from '../src/export/renderApi.ts';
@@ -12,11 +13,11 @@ import { loadDocument } from './source.ts';
 
 /**
  * `npm run render -- DOC --video OUT.mp4|OUT.webm|OUT.gif [--encoder auto|webcodecs|ffmpeg] [--width W
- * --height H]`: exports the whole animation with the built app in headless Chromium and prints one JSON
+ * --height H] [--backend auto|webgl2|webgpu]`: exports the whole animation with the built app in headless Chromium and prints one JSON
  * line like the image export's, with `frames` and `ms`.
  */
 export const VIDEO_USAGE =
-  'usage: npm run render -- DOC --video OUT.mp4|OUT.webm|OUT.gif [--encoder auto|webcodecs|ffmpeg] [--width W --height H]';
+  'usage: npm run render -- DOC --video OUT.mp4|OUT.webm|OUT.gif [--encoder auto|webcodecs|ffmpeg] [--width W --height H] [--backend auto|webgl2|webgpu]';
 
 export interface VideoCliArgs {
   readonly doc: string;
@@ -31,6 +32,7 @@ const VIDEO_OPTIONS = {
   encoder: { type: 'string' },
   width: { type: 'string' },
   height: { type: 'string' },
+  backend: { type: 'string' },
 } as const;
 
 export function parseVideoArgs(
@@ -64,6 +66,12 @@ export function parseVideoArgs(
       error: `--encoder: expected one of ${ENCODERS.join(', ')}, got ${JSON.stringify(encoder)}`,
     };
   }
+  if (values.backend !== undefined && !(BACKENDS as readonly string[]).includes(values.backend)) {
+    return {
+      ok: false,
+      error: `--backend: expected one of ${BACKENDS.join(', ')}, got ${JSON.stringify(values.backend)}`,
+    };
+  }
   const sizes: { width?: number; height?: number } = {};
   for (const key of ['width', 'height'] as const) {
     const text = values[key];
@@ -81,7 +89,12 @@ export function parseVideoArgs(
     args: {
       doc: positionals[0]!,
       out: values.video,
-      options: { format, encoder: encoder as EncoderChoice, ...sizes },
+      options: {
+        format,
+        encoder: encoder as EncoderChoice,
+        ...sizes,
+        ...(values.backend !== undefined ? { backend: values.backend } : {}),
+      },
     },
   };
 }
@@ -116,6 +129,7 @@ async function exportClip(args: VideoCliArgs): Promise<Outcome> {
         duration: timeline(loaded.doc).duration,
         renderMs: round(video.renderMs),
         encodeMs: round(video.encodeMs),
+        backends: video.backends,
         ms: round(performance.now() - start),
       };
     });

@@ -20,9 +20,10 @@ async function checkEnds(
   doc: { settings: { width: number; height: number; fps: number } },
   frames: number,
   tolerance: number,
-): Promise<{ first: number; last: number }> {
+): Promise<{ first: number; last: number; backends: readonly string[] }> {
   const { width, height, fps } = doc.settings;
   const result = await exportVideo(page, doc, { encoder: 'webcodecs' });
+  if (!result.ok) throw new Error(result.error);
   const clip = await demux(videoBytes(result));
   expect(result).toMatchObject({ frames, width, height, format: 'mp4' });
   expect(clip.packets.length).toBe(frames);
@@ -40,7 +41,7 @@ async function checkEnds(
   // The keyframes differ far more than the codec's error: each end frame is its own keyframe.
   expect(meanDifference(first!, b)).toBeGreaterThan(3 * firstToA);
   expect(meanDifference(last!, a)).toBeGreaterThan(3 * lastToB);
-  return { first: firstToA, last: lastToB };
+  return { first: firstToA, last: lastToB, backends: result.backends };
 }
 
 test.beforeEach(async ({ page }) => {
@@ -73,6 +74,34 @@ test('a ray-march camera path exports with the right frame count and end frames'
   };
   const { first, last } = await checkEnds(page, doc, 7, 8);
   console.log(`ray-march video: first Δ ${first.toFixed(2)}, last Δ ${last.toFixed(2)}`);
+});
+
+test('a complex-plot zoom drawn by WebGPU: every frame on webgpu, its end frames WebGPU renders of the keyframes', async ({
+  page,
+}) => {
+  const keyframe = (center: string[], scale: string) => ({
+    fractal: { type: 'mandelbrot', iterations: 200 },
+    render: { method: 'complexPlot', center, scale },
+  });
+  const doc = {
+    settings: {
+      width: 160,
+      height: 96,
+      fps: 10,
+      framesPerKeyframe: 6,
+      bitrate: 4_000_000,
+      backend: 'webgpu',
+    },
+    keyframes: [keyframe(['-0.5', '0'], '2.5'), keyframe(['-0.7453', '0.1127'], '0.05')],
+  };
+  const { first, last, backends } = await checkEnds(page, doc, 7, 6);
+  expect(backends).toEqual(['webgpu']);
+  console.log(`WebGPU video: first Δ ${first.toFixed(2)}, last Δ ${last.toFixed(2)}`);
+  // the option stands for the document's setting
+  const gl = await exportVideo(page, doc, { encoder: 'webcodecs', backend: 'webgl2' });
+  expect(gl.ok && gl.backends).toEqual(['webgl2']);
+  const refused = await exportVideo(page, doc, { backend: 'metal' });
+  expect(refused).toEqual({ ok: false, error: 'backend: expected one of "auto", "webgl2", "webgpu"' });
 });
 
 test('cancel stops an export at once, frees it, and the next export runs', async ({ page }) => {

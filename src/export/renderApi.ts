@@ -100,6 +100,8 @@ export interface VideoRequestOptions {
   /** video size (default: the document's resolution, or its width × height) */
   readonly width?: number;
   readonly height?: number;
+  /** `settings.backend` for this export (default: the document's) */
+  readonly backend?: string;
   /** render all frames before encoding, so `encodeMs` is the encoder's alone */
   readonly separateStages?: boolean;
   /** names the export, so `videoStatus(id)` can follow it and `cancelVideo(id)` stop it */
@@ -129,6 +131,8 @@ export type VideoResult =
       readonly ms: number;
       readonly renderMs: number;
       readonly encodeMs: number;
+      /** the backends that drew the frames (`settings.backend`, chosen per frame as for a still) */
+      readonly backends: readonly string[];
     }
   | RenderFailure;
 

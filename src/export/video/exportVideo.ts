@@ -1,4 +1,5 @@
 import type { ChaosDocument } from '../../document/schema.ts';
+import type { BackendId } from '../../renderers/renderer.ts';
 import type { EncoderFactory, FrameEncoder } from './encoders/encoder.ts';
 import { createFrameRenderer, type FrameRenderer } from './frames.ts';
 import { videoConfig, type VideoConfig, type VideoOverrides } from './videoConfig.ts';
@@ -42,6 +43,8 @@ export interface VideoStats {
   /** time spent in the encoder (waiting on it, flushing, muxing), not overlapping rendering */
   readonly encodeMs: number;
   readonly ms: number;
+  /** the backends that drew the frames (`settings.backend` chooses per frame, as for a still) */
+  readonly backends: readonly BackendId[];
 }
 
 function aborted(signal: AbortSignal | undefined): Error {
@@ -145,7 +148,11 @@ export async function exportVideoWithStats(
     );
     encodeMs += performance.now() - t;
     if (signal?.aborted) throw aborted(signal);
-    return { blob, stats: { config, encoder: name, renderMs, encodeMs, ms: performance.now() - start } };
+    const backends = frames.backends ?? [];
+    return {
+      blob,
+      stats: { config, encoder: name, renderMs, encodeMs, ms: performance.now() - start, backends },
+    };
   } catch (error) {
     await encoder?.cancel();
     throw signal?.aborted ? aborted(signal) : error;

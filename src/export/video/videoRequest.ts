@@ -1,4 +1,5 @@
 import { parseDocument, parseJson } from '../../document/document.ts';
+import { BACKENDS } from '../../document/schema.ts';
 import { blobToBase64 } from '../base64.ts';
 import type { VideoRequestOptions, VideoResult, VideoStatus } from '../renderApi.ts';
 import type { EncoderChoice } from './exportVideo.ts';
@@ -42,6 +43,8 @@ function checkOptions(opts: VideoRequestOptions): string | undefined {
   if (opts.encoder !== undefined && !ENCODERS.includes(opts.encoder)) {
     return `encoder: expected one of ${ENCODERS.map((f) => `"${f}"`).join(', ')}`;
   }
+  if (opts.backend !== undefined && !(BACKENDS as readonly string[]).includes(opts.backend))
+    return `backend: expected one of ${BACKENDS.map((b) => `"${b}"`).join(', ')}`;
   if (opts.id !== undefined && (typeof opts.id !== 'string' || opts.id.length === 0 || opts.id.length > 100))
     return 'id: expected a string of 1 to 100 characters';
   for (const key of ['width', 'height'] as const) {
@@ -54,6 +57,7 @@ function checkOptions(opts: VideoRequestOptions): string | undefined {
 
 export async function videoRequest(doc: unknown, opts: VideoRequestOptions = {}): Promise<VideoResult> {
   const problem = checkOptions(opts ?? {});
+  const backend = BACKENDS.find((b) => b === opts.backend);
   if (problem) return { ok: false, error: problem };
   let json = doc;
   if (typeof doc === 'string') {
@@ -63,6 +67,8 @@ export async function videoRequest(doc: unknown, opts: VideoRequestOptions = {})
   }
   const parsed = parseDocument(json);
   if (!parsed.ok) return { ok: false, error: parsed.errors.join('; ') };
+  // the option stands for the document's own setting, as a still's `backend` does
+  const animation = backend ? { ...parsed.doc, settings: { ...parsed.doc.settings, backend } } : parsed.doc;
   const id = opts?.id;
   if (id !== undefined && controllers.has(id))
     return { ok: false, error: `id: an export named ${id} is running` };
@@ -78,7 +84,7 @@ export async function videoRequest(doc: unknown, opts: VideoRequestOptions = {})
   };
   try {
     const { exportVideoWithStats } = await import('./exportVideo.ts');
-    const { blob, stats } = await exportVideoWithStats(parsed.doc, {
+    const { blob, stats } = await exportVideoWithStats(animation, {
       ...opts,
       signal: controller.signal,
       onProgress: ({ stage, frame, frames }) => track({ state: 'running', stage, frame, frames }),
@@ -97,6 +103,7 @@ export async function videoRequest(doc: unknown, opts: VideoRequestOptions = {})
       ms: stats.ms,
       renderMs: stats.renderMs,
       encodeMs: stats.encodeMs,
+      backends: stats.backends,
     };
   } catch (error) {
     track({ ...last, state: controller.signal.aborted ? 'cancelled' : 'failed' });

@@ -10,10 +10,11 @@ import { resolvedScene } from '../../support/resolvedScene.ts';
 
 // the scenes the export hands its renderer, which draws nothing
 const drawn = vi.hoisted((): SceneSpec[] => []);
-vi.mock('../../../src/renderers/dispatch.ts', () => ({
+vi.mock('../../../src/renderers/dispatch.ts', async (importOriginal) => ({
+  ...(await importOriginal<typeof import('../../../src/renderers/dispatch.ts')>()),
   offscreenDispatcher: () => ({
     device: undefined,
-    rendererFor: () =>
+    renderer: () =>
       Promise.resolve({
         device: undefined,
         renderPixels: (spec: SceneSpec) => {
@@ -28,7 +29,7 @@ vi.mock('../../../src/renderers/dispatch.ts', () => ({
 describe('video frames', () => {
   it('are colored with the levels of their neighbourhood, the ends and a one-frame video with their stills’', async () => {
     const parsed = parseDocument({
-      settings: { framesPerKeyframe: 8, width: 48, height: 28 },
+      settings: { framesPerKeyframe: 8, width: 48, height: 28, backend: 'webgl2' },
       keyframes: ['1e-3', '1e-4'].map((scale) => ({
         fractal: { type: 'mandelbrot', iterations: 'auto' },
         render: { method: 'complexPlot', center: SEAHORSE, scale },
