@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { parseCliArgs } from '../../cli/args.ts';
+import { parseVideoArgs } from '../../cli/video.ts';
 
 function error(argv: string[]): string {
   const parsed = parseCliArgs(argv);
@@ -96,5 +97,18 @@ describe('command line arguments', () => {
     expect(error(['a.json', '--out'])).toMatch(/^--out: expected a value after it; usage:/);
     expect(error(['a.json', '--out', 'x.png', '--help=yes'])).toMatch(/^--help: takes no value; usage:/);
     expect(error(['a.json', '--out', 'x.png', '-q'])).toMatch(/^-q: unknown option; usage:/);
+  });
+});
+
+describe('video command line arguments', () => {
+  it('takes --backend as a still does, and names a bad one', () => {
+    const parsed = parseVideoArgs(['a.json', '--video', 'x.mp4', '--backend', 'webgpu']);
+    expect(parsed.ok && parsed.args.options).toEqual({ format: 'mp4', encoder: 'auto', backend: 'webgpu' });
+    const bare = parseVideoArgs(['a.json', '--video', 'x.webm']);
+    expect(bare.ok && bare.args.options).toEqual({ format: 'webm', encoder: 'auto' });
+    expect(parseVideoArgs(['a.json', '--video', 'x.mp4', '--backend', 'metal'])).toEqual({
+      ok: false,
+      error: '--backend: expected one of auto, webgl2, webgpu, got "metal"',
+    });
   });
 });
