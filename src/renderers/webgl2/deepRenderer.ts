@@ -40,6 +40,8 @@ interface Resources {
    * the plain plot's would mis-size both.
    */
   pace?: TilePace;
+  /** pass materials whose first draw (where a software rasterizer links the program) has run */
+  warmed?: WeakSet<THREE.Material>;
 }
 
 interface BlaEntry {
@@ -263,6 +265,23 @@ async function iterate(
   u.r_pixelExp!.value = geometry.exp;
   u.u_imageSize!.value = new THREE.Vector2(width, height);
 
+  // a program's first draw links it on a software rasterizer: timed as a pass, the link would crush the
+  // pace and cut the frame into tiny tiles and passes
+  const warmed = (res.warmed ??= new WeakSet());
+  if (!warmed.has(mat)) {
+    const target = passTarget(1, 1, THREE.FloatType, 3);
+    try {
+      u.d_passSteps!.value = 1;
+      u.d_firstPass!.value = 1;
+      u.u_tileOrigin!.value = new THREE.Vector2(0, 0);
+      host.drawPass(mat, target, { x: 0, y: 0, width: 1, height: 1 });
+      await gpuDone(host);
+    } finally {
+      host.three.setRenderTarget(null);
+      target.dispose();
+    }
+    warmed.add(mat);
+  }
   const maxSide = Math.min(host.maxTextureSize, MAX_TILE_SIDE);
   const tiles = planTiles(width, height, DEEP_COST * Math.min(plan.maxiter, MIN_PASS_STEPS), {
     budget: budget(),
