@@ -51,6 +51,12 @@ export interface PixelResult {
   readonly backward: number;
   /** loop steps taken: single iterations plus BLA skips */
   readonly steps: number;
+  /** of those, BLA skips */
+  readonly skips: number;
+  /** rebases to the rebase orbit's start */
+  readonly rebases: number;
+  /** single iterations where |δ|² > |Z|²/256: where δ is within a few bits of z itself */
+  readonly departed: number;
 }
 
 /** Unit roundoff of float32 deltas and of double deltas. */
@@ -196,6 +202,9 @@ export function perturbPixel(
   const t2 = new FE();
   let beta2 = 0;
   let steps = 0;
+  let skips = 0;
+  let rebases = 0;
+  let departed = 0;
 
   const zAt = (o: OrbitArrays, k: number, out: FE): FE => {
     out.x = r(o.mx[k]!);
@@ -248,6 +257,7 @@ export function perturbPixel(
     if (end || smaller(w.x, w.y, w.e, d.x, d.y, d.e)) {
       // δ becomes Z + δ: that sum rounds, and Z itself is stored rounded
       commit(REBASE_ROUNDINGS, Z, w);
+      rebases++;
       d.copy(w);
       ref = orbit.rebase;
       table = options.bla?.rebase;
@@ -259,9 +269,10 @@ export function perturbPixel(
   const result = (count: number): PixelResult => {
     const backward = Math.sqrt(beta2);
     const unreliable = !(backward < BACKWARD_LIMIT);
-    if (count < 0) return { count: -1, cls: 1, nu: -1, trap, unreliable, backward, steps };
+    const tally = { steps, skips, rebases, departed };
+    if (count < 0) return { count: -1, cls: 1, nu: -1, trap, unreliable, backward, ...tally };
     const nu = count - Math.log((0.5 * Math.log(r2)) / logBailout) / Math.log(p);
-    return { count, cls: 0, nu, trap, unreliable, backward, steps };
+    return { count, cls: 0, nu, trap, unreliable, backward, ...tally };
   };
 
   if (!paramPlane && test()) return result(0);
@@ -312,10 +323,12 @@ export function perturbPixel(
       // step's linear term, which the rest of the skip carries to u·|A·δ|, √l of them in quadrature
       commit(BLA_ROUNDINGS + Math.sqrt(skipLen), t, paramPlane ? acc : null);
       trap = Math.min(trap, table.minZ[q]!);
+      skips++;
       m += skipLen;
       it += skipLen;
     } else {
       zAt(ref, m, Z);
+      if (smaller(Z.x, Z.y, Z.e - 4, d.x, d.y, d.e)) departed++;
       // D ← p z^(p−1) D (+ 1), z = w from the last test (z_0 = 0 on the parameter plane: D_1 = 1)
       if (it === 0 && paramPlane) D.copy(one);
       else {

@@ -1,5 +1,12 @@
 import { describe, expect, it } from 'vitest';
-import { caseOrbit, referenceCases, type ReferenceCase as Case } from '../../support/referenceCases.ts';
+import {
+  caseOrbit,
+  referenceCases,
+  seahorseTarget,
+  type ReferenceCase as Case,
+} from '../../support/referenceCases.ts';
+import { viewBla } from '../../../src/precision/bla/linearBla.ts';
+import { BLA_MIN_LEVEL } from '../../../src/precision/pipeline/limits.ts';
 import { decimalToFloatExp } from '../../../src/precision/numbers/bigFixed.ts';
 import { pixelGeometry, pixelOffset, type DeepView } from '../../../src/precision/pipeline/view.ts';
 import {
@@ -228,5 +235,37 @@ describe('stiff and extreme views', () => {
         expect(perturbPixel(orbit, params, pixelOffset(view, g, i, j), 'f64').count).toBe(n);
       }
     }
+  });
+});
+
+describe("the loop's tallies", () => {
+  it('steps split into single iterations and BLA skips of at least 2^BLA_MIN_LEVEL; rebases and departures counted', () => {
+    const c = seahorseTarget(16, 9);
+    const { view, geometry: g, orbit, params } = caseOrbit(c);
+    const logMaxDc = Math.log2(Math.hypot(c.width / 2, c.height / 2) * g.mant) + g.exp;
+    const bla = viewBla(orbit, true, 2, logMaxDc).tables;
+    const pixel = { mant: g.mant, exp: g.exp };
+    let skips = 0;
+    let rebases = 0;
+    let departed = 0;
+    for (let j = 0; j < c.height; j++)
+      for (let i = 0; i < c.width; i++) {
+        const dc = pixelOffset(view, g, i, j);
+        const plain = perturbPixel(orbit, params, dc, 'f32', { pixel });
+        expect(plain.skips).toBe(0);
+        expect(plain.steps).toBe(plain.count < 0 ? c.maxiter : plain.count);
+        const r = perturbPixel(orbit, params, dc, 'f32', { pixel, bla });
+        const iterations = r.count < 0 ? c.maxiter : r.count;
+        // the iterations the skips covered, each skip at least 2^BLA_MIN_LEVEL of them
+        expect(iterations - (r.steps - r.skips)).toBeGreaterThanOrEqual(2 ** BLA_MIN_LEVEL * r.skips);
+        expect(r.departed).toBeLessThanOrEqual(r.steps - r.skips);
+        skips += r.skips;
+        rebases += r.rebases;
+        departed += r.departed;
+      }
+    // the seahorse's pixels leave the reference orbit (a rebase each, at least) after a prefix of skips
+    expect(skips).toBeGreaterThan(c.width * c.height);
+    expect(rebases).toBeGreaterThanOrEqual(c.width * c.height);
+    expect(departed).toBeGreaterThan(0);
   });
 });
