@@ -4,9 +4,10 @@
 // mantissa leaves [2^-40, 2^64].
 #define Delta vec2
 
-// 2^d for |d| ≤ 254, split in two factors so neither leaves float32's range
+// 2^d for |d| ≤ 254, split in two factors so neither leaves float32's range (a shift, not a division: integer
+// division is slow on CPU-emulated GPUs)
 float dl_pow2(int d) {
-  int h = d / 2;
+  int h = d >> 1;
   return intBitsToFloat((clamp(h, -126, 127) + 127) << 23) * intBitsToFloat((clamp(d - h, -126, 127) + 127) << 23);
 }
 
@@ -23,16 +24,24 @@ Delta dl_mul(Delta a, Delta b) { return vec2(a.x * b.x - a.y * b.y, a.x * b.y + 
 vec2 dl_vec(Delta a) { return a; }
 // |δ|² of a 1e-30 delta underflows float32: compare and take logs after scaling by the larger component
 float dl_inf(Delta a) { return max(abs(a.x), abs(a.y)); }
+// the biased exponent of s > 0, and 2^-(that exponent − 127): scaling by a power of two is exact and cheap,
+// unlike a division
+int dl_expBits(float s) { return (floatBitsToInt(s) >> 23) & 255; }
+float dl_invPow2(int bits) { return intBitsToFloat(max(254 - bits, 1) << 23); }
 bool dl_less(Delta a, Delta b) {
   float s = dl_inf(b);
   if (s == 0.0) return false;
-  a /= s;
-  b /= s;
+  float k = dl_invPow2(dl_expBits(s));
+  a *= k;
+  b *= k;
   return dot(a, a) < dot(b, b);
 }
 float dl_log2(Delta a) {
   float s = dl_inf(a);
-  return s == 0.0 ? -1e30 : log2(s) + 0.5 * log2(dot(a / s, a / s));
+  if (s == 0.0) return -1e30;
+  int bits = dl_expBits(s);
+  vec2 t = a * dl_invPow2(bits);
+  return float(bits - 127) + 0.5 * log2(dot(t, t));
 }
 vec4 dl_pack(Delta a, float w) { return vec4(a, 0.0, w); }
 Delta dl_unpack(vec4 t) { return t.xy; }

@@ -3,9 +3,10 @@
 // range, so it keeps a lazy exponent: a vec2 rescaled by 2^64 whenever its mantissa leaves [2^-40, 2^64].
 alias Delta = vec2f;
 
-// 2^d for |d| ≤ 254, split in two factors so neither leaves float32's range
+// 2^d for |d| ≤ 254, split in two factors so neither leaves float32's range (a shift, not a division: integer
+// division is slow on CPU-emulated GPUs)
 fn dl_pow2(d: i32) -> f32 {
-  let h = d / 2;
+  let h = d >> 1u;
   return bitcast<f32>((clamp(h, -126, 127) + 127) << 23u) * bitcast<f32>((clamp(d - h, -126, 127) + 127) << 23u);
 }
 
@@ -25,17 +26,24 @@ fn dl_mul(a: Delta, b: Delta) -> Delta { return vec2f(a.x * b.x - a.y * b.y, a.x
 fn dl_vec(a: Delta) -> vec2f { return a; }
 // |δ|² of a 1e-30 delta underflows float32: compare and take logs after scaling by the larger component
 fn dl_inf(a: Delta) -> f32 { return max(abs(a.x), abs(a.y)); }
+// the biased exponent of s > 0, and 2^-(that exponent − 127): scaling by a power of two is exact and cheap,
+// unlike a division
+fn dl_expBits(s: f32) -> i32 { return (bitcast<i32>(s) >> 23u) & 255; }
+fn dl_invPow2(bits: i32) -> f32 { return bitcast<f32>(max(254 - bits, 1) << 23u); }
 fn dl_less(a: Delta, b: Delta) -> bool {
   let s = dl_inf(b);
   if (s == 0.0) { return false; }
-  let as_ = a / s;
-  let bs = b / s;
+  let k = dl_invPow2(dl_expBits(s));
+  let as_ = a * k;
+  let bs = b * k;
   return dot(as_, as_) < dot(bs, bs);
 }
 fn dl_log2(a: Delta) -> f32 {
   let s = dl_inf(a);
   if (s == 0.0) { return -1e30; }
-  return log2(s) + 0.5 * log2(dot(a / s, a / s));
+  let bits = dl_expBits(s);
+  let t = a * dl_invPow2(bits);
+  return f32(bits - 127) + 0.5 * log2(dot(t, t));
 }
 fn dl_pack(a: Delta, w: f32) -> vec4f { return vec4f(a, 0.0, w); }
 fn dl_unpack(t: vec4f) -> Delta { return t.xy; }
