@@ -29,7 +29,12 @@ export async function showDeepView(page: Page, doc: unknown = SEAHORSE_DEEP): Pr
  * `doc` rendered by the render page, in a tab of its own, at the size of `like`: one pass and a fresh
  * reference (the export path draws no coarse passes and reuses nothing of the app's frames).
  */
-export async function renderedApart(page: Page, doc: object, like: Pixels): Promise<Pixels> {
+export async function renderedApart(
+  page: Page,
+  doc: object,
+  like: Pixels,
+  precision = 'perturbation-f64',
+): Promise<Pixels> {
   const other = await page.context().newPage();
   await openRenderPage(other);
   const result = await callRender(
@@ -40,7 +45,7 @@ export async function renderedApart(page: Page, doc: object, like: Pixels): Prom
   );
   await other.close();
   if (!result.ok) throw new Error(result.error);
-  expect(result.precision).toBe('perturbation-f64');
+  expect(result.precision).toBe(precision);
   return {
     width: result.width,
     height: result.height,

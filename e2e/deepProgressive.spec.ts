@@ -4,7 +4,8 @@ import { renderedApart, SEAHORSE_DEEP, showDeepView } from './deepHelpers.ts';
 
 /**
  * A deep view on screen fills in coarse to fine: a coarse image (one pixel per 16×16 block, then 8×8, …) is
- * on the canvas while the frame still renders, and the finished frame is the one a one-pass render gives.
+ * on the canvas while the frame still renders, and the finished frame is the one a one-pass render gives;
+ * with GPU deltas, a first look at one pixel per 16×16 block, then the frame.
  */
 test('a deep frame shows a coarse image before it is done, and finishes as a one-pass render', async ({
   page,
@@ -27,4 +28,36 @@ test('a deep frame shows a coarse image before it is done, and finishes as a one
 
   // the same view at the same size in one pass
   expect(differingFraction(final, await renderedApart(page, SEAHORSE_DEEP, final), 0)).toBe(0);
+});
+
+test('a GPU-delta frame shows a coarse first look before it is done, and finishes as a one-pass render', async ({
+  page,
+}) => {
+  test.setTimeout(240_000);
+  const state = page.locator('.status-bar [data-field="state"]');
+  // forced float32 deltas on the GPU (auto takes double deltas on a software rasterizer)
+  const [keyframe] = SEAHORSE_DEEP.keyframes;
+  const doc = {
+    ...SEAHORSE_DEEP,
+    keyframes: [
+      {
+        ...keyframe,
+        fractal: { type: 'mandelbrot', iterations: 800 },
+        render: { ...keyframe!.render, scale: '1e-6', precision: 'perturbation' },
+      },
+    ],
+  };
+  await showDeepView(page, doc);
+  // the frame's own pass has started: the first look (one pixel a 16×16 block) has been drawn
+  await expect(state).toHaveText('rendering pass 2/2', { timeout: 120_000 });
+  const coarse = await canvasPixels(page);
+  await expect(state).toHaveText('rendering pass 2/2');
+  expect(distinctColors(coarse)).toBeGreaterThan(20);
+
+  await waitRendered(page);
+  await expect(state).toHaveText('done');
+  const final = await canvasPixels(page);
+  expect(final.width).toBe(coarse.width);
+  expect(differingFraction(coarse, final)).toBeGreaterThan(0.05);
+  expect(differingFraction(final, await renderedApart(page, doc, final, 'perturbation'), 0)).toBe(0);
 });

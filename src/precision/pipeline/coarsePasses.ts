@@ -2,6 +2,7 @@ import type { RowsJob } from '../kernels/rowsJob.ts';
 import { CHECKPOINT } from '../kernels/doubleRows.ts';
 import { accumulator, renderRows, rowsRender, tally, type RowsOptions, type RowsRender } from './rowPool.ts';
 import { SLICE_MS, throwIfAborted, yieldToBrowser } from '../../core/work.ts';
+import { blockFill, COARSE_STEPS, gridOf, type CoarseImage } from './coarseImage.ts';
 
 /**
  * Coarse-to-fine passes over an image of independent pixels: one pixel in 16×16 first, then the rest of the
@@ -9,24 +10,6 @@ import { SLICE_MS, throwIfAborted, yieldToBrowser } from '../../core/work.ts';
  * coarsest grid it lies on, so the finished image is the one-pass image; after each pass the image so far
  * is shown with each computed pixel filling its block.
  */
-
-/** Grid steps of the passes, coarsest first; the last pass (step 1) takes every pixel not yet computed. */
-export const COARSE_STEPS = [16, 8, 4, 2, 1] as const;
-
-/** The image so far after a pass: every pixel filled from the computed pixel of its `step`×`step` block. */
-export interface CoarseImage {
-  /** [count, class, nu, trap] rows from the top, classes without the unreliable mark (filled when read) */
-  readonly pixels: Float32Array;
-  /**
-   * The computed pixels of the `step` grid alone, ⌈W/step⌉×⌈H/step⌉ of them in rows from the top, marks
-   * cleared: what a renderer that fills the blocks itself uploads.
-   */
-  readonly grid: Float32Array;
-  readonly step: number;
-  /** 1-based */
-  readonly pass: number;
-  readonly passes: number;
-}
 
 export interface CoarseOptions extends RowsOptions {
   /** as each pass starts (1-based) */
@@ -54,51 +37,6 @@ export function coarsePixelLists(width: number, height: number): Int32Array[] {
   });
 }
 
-/**
- * `pixels` with each pixel taken from the top-left pixel of its `step`×`step` block, marks cleared: the top
- * row of each band of blocks is filled, and the band's other rows are copies of it (a memory copy each).
- */
-export function blockFill(pixels: Float32Array, width: number, height: number, step: number): Float32Array {
-  const out = new Float32Array(pixels.length);
-  const rowLength = width * 4;
-  for (let j = 0; j < height; j += step) {
-    const row = j * rowLength;
-    for (let i = 0; i < width; i += step) {
-      const from = row + i * 4;
-      const count = pixels[from]!;
-      const cls = pixels[from + 1]! % 2;
-      const nu = pixels[from + 2]!;
-      const trap = pixels[from + 3]!;
-      const last = row + Math.min(width, i + step) * 4;
-      for (let to = from; to < last; to += 4) {
-        out[to] = count;
-        out[to + 1] = cls;
-        out[to + 2] = nu;
-        out[to + 3] = trap;
-      }
-    }
-    for (let r = j + 1; r < Math.min(height, j + step); r++)
-      out.copyWithin(r * rowLength, row, row + rowLength);
-  }
-  return out;
-}
-
-/** The pixels of the `step` grid of `pixels`, rows from the top, marks cleared (`CoarseImage.grid`). */
-export function gridOf(pixels: Float32Array, width: number, height: number, step: number): Float32Array {
-  const columns = Math.ceil(width / step);
-  const out = new Float32Array(columns * Math.ceil(height / step) * 4);
-  let to = 0;
-  for (let j = 0; j < height; j += step) {
-    for (let i = 0; i < width; i += step, to += 4) {
-      const from = (j * width + i) * 4;
-      out[to] = pixels[from]!;
-      out[to + 1] = pixels[from + 1]! % 2;
-      out[to + 2] = pixels[from + 2]!;
-      out[to + 3] = pixels[from + 3]!;
-    }
-  }
-  return out;
-}
 
 /** Pixels placed from a pass's result between two looks at the clock. */
 const PLACE_CHUNK = 4096;

@@ -3,7 +3,7 @@ import { viewBlaSliced, type BlaPair, type ViewBla } from '../bla/linearBla.ts';
 import { correctUnreliable } from '../correction/mirror.ts';
 import { computeReferenceOrbit, startOrbitWorker } from '../orbit/orbitClient.ts';
 import type { ReferenceOrbit } from '../orbit/referenceOrbit.ts';
-import type { CoarseImage } from './coarsePasses.ts';
+import { COARSE_STEPS, gridFill, type CoarseImage } from './coarseImage.ts';
 import type { DeepPlan } from './plan.ts';
 import type { DoubleDeltaState, RaiseState } from './doubleDeltas.ts';
 import { decimalToFixed, fixedToNumber } from '../numbers/bigFixed.ts';
@@ -550,6 +550,7 @@ async function computeChannels(
   }
 
   const iterateStart = performance.now();
+  if (opts.onCoarse) await gpuFirstLook(frame, gpu, orbit, tables, opts);
   const passes = await gpu.iterate(frame, orbit, tables, opts);
   const correctStart = performance.now();
   const correction =
@@ -582,6 +583,44 @@ async function computeChannels(
     },
   };
   return { channels };
+}
+
+/**
+ * A GPU-delta frame shown as it fills in: first the same view at one pixel per block of the coarsest pass's
+ * step (a 1/256 of the frame's work), by the same passes with the same orbit and tables, shown uncorrected;
+ * then the frame itself, whose channels are the one-pass ones. The coarse pixels sit at their blocks'
+ * centers, not on the frame's grid, so the frame computes every pixel again rather than reusing them.
+ */
+async function gpuFirstLook(
+  frame: DeepFrame,
+  gpu: DeltaPasses,
+  orbit: ReferenceOrbit,
+  tables: ViewBla,
+  opts: DeepOptions,
+): Promise<void> {
+  const step = COARSE_STEPS[0];
+  const width = Math.ceil(frame.width / step);
+  const height = Math.ceil(frame.height / step);
+  opts.onPass?.(1, 2);
+  const coarse = await gpu.iterate({ ...frame, width, height }, orbit, tables, {
+    ...(opts.signal ? { signal: opts.signal } : {}),
+  });
+  throwIfAborted(opts.signal);
+  const grid = coarse.pixels;
+  // a preview is not corrected: its flagged pixels show their float32 counts, unmarked
+  for (let k = 1; k < grid.length; k += 4) grid[k] = grid[k]! % 2;
+  let filled: Float32Array | undefined;
+  opts.onCoarse?.({
+    get pixels() {
+      filled ??= gridFill(grid, frame.width, frame.height, step);
+      return filled;
+    },
+    grid,
+    step,
+    pass: 1,
+    passes: 2,
+  });
+  opts.onPass?.(2, 2);
 }
 
 /**

@@ -1,7 +1,7 @@
 import * as THREE from 'three';
 import { throwIfAborted, yieldToBrowser } from '../../core/work.ts';
 import type { DeviceProfile } from '../../precision/choose.ts';
-import type { CoarseImage } from '../../precision/pipeline/coarsePasses.ts';
+import type { CoarseImage } from '../../precision/pipeline/coarseImage.ts';
 import type { DeepChannels } from '../../precision/pipeline/deepFrame.ts';
 import type { UniformValue } from '../../plugins/types.ts';
 import type { AssembledProgram } from '../../shaders/assemble.ts';

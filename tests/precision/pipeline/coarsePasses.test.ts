@@ -8,10 +8,10 @@ import { renderRows } from '../../../src/precision/pipeline/rowPool.ts';
 import {
   blockFill,
   COARSE_STEPS,
-  coarsePixelLists,
-  renderCoarseToFine,
+  gridFill,
   type CoarseImage,
-} from '../../../src/precision/pipeline/coarsePasses.ts';
+} from '../../../src/precision/pipeline/coarseImage.ts';
+import { coarsePixelLists, renderCoarseToFine } from '../../../src/precision/pipeline/coarsePasses.ts';
 
 const M41 = referenceCase('pub-m41-1e-50');
 
@@ -120,6 +120,8 @@ describe('coarse-to-fine passes', () => {
         want[1] = want[1]! % 2;
         expect([...image.grid.subarray(4 * g, 4 * g + 4)]).toEqual(want);
       }
+      // a grid alone fills back to its image (the GPU deltas' first look is a grid of its own)
+      expect(gridFill(image.grid, 67, 37, image.step)).toEqual(image.pixels);
     }
     // and the coarse image is not the finished one: the frame has detail finer than 16 pixels
     expect(images[0]!.pixels).not.toEqual(blockFill(one.pixels, 67, 37, 1));
