@@ -227,6 +227,44 @@ function directBound(limit2: number, worst: number): number {
 const EMPTY = new Float64Array(0);
 const NO_LEVELS = new Int32Array(0);
 
+/**
+ * A quadratic table's entries interleaved, `QUAD_STRIDE` doubles each: A, B, C, E, F (x then y), the four
+ * coefficients of the truncation bound and min |Z|², so that a skip reads one or two cache lines where the
+ * table's own layout (an array a coefficient) has it read fifteen.
+ */
+const QUAD_STRIDE = 16;
+const packedTables = new WeakMap<QuadBla, Float64Array>();
+
+function packedQuad(quad: QuadBla): Float64Array {
+  let packed = packedTables.get(quad);
+  if (packed) return packed;
+  const entries = quad.ax.length;
+  packed = new Float64Array(entries * QUAD_STRIDE);
+  const { ax, ay, bx, by, cx, cy, ex, ey, fx, fy, t, minZ2 } = quad;
+  for (let e = 0, o = 0; e < entries; e++, o += QUAD_STRIDE) {
+    packed[o] = ax[e]!;
+    packed[o + 1] = ay[e]!;
+    packed[o + 2] = bx[e]!;
+    packed[o + 3] = by[e]!;
+    packed[o + 4] = cx[e]!;
+    packed[o + 5] = cy[e]!;
+    packed[o + 6] = ex[e]!;
+    packed[o + 7] = ey[e]!;
+    packed[o + 8] = fx[e]!;
+    packed[o + 9] = fy[e]!;
+    packed[o + 10] = t[4 * e]!;
+    packed[o + 11] = t[4 * e + 1]!;
+    packed[o + 12] = t[4 * e + 2]!;
+    packed[o + 13] = t[4 * e + 3]!;
+    packed[o + 14] = minZ2[e]!;
+  }
+  packedTables.set(quad, packed);
+  return packed;
+}
+
+/** 1/u: dividing by u = 2^-53 and multiplying by this round alike (a power of two) */
+const PER_U = 2 ** 53;
+
 /** What a skip lookup reads for one orbit: its quadratic table where there is one, else its linear one. */
 function lookup(quadTable: QuadBla | null | undefined, linear: PlainBla | null) {
   const quad = quadTable ?? null;
@@ -234,6 +272,7 @@ function lookup(quadTable: QuadBla | null | undefined, linear: PlainBla | null) 
   const active = quad ?? bla;
   return {
     quad,
+    qp: quad ? packedQuad(quad) : EMPTY,
     bla,
     levels: active?.levels ?? 0,
     count: active?.count ?? NO_LEVELS,
@@ -243,9 +282,71 @@ function lookup(quadTable: QuadBla | null | undefined, linear: PlainBla | null) 
 }
 
 /**
+ * A pixel's state between the loops of `quadratic`, `LANE` doubles: `perturb` leaves it there on entering
+ * the direct phase, the direct loops (`directSteps`, `directPair`) take it up, and `perturb` again after a
+ * refused direct step. Integers (counts, indices) are stored as doubles.
+ */
+const LANE = 25;
+const S_Q = 0;
+const S_ENTRY = 1;
+const S_IT = 2;
+const S_M = 3;
+const S_ON_REBASE = 4;
+const S_DX = 5;
+const S_DY = 6;
+const S_WX = 7;
+const S_WY = 8;
+const S_DERX = 9;
+const S_DERY = 10;
+const S_R2 = 11;
+const S_D2 = 12;
+const S_BETA2 = 13;
+const S_TRAP2 = 14;
+const S_STEPS = 15;
+const S_DIRECT = 16;
+const S_WORST = 17;
+const S_SKIP = 18;
+const S_TAKEN = 19;
+const S_COUNT = 20;
+const S_DCX = 21;
+const S_DCY = 22;
+/** the direct phase's c less its high part: lo + δc (parameter plane), lo (dynamical plane) */
+const S_CX = 23;
+const S_CY = 24;
+
+/** How `perturb` leaves a pixel: finished (written to the totals), or in the direct phase. */
+const FINISHED = 0;
+const IN_DIRECT = 1;
+/** How a direct loop leaves a pixel: still in the phase (its step cap), escaped, at the limit, or refused. */
+const GOES_ON = 0;
+const ESCAPED = 1;
+const AT_LIMIT = 2;
+const REFUSED = 3;
+
+/** What `quadratic`'s loops share over a range of pixels. */
+interface QuadRange {
+  readonly job: RowsJob;
+  readonly start: number;
+  readonly totals: Totals;
+  readonly checkpoints: Float64Array | undefined;
+  readonly resume: Float64Array | undefined;
+  /** checkpoints serve limits up to this one (none taken without an array for them) */
+  readonly horizon: number;
+  readonly b2: number;
+  /** the β² a direct step may add: a quarter of the budget over maxiter steps (negative: no direct phase) */
+  readonly perStep: number;
+  /** the derivative's constant: 1 (parameter plane), 0 (dynamical plane) */
+  readonly one: number;
+  readonly main: ReturnType<typeof lookup>;
+  readonly rebase: ReturnType<typeof lookup>;
+}
+
+/**
  * z² + c (either plane): skips at the lookup points (reference index ≡ 1 mod 4), single steps between
- * them, and the direct phase. Its own loop, apart from the general power's, so V8 keeps its state in
- * registers.
+ * them, and the direct phase. Its own loops, apart from the general power's, so V8 keeps their state in
+ * registers. The direct phase iterates two pixels at once where it can (`directPair`): one pixel's step
+ * is a chain of dependent operations, and two chains overlap. Each pixel keeps its own arithmetic, so the
+ * order in which pixels run changes nothing they compute.
  */
 function quadratic(
   job: RowsJob,
@@ -255,321 +356,574 @@ function quadratic(
   checkpoints: Float64Array | undefined,
   resume: Float64Array | undefined,
 ): void {
+  const range: QuadRange = {
+    job,
+    start,
+    totals,
+    checkpoints,
+    resume,
+    horizon: checkpoints ? (job.horizon ?? -Infinity) : -Infinity,
+    b2: job.bailout * job.bailout,
+    perStep: job.direct === false ? -1 : totals.limit2 / (4 * job.maxiter),
+    one: job.parameterPlane ? 1 : 0,
+    main: lookup(job.quadMain, job.blaMain),
+    rebase: lookup(job.quadRebase, job.blaRebase),
+  };
+  const lanes = new Float64Array(2 * LANE);
+  let next = start;
+  // fills a lane with the next pixel that reaches the direct phase, finishing those that end before it
+  const fill = (lane: number): boolean => {
+    while (next < end) {
+      begin(range, lanes, lane, next++);
+      if (perturb(range, lanes, lane) === IN_DIRECT) return true;
+    }
+    return false;
+  };
+  // a pixel's direct loop ended: finish it, or back to perturbation after a refused step
+  const settle = (lane: number, how: number): boolean => {
+    if (how === GOES_ON) return true;
+    if (how === REFUSED) {
+      rebaseLane(lanes, lane);
+      if (perturb(range, lanes, lane) === IN_DIRECT) return true;
+    } else finishDirect(range, lanes, lane, how);
+    return fill(lane);
+  };
+  let a = fill(0);
+  let b = a && fill(LANE);
   const { maxiter } = job;
-  // checkpoints serve limits up to this one (none taken without an array for them)
-  const horizon = checkpoints ? (job.horizon ?? -Infinity) : -Infinity;
+  const { perStep, b2, one } = range;
+  const { hx, hy } = job.constant;
+  while (a || b) {
+    if (a && b) {
+      directPair(lanes, maxiter, perStep, b2, hx, hy, one);
+      // the steps the pair stopped at, one pixel at a time
+      a = settle(0, directSteps(lanes, 0, 1, maxiter, perStep, b2, hx, hy, one));
+      b = settle(LANE, directSteps(lanes, LANE, 1, maxiter, perStep, b2, hx, hy, one));
+    } else if (a) a = settle(0, directSteps(lanes, 0, Infinity, maxiter, perStep, b2, hx, hy, one));
+    else b = settle(LANE, directSteps(lanes, LANE, Infinity, maxiter, perStep, b2, hx, hy, one));
+  }
+}
+
+/** A pixel's starting state in lane `at`: from the orbit's start, or from its checkpoint where that serves. */
+function begin(range: QuadRange, lanes: Float64Array, at: number, q: number): void {
+  const { job, resume } = range;
+  const { maxiter } = job;
+  const [dcx, dcy] = plainOffset(job, q);
+  lanes[at + S_Q] = q;
+  lanes[at + S_DCX] = dcx;
+  lanes[at + S_DCY] = dcy;
+  const { lx, ly } = job.constant;
+  lanes[at + S_CX] = job.parameterPlane ? lx + dcx : lx;
+  lanes[at + S_CY] = job.parameterPlane ? ly + dcy : ly;
+  lanes[at + S_TAKEN] = range.checkpoints === undefined ? 1 : 0;
+  const c = (q - range.start) * CHECKPOINT;
+  if (resume && resume[c]! > 0 && resumable(resume, c, maxiter, range.totals.limit2)) {
+    range.totals.resumed++;
+    const entry = resume[c]!;
+    const m = resume[c + 2]!;
+    const onRebase = resume[c + 3]!;
+    const dx = resume[c + 4]!;
+    const dy = resume[c + 5]!;
+    lanes[at + S_ENTRY] = entry;
+    lanes[at + S_IT] = resume[c + 1]!;
+    lanes[at + S_M] = m;
+    lanes[at + S_ON_REBASE] = onRebase;
+    lanes[at + S_DX] = dx;
+    lanes[at + S_DY] = dy;
+    lanes[at + S_DERX] = resume[c + 6]!;
+    lanes[at + S_DERY] = resume[c + 7]!;
+    lanes[at + S_BETA2] = resume[c + 8]!;
+    lanes[at + S_TRAP2] = resume[c + 9]!;
+    lanes[at + S_STEPS] = resume[c + 10]!;
+    lanes[at + S_DIRECT] = resume[c + 11]!;
+    lanes[at + S_WORST] = resume[c + 12]!;
+    lanes[at + S_SKIP] = resume[c + 13]!;
+    // what the last test left: z = Z_m + δ, as it computed them (the direct phase: z itself)
+    const orbit = onRebase === 1 ? job.rebase : job.main;
+    const wx = entry === CHECKPOINT_DIRECT ? dx : orbit.x[m]! + dx;
+    const wy = entry === CHECKPOINT_DIRECT ? dy : orbit.y[m]! + dy;
+    lanes[at + S_WX] = wx;
+    lanes[at + S_WY] = wy;
+    lanes[at + S_R2] = wx * wx + wy * wy;
+    lanes[at + S_D2] = dx * dx + dy * dy;
+    lanes[at + S_COUNT] = -1;
+    return;
+  }
+  // parameter plane from z_1 = c (Z_1 + δc, D_1 = 1); dynamical plane from z_0 = Z_0 + δc (D_0 = 1)
+  const m = job.parameterPlane ? 1 : 0;
+  const wx = job.main.x[m]! + dcx;
+  const wy = job.main.y[m]! + dcy;
+  const r2 = wx * wx + wy * wy;
+  lanes[at + S_ENTRY] = 0;
+  lanes[at + S_IT] = m;
+  lanes[at + S_M] = m;
+  lanes[at + S_ON_REBASE] = 0;
+  lanes[at + S_DX] = dcx;
+  lanes[at + S_DY] = dcy;
+  lanes[at + S_WX] = wx;
+  lanes[at + S_WY] = wy;
+  lanes[at + S_DERX] = 1;
+  lanes[at + S_DERY] = 0;
+  lanes[at + S_R2] = r2;
+  lanes[at + S_D2] = dcx * dcx + dcy * dcy;
+  lanes[at + S_BETA2] = 0;
+  lanes[at + S_TRAP2] = r2;
+  lanes[at + S_STEPS] = m;
+  lanes[at + S_DIRECT] = 0;
+  lanes[at + S_WORST] = 0;
+  lanes[at + S_SKIP] = Infinity;
+  lanes[at + S_COUNT] = r2 > range.b2 ? m : -1;
+}
+
+/** After a refused direct step: perturbation resumes from Z_0 of the rebase orbit with δ = z exactly. */
+function rebaseLane(lanes: Float64Array, at: number): void {
+  lanes[at + S_DX] = lanes[at + S_WX]!;
+  lanes[at + S_DY] = lanes[at + S_WY]!;
+  lanes[at + S_D2] = lanes[at + S_R2]!;
+  lanes[at + S_ON_REBASE] = 1;
+  lanes[at + S_M] = 0;
+  lanes[at + S_ENTRY] = 0;
+}
+
+/** A pixel whose direct phase ended by escape or at the limit: its checkpoint there, and its channels. */
+function finishDirect(range: QuadRange, lanes: Float64Array, at: number, how: number): void {
+  const q = lanes[at + S_Q]!;
+  const it = lanes[at + S_IT]!;
+  const beta2 = lanes[at + S_BETA2]!;
+  const trap2 = lanes[at + S_TRAP2]!;
+  const steps = lanes[at + S_STEPS]!;
+  const direct = lanes[at + S_DIRECT]!;
+  const worst = lanes[at + S_WORST]!;
+  const skip = lanes[at + S_SKIP]!;
+  if (how === AT_LIMIT && lanes[at + S_TAKEN] === 0) {
+    lanes[at + S_TAKEN] = 1;
+    const m = lanes[at + S_M]!;
+    const onRebase = lanes[at + S_ON_REBASE]!;
+    const wx = lanes[at + S_WX]!;
+    const wy = lanes[at + S_WY]!;
+    const Dx = lanes[at + S_DERX]!;
+    const Dy = lanes[at + S_DERY]!;
+    const c = [CHECKPOINT_DIRECT, it, m, onRebase, wx, wy, Dx, Dy, beta2, trap2, steps, direct];
+    range.checkpoints!.set([...c, worst, skip, range.horizon], (q - range.start) * CHECKPOINT);
+  }
+  const count = how === ESCAPED ? it : -1;
+  const bound = Math.min(skip, directBound(range.totals.limit2, worst));
+  range.totals.pixel(q, count, lanes[at + S_R2]!, trap2, beta2, steps, direct, bound);
+}
+
+/**
+ * Perturbation of the pixel in lane `at` from its state there, until it ends (written to the totals) or
+ * enters the direct phase (its state back in the lane).
+ */
+function perturb(range: QuadRange, lanes: Float64Array, at: number): number {
+  const { job, horizon, b2, perStep, one, checkpoints } = range;
+  const { maxiter } = job;
   const paramPlane = job.parameterPlane;
-  const b2 = job.bailout * job.bailout;
-  // the β² a direct step may add: a quarter of the budget over maxiter steps (negative: no direct phase)
-  const perStep = job.direct === false ? -1 : totals.limit2 / (4 * maxiter);
-  // c = hi + lo of the direct phase (`directConstant`)
-  const { hx: chx, hy: chy, lx: clx, ly: cly } = job.constant;
-  const one = paramPlane ? 1 : 0;
-  const rebaseOrbit = job.rebase;
-  for (let q = start; q < end; q++) {
-    const [dcx, dcy] = plainOffset(job, q);
-    // the direct phase's c less its high part: lo + δc (parameter plane), lo (dynamical plane)
-    const cx0 = paramPlane ? clx + dcx : clx;
-    const cy0 = paramPlane ? cly + dcy : cly;
-    // the constant of a step's δ: δc (parameter plane), none (dynamical plane)
-    const ax0 = paramPlane ? dcx : 0;
-    const ay0 = paramPlane ? dcy : 0;
-    let zx = job.main.x;
-    let zy = job.main.y;
-    let last = job.main.length - 1;
-    // the lookup's arrays in locals, swapped at a rebase: reading them through `bla.` made the 1e-30
-    // target 2.6× slower (V8 reloads fields of an object a loop reassigns)
-    let { quad, bla, levels, count: bCount, offset: bOffset, r2: bR2 } = lookup(job.quadMain, job.blaMain);
-    // δc², for the F·δc² term of a quadratic skip
-    const c2x = dcx * dcx - dcy * dcy;
-    const c2y = 2 * dcx * dcy;
-    // parameter plane from z_1 = c (Z_1 + δc, D_1 = 1); dynamical plane from z_0 = Z_0 + δc (D_0 = 1)
-    let m = paramPlane ? 1 : 0;
-    let it = m;
-    let dx = dcx;
-    let dy = dcy;
-    let Dx = 1;
-    let Dy = 0;
-    let beta2 = 0;
-    let steps = m;
-    let direct = 0;
-    let wx = zx[m]! + dx;
-    let wy = zy[m]! + dy;
-    let r2 = wx * wx + wy * wy;
-    let d2 = dx * dx + dy * dy;
-    let trap2 = r2;
-    let count = r2 > b2 ? it : -1;
-    // the largest roundings over the derivative a direct step (or the phase's entry) had: `directBound`
-    let worstDirect = 0;
-    skipBound = Infinity;
-    // Z_m and |Z_m|², loaded by each test and kept for the next step (which reads the same m)
-    let Zx = zx[m]!;
-    let Zy = zy[m]!;
-    let zz = Zx * Zx + Zy * Zy;
-    // where the loop enters: 0 from the start, else a checkpoint's place (`CHECKPOINT_LOOP`, `CHECKPOINT_TEST`)
-    let entry = 0;
-    let onRebase = 0;
-    // this range's checkpoints, the ones to take and the ones to resume from
-    const at = (q - start) * CHECKPOINT;
-    const from = resume && resume[at]! > 0 && resumable(resume, at, maxiter, totals.limit2) ? at : -1;
-    if (from >= 0) {
-      totals.resumed++;
-      entry = resume![from]!;
-      it = resume![from + 1]!;
-      m = resume![from + 2]!;
-      onRebase = resume![from + 3]!;
-      dx = resume![from + 4]!;
-      dy = resume![from + 5]!;
-      Dx = resume![from + 6]!;
-      Dy = resume![from + 7]!;
-      beta2 = resume![from + 8]!;
-      trap2 = resume![from + 9]!;
-      steps = resume![from + 10]!;
-      direct = resume![from + 11]!;
-      worstDirect = resume![from + 12]!;
-      skipBound = resume![from + 13]!;
-      if (onRebase === 1) {
-        zx = rebaseOrbit.x;
-        zy = rebaseOrbit.y;
-        last = rebaseOrbit.length - 1;
-        ({
-          quad,
-          bla,
-          levels,
-          count: bCount,
-          offset: bOffset,
-          r2: bR2,
-        } = lookup(job.quadRebase, job.blaRebase));
-      }
-      // what the last test left: z = Z_m + δ, as it computed them (the direct phase: z itself)
-      Zx = zx[m]!;
-      Zy = zy[m]!;
-      zz = Zx * Zx + Zy * Zy;
-      wx = entry === CHECKPOINT_DIRECT ? dx : Zx + dx;
-      wy = entry === CHECKPOINT_DIRECT ? dy : Zy + dy;
-      r2 = wx * wx + wy * wy;
-      d2 = dx * dx + dy * dy;
-      count = -1;
+  const q = lanes[at + S_Q]!;
+  const dcx = lanes[at + S_DCX]!;
+  const dcy = lanes[at + S_DCY]!;
+  // the constant of a step's δ: δc (parameter plane), none (dynamical plane)
+  const ax0 = paramPlane ? dcx : 0;
+  const ay0 = paramPlane ? dcy : 0;
+  // δc², for the F·δc² term of a quadratic skip
+  const c2x = dcx * dcx - dcy * dcy;
+  const c2y = 2 * dcx * dcy;
+  let onRebase = lanes[at + S_ON_REBASE]!;
+  const orbit = onRebase === 1 ? job.rebase : job.main;
+  let zx = orbit.x;
+  let zy = orbit.y;
+  let last = orbit.length - 1;
+  // the lookup's arrays in locals, swapped at a rebase: reading them through `bla.` made the 1e-30
+  // target 2.6× slower (V8 reloads fields of an object a loop reassigns)
+  let {
+    quad,
+    qp,
+    bla,
+    levels,
+    count: bCount,
+    offset: bOffset,
+    r2: bR2,
+  } = onRebase === 1 ? range.rebase : range.main;
+  let entry = lanes[at + S_ENTRY]!;
+  let it = lanes[at + S_IT]! | 0;
+  let m = lanes[at + S_M]! | 0;
+  let dx = lanes[at + S_DX]!;
+  let dy = lanes[at + S_DY]!;
+  let wx = lanes[at + S_WX]!;
+  let wy = lanes[at + S_WY]!;
+  let Dx = lanes[at + S_DERX]!;
+  let Dy = lanes[at + S_DERY]!;
+  let r2 = lanes[at + S_R2]!;
+  let d2 = lanes[at + S_D2]!;
+  let beta2 = lanes[at + S_BETA2]!;
+  let trap2 = lanes[at + S_TRAP2]!;
+  let steps = lanes[at + S_STEPS]! | 0;
+  const direct = lanes[at + S_DIRECT]! | 0;
+  // the largest roundings over the derivative a direct step (or the phase's entry) had: `directBound`
+  let worstDirect = lanes[at + S_WORST]!;
+  let count = lanes[at + S_COUNT]!;
+  // whether the pixel's checkpoint is taken (a closure writing it would move the loop's state to the heap)
+  let taken = lanes[at + S_TAKEN] === 1;
+  skipBound = lanes[at + S_SKIP]!;
+  const c = (q - range.start) * CHECKPOINT;
+  // Z_m and |Z_m|², loaded by each test and kept for the next step (which reads the same m)
+  let Zx = zx[m]!;
+  let Zy = zy[m]!;
+  let zz = Zx * Zx + Zy * Zy;
+  pixel: while (count < 0 && it < maxiter) {
+    const s = m - 1;
+    const bound = skipBound;
+    let level =
+      entry <= CHECKPOINT_LOOP && (s & 3) === 0 && m > 0
+        ? longestSkip(levels, bCount, bOffset, bR2, s, it, maxiter, d2)
+        : -1;
+    // a skip refused that a limit up to the horizon takes: the paths part here, so a raise resumes here
+    if (skipBound < bound && skipBound <= horizon && !taken) {
+      taken = true;
+      const state = [CHECKPOINT_LOOP, it, m, onRebase, dx, dy, Dx, Dy, beta2, trap2, steps, direct];
+      checkpoints!.set([...state, worstDirect, bound, horizon], c);
     }
-    // whether the pixel's checkpoint is taken (a closure writing it would move the loop's state to the heap)
-    let taken = checkpoints === undefined;
-    pixel: while (count < 0 && it < maxiter) {
-      const s = m - 1;
-      const bound = skipBound;
-      let level =
-        entry <= CHECKPOINT_LOOP && (s & 3) === 0 && m > 0
-          ? longestSkip(levels, bCount, bOffset, bR2, s, it, maxiter, d2)
-          : -1;
-      // a skip refused that a limit up to the horizon takes: the paths part here, so a raise resumes here
-      if (skipBound < bound && skipBound <= horizon && !taken) {
-        taken = true;
-        const c = [CHECKPOINT_LOOP, it, m, onRebase, dx, dy, Dx, Dy, beta2, trap2, steps, direct];
-        checkpoints!.set([...c, worstDirect, bound, horizon], at);
-      }
-      if (level >= 0 && quad !== null) {
+    if (level >= 0 && quad !== null) {
+      steps++;
+      // δ ← A·δ + B·δc + C·δ² + E·δ·δc + F·δc², D ← (A + 2Cδ + E·δc)·D + B + E·δ + 2F·δc
+      const o = (bOffset[level]! + (s >> (BLA_MIN_LEVEL + level))) * QUAD_STRIDE;
+      const ax = qp[o]!;
+      const ay = qp[o + 1]!;
+      const bx = qp[o + 2]!;
+      const by = qp[o + 3]!;
+      const cx = qp[o + 4]!;
+      const cy = qp[o + 5]!;
+      const ex = qp[o + 6]!;
+      const ey = qp[o + 7]!;
+      const fx = qp[o + 8]!;
+      const fy = qp[o + 9]!;
+      const sx = dx * dx - dy * dy;
+      const sy = 2 * dx * dy;
+      const px = dx * dcx - dy * dcy;
+      const py = dx * dcy + dy * dcx;
+      const lx = ax * dx - ay * dy;
+      const ly = ax * dy + ay * dx;
+      const mx = bx * dcx - by * dcy;
+      const my = bx * dcy + by * dcx;
+      const qx = cx * sx - cy * sy;
+      const qy = cx * sy + cy * sx;
+      const gx = ex * px - ey * py;
+      const gy = ex * py + ey * px;
+      const hx = fx * c2x - fy * c2y;
+      const hy = fx * c2y + fy * c2x;
+      const jx = ax + 2 * (cx * dx - cy * dy) + (ex * dcx - ey * dcy);
+      const jy = ay + 2 * (cx * dy + cy * dx) + (ex * dcy + ey * dcx);
+      const kx = bx + (ex * dx - ey * dy) + 2 * (fx * dcx - fy * dcy);
+      const ky = by + (ex * dy + ey * dx) + 2 * (fx * dcy + fy * dcx);
+      const nx = jx * Dx - jy * Dy + kx;
+      Dy = jx * Dy + jy * Dx + ky;
+      Dx = nx;
+      dx = lx + mx + qx + gx + hx;
+      dy = ly + my + qy + gy + hy;
+      // the model's roundings, and the truncation it drops (bounded, in units of u)
+      const r = Math.sqrt(d2);
+      const t = (qp[o + 10]! + r * (qp[o + 11]! + r * (qp[o + 12]! + r * qp[o + 13]!))) * PER_U;
+      const terms = lx * lx + ly * ly + mx * mx + my * my + qx * qx + qy * qy;
+      const cross = gx * gx + gy * gy + hx * hx + hy * hy;
+      beta2 += (quad.weight[level]! * (terms + cross) + t * t) / (Dx * Dx + Dy * Dy);
+      const tz = qp[o + 14]!;
+      if (tz < trap2) trap2 = tz;
+      const skip = 1 << (BLA_MIN_LEVEL + level);
+      m += skip;
+      it += skip;
+    } else if (level >= 0 && bla !== null) {
+      steps++;
+      // δ ← A·δ + B·δc, D ← A·D + B (dynamical plane: B = 0)
+      const e = bOffset[level]! + (s >> (BLA_MIN_LEVEL + level));
+      const ax = bla.ax[e]!;
+      const ay = bla.ay[e]!;
+      const bx = bla.bx[e]!;
+      const by = bla.by[e]!;
+      const tx = ax * dx - ay * dy;
+      const ty = ax * dy + ay * dx;
+      const cx = bx * dcx - by * dcy;
+      const cy = bx * dcy + by * dcx;
+      const ex = ax * Dx - ay * Dy;
+      Dy = ax * Dy + ay * Dx + by;
+      Dx = ex + bx;
+      dx = tx + cx;
+      dy = ty + cy;
+      beta2 += (bla.weight[level]! * (tx * tx + ty * ty + cx * cx + cy * cy)) / (Dx * Dx + Dy * Dy);
+      const tz = bla.minZ2[e]!;
+      if (tz < trap2) trap2 = tz;
+      const skip = 1 << (BLA_MIN_LEVEL + level);
+      m += skip;
+      it += skip;
+    }
+    // a checkpoint after a test goes on with its decisions: the test again (it gives what it gave), no step
+    // (the direct phase's goes on with its steps: no step, no test, into the phase)
+    if (entry > CHECKPOINT_LOOP) level = 0;
+    if (entry !== CHECKPOINT_DIRECT) entry = 0;
+    // single steps up to the next lookup point; after a skip, only the tests
+    do {
+      if (level >= 0) level = -1;
+      else {
         steps++;
-        // δ ← A·δ + B·δc + C·δ² + E·δ·δc + F·δc², D ← (A + 2Cδ + E·δc)·D + B + E·δ + 2F·δc
-        const e = bOffset[level]! + (s >> (BLA_MIN_LEVEL + level));
-        const ax = quad.ax[e]!;
-        const ay = quad.ay[e]!;
-        const bx = quad.bx[e]!;
-        const by = quad.by[e]!;
-        const cx = quad.cx[e]!;
-        const cy = quad.cy[e]!;
-        const ex = quad.ex[e]!;
-        const ey = quad.ey[e]!;
-        const fx = quad.fx[e]!;
-        const fy = quad.fy[e]!;
-        const sx = dx * dx - dy * dy;
-        const sy = 2 * dx * dy;
-        const px = dx * dcx - dy * dcy;
-        const py = dx * dcy + dy * dcx;
-        const lx = ax * dx - ay * dy;
-        const ly = ax * dy + ay * dx;
-        const mx = bx * dcx - by * dcy;
-        const my = bx * dcy + by * dcx;
-        const qx = cx * sx - cy * sy;
-        const qy = cx * sy + cy * sx;
-        const gx = ex * px - ey * py;
-        const gy = ex * py + ey * px;
-        const hx = fx * c2x - fy * c2y;
-        const hy = fx * c2y + fy * c2x;
-        const jx = ax + 2 * (cx * dx - cy * dy) + (ex * dcx - ey * dcy);
-        const jy = ay + 2 * (cx * dy + cy * dx) + (ex * dcy + ey * dcx);
-        const kx = bx + (ex * dx - ey * dy) + 2 * (fx * dcx - fy * dcy);
-        const ky = by + (ex * dy + ey * dx) + 2 * (fx * dcy + fy * dcx);
-        const nx = jx * Dx - jy * Dy + kx;
-        Dy = jx * Dy + jy * Dx + ky;
+        // 2Z·δ formed as (2Z)·δ, which rounds identically and shortens the chain
+        const Zx2 = 2 * Zx;
+        const Zy2 = 2 * Zy;
+        // D ← 2zD + 1 (dynamical plane: 2zD), z = w from the last test
+        const nx = 2 * (wx * Dx - wy * Dy) + one;
+        Dy = 2 * (wx * Dy + wy * Dx);
         Dx = nx;
-        dx = lx + mx + qx + gx + hx;
-        dy = ly + my + qy + gy + hy;
-        // the model's roundings, and the truncation it drops (bounded, in units of u)
-        const r = Math.sqrt(d2);
-        const tq = quad.t;
-        const t = (tq[4 * e]! + r * (tq[4 * e + 1]! + r * (tq[4 * e + 2]! + r * tq[4 * e + 3]!))) / U64;
-        const terms = lx * lx + ly * ly + mx * mx + my * my + qx * qx + qy * qy;
-        const cross = gx * gx + gy * gy + hx * hx + hy * hy;
-        beta2 += (quad.weight[level]! * (terms + cross) + t * t) / (Dx * Dx + Dy * Dy);
-        const tz = quad.minZ2[e]!;
-        if (tz < trap2) trap2 = tz;
-        const skip = 1 << (BLA_MIN_LEVEL + level);
-        m += skip;
-        it += skip;
-      } else if (level >= 0 && bla !== null) {
-        steps++;
-        // δ ← A·δ + B·δc, D ← A·D + B (dynamical plane: B = 0)
-        const e = bOffset[level]! + (s >> (BLA_MIN_LEVEL + level));
-        const ax = bla.ax[e]!;
-        const ay = bla.ay[e]!;
-        const bx = bla.bx[e]!;
-        const by = bla.by[e]!;
-        const tx = ax * dx - ay * dy;
-        const ty = ax * dy + ay * dx;
-        const cx = bx * dcx - by * dcy;
-        const cy = bx * dcy + by * dcx;
-        const ex = ax * Dx - ay * Dy;
-        Dy = ax * Dy + ay * Dx + by;
-        Dx = ex + bx;
-        dx = tx + cx;
-        dy = ty + cy;
-        beta2 += (bla.weight[level]! * (tx * tx + ty * ty + cx * cx + cy * cy)) / (Dx * Dx + Dy * Dy);
-        const tz = bla.minZ2[e]!;
-        if (tz < trap2) trap2 = tz;
-        const skip = 1 << (BLA_MIN_LEVEL + level);
-        m += skip;
-        it += skip;
+        // 2Zδ + δ² (+ δc)
+        const x1 = Zx2 * dx - Zy2 * dy;
+        const y1 = Zx2 * dy + Zy2 * dx;
+        const x2 = dx * dx - dy * dy;
+        const y2 = 2 * dx * dy;
+        // |2Zδ|² + |δ²|² = |δ|²(4|Z|² + |δ|²), from the last test's |Z|² and |δ|²
+        beta2 += (STEP_WEIGHT * d2 * (4 * zz + d2)) / (Dx * Dx + Dy * Dy);
+        dx = x1 + x2 + ax0;
+        dy = y1 + y2 + ay0;
+        m++;
+        it++;
       }
-      // a checkpoint after a test goes on with its decisions: the test again (it gives what it gave), no step
-      // (the direct phase's goes on with its steps: no step, no test, into the phase)
-      if (entry > CHECKPOINT_LOOP) level = 0;
-      if (entry !== CHECKPOINT_DIRECT) entry = 0;
-      // single steps up to the next lookup point; after a skip, only the tests
-      do {
-        if (level >= 0) level = -1;
-        else {
-          steps++;
-          // 2Z·δ formed as (2Z)·δ, which rounds identically and shortens the chain
-          const Zx2 = 2 * Zx;
-          const Zy2 = 2 * Zy;
-          // D ← 2zD + 1 (dynamical plane: 2zD), z = w from the last test
-          const nx = 2 * (wx * Dx - wy * Dy) + one;
-          Dy = 2 * (wx * Dy + wy * Dx);
-          Dx = nx;
-          // 2Zδ + δ² (+ δc)
-          const x1 = Zx2 * dx - Zy2 * dy;
-          const y1 = Zx2 * dy + Zy2 * dx;
-          const x2 = dx * dx - dy * dy;
-          const y2 = 2 * dx * dy;
-          // |2Zδ|² + |δ²|² = |δ|²(4|Z|² + |δ|²), from the last test's |Z|² and |δ|²
-          beta2 += (STEP_WEIGHT * d2 * (4 * zz + d2)) / (Dx * Dx + Dy * Dy);
-          dx = x1 + x2 + ax0;
-          dy = y1 + y2 + ay0;
-          m++;
-          it++;
+      if (entry !== CHECKPOINT_DIRECT) {
+        // z = Z_m + δ: escape, then rebase (not after the last iteration: it would only add rounding)
+        Zx = zx[m]!;
+        Zy = zy[m]!;
+        zz = Zx * Zx + Zy * Zy;
+        wx = Zx + dx;
+        wy = Zy + dy;
+        r2 = wx * wx + wy * wy;
+        d2 = dx * dx + dy * dy;
+        if (r2 < trap2) trap2 = r2;
+        if (r2 > b2) {
+          count = it;
+          break pixel;
         }
+        if (it >= maxiter) {
+          if (!taken) {
+            taken = true;
+            const state = [CHECKPOINT_TEST, it, m, onRebase, dx, dy, Dx, Dy, beta2, trap2, steps, direct];
+            checkpoints!.set([...state, worstDirect, skipBound, horizon], c);
+          }
+          break pixel;
+        }
+      }
+      const rebase = entry !== CHECKPOINT_DIRECT && (m === last || r2 < d2);
+      // δ becomes Z + δ: that sum rounds, and Z itself is stored rounded
+      if (rebase) beta2 += (REBASE_WEIGHT * (zz + r2)) / (Dx * Dx + Dy * Dy);
+      else if (
+        entry === CHECKPOINT_DIRECT ||
+        (d2 > DIRECT_DEPARTURE * zz && DIRECT_WEIGHT * (r2 * r2 + r2) < perStep * (Dx * Dx + Dy * Dy))
+      ) {
+        // the direct phase (`directSteps`), until escape, the cap, or a step whose roundings would weigh
+        // more than `perStep` over its derivative: that step is not taken, and perturbation resumes from
+        // Z_0 = 0 with δ = z exactly (a rebase, `rebaseLane`)
+        // a phase resumed from its checkpoint passed its entry before
         if (entry !== CHECKPOINT_DIRECT) {
-          // z = Z_m + δ: escape, then rebase (not after the last iteration: it would only add rounding)
-          Zx = zx[m]!;
-          Zy = zy[m]!;
-          zz = Zx * Zx + Zy * Zy;
-          wx = Zx + dx;
-          wy = Zy + dy;
-          r2 = wx * wx + wy * wy;
-          d2 = dx * dx + dy * dy;
-          if (r2 < trap2) trap2 = r2;
-          if (r2 > b2) {
-            count = it;
-            break pixel;
-          }
-          if (it >= maxiter) {
-            if (!taken) {
-              taken = true;
-              const c = [CHECKPOINT_TEST, it, m, onRebase, dx, dy, Dx, Dy, beta2, trap2, steps, direct];
-              checkpoints!.set([...c, worstDirect, skipBound, horizon], at);
-            }
-            break pixel;
-          }
+          const weight = (DIRECT_WEIGHT * (r2 * r2 + r2)) / (Dx * Dx + Dy * Dy);
+          if (weight > worstDirect) worstDirect = weight;
         }
-        let rebase = entry !== CHECKPOINT_DIRECT && (m === last || r2 < d2);
-        // δ becomes Z + δ: that sum rounds, and Z itself is stored rounded
-        if (rebase) beta2 += (REBASE_WEIGHT * (zz + r2)) / (Dx * Dx + Dy * Dy);
-        else if (
-          entry === CHECKPOINT_DIRECT ||
-          (d2 > DIRECT_DEPARTURE * zz && DIRECT_WEIGHT * (r2 * r2 + r2) < perStep * (Dx * Dx + Dy * Dy))
-        ) {
-          // the direct phase, until escape, the cap, or a step whose roundings would weigh more than
-          // `perStep` over its derivative: that step is not taken, and perturbation resumes from Z_0 = 0
-          // with δ = z exactly (a rebase)
-          // a phase resumed from its checkpoint passed its entry before
-          if (entry === CHECKPOINT_DIRECT) entry = 0;
-          else {
-            const weight = (DIRECT_WEIGHT * (r2 * r2 + r2)) / (Dx * Dx + Dy * Dy);
-            if (weight > worstDirect) worstDirect = weight;
-          }
-          while (it < maxiter) {
-            const nx = 2 * (wx * Dx - wy * Dy) + one;
-            const ny = 2 * (wx * Dy + wy * Dx);
-            const x = wx * wx - wy * wy + cx0 + chx;
-            const y = 2 * wx * wy + cy0 + chy;
-            const next = x * x + y * y;
-            const e2 = DIRECT_WEIGHT * (r2 * r2 + next);
-            const dd = nx * nx + ny * ny;
-            if (!(e2 < perStep * dd)) {
-              rebase = true;
-              break;
-            }
-            const weight = e2 / dd;
-            beta2 += weight;
-            if (weight > worstDirect) worstDirect = weight;
-            Dx = nx;
-            Dy = ny;
-            wx = x;
-            wy = y;
-            r2 = next;
-            it++;
-            steps++;
-            direct++;
-            if (r2 < trap2) trap2 = r2;
-            if (r2 > b2) {
-              count = it;
-              break pixel;
-            }
-          }
-          if (!rebase) {
-            // at the limit in the phase
-            if (!taken) {
-              taken = true;
-              const c = [CHECKPOINT_DIRECT, it, m, onRebase, wx, wy, Dx, Dy, beta2, trap2, steps, direct];
-              checkpoints!.set([...c, worstDirect, skipBound, horizon], at);
-            }
-            break pixel;
-          }
-        }
-        if (rebase) {
-          dx = wx;
-          dy = wy;
-          d2 = r2;
-          onRebase = 1;
-          zx = rebaseOrbit.x;
-          zy = rebaseOrbit.y;
-          last = rebaseOrbit.length - 1;
-          ({
-            quad,
-            bla,
-            levels,
-            count: bCount,
-            offset: bOffset,
-            r2: bR2,
-          } = lookup(job.quadRebase, job.blaRebase));
-          m = 0;
-          Zx = zx[0]!;
-          Zy = zy[0]!;
-          zz = Zx * Zx + Zy * Zy;
-        }
-      } while (((m - 1) & 3) !== 0);
+        lanes[at + S_ENTRY] = 0;
+        lanes[at + S_IT] = it;
+        lanes[at + S_M] = m;
+        lanes[at + S_ON_REBASE] = onRebase;
+        lanes[at + S_WX] = wx;
+        lanes[at + S_WY] = wy;
+        lanes[at + S_DERX] = Dx;
+        lanes[at + S_DERY] = Dy;
+        lanes[at + S_R2] = r2;
+        lanes[at + S_BETA2] = beta2;
+        lanes[at + S_TRAP2] = trap2;
+        lanes[at + S_STEPS] = steps;
+        lanes[at + S_WORST] = worstDirect;
+        lanes[at + S_SKIP] = skipBound;
+        lanes[at + S_TAKEN] = taken ? 1 : 0;
+        return IN_DIRECT;
+      }
+      if (rebase) {
+        dx = wx;
+        dy = wy;
+        d2 = r2;
+        onRebase = 1;
+        zx = job.rebase.x;
+        zy = job.rebase.y;
+        last = job.rebase.length - 1;
+        ({ quad, qp, bla, levels, count: bCount, offset: bOffset, r2: bR2 } = range.rebase);
+        m = 0;
+        Zx = zx[0]!;
+        Zy = zy[0]!;
+        zz = Zx * Zx + Zy * Zy;
+      }
+    } while (((m - 1) & 3) !== 0);
+  }
+  const bound = Math.min(skipBound, directBound(range.totals.limit2, worstDirect));
+  range.totals.pixel(q, count, r2, trap2, beta2, steps, direct, bound);
+  return FINISHED;
+}
+
+/**
+ * The direct phase of the pixel in lane `at`, at most `cap` steps: z ← z² + c with c = hi + (lo + δc) and
+ * D ← 2zD + 1 (dynamical plane: 2zD), each step's roundings added to β² over the new derivative. Returns
+ * how it stopped (`GOES_ON` at the cap).
+ */
+function directSteps(
+  lanes: Float64Array,
+  at: number,
+  cap: number,
+  maxiter: number,
+  perStep: number,
+  b2: number,
+  chx: number,
+  chy: number,
+  one: number,
+): number {
+  let wx = lanes[at + S_WX]!;
+  let wy = lanes[at + S_WY]!;
+  let Dx = lanes[at + S_DERX]!;
+  let Dy = lanes[at + S_DERY]!;
+  let r2 = lanes[at + S_R2]!;
+  let beta2 = lanes[at + S_BETA2]!;
+  let worst = lanes[at + S_WORST]!;
+  let trap2 = lanes[at + S_TRAP2]!;
+  const cx0 = lanes[at + S_CX]!;
+  const cy0 = lanes[at + S_CY]!;
+  let it = lanes[at + S_IT]! | 0;
+  const from = it;
+  let how = AT_LIMIT;
+  while (it < maxiter) {
+    if (it - from === cap) {
+      how = GOES_ON;
+      break;
     }
-    const bound = Math.min(skipBound, directBound(totals.limit2, worstDirect));
-    totals.pixel(q, count, r2, trap2, beta2, steps, direct, bound);
+    const nx = 2 * (wx * Dx - wy * Dy) + one;
+    const ny = 2 * (wx * Dy + wy * Dx);
+    const x = wx * wx - wy * wy + cx0 + chx;
+    const y = 2 * wx * wy + cy0 + chy;
+    const next = x * x + y * y;
+    const e2 = DIRECT_WEIGHT * (r2 * r2 + next);
+    const dd = nx * nx + ny * ny;
+    if (!(e2 < perStep * dd)) {
+      how = REFUSED;
+      break;
+    }
+    const weight = e2 / dd;
+    beta2 += weight;
+    if (weight > worst) worst = weight;
+    Dx = nx;
+    Dy = ny;
+    wx = x;
+    wy = y;
+    r2 = next;
+    it++;
+    if (r2 < trap2) trap2 = r2;
+    if (r2 > b2) {
+      how = ESCAPED;
+      break;
+    }
+  }
+  lanes[at + S_WX] = wx;
+  lanes[at + S_WY] = wy;
+  lanes[at + S_DERX] = Dx;
+  lanes[at + S_DERY] = Dy;
+  lanes[at + S_R2] = r2;
+  lanes[at + S_BETA2] = beta2;
+  lanes[at + S_WORST] = worst;
+  lanes[at + S_TRAP2] = trap2;
+  lanes[at + S_IT] = it;
+  lanes[at + S_STEPS] += it - from;
+  lanes[at + S_DIRECT] += it - from;
+  return how;
+}
+
+/**
+ * The direct phases of both lanes' pixels together, `directSteps`'s arithmetic for each, for as long as
+ * neither stops: a step either pixel would refuse or escape at, or the limit, is left to `directSteps`.
+ */
+function directPair(
+  lanes: Float64Array,
+  maxiter: number,
+  perStep: number,
+  b2: number,
+  chx: number,
+  chy: number,
+  one: number,
+): void {
+  const B = LANE;
+  let awx = lanes[S_WX]!;
+  let awy = lanes[S_WY]!;
+  let aDx = lanes[S_DERX]!;
+  let aDy = lanes[S_DERY]!;
+  let ar2 = lanes[S_R2]!;
+  let abeta2 = lanes[S_BETA2]!;
+  let aworst = lanes[S_WORST]!;
+  let atrap2 = lanes[S_TRAP2]!;
+  const acx = lanes[S_CX]!;
+  const acy = lanes[S_CY]!;
+  let bwx = lanes[B + S_WX]!;
+  let bwy = lanes[B + S_WY]!;
+  let bDx = lanes[B + S_DERX]!;
+  let bDy = lanes[B + S_DERY]!;
+  let br2 = lanes[B + S_R2]!;
+  let bbeta2 = lanes[B + S_BETA2]!;
+  let bworst = lanes[B + S_WORST]!;
+  let btrap2 = lanes[B + S_TRAP2]!;
+  const bcx = lanes[B + S_CX]!;
+  const bcy = lanes[B + S_CY]!;
+  const n = maxiter - Math.max(lanes[S_IT]!, lanes[B + S_IT]!);
+  let k = 0;
+  for (; k < n; k++) {
+    const anx = 2 * (awx * aDx - awy * aDy) + one;
+    const any = 2 * (awx * aDy + awy * aDx);
+    const ax = awx * awx - awy * awy + acx + chx;
+    const ay = 2 * awx * awy + acy + chy;
+    const bnx = 2 * (bwx * bDx - bwy * bDy) + one;
+    const bny = 2 * (bwx * bDy + bwy * bDx);
+    const bx = bwx * bwx - bwy * bwy + bcx + chx;
+    const by = 2 * bwx * bwy + bcy + chy;
+    const anext = ax * ax + ay * ay;
+    const bnext = bx * bx + by * by;
+    const ae2 = DIRECT_WEIGHT * (ar2 * ar2 + anext);
+    const be2 = DIRECT_WEIGHT * (br2 * br2 + bnext);
+    const add = anx * anx + any * any;
+    const bdd = bnx * bnx + bny * bny;
+    if (!(ae2 < perStep * add && be2 < perStep * bdd && anext <= b2 && bnext <= b2)) break;
+    const aw = ae2 / add;
+    const bw = be2 / bdd;
+    abeta2 += aw;
+    bbeta2 += bw;
+    if (aw > aworst) aworst = aw;
+    if (bw > bworst) bworst = bw;
+    aDx = anx;
+    aDy = any;
+    awx = ax;
+    awy = ay;
+    ar2 = anext;
+    bDx = bnx;
+    bDy = bny;
+    bwx = bx;
+    bwy = by;
+    br2 = bnext;
+    if (ar2 < atrap2) atrap2 = ar2;
+    if (br2 < btrap2) btrap2 = br2;
+  }
+  lanes[S_WX] = awx;
+  lanes[S_WY] = awy;
+  lanes[S_DERX] = aDx;
+  lanes[S_DERY] = aDy;
+  lanes[S_R2] = ar2;
+  lanes[S_BETA2] = abeta2;
+  lanes[S_WORST] = aworst;
+  lanes[S_TRAP2] = atrap2;
+  lanes[B + S_WX] = bwx;
+  lanes[B + S_WY] = bwy;
+  lanes[B + S_DERX] = bDx;
+  lanes[B + S_DERY] = bDy;
+  lanes[B + S_R2] = br2;
+  lanes[B + S_BETA2] = bbeta2;
+  lanes[B + S_WORST] = bworst;
+  lanes[B + S_TRAP2] = btrap2;
+  for (const at of [0, B]) {
+    lanes[at + S_IT] += k;
+    lanes[at + S_STEPS] += k;
+    lanes[at + S_DIRECT] += k;
   }
 }
 
