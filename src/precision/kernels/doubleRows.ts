@@ -5,6 +5,7 @@ import { binomials } from './pixelMirror.ts';
 import type { RowsJob, RowsResult } from './rowsJob.ts';
 import { U64, type PlainBla } from '../bla/plain.ts';
 import type { QuadBla } from '../bla/quadBla.ts';
+import { DIRECT_SLOTS, DIRECT_WEIGHT, directSimd } from './directSimd.ts';
 
 /**
  * Perturbation with double deltas over an image's pixels, as tight as JavaScript allows: the `perturbation-f64`
@@ -46,8 +47,6 @@ import type { QuadBla } from '../bla/quadBla.ts';
 /** β² weights of a plain step and of a rebase (see `plainBla` for skips). */
 const STEP_WEIGHT = 2 * STEP_ROUNDINGS * STEP_ROUNDINGS;
 const REBASE_WEIGHT = 2 * REBASE_ROUNDINGS * REBASE_ROUNDINGS;
-/** a direct step's β² weight on |z|⁴ + |z'|²: (3u|z|² + 2u|z'|)² a component, doubled */
-const DIRECT_WEIGHT = 36;
 /** the direct phase starts where δ² > 2^-8·Z², where δ is within a few bits of z */
 const DIRECT_DEPARTURE = 2 ** -8;
 
@@ -69,12 +68,19 @@ export function perturbRange(
   reach?: Float32Array,
   checkpoints?: Float64Array,
   resume: Float64Array | undefined = job.resume?.subarray(start * CHECKPOINT, end * CHECKPOINT),
+  pairs: DirectPairs = 'simd',
 ): RowsResult {
   const totals = new Totals(job, out, start, reach);
-  if (Math.round(job.power) === 2) quadratic(job, start, end, totals, checkpoints, resume);
+  if (Math.round(job.power) === 2) quadratic(job, start, end, totals, checkpoints, resume, pairs);
   else higherPower(job, start, end, totals);
   return totals.result();
 }
+
+/**
+ * How the direct phase runs two pixels at once: in WebAssembly SIMD (the JavaScript pair where it is
+ * missing), in JavaScript, or not at all (one pixel at a time). All three give the same channels.
+ */
+export type DirectPairs = 'simd' | 'scalar' | 'none';
 
 /** A pixel's offset δc from the reference point (the pixel contract, rotation included). */
 function plainOffset(job: RowsJob, q: number): [number, number] {
@@ -282,37 +288,46 @@ function lookup(quadTable: QuadBla | null | undefined, linear: PlainBla | null) 
 }
 
 /**
- * A pixel's state between the loops of `quadratic`, `LANE` doubles: `perturb` leaves it there on entering
- * the direct phase, the direct loops (`directSteps`, `directPair`) take it up, and `perturb` again after a
- * refused direct step. Integers (counts, indices) are stored as doubles.
+ * The state of the two pixels `quadratic` holds (lanes 0 and 1), slot by slot: slot S of lane l at S + l, the
+ * first ones those of the SIMD pair's memory (`DIRECT_SLOTS`, `directSimd.ts`). `perturb` leaves a pixel's
+ * state there on entering the direct phase, the direct loops (`directSteps`, `directPair`) take it up, and
+ * `perturb` again after a refused direct step. Integers (counts, indices) are stored as doubles.
  */
-const LANE = 25;
-const S_Q = 0;
-const S_ENTRY = 1;
-const S_IT = 2;
-const S_M = 3;
-const S_ON_REBASE = 4;
-const S_DX = 5;
-const S_DY = 6;
-const S_WX = 7;
-const S_WY = 8;
-const S_DERX = 9;
-const S_DERY = 10;
-const S_R2 = 11;
-const S_D2 = 12;
-const S_BETA2 = 13;
-const S_TRAP2 = 14;
-const S_STEPS = 15;
-const S_DIRECT = 16;
-const S_WORST = 17;
-const S_SKIP = 18;
-const S_TAKEN = 19;
-const S_COUNT = 20;
-const S_DCX = 21;
-const S_DCY = 22;
+const slot = (name: (typeof DIRECT_SLOTS)[number]) => 2 * DIRECT_SLOTS.indexOf(name);
+const S_WX = slot('wx');
+const S_WY = slot('wy');
+const S_DERX = slot('Dx');
+const S_DERY = slot('Dy');
+const S_R2 = slot('r2');
+const S_BETA2 = slot('beta2');
+const S_WORST = slot('worst');
+const S_TRAP2 = slot('trap2');
 /** the direct phase's c less its high part: lo + δc (parameter plane), lo (dynamical plane) */
-const S_CX = 23;
-const S_CY = 24;
+const S_CX = slot('cx');
+const S_CY = slot('cy');
+const S_ONE = slot('one');
+const S_CHX = slot('chx');
+const S_CHY = slot('chy');
+const S_PER_STEP = slot('perStep');
+const S_B2 = slot('b2');
+const S_Q = 2 * DIRECT_SLOTS.length;
+const S_ENTRY = S_Q + 2;
+const S_IT = S_Q + 4;
+const S_M = S_Q + 6;
+const S_ON_REBASE = S_Q + 8;
+const S_DX = S_Q + 10;
+const S_DY = S_Q + 12;
+const S_D2 = S_Q + 14;
+const S_STEPS = S_Q + 16;
+const S_DIRECT = S_Q + 18;
+const S_SKIP = S_Q + 20;
+const S_TAKEN = S_Q + 22;
+const S_COUNT = S_Q + 24;
+const S_DCX = S_Q + 26;
+const S_DCY = S_Q + 28;
+const LANES_SIZE = S_Q + 30;
+/** the second lane's offset */
+const LANE = 1;
 
 /** How `perturb` leaves a pixel: finished (written to the totals), or in the direct phase. */
 const FINISHED = 0;
@@ -355,6 +370,7 @@ function quadratic(
   totals: Totals,
   checkpoints: Float64Array | undefined,
   resume: Float64Array | undefined,
+  pairs: DirectPairs,
 ): void {
   const range: QuadRange = {
     job,
@@ -369,7 +385,16 @@ function quadratic(
     main: lookup(job.quadMain, job.blaMain),
     rebase: lookup(job.quadRebase, job.blaRebase),
   };
-  const lanes = new Float64Array(2 * LANE);
+  const simd = pairs === 'simd' ? directSimd() : null;
+  const lanes = simd ? simd.state : new Float64Array(LANES_SIZE);
+  const { hx, hy } = job.constant;
+  for (const at of [0, LANE]) {
+    lanes[at + S_ONE] = range.one;
+    lanes[at + S_CHX] = hx;
+    lanes[at + S_CHY] = hy;
+    lanes[at + S_PER_STEP] = range.perStep;
+    lanes[at + S_B2] = range.b2;
+  }
   let next = start;
   // fills a lane with the next pixel that reaches the direct phase, finishing those that end before it
   const fill = (lane: number): boolean => {
@@ -392,10 +417,12 @@ function quadratic(
   let b = a && fill(LANE);
   const { maxiter } = job;
   const { perStep, b2, one } = range;
-  const { hx, hy } = job.constant;
   while (a || b) {
-    if (a && b) {
-      directPair(lanes, maxiter, perStep, b2, hx, hy, one);
+    if (a && b && pairs !== 'none') {
+      if (simd) {
+        const k = simd.pair(maxiter - Math.max(lanes[S_IT]!, lanes[LANE + S_IT]!));
+        advanced(lanes, k);
+      } else directPair(lanes, maxiter, perStep, b2, hx, hy, one);
       // the steps the pair stopped at, one pixel at a time
       a = settle(0, directSteps(lanes, 0, 1, maxiter, perStep, b2, hx, hy, one));
       b = settle(LANE, directSteps(lanes, LANE, 1, maxiter, perStep, b2, hx, hy, one));
@@ -920,7 +947,12 @@ function directPair(
   lanes[B + S_BETA2] = bbeta2;
   lanes[B + S_WORST] = bworst;
   lanes[B + S_TRAP2] = btrap2;
-  for (const at of [0, B]) {
+  advanced(lanes, k);
+}
+
+/** Both lanes' pixels took k direct steps together. */
+function advanced(lanes: Float64Array, k: number): void {
+  for (const at of [0, LANE]) {
     lanes[at + S_IT] += k;
     lanes[at + S_STEPS] += k;
     lanes[at + S_DIRECT] += k;
