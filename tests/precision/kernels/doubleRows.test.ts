@@ -22,7 +22,13 @@ import { buildQuadBla, type QuadBla } from '../../../src/precision/bla/quadBla.t
 import { perturbPixel } from '../../../src/precision/kernels/pixelMirror.ts';
 import { renderRows } from '../../../src/precision/pipeline/rowPool.ts';
 import { directConstant, type RowsJob } from '../../../src/precision/kernels/rowsJob.ts';
-import { perturbRange, perturbRows } from '../../../src/precision/kernels/doubleRows.ts';
+import {
+  CHECKPOINT,
+  perturbRange,
+  perturbRows,
+  type DirectPairs,
+} from '../../../src/precision/kernels/doubleRows.ts';
+import { directSimd } from '../../../src/precision/kernels/directSimd.ts';
 import { plainBla, rowsOrbits, type BlaRadius } from '../../../src/precision/bla/plain.ts';
 
 /** A view's orbit and tables (linear; quadratic on first use), built once per view and power: tests only read them. */
@@ -356,6 +362,71 @@ describe('the direct phase (z² + c once δ is as large as z)', () => {
     const r = perturbRows(job, 0, c.height, new Float32Array(c.width * c.height * 4));
     expect(r.direct).toBe(0);
     expect(r.backwardMax).toBeLessThan(BACKWARD_LIMIT);
+  });
+});
+
+describe('the direct phase two pixels at a time', () => {
+  const PAIRS: DirectPairs[] = ['simd', 'scalar'];
+  /** Every array a range gives (channels, reaches, checkpoints) and its statistics, with `pairs`. */
+  function run(job: RowsJob, pairs: DirectPairs) {
+    const n = job.width * job.height;
+    const out = new Float32Array(n * 4);
+    const reach = new Float32Array(n);
+    const checkpoints = new Float64Array(n * CHECKPOINT);
+    const r = perturbRange(job, 0, n, out, reach, checkpoints, undefined, pairs);
+    return { r, out, reach, checkpoints };
+  }
+
+  it('has WebAssembly SIMD here, so the pairs below run in it', () => {
+    expect(directSimd()).not.toBeNull();
+  });
+
+  const cases: [string, CaseView][] = [
+    // pixels escaping in the direct phase, after skips and rebases
+    ['seahorse 1e-14 at its limit', small('pub-seahorse-1e-14', 48, 27)],
+    // every pixel bounded at the limit, many of them in the direct phase: its checkpoints
+    ['seahorse 1e-14 at 3000', small('pub-seahorse-1e-14', 48, 27, 3000)],
+    // the dynamical plane (D ← 2zD, c = the fixed c)
+    ['Julia', small('pub-julia', 32, 18)],
+  ];
+  for (const [name, c] of cases) {
+    it(`${name}: the channels, reaches and checkpoints of one pixel at a time`, () => {
+      const { job } = setup(c, 'loose', 2, true, true);
+      const checked = { ...job, reach: true, horizon: 2 * c.maxiter };
+      const single = run(checked, 'none');
+      expect(single.r.direct).toBeGreaterThan(0);
+      for (const pairs of PAIRS) {
+        const paired = run(checked, pairs);
+        expect(paired.r, pairs).toEqual(single.r);
+        expect(paired.out, pairs).toEqual(single.out);
+        expect(paired.reach, pairs).toEqual(single.reach);
+        expect(paired.checkpoints, pairs).toEqual(single.checkpoints);
+      }
+    });
+  }
+
+  it('ends pixels each way: escaped, at the limit in the phase, and resumed from its checkpoint', () => {
+    const escaping = run(setup(small('pub-seahorse-1e-14', 48, 27), 'loose', 2, true, true).job, 'simd');
+    const pixels = escaping.out.length / 4;
+    let escaped = 0;
+    for (let p = 0; p < pixels; p++) if (escaping.out[4 * p]! >= 0) escaped++;
+    expect(escaped).toBeGreaterThan(pixels / 2);
+    const c = small('pub-seahorse-1e-14', 48, 27, 3000);
+    const { job } = setup(c, 'loose', 2, true, true);
+    const first = run({ ...job, reach: true, horizon: 2 * c.maxiter }, 'simd');
+    let inPhase = 0;
+    for (let p = 0; p < pixels; p++) if (first.checkpoints[p * CHECKPOINT] === 3) inPhase++;
+    expect(inPhase).toBeGreaterThan(0);
+    // a raised limit resumes pixels from those checkpoints, paired as one at a time
+    const raised = { ...job, maxiter: 4500, reach: true, horizon: 2 * c.maxiter, resume: first.checkpoints };
+    const single = run(raised, 'none');
+    expect(single.r.resumed).toBeGreaterThan(0);
+    for (const pairs of PAIRS) {
+      const paired = run(raised, pairs);
+      expect(paired.r, pairs).toEqual(single.r);
+      expect(paired.out, pairs).toEqual(single.out);
+      expect(paired.checkpoints, pairs).toEqual(single.checkpoints);
+    }
   });
 });
 
