@@ -233,44 +233,6 @@ function directBound(limit2: number, worst: number): number {
 const EMPTY = new Float64Array(0);
 const NO_LEVELS = new Int32Array(0);
 
-/**
- * A quadratic table's entries interleaved, `QUAD_STRIDE` doubles each: A, B, C, E, F (x then y), the four
- * coefficients of the truncation bound and min |Z|², so that a skip reads one or two cache lines where the
- * table's own layout (an array a coefficient) has it read fifteen.
- */
-const QUAD_STRIDE = 16;
-const packedTables = new WeakMap<QuadBla, Float64Array>();
-
-function packedQuad(quad: QuadBla): Float64Array {
-  let packed = packedTables.get(quad);
-  if (packed) return packed;
-  const entries = quad.ax.length;
-  packed = new Float64Array(entries * QUAD_STRIDE);
-  const { ax, ay, bx, by, cx, cy, ex, ey, fx, fy, t, minZ2 } = quad;
-  for (let e = 0, o = 0; e < entries; e++, o += QUAD_STRIDE) {
-    packed[o] = ax[e]!;
-    packed[o + 1] = ay[e]!;
-    packed[o + 2] = bx[e]!;
-    packed[o + 3] = by[e]!;
-    packed[o + 4] = cx[e]!;
-    packed[o + 5] = cy[e]!;
-    packed[o + 6] = ex[e]!;
-    packed[o + 7] = ey[e]!;
-    packed[o + 8] = fx[e]!;
-    packed[o + 9] = fy[e]!;
-    packed[o + 10] = t[4 * e]!;
-    packed[o + 11] = t[4 * e + 1]!;
-    packed[o + 12] = t[4 * e + 2]!;
-    packed[o + 13] = t[4 * e + 3]!;
-    packed[o + 14] = minZ2[e]!;
-  }
-  packedTables.set(quad, packed);
-  return packed;
-}
-
-/** 1/u: dividing by u = 2^-53 and multiplying by this round alike (a power of two) */
-const PER_U = 2 ** 53;
-
 /** What a skip lookup reads for one orbit: its quadratic table where there is one, else its linear one. */
 function lookup(quadTable: QuadBla | null | undefined, linear: PlainBla | null) {
   const quad = quadTable ?? null;
@@ -278,7 +240,6 @@ function lookup(quadTable: QuadBla | null | undefined, linear: PlainBla | null) 
   const active = quad ?? bla;
   return {
     quad,
-    qp: quad ? packedQuad(quad) : EMPTY,
     bla,
     levels: active?.levels ?? 0,
     count: active?.count ?? NO_LEVELS,
@@ -564,7 +525,6 @@ function perturb(range: QuadRange, lanes: Float64Array, at: number): number {
   // target 2.6× slower (V8 reloads fields of an object a loop reassigns)
   let {
     quad,
-    qp,
     bla,
     levels,
     count: bCount,
@@ -613,17 +573,17 @@ function perturb(range: QuadRange, lanes: Float64Array, at: number): number {
     if (level >= 0 && quad !== null) {
       steps++;
       // δ ← A·δ + B·δc + C·δ² + E·δ·δc + F·δc², D ← (A + 2Cδ + E·δc)·D + B + E·δ + 2F·δc
-      const o = (bOffset[level]! + (s >> (BLA_MIN_LEVEL + level))) * QUAD_STRIDE;
-      const ax = qp[o]!;
-      const ay = qp[o + 1]!;
-      const bx = qp[o + 2]!;
-      const by = qp[o + 3]!;
-      const cx = qp[o + 4]!;
-      const cy = qp[o + 5]!;
-      const ex = qp[o + 6]!;
-      const ey = qp[o + 7]!;
-      const fx = qp[o + 8]!;
-      const fy = qp[o + 9]!;
+      const e = bOffset[level]! + (s >> (BLA_MIN_LEVEL + level));
+      const ax = quad.ax[e]!;
+      const ay = quad.ay[e]!;
+      const bx = quad.bx[e]!;
+      const by = quad.by[e]!;
+      const cx = quad.cx[e]!;
+      const cy = quad.cy[e]!;
+      const ex = quad.ex[e]!;
+      const ey = quad.ey[e]!;
+      const fx = quad.fx[e]!;
+      const fy = quad.fy[e]!;
       const sx = dx * dx - dy * dy;
       const sy = 2 * dx * dy;
       const px = dx * dcx - dy * dcy;
@@ -649,11 +609,12 @@ function perturb(range: QuadRange, lanes: Float64Array, at: number): number {
       dy = ly + my + qy + gy + hy;
       // the model's roundings, and the truncation it drops (bounded, in units of u)
       const r = Math.sqrt(d2);
-      const t = (qp[o + 10]! + r * (qp[o + 11]! + r * (qp[o + 12]! + r * qp[o + 13]!))) * PER_U;
+      const tq = quad.t;
+      const t = (tq[4 * e]! + r * (tq[4 * e + 1]! + r * (tq[4 * e + 2]! + r * tq[4 * e + 3]!))) / U64;
       const terms = lx * lx + ly * ly + mx * mx + my * my + qx * qx + qy * qy;
       const cross = gx * gx + gy * gy + hx * hx + hy * hy;
       beta2 += (quad.weight[level]! * (terms + cross) + t * t) / (Dx * Dx + Dy * Dy);
-      const tz = qp[o + 14]!;
+      const tz = quad.minZ2[e]!;
       if (tz < trap2) trap2 = tz;
       const skip = 1 << (BLA_MIN_LEVEL + level);
       m += skip;
@@ -773,7 +734,7 @@ function perturb(range: QuadRange, lanes: Float64Array, at: number): number {
         zx = job.rebase.x;
         zy = job.rebase.y;
         last = job.rebase.length - 1;
-        ({ quad, qp, bla, levels, count: bCount, offset: bOffset, r2: bR2 } = range.rebase);
+        ({ quad, bla, levels, count: bCount, offset: bOffset, r2: bR2 } = range.rebase);
         m = 0;
         Zx = zx[0]!;
         Zy = zy[0]!;
