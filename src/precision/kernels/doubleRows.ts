@@ -320,9 +320,10 @@ interface QuadRange {
 /**
  * z² + c (either plane): skips at the lookup points (reference index ≡ 1 mod 4), single steps between
  * them, and the direct phase. Its own loops, apart from the general power's, so V8 keeps their state in
- * registers. The direct phase iterates two pixels at once where it can (`directPair`): one pixel's step
- * is a chain of dependent operations, and two chains overlap. Each pixel keeps its own arithmetic, so the
- * order in which pixels run changes nothing they compute.
+ * registers. The direct phase iterates two pixels at once where it can (the f64x2 loop of
+ * `directSimd.ts`, else `directPair`): one pixel's step is a chain of dependent operations, and two chains
+ * overlap. Each pixel keeps its own arithmetic, so the order in which pixels run changes nothing they
+ * compute.
  */
 function quadratic(
   job: RowsJob,
