@@ -67,6 +67,11 @@ export interface IterationChoice {
   readonly census: LimitCensus;
   /** auto stopped at its cap (or the probe's work budget) with more than its share still at the limit */
   readonly capped: boolean;
+  /**
+   * The limit a frame starts at before its probe answered (`provisionalLimit`): its census is not known
+   * yet, so nothing is told of it until the frame's own pixels (or the probe) give one.
+   */
+  readonly provisional?: true;
 }
 
 /** The share of the points not proven bounded that reached the limit (0 when every point is proven). */
@@ -191,13 +196,16 @@ export function limitReport(choice: IterationChoice): LimitReport {
 
 /** The status line of a choice: the limit used and the share of the view that reached it. */
 export function describeLimit(choice: IterationChoice): string {
+  const mode = choice.mode === 'auto' ? ' (auto)' : '';
+  if (choice.provisional) return `iterations: ${choice.iterations}${mode}`;
   const share = atLimitShare(choice.census);
   const percent = share === 0 ? '0' : share < 0.001 ? '< 0.1' : (share * 100).toFixed(1);
-  return `iterations: ${choice.iterations}${choice.mode === 'auto' ? ' (auto)' : ''}, ${percent} % at the limit`;
+  return `iterations: ${choice.iterations}${mode}, ${percent} % at the limit`;
 }
 
 /** The notice of a fixed limit that leaves most of the view at the limit, and of auto at its cap. */
 export function limitNotice(choice: IterationChoice): string | undefined {
+  if (choice.provisional) return undefined;
   if (choice.mode === 'fixed' && atLimitShare(choice.census) > MOSTLY_AT_LIMIT)
     return `most pixels reached the iteration limit of ${choice.iterations}: try auto`;
   if (choice.capped)

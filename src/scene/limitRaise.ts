@@ -1,4 +1,10 @@
-import { AUTO_LIMIT_CAP, atLimitShare, type IterationChoice, type LimitCensus } from './iterationLimit.ts';
+import {
+  AUTO_LIMIT_CAP,
+  atLimitShare,
+  limitNotice,
+  type IterationChoice,
+  type LimitCensus,
+} from './iterationLimit.ts';
 import { keyframeScene, type SceneSpec } from './sceneSpec.ts';
 
 /**
@@ -100,4 +106,61 @@ export function frameRaise(spec: SceneSpec): LimitRaise | undefined {
   if (spec.limit?.mode !== 'auto') return undefined;
   const size = { width: spec.width, height: spec.height };
   return limitRaiser((limit) => keyframeScene(spec.keyframe, size, spec.device, spec.viewLevels, limit));
+}
+
+/** What a view's probe answered: its choice, or undefined where it chose none (`resolveLimit`). */
+export interface ProbeAnswer {
+  readonly choice: IterationChoice | undefined;
+}
+
+/**
+ * The raise of a frame of `spec` started at a provisional auto limit (`provisionalLimit`) while its probe
+ * runs beside it; undefined for a fixed one, which is never raised. The frame's first census meets the
+ * probe's answer (`answer()`, undefined until it comes): a higher limit continues the frame to it, the same
+ * limit goes on as that frame's own raise (`frameRaise`), and every later census is that raise's, so the
+ * frame ends as one started at the probe's limit does. A lower limit, or no answer yet, ends the frame here:
+ * the caller draws the view again at the probe's limit.
+ */
+export function provisionalRaise(
+  spec: SceneSpec,
+  answer: () => ProbeAnswer | undefined,
+): LimitRaise | undefined {
+  if (spec.limit?.mode !== 'auto') return undefined;
+  const size = { width: spec.width, height: spec.height };
+  let met: { raise: LimitRaise | undefined } | undefined;
+  return (census, at) => {
+    if (met) return met.raise?.(census, at);
+    const answered = answer();
+    if (!answered) return undefined;
+    const choice = answered.choice;
+    if (choice?.mode !== 'auto' || choice.iterations < at.iterations) {
+      met = { raise: undefined };
+      return undefined;
+    }
+    const chosen = keyframeScene(spec.keyframe, size, spec.device, spec.viewLevels, choice);
+    met = { raise: frameRaise(chosen) };
+    return choice.iterations > at.iterations ? chosen : met.raise?.(census, chosen);
+  };
+}
+
+/**
+ * The limit a frame shows once drawn, from `drawn` (the limit it reports, with its own pixels' census) and
+ * its probe's answer: a provisional limit becomes the fixed limit, or the probe's choice where the frame
+ * ended at it; undefined where the probe chose none, as a frame that waited for it has none. The notice a
+ * scene tells of its limit (`limitNotice`) is told then: of the probe's choice, as a frame that waited for
+ * it tells, or of a fixed limit's census, the frame's pixels'.
+ */
+export function settledLimit(
+  drawn: IterationChoice,
+  answer: ProbeAnswer | undefined,
+): { readonly limit: IterationChoice | undefined; readonly notice: string | undefined } {
+  if (!drawn.provisional) return { limit: drawn, notice: undefined };
+  const { census, iterations } = drawn;
+  if (drawn.mode === 'fixed') {
+    const limit: IterationChoice = { mode: 'fixed', iterations, census, capped: false };
+    return { limit, notice: limitNotice(limit) };
+  }
+  const choice = answer?.choice;
+  if (choice?.iterations === iterations) return { limit: { ...choice, census }, notice: limitNotice(choice) };
+  return { limit: answer && !choice ? undefined : drawn, notice: undefined };
 }

@@ -3,7 +3,7 @@ import type { Keyframe } from '../document/schema.ts';
 import type { ViewSize } from '../plugins/types.ts';
 import type { IterationChoice } from './iterationLimit.ts';
 import { probeLimit } from './limitChoice.ts';
-import { limitKey, limitView, probesApart } from './limitProbe.ts';
+import { limitKey, limitView, probesApart, probesDeep, startLimit } from './limitProbe.ts';
 
 /**
  * The iteration limit of a view whose probe would hold the main thread, chosen before its scene
@@ -102,4 +102,23 @@ export async function resolveLimit(
   cache.set(key, choice);
   if (cache.size > CACHE_SIZE) cache.delete(cache.keys().next().value!);
   return choice;
+}
+
+/**
+ * The limit a deep view's frame may start at before its probe answers, or undefined where it waits for the
+ * probe (a view that does not take the perturbation probe, or whose choice is cached and so at hand): the
+ * fixed limit, whose census the frame's own pixels give, or the depth's limit auto's probe starts from,
+ * which the frame meets the probe's choice from (`provisionalRaise`). Perturbation probes cost up to seconds;
+ * the frame's first coarse image need not wait for them.
+ */
+export function provisionalLimit(keyframe: Keyframe, size: ViewSize): IterationChoice | undefined {
+  const view = limitView(keyframe, size);
+  if (!view || !probesDeep(view) || cache.has(limitKey(view))) return undefined;
+  return {
+    mode: view.fractal.iterations(view.params) === 'auto' ? 'auto' : 'fixed',
+    iterations: startLimit(view),
+    census: { points: 0, proven: 0, atLimit: 0 },
+    capped: false,
+    provisional: true,
+  };
 }

@@ -21,9 +21,15 @@ import { rayMarchSchema } from '../renderMethods/rayMarch.ts';
 import { awaitsDevice, keyframeScene, type SceneSpec } from '../scene/sceneSpec.ts';
 import { frameLevels } from '../scene/frameLevels.ts';
 import type { IterationChoice } from '../scene/iterationLimit.ts';
-import { frameRaise, type LimitRaise } from '../scene/limitRaise.ts';
+import {
+  frameRaise,
+  provisionalRaise,
+  settledLimit,
+  type LimitRaise,
+  type ProbeAnswer,
+} from '../scene/limitRaise.ts';
 import { limitView, probesDeep } from '../scene/limitProbe.ts';
-import { resolveLimit } from '../scene/resolveLimit.ts';
+import { provisionalLimit, resolveLimit } from '../scene/resolveLimit.ts';
 import { PreviewSize } from './previewSize.ts';
 import { framedKeyframe, sameFraming, UNFRAMED, type Framing } from './framing.ts';
 import type { KeyframeSelection } from './selection.ts';
@@ -458,7 +464,32 @@ export class RenderView {
       const keyframe = this.#drawnKeyframe();
       // a preview keeps the settled frame's limit; a full frame's deep probe runs in a worker meanwhile
       let heldLimit = this.#limit;
-      if (quality === 'full') {
+      // a deep view's frame starts at a provisional limit, its auto probe (`probing`) beside it
+      const provisional =
+        quality === 'full' && this.#overrideFrame === undefined
+          ? provisionalLimit(keyframe, size)
+          : undefined;
+      let probing: Promise<ProbeAnswer> | undefined;
+      let answer: ProbeAnswer | undefined;
+      let drawing = true;
+      if (provisional) {
+        heldLimit = provisional;
+        this.#prepareDeep(keyframe, size, controller.signal);
+        if (provisional.mode === 'auto') {
+          const probeStart = performance.now();
+          probing = resolveLimit(keyframe, size, controller.signal).then((choice) => {
+            // beside the frame, not before it: its own name, so the time to a first image tells them apart
+            performance.measure('chaos:limit-probe-beside', { start: probeStart });
+            answer = { choice };
+            // a lower limit than the frame's is not reached by raising it: the view is drawn again at it
+            const lower = choice && (choice.mode !== 'auto' || choice.iterations < provisional.iterations);
+            if (lower && drawing && this.#controller === controller) this.request('full');
+            return answer;
+          });
+          // awaited after the frame, or dropped with a cancelled one
+          probing.catch(() => undefined);
+        }
+      } else if (quality === 'full') {
         this.#emit({ choosingLimit: true });
         const probeStart = performance.now();
         try {
@@ -487,7 +518,12 @@ export class RenderView {
         this.#limit = spec.limit;
       }
       // a full frame raises an auto limit from its own pixels; the spec it ends at is the one shown
-      const raise = quality === 'full' ? frameRaise(spec) : undefined;
+      const raise =
+        quality !== 'full'
+          ? undefined
+          : spec.limit?.provisional
+            ? provisionalRaise(spec, () => answer)
+            : frameRaise(spec);
       let final = spec;
       const tracked: LimitRaise | undefined =
         raise &&
@@ -505,11 +541,30 @@ export class RenderView {
         passes: undefined,
         deep: undefined,
       });
-      const stats = await this.#draw(spec, quality, controller.signal, tracked);
+      // the probe's answer when the frame's first census asked for it: the frame met it
+      let met = false;
+      const asked: LimitRaise | undefined =
+        tracked &&
+        ((census, at) => {
+          met ||= answer !== undefined;
+          return tracked(census, at);
+        });
+      const stats = await this.#draw(spec, quality, controller.signal, asked);
+      drawing = false;
       if (stats === undefined) {
         // cancelled, or the GPU context is gone until it returns (or, past the wait, for good)
         if (this.#status.gpuLost && this.#pending === undefined) this.#fail(GPU_LOST_MESSAGE);
         return;
+      }
+      if (probing && !met) {
+        // the frame ended before its probe answered: unless the probe chose none (the frame's provisional
+        // limit is then the view's), the view is drawn again at its choice, raised from there
+        const { choice } = await probing;
+        if (controller.signal.aborted) return;
+        if (choice) {
+          this.#pending ??= 'full';
+          return;
+        }
       }
       const { ms } = stats;
       // User Timing entries: frame rate while moving and time to first picture can be read in devtools or tests
@@ -517,8 +572,11 @@ export class RenderView {
       this.#markDrawn();
       if (stats.limit) {
         // the limit the frame ended at, with its own pixels' census: shown, and held by the previews
-        this.#limit = stats.limit;
-        this.#emit({ spec: { ...final, limit: stats.limit } });
+        const { limit, notice } = settledLimit(stats.limit, answer);
+        this.#limit = limit;
+        const shown: SceneSpec = { ...final, notices: notice ? [...final.notices, notice] : final.notices };
+        if (limit) this.#emit({ spec: { ...shown, limit } });
+        else this.#emit({ spec: (({ limit: _, ...view }) => view)(shown) });
       }
       if (quality === 'preview') {
         this.#preview.record(performance.now() - started);
