@@ -18,6 +18,7 @@ import { documentSchema, type ChaosDocument } from '../src/document/schema.ts';
 import {
   readMainThread,
   recordMainThread,
+  renderSpan,
   within,
   type LongEntry,
   type MainThread,
@@ -32,12 +33,21 @@ interface View {
   readonly scale: string;
   /** undefined: the default (auto) limit, chosen by the probe */
   readonly iterations: number | undefined;
+  /** undefined: the seahorse valley point */
+  readonly center?: readonly [string, string];
 }
 
 const VIEWS: readonly View[] = [
   { name: 'seahorse 1e-12, 5000 iterations', scale: '1e-12', iterations: 5000 },
   { name: 'seahorse 1e-14, auto limit', scale: '1e-14', iterations: undefined },
   { name: 'seahorse 1e-30, 50,000 iterations', scale: '1e-30', iterations: 50_000 },
+  // the reference held by the attracting cycle of the period-2 bulb: orbit, tables and job run the whole limit
+  {
+    name: 'period-2 bulb 1e-30, 1,000,000 iterations',
+    scale: '1e-30',
+    iterations: 1_000_000,
+    center: ['-1.0000000000000000000000000000012345', '0.05'],
+  },
 ];
 
 function flag(name: string): string | undefined {
@@ -55,7 +65,7 @@ function documentOf(view: View): ChaosDocument {
     keyframes: [
       {
         fractal: { type: 'mandelbrot', ...(view.iterations ? { iterations: view.iterations } : {}) },
-        render: { method: 'complexPlot', center: SEAHORSE, scale: view.scale },
+        render: { method: 'complexPlot', center: view.center ?? SEAHORSE, scale: view.scale },
         shader: { type: 'smooth' },
       },
     ],
@@ -142,10 +152,7 @@ async function sample(page: Page): Promise<Sample> {
   const full = timings.find((t) => t.name === 'chaos:full');
   if (!coarse || !full) throw new Error(`no coarse image or no full frame: ${timings.map((t) => t.name)}`);
   const ready = timings.find((t) => t.name === 'chaos:renderer-ready')?.start ?? full.start;
-  // the render from its scene on: the renderer is made and the page starts beside the limit probe
-  const probe = timings.find((t) => t.name === 'chaos:limit-probe');
-  const from = Math.max(ready, probe ? end(probe) : ready);
-  const to = end(full);
+  const { from, to } = renderSpan(thread)!;
   const tasks = starting(thread.tasks, from, to);
   const contextTask = longest(within(thread.tasks, ready, ready));
   const limit = (await page.locator('.status-bar [data-field="limit"]').textContent()) ?? '?';

@@ -135,3 +135,21 @@ export function readMainThread(page: Page): Promise<MainThread> {
 export function within<T extends LongEntry>(entries: readonly T[], from: number, to: number): T[] {
   return entries.filter((e) => e.start + e.duration > from && e.start < to);
 }
+
+/**
+ * The span of a page's first full frame that its main-thread bounds are about: from the render's start
+ * (the renderer made, its WebGL context one synchronous call of the browser's, seconds long on a software
+ * GPU; and past the limit probe, where the frame waited for one) to the end of the frame; undefined before
+ * a full frame is done.
+ */
+export function renderSpan(thread: MainThread): { readonly from: number; readonly to: number } | undefined {
+  const first = (name: string) => thread.timings.find((t) => t.name === name);
+  const full = first('chaos:full');
+  if (!full) return undefined;
+  const probe = first('chaos:limit-probe');
+  const ready = first('chaos:renderer-ready')?.start ?? full.start;
+  return {
+    from: Math.max(ready, probe ? probe.start + probe.duration : ready),
+    to: full.start + full.duration,
+  };
+}

@@ -81,9 +81,9 @@ function startJob(key: string, request: OrbitRequest): Job {
       : inWorker(request);
   const job: Job = { key, orbit, waiting: 0, cancel };
   const start = performance.now();
-  // a User Timing entry per orbit computed (not per reuse of the cached one)
+  // a User Timing entry per orbit computed (not per reuse of the cached one), with its length
   orbit.then(
-    () => performance.measure('chaos:deep-orbit', { start }),
+    (o) => performance.measure('chaos:deep-orbit', { start, detail: { length: o.main.length } }),
     () => undefined,
   );
   orbit.catch(() => {
