@@ -116,6 +116,9 @@ function jobUpdate(worker: Worker, job: RowsJob): JobUpdate {
  */
 const TRANSFER_BYTES = 2 ** 16;
 
+/** Elements of an array copied between two looks at the clock. */
+const COPY_CHUNK = 2 ** 16;
+
 /**
  * The update with its large arrays copied, a few milliseconds of copies per task, and listed for transfer.
  * A part the job holds twice (the rebase orbit that is the main one) is copied once. Undefined when `live()`
@@ -138,12 +141,17 @@ async function transferable(
       for (const [key, array] of Object.entries(value)) {
         if (!(array instanceof Float64Array || array instanceof Int32Array)) continue;
         if (array.byteLength < TRANSFER_BYTES) continue;
-        if (performance.now() - since > SLICE_MS) {
-          await yieldToBrowser();
-          if (!live()) return undefined;
-          since = performance.now();
+        // a long orbit's array is megabytes: copied in chunks, between which the page may get its turn
+        const own =
+          array instanceof Float64Array ? new Float64Array(array.length) : new Int32Array(array.length);
+        for (let at = 0; at < array.length; at += COPY_CHUNK) {
+          if (performance.now() - since > SLICE_MS) {
+            await yieldToBrowser();
+            if (!live()) return undefined;
+            since = performance.now();
+          }
+          own.set(array.subarray(at, at + COPY_CHUNK), at);
         }
-        const own = array.slice();
         fields[key] = own;
         transfer.push(own.buffer);
       }
