@@ -90,6 +90,7 @@ interface Sample {
 }
 
 const PHASES = [
+  'modules',
   'app start',
   'limit probe',
   'renderer',
@@ -113,13 +114,15 @@ function phasesOf(timings: readonly TimingEntry[], coarse: TimingEntry): Record<
   );
   // each phase from the end of the one before: the gaps between them (module loads, scene) count in the later
   const appEnd = probe?.start ?? frame.start;
+  const appStart = Math.min(appEnd, first('chaos:app-start')?.start ?? 0);
   const probeEnd = probe ? end(probe) : appEnd;
   const rendererEnd = Math.max(probeEnd, renderer?.start ?? probeEnd);
   const orbitEnd = orbit ? end(orbit) : rendererEnd;
   const passStart = pass?.start ?? orbitEnd;
   const passEnd = pass ? end(pass) : passStart;
   return {
-    'app start': appEnd,
+    modules: appStart,
+    'app start': appEnd - appStart,
     'limit probe': probeEnd - appEnd,
     renderer: rendererEnd - probeEnd,
     'reference orbit': orbitEnd - rendererEnd,
@@ -323,7 +326,7 @@ async function main(): Promise<void> {
           `| ${view.name} | ${kind} | ${samples[0]!.limit} | **${fmt(m((s) => s.coarse))}** | ` +
             PHASES.map((p) => fmt(m((s) => s.phases[p]))).join(' | ') +
             ` | ${fmt(m((s) => s.full))} | ${m((s) => s.contextTask).toFixed(0)} | ` +
-            `${m((s) => s.longestTask).toFixed(0)} | ` +
+            `${m((s) => s.longestTask).toFixed(0)} | ${m((s) => s.tasksOver50).toFixed(0)} | ` +
             `${m((s) => s.longestFrame).toFixed(0)} | ${m((s) => s.longestGap).toFixed(0)} | ` +
             `${tasks.join(', ') || '–'} |`,
         );
@@ -340,16 +343,19 @@ async function main(): Promise<void> {
     `The app opened at a ${width}×${height} viewport from a share link (smooth coloring), median of ${runs} runs; ` +
       'times in seconds from navigation start. Cold: a fresh browser context; warm: the same link in a new tab ' +
       'of it. The first coarse image is `chaos:deep-coarse` (the first pass colored on the canvas); its phases ' +
-      'run each from the end of the one before (app start: navigation to the first frame asked for, the ' +
-      'modules, the document and the panels; renderer: the WebGL context and three.js, which the orbit waits ' +
-      'for, made beside the probe, past its end; tables: orbit to the first pass, the BLA tables and the job sent to the workers; paint: the first ' +
-      'pass to the colored image). Context task: ms of the one task that creates the WebGL context. Longest ' +
-      "task, long animation frame and gap between animation frames: ms, of those starting from the render's " +
-      "scene (the later of the limit probe's end and the renderer) to the end of the first full frame; the " +
-      'last column lists every long task (over 50 ms) there, all runs.',
+      "run each from the end of the one before (modules: navigation to the app's first line, the page and its " +
+      'modules loaded and run; app start: from there to the first frame asked for, the document read and the ' +
+      'view made; limit probe: the wait for a probe of the limit, where the frame waited for one (a deep view ' +
+      'starts at a provisional limit, its auto probe beside the frame); renderer: the WebGL context and three.js, ' +
+      'which the orbit waits for; tables: orbit to the first pass, the BLA tables and the job sent to the ' +
+      'workers; paint: the first pass to the colored image). Context task: ms of the one task that creates the ' +
+      'WebGL context. Longest task, long animation frame and gap between animation frames: ms, of those ' +
+      "starting from the render's start (the renderer made, past any probe waited for) to the end of the first " +
+      'full frame, against the 50 ms the main thread may hold (over 50 ms: how many tasks were longer); the ' +
+      'last column lists every long task there, all runs.',
     '',
-    `| view | | limit | first coarse | ${PHASES.join(' | ')} | full frame | context task | longest task | longest frame | longest gap | long tasks |`,
-    `|---|---|---|---|${PHASES.map(() => '---|').join('')}---|---|---|---|---|---|`,
+    `| view | | limit | first coarse | ${PHASES.join(' | ')} | full frame | context task | longest task | over 50 ms | longest frame | longest gap | long tasks |`,
+    `|---|---|---|---|${PHASES.map(() => '---|').join('')}---|---|---|---|---|---|---|`,
     ...rows,
   ].join('\n');
   writeSection('bench/results.md', 'deepfirst', markdown);

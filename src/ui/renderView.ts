@@ -464,6 +464,8 @@ export class RenderView {
       const keyframe = this.#drawnKeyframe();
       // a preview keeps the settled frame's limit; a full frame's deep probe runs in a worker meanwhile
       let heldLimit = this.#limit;
+      // a cancelled frame's probe tells nothing more
+      if (this.#status.choosingLimit) this.#emit({ choosingLimit: false });
       // a deep view's frame starts at a provisional limit, its auto probe (`probing`) beside it
       const provisional =
         quality === 'full' && this.#overrideFrame === undefined
@@ -477,7 +479,13 @@ export class RenderView {
         this.#prepareDeep(keyframe, size, controller.signal);
         if (provisional.mode === 'auto') {
           const probeStart = performance.now();
+          // the limit is still being chosen while the frame fills in at its provisional one
+          this.#emit({ choosingLimit: true });
+          const chosen = () => {
+            if (this.#controller === controller) this.#emit({ choosingLimit: false });
+          };
           probing = resolveLimit(keyframe, size, controller.signal).then((choice) => {
+            chosen();
             // beside the frame, not before it: its own name, so the time to a first image tells them apart
             performance.measure('chaos:limit-probe-beside', { start: probeStart });
             answer = { choice };
@@ -487,7 +495,7 @@ export class RenderView {
             return answer;
           });
           // awaited after the frame, or dropped with a cancelled one
-          probing.catch(() => undefined);
+          probing.catch(chosen);
         }
       } else if (quality === 'full') {
         this.#emit({ choosingLimit: true });
