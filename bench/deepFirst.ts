@@ -347,7 +347,8 @@ async function main(): Promise<void> {
       'modules loaded and run; app start: from there to the first frame asked for, the document read and the ' +
       'view made; limit probe: the wait for a probe of the limit, where the frame waited for one (a deep view ' +
       'starts at a provisional limit, its auto probe beside the frame); renderer: the WebGL context and three.js, ' +
-      'which the orbit waits for; tables: orbit to the first pass, the BLA tables and the job sent to the ' +
+      "which the first pass waits for; reference orbit: the orbit's time past the renderer, beside which it " +
+      'starts; tables: orbit to the first pass, the BLA tables and the job sent to the ' +
       'workers; paint: the first pass to the colored image). Context task: ms of the one task that creates the ' +
       'WebGL context. Longest task, long animation frame and gap between animation frames: ms, of those ' +
       "starting from the render's start (the renderer made, past any probe waited for) to the end of the first " +

@@ -189,6 +189,9 @@ export async function startApp(root: HTMLElement): Promise<AppContext> {
   layout.onFraming((framing) => view.setFraming(framing));
   mountGpuNotice(view, messages);
   view.request('full'); // compile and context creation dominate the first frame: a preview first would only add a draw
+  // the frame starts (its scene, and the loads of its modules, renderer and workers) before the page's
+  // controls below are built, which then overlap those loads instead of delaying them
+  await Promise.resolve();
   // the controls join the page once it is on screen (or after a while, for a slow scene): they would compete with it
   const firstFrame = Promise.race([
     view.whenRendered().catch(() => undefined),

@@ -390,9 +390,10 @@ export class RenderView {
   }
 
   /**
-   * A deep view's frame waits for the probe of its limit, then for the renderer (whose WebGL context is one
-   * long task of the browser's), its coloring program and the workers of its orbit and pixels: the first
-   * deep frame starts these beside the probe, which runs in a worker, instead of after it.
+   * A deep view's frame waits for the renderer (whose WebGL context is one long task of the browser's), its
+   * coloring program and the workers of its orbit and pixels, and, where its limit is chosen before it (a
+   * cached choice, a playback frame), for the probe of its limit: the first deep frame starts these at once,
+   * beside that wait.
    */
   #prepareDeep(keyframe: Keyframe, size: { width: number; height: number }, signal: AbortSignal): void {
     const view = limitView(keyframe, size);
@@ -421,6 +422,22 @@ export class RenderView {
         if ('backend' in choice && choice.backend === 'webgl2') renderer.prepare(spec);
       },
       () => undefined,
+    );
+  }
+
+  /** A deep view's reference orbit, started while the renderer its frame waits for is made. */
+  #prefetchOrbit(spec: SceneSpec, signal: AbortSignal): void {
+    const plan = spec.deep;
+    if (!plan) return;
+    const frame = {
+      plan,
+      width: spec.width,
+      height: spec.height,
+      keepTrap: spec.coloring.needs.includes('trap'),
+    };
+    void import('../precision/pipeline/deepFrame.ts').then(
+      (deep) => deep.prefetchOrbit(frame, signal),
+      () => undefined, // the frame's own import reports a failed load
     );
   }
 
@@ -518,6 +535,7 @@ export class RenderView {
         }
       }
       spec = keyframeScene(keyframe, size, this.#dispatcher.device, held, heldLimit);
+      if (provisional) this.#prefetchOrbit(spec, controller.signal);
       // the device of the backend that draws the view: a WebGPU view makes no WebGL2 renderer to ask
       if (awaitsDevice(spec))
         spec = keyframeScene(keyframe, size, (await this.#rendererOf(spec)).device, held, heldLimit);

@@ -466,6 +466,19 @@ export function prepareDeepFrame(): void {
   startPoolSoon();
 }
 
+/**
+ * Starts the reference orbit of a page's first deep frame while what the frame waits for before it starts
+ * (its renderer, whose device decides between GPU and CPU deltas) is made: either way a first frame takes
+ * its reference at the view's center and precision, so its own request joins the orbit under way. Past the
+ * first frame a reference may be reused off center, and nothing is started; `signal` cancels the orbit
+ * unless the frame has joined it.
+ */
+export function prefetchOrbit(frame: DeepFrame, signal?: AbortSignal): void {
+  const { plan } = frame;
+  if (reference || plan.steps) return;
+  planOrbit(plan, plan.center, pixelGeometry(viewOf(frame)).bits, signal).catch(() => undefined);
+}
+
 /** The row pool started, its module loaded first; a failed load fails the step that needs the pool. */
 function startPoolSoon(): void {
   void import('./rowPool.ts').then(
