@@ -585,9 +585,12 @@ export class RenderView {
       if (probing && !met) {
         // the frame ended before its probe answered: unless the probe chose none (the frame's provisional
         // limit is then the view's), the view is drawn again at its choice, raised from there
-        const { choice } = await probing;
-        if (controller.signal.aborted) return;
-        if (choice) {
+        const late = await probing.catch((error: unknown) => {
+          if (controller.signal.aborted) return undefined;
+          throw error;
+        });
+        if (!late || controller.signal.aborted) return;
+        if (late.choice) {
           this.#pending ??= 'full';
           return;
         }
