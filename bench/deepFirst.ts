@@ -56,7 +56,11 @@ function flag(name: string): string | undefined {
 }
 
 const runs = Number(flag('runs') ?? 2);
-const only = flag('views')?.split(',').map(Number);
+/**
+ * The issue's rows by default; the million-iteration view (`--views 3`) is the browser test's
+ * (`e2e/deepMainThread.spec.ts`), listed here for its tasks at other sizes.
+ */
+const only = flag('views')?.split(',').map(Number) ?? [0, 1, 2];
 const [width, height] = (flag('size') ?? '1280x720').split('x').map(Number) as [number, number];
 const profile = process.argv.includes('--profile');
 
@@ -285,7 +289,7 @@ async function main(): Promise<void> {
   const browser = await chromium.launch(chromiumLaunchOptions());
   const rows: string[] = [];
   try {
-    for (const view of VIEWS.filter((_, k) => !only || only.includes(k))) {
+    for (const view of VIEWS.filter((_, k) => only.includes(k))) {
       const url = `${app.url}/${encodeShareHash(documentOf(view))}`;
       if (profile) {
         const context = await browser.newContext();

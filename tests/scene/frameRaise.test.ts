@@ -91,14 +91,14 @@ describe('a deep frame started before its probe answered', () => {
     const start = spec.limit!.iterations;
     expect(spec.limit).toMatchObject({ mode: 'auto', provisional: true });
     expect(spec.iterations).toBe(start);
-    let answer: ProbeAnswer | undefined;
-    const raise = provisionalRaise(spec, () => answer)!;
+    const probe: { answer?: ProbeAnswer } = {};
+    const raise = provisionalRaise(spec, () => probe.answer)!;
     // not answered yet: the frame ends, for the caller to draw again at the choice
     expect(raise(many, spec)).toBeUndefined();
-    answer = { choice: auto(2 * start + 500) };
+    probe.answer = { choice: auto(2 * start + 500) };
     const chosen = raise(few, spec)!;
     expect(chosen.iterations).toBe(2 * start + 500);
-    expect(chosen.limit).toEqual(answer.choice);
+    expect(chosen.limit).toEqual(probe.answer.choice);
     // from there the frame's own census raises it, as a frame started at the choice
     const raised = raise(many, chosen)!;
     expect(raised.limit).toMatchObject({ mode: 'auto', iterations: 2 * (2 * start + 500) });
