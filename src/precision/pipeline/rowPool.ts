@@ -94,19 +94,27 @@ function weakly<T extends object>(value: T | null | undefined): WeakRef<T> | nul
   return value ? new WeakRef(value) : value;
 }
 
-/** The job as `worker` is to be sent it, leaving out the orbit parts it already holds; notes what it holds. */
+/**
+ * The job as `worker` is to be sent it, leaving out the orbit parts it already holds. What it holds is noted
+ * once the job is posted (`noteHeld`): a copy abandoned half way (its render over) leaves the worker with
+ * its last job's parts, which the next render's update must not take for sent.
+ */
 function jobUpdate(worker: Worker, job: RowsJob): JobUpdate {
   const before = held.get(worker);
   const kept = ORBIT_PARTS.filter((part) => {
     const had = before?.get(part);
     return before?.has(part) && (had instanceof WeakRef ? had.deref() : had) === job[part];
   });
-  held.set(worker, new Map(ORBIT_PARTS.map((part) => [part, weakly(job[part])])));
   // the checkpoints to resume from go with their ranges (`feed`)
   const sent = Object.fromEntries(
     Object.entries(job).filter(([key]) => key !== 'resume' && !(kept as readonly string[]).includes(key)),
   );
   return { job: sent as JobUpdate['job'], kept };
+}
+
+/** Notes the orbit parts of `job`, just posted to `worker`, as those it holds. */
+function noteHeld(worker: Worker, job: RowsJob): void {
+  held.set(worker, new Map(ORBIT_PARTS.map((part) => [part, weakly(job[part])])));
 }
 
 /**
@@ -347,14 +355,12 @@ function inWorkers(job: RowsJob, opts: RowsOptions): Promise<RowsRender> {
       const start = async (): Promise<void> => {
         if (settled || queue.length === 0) return;
         const sent = await transferable(jobUpdate(worker, job), () => !settled);
-        if (!sent || queue.length === 0) {
-          // the render ended, or the other workers took every batch, before this copy went out: the
-          // worker holds none of this job's parts
-          held.delete(worker);
-          return;
-        }
+        // the render ended, or the other workers took every batch, before this copy went out: the worker
+        // holds what it held
+        if (!sent || queue.length === 0) return;
         const message: RowsMessage = { type: 'job', id, ...sent.update };
         worker.postMessage(message, sent.transfer);
+        noteHeld(worker, job);
         feed(worker);
       };
       if (k === 0) void start();
