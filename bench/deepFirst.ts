@@ -18,6 +18,7 @@ import { documentSchema, type ChaosDocument } from '../src/document/schema.ts';
 import {
   readMainThread,
   recordMainThread,
+  renderSpan,
   within,
   type LongEntry,
   type MainThread,
@@ -32,12 +33,21 @@ interface View {
   readonly scale: string;
   /** undefined: the default (auto) limit, chosen by the probe */
   readonly iterations: number | undefined;
+  /** undefined: the seahorse valley point */
+  readonly center?: readonly [string, string];
 }
 
 const VIEWS: readonly View[] = [
   { name: 'seahorse 1e-12, 5000 iterations', scale: '1e-12', iterations: 5000 },
   { name: 'seahorse 1e-14, auto limit', scale: '1e-14', iterations: undefined },
   { name: 'seahorse 1e-30, 50,000 iterations', scale: '1e-30', iterations: 50_000 },
+  // the reference held by the attracting cycle of the period-2 bulb: orbit, tables and job run the whole limit
+  {
+    name: 'period-2 bulb 1e-30, 1,000,000 iterations',
+    scale: '1e-30',
+    iterations: 1_000_000,
+    center: ['-1.0000000000000000000000000000012345', '0.05'],
+  },
 ];
 
 function flag(name: string): string | undefined {
@@ -46,7 +56,11 @@ function flag(name: string): string | undefined {
 }
 
 const runs = Number(flag('runs') ?? 2);
-const only = flag('views')?.split(',').map(Number);
+/**
+ * The issue's rows by default; the million-iteration view (`--views 3`) is the browser test's
+ * (`e2e/deepMainThread.spec.ts`), listed here for its tasks at other sizes.
+ */
+const only = flag('views')?.split(',').map(Number) ?? [0, 1, 2];
 const [width, height] = (flag('size') ?? '1280x720').split('x').map(Number) as [number, number];
 const profile = process.argv.includes('--profile');
 
@@ -55,7 +69,7 @@ function documentOf(view: View): ChaosDocument {
     keyframes: [
       {
         fractal: { type: 'mandelbrot', ...(view.iterations ? { iterations: view.iterations } : {}) },
-        render: { method: 'complexPlot', center: SEAHORSE, scale: view.scale },
+        render: { method: 'complexPlot', center: view.center ?? SEAHORSE, scale: view.scale },
         shader: { type: 'smooth' },
       },
     ],
@@ -80,6 +94,7 @@ interface Sample {
 }
 
 const PHASES = [
+  'modules',
   'app start',
   'limit probe',
   'renderer',
@@ -103,13 +118,15 @@ function phasesOf(timings: readonly TimingEntry[], coarse: TimingEntry): Record<
   );
   // each phase from the end of the one before: the gaps between them (module loads, scene) count in the later
   const appEnd = probe?.start ?? frame.start;
+  const appStart = Math.min(appEnd, first('chaos:app-start')?.start ?? 0);
   const probeEnd = probe ? end(probe) : appEnd;
   const rendererEnd = Math.max(probeEnd, renderer?.start ?? probeEnd);
   const orbitEnd = orbit ? end(orbit) : rendererEnd;
   const passStart = pass?.start ?? orbitEnd;
   const passEnd = pass ? end(pass) : passStart;
   return {
-    'app start': appEnd,
+    modules: appStart,
+    'app start': appEnd - appStart,
     'limit probe': probeEnd - appEnd,
     renderer: rendererEnd - probeEnd,
     'reference orbit': orbitEnd - rendererEnd,
@@ -142,10 +159,7 @@ async function sample(page: Page): Promise<Sample> {
   const full = timings.find((t) => t.name === 'chaos:full');
   if (!coarse || !full) throw new Error(`no coarse image or no full frame: ${timings.map((t) => t.name)}`);
   const ready = timings.find((t) => t.name === 'chaos:renderer-ready')?.start ?? full.start;
-  // the render from its scene on: the renderer is made and the page starts beside the limit probe
-  const probe = timings.find((t) => t.name === 'chaos:limit-probe');
-  const from = Math.max(ready, probe ? end(probe) : ready);
-  const to = end(full);
+  const { from, to } = renderSpan(thread)!;
   const tasks = starting(thread.tasks, from, to);
   const contextTask = longest(within(thread.tasks, ready, ready));
   const limit = (await page.locator('.status-bar [data-field="limit"]').textContent()) ?? '?';
@@ -275,7 +289,7 @@ async function main(): Promise<void> {
   const browser = await chromium.launch(chromiumLaunchOptions());
   const rows: string[] = [];
   try {
-    for (const view of VIEWS.filter((_, k) => !only || only.includes(k))) {
+    for (const view of VIEWS.filter((_, k) => only.includes(k))) {
       const url = `${app.url}/${encodeShareHash(documentOf(view))}`;
       if (profile) {
         const context = await browser.newContext();
@@ -316,7 +330,7 @@ async function main(): Promise<void> {
           `| ${view.name} | ${kind} | ${samples[0]!.limit} | **${fmt(m((s) => s.coarse))}** | ` +
             PHASES.map((p) => fmt(m((s) => s.phases[p]))).join(' | ') +
             ` | ${fmt(m((s) => s.full))} | ${m((s) => s.contextTask).toFixed(0)} | ` +
-            `${m((s) => s.longestTask).toFixed(0)} | ` +
+            `${m((s) => s.longestTask).toFixed(0)} | ${m((s) => s.tasksOver50).toFixed(0)} | ` +
             `${m((s) => s.longestFrame).toFixed(0)} | ${m((s) => s.longestGap).toFixed(0)} | ` +
             `${tasks.join(', ') || '–'} |`,
         );
@@ -333,16 +347,20 @@ async function main(): Promise<void> {
     `The app opened at a ${width}×${height} viewport from a share link (smooth coloring), median of ${runs} runs; ` +
       'times in seconds from navigation start. Cold: a fresh browser context; warm: the same link in a new tab ' +
       'of it. The first coarse image is `chaos:deep-coarse` (the first pass colored on the canvas); its phases ' +
-      'run each from the end of the one before (app start: navigation to the first frame asked for, the ' +
-      'modules, the document and the panels; renderer: the WebGL context and three.js, which the orbit waits ' +
-      'for, made beside the probe, past its end; tables: orbit to the first pass, the BLA tables and the job sent to the workers; paint: the first ' +
-      'pass to the colored image). Context task: ms of the one task that creates the WebGL context. Longest ' +
-      "task, long animation frame and gap between animation frames: ms, of those starting from the render's " +
-      "scene (the later of the limit probe's end and the renderer) to the end of the first full frame; the " +
-      'last column lists every long task (over 50 ms) there, all runs.',
+      "run each from the end of the one before (modules: navigation to the app's first line, the page and its " +
+      'modules loaded and run; app start: from there to the first frame asked for, the document read and the ' +
+      'view made; limit probe: the wait for a probe of the limit, where the frame waited for one (a deep view ' +
+      'starts at a provisional limit, its auto probe beside the frame); renderer: the WebGL context and three.js, ' +
+      "which the first pass waits for; reference orbit: the orbit's time past the renderer, beside which it " +
+      'starts; tables: orbit to the first pass, the BLA tables and the job sent to the ' +
+      'workers; paint: the first pass to the colored image). Context task: ms of the one task that creates the ' +
+      'WebGL context. Longest task, long animation frame and gap between animation frames: ms, of those ' +
+      "starting from the render's start (the renderer made, past any probe waited for) to the end of the first " +
+      'full frame, against the 50 ms the main thread may hold (over 50 ms: how many tasks were longer); the ' +
+      'last column lists every long task there, all runs.',
     '',
-    `| view | | limit | first coarse | ${PHASES.join(' | ')} | full frame | context task | longest task | longest frame | longest gap | long tasks |`,
-    `|---|---|---|---|${PHASES.map(() => '---|').join('')}---|---|---|---|---|---|`,
+    `| view | | limit | first coarse | ${PHASES.join(' | ')} | full frame | context task | longest task | over 50 ms | longest frame | longest gap | long tasks |`,
+    `|---|---|---|---|${PHASES.map(() => '---|').join('')}---|---|---|---|---|---|---|`,
     ...rows,
   ].join('\n');
   writeSection('bench/results.md', 'deepfirst', markdown);
