@@ -37,7 +37,6 @@ export function coarsePixelLists(width: number, height: number): Int32Array[] {
   });
 }
 
-
 /** Pixels placed from a pass's result between two looks at the clock. */
 const PLACE_CHUNK = 4096;
 
