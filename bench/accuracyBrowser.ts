@@ -46,7 +46,7 @@ export interface GpuOptions {
  * A one-pixel perturbation render elsewhere: the page keeps the last reference orbit, so without this a
  * mode would reuse the orbit of the mode before it and its time would leave the orbit out.
  */
-const EVICT_ORBIT = {
+export const EVICT_ORBIT = {
   format: 'chaos',
   version: 1,
   settings: { width: 1, height: 1 },

@@ -28,6 +28,7 @@ import { caseDocument, caseOrbit, seahorseTarget, type CaseView } from '../tests
 import { perturbPixel } from '../src/precision/kernels/pixelMirror.ts';
 import { pixelOffset } from '../src/precision/pipeline/view.ts';
 import { viewBla } from '../src/precision/bla/linearBla.ts';
+import { EVICT_ORBIT } from './accuracyBrowser.ts';
 import { writeSection } from './results.ts';
 import { ownCases } from './accuracyCases.ts';
 import { compareCounts } from '../tests/support/compareCounts.ts';
@@ -81,20 +82,6 @@ function gpuProcessCpuS(): number | undefined {
   }
   return total;
 }
-
-/** A one-pixel deep render elsewhere, so each render computes its own reference orbit. */
-const EVICT_ORBIT = {
-  format: 'chaos',
-  version: 1,
-  settings: { width: 1, height: 1 },
-  keyframes: [
-    {
-      fractal: { type: 'mandelbrot', iterations: 2 },
-      render: { method: 'complexPlot', center: ['0.3', '0.1'], scale: '1e-40' },
-      shader: { type: 'smooth' },
-    },
-  ],
-};
 
 async function renderOnce(
   page: Page,

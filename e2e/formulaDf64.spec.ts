@@ -1,12 +1,10 @@
 import fc from 'fast-check';
 import { expect, test } from '@playwright/test';
-import { formulaDf64Map } from '../src/fractals/escape/formula/df64Mirror.ts';
 import { formulaForm } from '../src/fractals/escape/formula/formula.ts';
 import { FORMULA_PRESETS } from '../src/fractals/escape/formula/presets.ts';
 import { AUTO_F32_MARGIN, df64MarginLog10 } from '../src/precision/choose.ts';
-import { df64Offset, df64Pixel, type Df64Params } from '../src/precision/df64/arithmetic.ts';
 import { compareCounts } from '../tests/support/compareCounts.ts';
-import { formulaCase, formulaCaseDocument } from '../tests/support/formulaCases.ts';
+import { df64MirrorAgreement, formulaCase, formulaCaseDocument } from '../tests/support/formulaCases.ts';
 import { referenceCases, type ReferenceCase } from '../tests/support/referenceCases.ts';
 import { callRender, float32s, openRenderPage } from './renderPageClient.ts';
 
@@ -156,25 +154,14 @@ test.describe('formula in df64', () => {
       const fractal = { type: 'formula', formula: k.formula, plane: k.plane, c: fixed, iterations: 400 };
       const out = await raw(page, viewDocument(k, fractal, width, height));
       expect(out.precision, k.formula).toBe('df64');
-      const params: Df64Params = {
-        plane: k.plane,
-        power: 2,
-        map: formulaDf64Map(formulaForm(k.formula)),
-        maxiter: 400,
-        bailout: 2,
-        c: fixed,
-        periodicity: true,
-      };
-      let same = 0;
-      const counts = new Set<number>();
-      for (let j = 0; j < height; j++)
-        for (let i = 0; i < width; i++) {
-          const cpu = df64Pixel(params, k.center, df64Offset(i, j, width, height, k.scale)).count;
-          counts.add(cpu);
-          if (out.counts[j * width + i] === cpu) same++;
-        }
+      const { same, distinct } = df64MirrorAgreement(
+        { ...k, c: fixed, maxiter: 400 },
+        width,
+        height,
+        (i, j) => out.counts[j * width + i]!,
+      );
       test.info().annotations.push({ type: k.formula, description: `${same} of ${width * height} agree` });
-      expect(counts.size, k.formula).toBeGreaterThan(5);
+      expect(distinct, k.formula).toBeGreaterThan(5);
       // exact but for a last-bit tie or two: a compiler that sees a constant operand's value rewrites its
       // df64 products (the generator hides constants behind d_one), which moves many counts off the mirror
       expect(same / (width * height), k.formula).toBeGreaterThanOrEqual(0.995);

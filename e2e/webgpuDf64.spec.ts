@@ -1,9 +1,6 @@
 import { expect, test, type Page } from '@playwright/test';
-import { formulaDf64Map } from '../src/fractals/escape/formula/df64Mirror.ts';
-import { formulaForm } from '../src/fractals/escape/formula/formula.ts';
-import { df64Offset, df64Pixel, type Df64Params } from '../src/precision/df64/arithmetic.ts';
 import { compareCounts } from '../tests/support/compareCounts.ts';
-import { formulaCase, formulaCaseDocument } from '../tests/support/formulaCases.ts';
+import { df64MirrorAgreement, formulaCase, formulaCaseDocument } from '../tests/support/formulaCases.ts';
 import { canvasPixels, differingFraction, distinctColors, waitRendered } from './appHelpers.ts';
 import { callRender, caseDocument, float32s, openRenderPage, referenceCase } from './renderPageClient.ts';
 
@@ -227,24 +224,13 @@ test('where the adapter passed: a formula’s generated df64 program draws on We
   if (!out.ok) throw new Error(out.error);
   expect([out.backend, out.precision]).toEqual(['webgpu', 'df64']);
   const raw = float32s(out.base64);
-  const params: Df64Params = {
-    plane: 'dynamical',
-    power: 2,
-    map: formulaDf64Map(formulaForm(formula)),
-    maxiter: 400,
-    bailout: 2,
-    c: fixed,
-    periodicity: true,
-  };
-  let same = 0;
-  const counts = new Set<number>();
-  for (let j = 0; j < height; j++)
-    for (let i = 0; i < width; i++) {
-      const cpu = df64Pixel(params, view.center, df64Offset(i, j, width, height, view.scale)).count;
-      counts.add(cpu);
-      if (raw[(j * width + i) * 2] === cpu) same++;
-    }
-  expect(counts.size).toBeGreaterThan(100);
+  const { same, distinct } = df64MirrorAgreement(
+    { formula, plane: 'dynamical', ...view, c: fixed, maxiter: 400 },
+    width,
+    height,
+    (i, j) => raw[(j * width + i) * 2]!,
+  );
+  expect(distinct).toBeGreaterThan(100);
   // exact but for a last-bit tie or two, as on WebGL2 (formulaDf64.spec.ts)
   expect(same / (width * height)).toBeGreaterThanOrEqual(0.995);
 });

@@ -1,6 +1,8 @@
 import { readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
+import { formulaDf64Map } from '../../src/fractals/escape/formula/df64Mirror.ts';
 import { formulaForm } from '../../src/fractals/escape/formula/formula.ts';
+import { df64Offset, df64Pixel, type Df64Params } from '../../src/precision/df64/arithmetic.ts';
 import { mapReferences } from '../../src/precision/maps/mapBla.ts';
 import { pixelGeometry } from '../../src/precision/pipeline/view.ts';
 import type { ReferenceSample } from './referenceCases.ts';
@@ -74,4 +76,45 @@ export function caseReferences(c: FormulaCase) {
   );
   const center = [Number(c.center[0]), Number(c.center[1])] as const;
   return { steps, pixel, refs, center };
+}
+
+/** A formula view the df64 CPU mirror is compared on, pixel by pixel. */
+export interface Df64MirrorView {
+  readonly formula: string;
+  readonly plane: 'parameter' | 'dynamical';
+  readonly center: readonly [string, string];
+  readonly scale: string;
+  /** the fixed c of the dynamical plane */
+  readonly c: readonly [number, number];
+  readonly maxiter: number;
+}
+
+/**
+ * How many of a GPU df64 render's counts (`count(i, j)`) the generated program's CPU mirror gives too, and
+ * how many distinct counts the mirror found (a view of one count would test nothing).
+ */
+export function df64MirrorAgreement(
+  view: Df64MirrorView,
+  width: number,
+  height: number,
+  count: (i: number, j: number) => number,
+): { same: number; distinct: number } {
+  const params: Df64Params = {
+    plane: view.plane,
+    power: 2,
+    map: formulaDf64Map(formulaForm(view.formula)),
+    maxiter: view.maxiter,
+    bailout: 2,
+    c: view.c,
+    periodicity: true,
+  };
+  let same = 0;
+  const counts = new Set<number>();
+  for (let j = 0; j < height; j++)
+    for (let i = 0; i < width; i++) {
+      const cpu = df64Pixel(params, view.center, df64Offset(i, j, width, height, view.scale)).count;
+      counts.add(cpu);
+      if (count(i, j) === cpu) same++;
+    }
+  return { same, distinct: counts.size };
 }
