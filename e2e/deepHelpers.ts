@@ -17,9 +17,13 @@ export const SEAHORSE_DEEP = {
   ],
 };
 
-/** Opens the app at 480×320 with the panel folded and shows `doc`; the frame is not waited for. */
-export async function showDeepView(page: Page, doc: unknown = SEAHORSE_DEEP): Promise<void> {
-  await page.setViewportSize({ width: 480, height: 320 });
+/** Opens the app at `size` (480×320) with the panel folded and shows `doc`; the frame is not waited for. */
+export async function showDeepView(
+  page: Page,
+  doc: unknown = SEAHORSE_DEEP,
+  size = { width: 480, height: 320 },
+): Promise<void> {
+  await page.setViewportSize(size);
   await page.goto('/');
   await foldPanel(page);
   await page.evaluate((d) => window.chaos!.setDocument(d), doc);

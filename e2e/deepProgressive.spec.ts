@@ -47,7 +47,8 @@ test('a GPU-delta frame shows a coarse first look before it is done, and finishe
       },
     ],
   };
-  await showDeepView(page, doc);
+  // a small view: the software rasterizer iterates the GPU deltas slowly
+  await showDeepView(page, doc, { width: 320, height: 240 });
   // the frame's own pass has started: the first look (one pixel a 16×16 block) has been drawn
   await expect(state).toHaveText('rendering pass 2/2', { timeout: 120_000 });
   const coarse = await canvasPixels(page);

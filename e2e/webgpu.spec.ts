@@ -286,10 +286,11 @@ test.describe('WebGPU on its own', () => {
   }) => {
     await instrument(page);
     await openRenderPage(page);
-    // 2000 iterations at 256×160 is several tiles on a software adapter's budget
+    // many tiles on a software adapter's budget, however fast the pace the first render learned: the device
+    // is destroyed after the hit render's second submit
     const doc = {
-      settings: { width: 256, height: 160 },
-      keyframes: [{ fractal: { type: 'mandelbrot', iterations: 2000, interiorCheck: false } }],
+      settings: { width: 512, height: 320 },
+      keyframes: [{ fractal: { type: 'mandelbrot', iterations: 4000, interiorCheck: false } }],
     };
     const clean = await callRender(page, 'channels', doc, { backend: 'webgpu' });
     if (!clean.ok) throw new Error(clean.error);
