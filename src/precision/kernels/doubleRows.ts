@@ -522,8 +522,8 @@ function perturb(range: QuadRange, lanes: Float64Array, at: number): number {
   let zx = orbit.x;
   let zy = orbit.y;
   let last = orbit.length - 1;
-  // the lookup's arrays in locals, swapped at a rebase: reading them through `bla.` made the 1e-30
-  // target 2.6× slower (V8 reloads fields of an object a loop reassigns)
+  // the lookup's arrays in locals, swapped at a rebase: read through `bla.`, V8 reloads the fields of an
+  // object the loop reassigns at every use
   let {
     quad,
     bla,
