@@ -137,15 +137,19 @@ test.describe('touch', () => {
     expect(await page.evaluate(({ x, y }) => document.elementFromPoint(x, y)?.className, tap)).toBe(
       'view-canvas',
     );
-    const tapOnce = async () => {
-      await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ ...tap, id: 0 }] });
-      await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+    // each event stamped with its own time (seconds since the epoch), so the two taps are 60 ms apart however
+    // late a loaded machine delivers them
+    const tapOnce = async (at: number) => {
+      const touchPoints = [{ ...tap, id: 0 }];
+      await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints, timestamp: at });
+      await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [], timestamp: at + 0.02 });
     };
-    // two taps within 320 ms; on a loaded machine the second may come late: a single tap changes nothing,
-    // so tap again until the double tap registers (once: the scale is then exactly half)
+    // a single tap changes nothing, so tap again until the double tap registers (once: the scale is then
+    // exactly half)
     for (let attempt = 0; attempt < 4; attempt++) {
-      await tapOnce();
-      await tapOnce();
+      const at = Date.now() / 1000;
+      await tapOnce(at);
+      await tapOnce(at + 0.06);
       if ((await view(page)).scale !== before.scale) break;
     }
     expect(Number((await view(page)).scale)).toBeCloseTo(Number(before.scale) / 2, 12);
