@@ -357,10 +357,11 @@ test('the Render tab forces either delta engine; a new view cancels a CPU render
   // seconds of CPU work (every pixel needs ≥ 29,926 iterations), replaced by a light view a moment later
   await page.evaluate((doc) => window.chaos!.setDocument(doc), deepDoc(SEAHORSE, '1e-30', 200_000));
   await expect(page.locator('.status-bar [data-field="state"]')).toHaveText(/render/);
-  // the row pool has returned pixels: the CPU render is under way in its workers
+  // the row pool is in the frame's last pass (three quarters of its pixels, after the coarse passes' quarter):
+  // the CPU render is under way in its workers, not between two passes, where none would be stopped
   await page.waitForFunction(() => {
     const bar = document.querySelector<HTMLProgressElement>('.status-bar .status-progress');
-    return bar !== null && !bar.hidden && bar.value > 0 && bar.value < 1;
+    return bar !== null && !bar.hidden && bar.value > 0.3 && bar.value < 0.9;
   });
   const before = await terminated();
   await page.evaluate((doc) => window.chaos!.setDocument(doc), deepDoc(m41.center, m41.scale, m41.maxiter));
