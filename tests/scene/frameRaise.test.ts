@@ -74,7 +74,7 @@ describe('a deep frame started before its probe answered', () => {
 
   it('starts a fixed limit at once, with no census told until the frame’s pixels give one', () => {
     const { spec } = deep(5000);
-    expect(spec.deep).toBeDefined();
+    expect(spec.deep?.maxiter).toBe(5000);
     expect(spec.limit).toMatchObject({ mode: 'fixed', iterations: 5000, provisional: true });
     expect(describeLimit(spec.limit!)).toBe('iterations: 5000');
     expect(provisionalRaise(spec, () => undefined)).toBeUndefined();
@@ -125,7 +125,7 @@ describe('a deep frame started before its probe answered', () => {
 
   it('waits for a limit the probe already chose', async () => {
     const { keyframe, limit } = deep(5000);
-    expect(limit).toBeDefined();
+    expect(limit).toMatchObject({ mode: 'fixed', iterations: 5000, provisional: true });
     await resolveLimit(keyframe, size);
     expect(provisionalLimit(keyframe, size)).toBeUndefined();
     // a shallow view's limit is never provisional
