@@ -1,6 +1,7 @@
 /**
  * `npx tsx bench/gpuDeltas.ts`: where the time of the GPU delta path (forced `perturbation`, float32 deltas)
- * goes on the GPU it runs on (a software rasterizer's shader cores are the CPU's), against the float32 plot of the same view and iteration count.
+ * goes on the GPU it runs on (a software rasterizer's shader cores are the CPU's), against the float32 plot
+ * of the same view and iteration count.
  *
  * The view: the seahorse target at view height 1e-12, 5000 iterations (the accuracy benchmark's
  * target-seahorse-1e-12). Three parts, all in one run:

@@ -54,6 +54,25 @@ function unspell(call: string): string {
     .replace(/\s+/g, ' ');
 }
 
+/**
+ * The df64 programs the validators read: every preset, z² + c spelled out and the stiff maps, on both planes,
+ * with and without an orbit trap (4 keyframes a formula).
+ */
+function validatedKeyframes(): { name: string; keyframe: Record<string, unknown> }[] {
+  const render = { center: ['-1.7', '0.01'], scale: '1e-7', precision: 'df64' };
+  const formulas = { ...FORMULA_PRESETS, spelled: SPELLED_MANDELBROT, ...STIFF };
+  const out = Object.entries(formulas).flatMap(([name, formula]) =>
+    ['parameter', 'dynamical'].flatMap((plane) =>
+      ['smooth', 'orbitTrap'].map((shader) => ({
+        name: `${name} ${plane} ${shader}`,
+        keyframe: keyframe({ formula, plane }, render, shader),
+      })),
+    ),
+  );
+  expect(out).toHaveLength(4 * Object.keys(formulas).length);
+  return out;
+}
+
 /** The generated step function of an assembled df64 program. */
 function stepOf(source: string): string {
   const start = source.indexOf('vec4 formulaDf64Step0(');
@@ -244,20 +263,13 @@ describe('generated df64 programs', () => {
   it.skipIf(!nagaAvailable)(
     'validate with naga: every preset, the hybrid and stiff maps, both planes, with and without an orbit trap',
     () => {
-      const render = { center: ['-1.7', '0.01'], scale: '1e-7', precision: 'df64' };
       const failures: string[] = [];
-      let validated = 0;
-      const formulas = { ...FORMULA_PRESETS, spelled: SPELLED_MANDELBROT, ...STIFF };
-      for (const [name, formula] of Object.entries(formulas))
-        for (const plane of ['parameter', 'dynamical'])
-          for (const shader of ['smooth', 'orbitTrap']) {
-            const spec = sceneOf(keyframe({ formula, plane }, render, shader), 64, 36);
-            expect(spec.precision, name).toBe('df64');
-            failures.push(...sceneNagaErrors(spec, `${name} ${plane} ${shader}`));
-            validated++;
-          }
+      for (const { name, keyframe: k } of validatedKeyframes()) {
+        const spec = sceneOf(k, 64, 36);
+        expect(spec.precision, name).toBe('df64');
+        failures.push(...sceneNagaErrors(spec, name));
+      }
       expect(failures.join('\n')).toBe('');
-      expect(validated).toBe(4 * Object.keys(formulas).length);
     },
   );
 });
@@ -270,23 +282,15 @@ for (const tool of ['naga', 'tint'] as const)
         'every preset, the hybrid and stiff maps, both planes, with and without an orbit trap',
         { timeout: 600_000 },
         () => {
-          const render = { center: ['-1.7', '0.01'], scale: '1e-7', precision: 'df64' };
           const failures: string[] = [];
-          let validated = 0;
-          const formulas = { ...FORMULA_PRESETS, spelled: SPELLED_MANDELBROT, ...STIFF };
-          for (const [name, formula] of Object.entries(formulas))
-            for (const plane of ['parameter', 'dynamical'])
-              for (const shader of ['smooth', 'orbitTrap']) {
-                const k = keyframe({ formula, plane }, render, shader);
-                const program = wgslProgramOf(k, 'raw');
-                // a preset that is a built-in map (z² + c) is drawn by that map's own df64 program
-                expect(program.chunks, name).toContain('fractal/escapeDf64');
-                const error = wgslErrors(program.source, `${name} ${plane} ${shader}`, tool);
-                if (error) failures.push(error);
-                validated++;
-              }
+          for (const { name, keyframe: k } of validatedKeyframes()) {
+            const program = wgslProgramOf(k, 'raw');
+            // a preset that is a built-in map (z² + c) is drawn by that map's own df64 program
+            expect(program.chunks, name).toContain('fractal/escapeDf64');
+            const error = wgslErrors(program.source, name, tool);
+            if (error) failures.push(error);
+          }
           expect(failures.join('\n')).toBe('');
-          expect(validated).toBe(4 * Object.keys(formulas).length);
         },
       );
     },
