@@ -1,6 +1,7 @@
 import { expect, test } from '@playwright/test';
 import { canvasPixels, differingFraction, distinctColors, waitRendered } from './appHelpers.ts';
 import { renderedApart, SEAHORSE_DEEP, showDeepView } from './deepHelpers.ts';
+import { PROGRESS_MS } from '../src/ui/statusBar.ts';
 
 /**
  * A deep view on screen fills in coarse to fine: a coarse image (one pixel per 16×16 block, then 8×8, …) is
@@ -61,4 +62,64 @@ test('a GPU-delta frame shows a coarse first look before it is done, and finishe
   expect(final.width).toBe(coarse.width);
   expect(differingFraction(coarse, final)).toBeGreaterThan(0.05);
   expect(differingFraction(final, await renderedApart(page, doc, final, 'perturbation'), 0)).toBe(0);
+});
+
+/**
+ * Each change of the page is a frame the compositor draws whole (on a software GPU, on the cores the render
+ * uses): the status bar moves its progress bar at most once per `PROGRESS_MS` between a render's start and
+ * end, and never writes a field's own text again.
+ */
+test('a deep render moves the progress bar at a paced rate and rewrites no status field', async ({
+  page,
+}) => {
+  // large enough for seconds of rendering: several paced moves
+  await showDeepView(page, SEAHORSE_DEEP, { width: 960, height: 540 });
+  await waitRendered(page);
+  const other = {
+    ...SEAHORSE_DEEP,
+    keyframes: [
+      { ...SEAHORSE_DEEP.keyframes[0]!, render: { ...SEAHORSE_DEEP.keyframes[0]!.render, scale: '2e-12' } },
+    ],
+  };
+  await page.evaluate(() => {
+    const bar = document.querySelector('.status-bar')!;
+    const log: { at: number; kind: string; same?: boolean; value?: string | null }[] = [];
+    (window as unknown as { statusLog: typeof log }).statusLog = log;
+    new MutationObserver((records) => {
+      const at = performance.now();
+      for (const r of records) {
+        if (r.type === 'attributes' && r.attributeName === 'value')
+          log.push({ at, kind: 'value', value: (r.target as Element).getAttribute('value') });
+        else if (r.type === 'attributes' && r.attributeName === 'data-state')
+          log.push({ at, kind: 'state', value: (r.target as Element).getAttribute('data-state') });
+        else if (r.type === 'childList' && r.target.parentElement?.closest('.status-notices') === null)
+          log.push({
+            at,
+            kind: 'text',
+            same:
+              [...r.removedNodes].map((n) => n.textContent).join('') ===
+              [...r.addedNodes].map((n) => n.textContent).join(''),
+          });
+      }
+    }).observe(bar, { subtree: true, childList: true, attributes: true, attributeOldValue: true });
+  });
+  await page.evaluate((d) => window.chaos!.setDocument(d), other);
+  await waitRendered(page);
+  const log = await page.evaluate(
+    () =>
+      (
+        window as unknown as {
+          statusLog: { at: number; kind: string; same?: boolean; value?: string | null }[];
+        }
+      ).statusLog,
+  );
+  const started = log.find((e) => e.kind === 'state' && e.value === 'rendering');
+  const ended = log.findLast((e) => e.kind === 'state' && e.value === 'done');
+  expect(started && ended).toBeTruthy();
+  // the moves between the start's and the end's, each shown when its interval ended
+  const moves = log.filter((e) => e.kind === 'value' && e.at > started!.at && e.at < ended!.at);
+  expect(moves.length).toBeGreaterThanOrEqual(2);
+  for (let k = 1; k < moves.length; k++)
+    expect(moves[k]!.at - moves[k - 1]!.at).toBeGreaterThanOrEqual(PROGRESS_MS - 2);
+  expect(log.filter((e) => e.kind === 'text' && e.same)).toEqual([]);
 });

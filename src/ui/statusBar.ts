@@ -1,6 +1,7 @@
 import { describeBackward, describeCorrected } from './deepStats.ts';
 import { el } from './dom.ts';
 import { describeLimit } from '../scene/iterationLimit.ts';
+import { paced } from './paced.ts';
 import type { RenderStatus, RenderView } from './renderView.ts';
 
 const PRECISION_LABELS: Record<string, string> = {
@@ -9,6 +10,17 @@ const PRECISION_LABELS: Record<string, string> = {
   perturbation: 'perturbation (deep zoom)',
   'perturbation-f64': 'perturbation, double deltas (deep zoom, CPU)',
 };
+
+/**
+ * Least time between two moves of the progress bar. Each is a frame of the whole page, which a software GPU
+ * composites on the cores the render's workers use.
+ */
+export const PROGRESS_MS = 500;
+
+/** Sets a node's text only when it differs: a new text node, even of the same text, is a frame to draw. */
+function setText(node: Node, text: string): void {
+  if (node.textContent !== text) node.textContent = text;
+}
 
 /** Render progress, the last render time, the precision and backend in use and the scene's notices. */
 export function statusBar(view: RenderView): HTMLElement {
@@ -36,12 +48,17 @@ export function statusBar(view: RenderView): HTMLElement {
     notices,
   ]);
   let shownNotices = '';
+  const moves = paced((value: number) => {
+    if (progress.value !== value) progress.value = value;
+  }, PROGRESS_MS);
+  let shownState: RenderStatus['state'] | undefined;
   view.onStatus((s: RenderStatus) => {
     // the stats of the finished frame of the spec shown (a new frame clears them)
-    corrected.textContent = s.deep ? describeCorrected(s.deep) : '';
-    backward.textContent = s.deep ? describeBackward(s.deep) : '';
+    setText(corrected, s.deep ? describeCorrected(s.deep) : '');
+    setText(backward, s.deep ? describeBackward(s.deep) : '');
     const [done, total] = s.progress;
-    state.textContent =
+    setText(
+      state,
       s.state === 'error'
         ? 'error'
         : s.state === 'done'
@@ -54,20 +71,24 @@ export function statusBar(view: RenderView): HTMLElement {
                 ? `anti-aliasing ${s.samples[0]}/${s.samples[1]}`
                 : s.passes
                   ? `rendering pass ${s.passes[0]}/${s.passes[1]}`
-                  : 'rendering';
-    bar.dataset.state = s.state;
-    progress.value = s.state === 'done' ? 1 : total ? done / total : 0;
-    progress.hidden = s.state !== 'rendering';
-    time.textContent = s.lastMs === undefined ? '' : `${s.lastMs.toFixed(0)} ms`;
-    precision.textContent = s.spec
-      ? `precision: ${PRECISION_LABELS[s.spec.precision] ?? s.spec.precision}`
-      : '';
-    backend.textContent = s.backend ? `backend: ${s.backend}` : '';
+                  : 'rendering',
+    );
+    if (bar.dataset.state !== s.state) bar.dataset.state = s.state;
+    // a render's start and end show at once, the moves between them paced
+    const value = s.state === 'done' ? 1 : total ? done / total : 0;
+    if (s.state !== shownState) moves.now(value);
+    else moves.set(value);
+    shownState = s.state;
+    if (progress.hidden !== (s.state !== 'rendering')) progress.hidden = s.state !== 'rendering';
+    setText(time, s.lastMs === undefined ? '' : `${s.lastMs.toFixed(0)} ms`);
+    setText(precision, s.spec ? `precision: ${PRECISION_LABELS[s.spec.precision] ?? s.spec.precision}` : '');
+    setText(backend, s.backend ? `backend: ${s.backend}` : '');
     // why auto drew with it, on the field itself: a line more would take the view's room
-    if (s.backendReason) backend.title = s.backendReason;
-    else backend.removeAttribute('title');
-    size.textContent = s.spec ? `${s.spec.width}×${s.spec.height}` : '';
-    limit.textContent = s.spec?.limit ? describeLimit(s.spec.limit) : '';
+    if (s.backendReason) {
+      if (backend.title !== s.backendReason) backend.title = s.backendReason;
+    } else backend.removeAttribute('title');
+    setText(size, s.spec ? `${s.spec.width}×${s.spec.height}` : '');
+    setText(limit, s.spec?.limit ? describeLimit(s.spec.limit) : '');
     const lines = [...(s.error ? [s.error] : []), ...(s.spec?.notices ?? [])];
     const key = lines.join('\n');
     if (key !== shownNotices) {
