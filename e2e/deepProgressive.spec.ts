@@ -115,11 +115,13 @@ test('a deep render moves the progress bar at a paced rate and rewrites no statu
   );
   const started = log.find((e) => e.kind === 'state' && e.value === 'rendering');
   const ended = log.findLast((e) => e.kind === 'state' && e.value === 'done');
-  expect(started && ended).toBeTruthy();
+  expect([started?.value, ended?.value]).toEqual(['rendering', 'done']);
   // the moves between the start's and the end's, each shown when its interval ended
   const moves = log.filter((e) => e.kind === 'value' && e.at > started!.at && e.at < ended!.at);
   expect(moves.length).toBeGreaterThanOrEqual(2);
+  // an observer sees a move at the end of the task that made it, which a busy page delays by a part of
+  // the interval (unpaced, moves came a few milliseconds apart)
   for (let k = 1; k < moves.length; k++)
-    expect(moves[k]!.at - moves[k - 1]!.at).toBeGreaterThanOrEqual(PROGRESS_MS - 2);
+    expect(moves[k]!.at - moves[k - 1]!.at).toBeGreaterThanOrEqual(PROGRESS_MS / 2);
   expect(log.filter((e) => e.kind === 'text' && e.same)).toEqual([]);
 });

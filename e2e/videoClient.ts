@@ -66,41 +66,52 @@ export async function demux(bytes: Uint8Array): Promise<ReadBack> {
 
 /** Decodes every packet with the browser's VideoDecoder; returns the first and last frames as RGBA base64. */
 export function decodeEnds(page: Page, clip: ReadBack): Promise<string[]> {
-  return page.evaluate(async ({ config, packets }) => {
-    const bytes = (b64: string) => Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
-    const frames: VideoFrame[] = [];
-    let failure: unknown;
-    const decoder = new VideoDecoder({ output: (f) => frames.push(f), error: (e) => (failure = e) });
-    const { description, ...rest } = config;
-    decoder.configure({ ...rest, ...(description ? { description: bytes(description) } : {}) });
-    for (const p of packets) {
-      decoder.decode(
-        new EncodedVideoChunk({
-          type: p.type,
-          timestamp: Math.round(p.timestamp * 1e6),
-          duration: Math.round(p.duration * 1e6),
-          data: bytes(p.data),
-        }),
-      );
-    }
-    await decoder.flush();
-    decoder.close();
-    if (failure) throw failure;
-    frames.sort((a, b) => a.timestamp - b.timestamp);
-    const out: string[] = [];
-    for (const frame of [frames[0]!, frames[frames.length - 1]!]) {
-      const canvas = new OffscreenCanvas(frame.displayWidth, frame.displayHeight);
-      const context = canvas.getContext('2d')!;
-      context.drawImage(frame, 0, 0);
-      const data = context.getImageData(0, 0, canvas.width, canvas.height).data;
-      let text = '';
-      for (let k = 0; k < data.length; k += 0x8000)
-        text += String.fromCharCode(...data.subarray(k, k + 0x8000));
-      out.push(btoa(text));
-    }
-    for (const f of frames) f.close();
-    return out;
-  }, clip);
+  return decodeFrames(page, clip, [0, -1]);
+}
+
+/**
+ * Decodes every packet with the browser's VideoDecoder; returns the frames at `which` (in presentation order,
+ * a negative index counting from the end) as RGBA base64.
+ */
+export function decodeFrames(page: Page, clip: ReadBack, which: readonly number[]): Promise<string[]> {
+  return page.evaluate(
+    async ({ clip: { config, packets }, which }) => {
+      const bytes = (b64: string) => Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+      const frames: VideoFrame[] = [];
+      let failure: unknown;
+      const decoder = new VideoDecoder({ output: (f) => frames.push(f), error: (e) => (failure = e) });
+      const { description, ...rest } = config;
+      decoder.configure({ ...rest, ...(description ? { description: bytes(description) } : {}) });
+      for (const p of packets) {
+        decoder.decode(
+          new EncodedVideoChunk({
+            type: p.type,
+            timestamp: Math.round(p.timestamp * 1e6),
+            duration: Math.round(p.duration * 1e6),
+            data: bytes(p.data),
+          }),
+        );
+      }
+      await decoder.flush();
+      decoder.close();
+      if (failure) throw failure;
+      frames.sort((a, b) => a.timestamp - b.timestamp);
+      const out: string[] = [];
+      for (const frame of which.map((k) => frames.at(k)!)) {
+        const canvas = new OffscreenCanvas(frame.displayWidth, frame.displayHeight);
+        const context = canvas.getContext('2d')!;
+        context.drawImage(frame, 0, 0);
+        const data = context.getImageData(0, 0, canvas.width, canvas.height).data;
+        let text = '';
+        for (let k = 0; k < data.length; k += 0x8000)
+          text += String.fromCharCode(...data.subarray(k, k + 0x8000));
+        out.push(btoa(text));
+      }
+      for (const f of frames) f.close();
+      return out;
+    },
+    { clip, which },
+  );
 }
 
 /** Mean absolute difference over RGB, in 0–255 levels. */

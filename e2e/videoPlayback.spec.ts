@@ -6,7 +6,7 @@ import type { ChaosDocument } from '../src/document/schema.ts';
 import { previewSize } from '../src/ui/playback.ts';
 import { canvasPixels, differingFraction, distinctColors, waitRendered } from './appHelpers.ts';
 import { callRender, openRenderPage } from './renderPageClient.ts';
-import { demux } from './videoClient.ts';
+import { decodeFrames, demux, exportVideo, meanDifference, videoBytes } from './videoClient.ts';
 
 /**
  * The animation in the app: playback in `[data-slot="playback"]` advances through the frames and scrubbing
@@ -111,6 +111,45 @@ test.describe('playback', () => {
     );
     await expect.poll(async () => (await canvasPixels(page)).width).toBe(full.width);
     await waitRendered(page);
+  });
+
+  test("a scrubbed frame of a fitted palette has the video frame's colors, not those of its still", async ({
+    page,
+  }) => {
+    // in and out again: the levels peak at the middle keyframe, and the frames around it lie below them
+    const there = animation(320, 240, 10);
+    const doc = { ...there, keyframes: [...there.keyframes, there.keyframes[0]!] };
+    await openApp(page, doc);
+    await page.getByRole('slider', { name: 'Animation time' }).evaluate((input: HTMLInputElement) => {
+      input.value = '1';
+      input.dispatchEvent(new Event('input', { bubbles: true }));
+    });
+    await expect(label(page)).toHaveText('1.0 s / 2.0 s · frame 11/21');
+    await waitRendered(page);
+    const shown = Buffer.from((await canvasPixels(page)).data);
+    // the video of the animation at the preview's size: its frame 11 is colored with the levels averaged
+    // over the frames around it (`scene/frameLevels.ts`), which the same document, frame and size give
+    const size = previewSize(doc);
+    const render = await page.context().newPage();
+    await openRenderPage(render);
+    const result = await exportVideo(
+      render,
+      { ...doc, settings: { ...doc.settings, ...size, bitrate: 8_000_000 } },
+      { encoder: 'webcodecs' },
+    );
+    const [frame] = (await decodeFrames(render, await demux(videoBytes(result)), [10])).map((b64) =>
+      Buffer.from(b64, 'base64'),
+    );
+    await render.close();
+    // the still of the same keyframe fits the palette to its own levels
+    const still = Buffer.from((await sampledPixels(page, doc, 1)).data);
+    const toVideo = meanDifference(shown, frame!);
+    const toStill = meanDifference(shown, still);
+    console.log(
+      `scrubbed frame against the video's: ${toVideo.toFixed(2)}, against its still: ${toStill.toFixed(2)}`,
+    );
+    expect(toVideo).toBeLessThan(5);
+    expect(toStill).toBeGreaterThan(3 * toVideo);
   });
 });
 
