@@ -1,7 +1,6 @@
 /**
- * A value shown at most once per interval: the latest value set in between is shown when the interval
- * ends, so the last one is never lost. Every change of the page is a frame the compositor draws whole, and
- * on a software GPU that frame runs on the cores the render needs.
+ * A value shown at most once per interval (a page that changes less often draws fewer frames): the latest
+ * value set in between is shown when the interval ends, so the last one is never lost.
  */
 export interface Paced<T> {
   /** shows `value` now if the interval since the last show has passed, else at its end */
