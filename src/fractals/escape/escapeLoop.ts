@@ -2,7 +2,7 @@ import type { EscapeChannels } from '../../plugins/types.ts';
 import { fixedLimit, type IterationLimit } from '../../schema/fields.ts';
 import { smoothCount } from './complex.ts';
 
-/** What the escape-time loop needs of a fractal: its power map z ↦ z^p and the stopping rules. */
+/** What the escape-time loop needs of a fractal: its power map z ↦ z^p (p = `exponent`) and the stopping rules. */
 export interface EscapeLoop {
   power(x: number, y: number): [number, number];
   readonly iterations: number;
@@ -50,8 +50,15 @@ export function iterateEscape(
   let savedY = y;
   let since = 0;
   let window = 8;
+  // z² written out (the map's own arithmetic, so the same doubles): no array a step, where the probes and a
+  // palette's sampling run millions of steps on the page's thread
+  const square = loop.exponent === 2;
   for (let n = 1; n <= loop.iterations; n++) {
-    [x, y] = loop.power(x, y);
+    if (square) {
+      const sx = x * x - y * y;
+      y = 2 * x * y;
+      x = sx;
+    } else [x, y] = loop.power(x, y);
     x += cx;
     y += cy;
     const r2 = x * x + y * y;
