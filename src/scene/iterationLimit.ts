@@ -58,6 +58,8 @@ export interface LimitCensus {
   readonly points: number;
   readonly proven: number;
   readonly atLimit: number;
+  /** a frame with no interior proof (perturbation): its points at the limit include every interior one */
+  readonly provesNone?: true;
 }
 
 export interface IterationChoice {

@@ -11,7 +11,8 @@ import { keyframeScene, type SceneSpec } from './sceneSpec.ts';
  * Raising an auto limit from a frame's own pixels. The probe (`scene/limitProbe.ts`) chooses from a coarse
  * grid, which misses thin filaments whose counts lie past its choice; the frame's pixels tell the truth.
  * While more of them reach the limit, not proven bounded, than `RAISE_SHARE` beyond the share the probe
- * accepted (points it judged interior but could not prove), the limit doubles and the backend continues only
+ * accepted (points it judged interior but could not prove; for a frame that proves nothing, those it proved
+ * too), the limit doubles and the backend continues only
  * the pixels at the limit; a view the probe proved bounded throughout is never raised. A doubling that lets almost none of the view escape (`STALL_SHARE`) ends the raise, since
  * what still runs behaves as interior; but while nothing has escaped at all, a few doublings are free: a deep
  * view's counts may all lie past a low start.
@@ -44,8 +45,21 @@ export function raisedLimit(
   // a view the probe proved bounded throughout lies inside a component: a frame that proves nothing (as
   // perturbation does) would only run its free raises on it
   if (probe.points > 0 && probe.proven === probe.points) return undefined;
-  if (atLimitShare(census) <= atLimitShare(probe) + RAISE_SHARE) return undefined;
+  if (atLimitShare(census) <= acceptedShare(probe, census) + RAISE_SHARE) return undefined;
   return Math.min(AUTO_LIMIT_CAP, choice.iterations * 2);
+}
+
+/**
+ * The share of a frame's open pixels its probe accepts at the limit: the probe's own (`atLimitShare`). A
+ * frame that proves nothing (`provesNone`: perturbation's deltas) leaves the points the probe proved bounded
+ * at the limit too: its open pixels are the whole view, where the probe accepts every point that did not
+ * escape, within twice that share's sampling error on the probe's grid. Raising such a frame for its interior
+ * would only double its cost.
+ */
+function acceptedShare(probe: LimitCensus, frame: LimitCensus): number {
+  if (!frame.provesNone || probe.points === 0) return atLimitShare(probe);
+  const unescaped = (probe.atLimit + probe.proven) / probe.points;
+  return unescaped + 2 * Math.sqrt((unescaped * (1 - unescaped)) / probe.points);
 }
 
 /** Takes a finished frame's own census at `spec`'s limit; the same view at a higher limit, or undefined. */

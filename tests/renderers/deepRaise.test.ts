@@ -77,7 +77,9 @@ describe('a deep frame raised through the renderers’ seam', () => {
     expect(deepLimitRaise({ ...spec, limit: undefined }, raise, () => noGpu).options).toEqual({});
     const seam = deepLimitRaise(limited, raise, () => noGpu);
     // a fixed limit's raise is the scene's to refuse
-    expect(seam.options.raiseLimit?.({ points: 100, proven: 0, atLimit: 100 })).toBeUndefined();
+    expect(
+      seam.options.raiseLimit?.({ points: 100, proven: 0, atLimit: 100, provesNone: true }),
+    ).toBeUndefined();
     expect(seam.spec).toBe(limited);
   });
 });

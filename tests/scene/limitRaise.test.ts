@@ -35,6 +35,20 @@ describe('raising a limit from the frame’s own pixels', () => {
     expect(raisedLimit(most, image(100_000))).toBe(4000);
   });
 
+  it('accepts the points the probe proved bounded at the limit of a frame that proves nothing', () => {
+    // the probe proved 70 % and left 3 % at the limit: 73 % did not escape, ± 1.4 % on its 1000 points
+    const deep = { ...probe(50_000), census: { points: 1000, proven: 700, atLimit: 30 } };
+    const perturbed = (atLimit: number) => ({ ...image(atLimit), provesNone: true as const });
+    expect(raisedLimit(deep, perturbed(75_600))).toBeUndefined();
+    // 4 % of the view more than that at the limit: filaments past the probe's choice
+    expect(raisedLimit(deep, perturbed(77_000))).toBe(100_000);
+    // a frame whose census does not tell proven pixels apart, without saying it proves none, is held to
+    // the probe's share of the open points (10 %)
+    expect(raisedLimit(deep, image(73_400))).toBe(100_000);
+    expect(raisedLimit(deep, image(3_100, 70_000))).toBeUndefined();
+    expect(raisedLimit(deep, image(3_400, 70_000))).toBe(100_000);
+  });
+
   it('doubles a few times while nothing has escaped, even when the doublings let nothing escape', () => {
     expect(raisedLimit(probe(4000), image(100_000), image(100_000), 1)).toBe(8000);
     expect(raisedLimit(probe(4000), image(100_000), image(100_000), 4)).toBeUndefined();

@@ -57,12 +57,13 @@ export interface DeepStats {
 
 /**
  * How a frame's pixels end at its limit, in the shape of `LimitCensus` (`scene/iterationLimit.ts`, which
- * precision/ does not import): perturbation proves no pixel bounded, so `proven` is 0.
+ * precision/ does not import): perturbation proves no pixel bounded, so `proven` is 0 and says so.
  */
 export interface PixelCensus {
   readonly points: number;
   readonly proven: number;
   readonly atLimit: number;
+  readonly provesNone: true;
 }
 
 /** A raised limit of the same view: its plan and the backend's delta passes for its program. */
@@ -351,7 +352,7 @@ function unraised(channels: DeepChannels): DeepChannels {
 export function pixelCensus(pixels: Float32Array): PixelCensus {
   let atLimit = 0;
   for (let k = 0; k < pixels.length; k += 4) if (pixels[k]! < 0) atLimit++;
-  return { points: pixels.length / 4, proven: 0, atLimit };
+  return { points: pixels.length / 4, proven: 0, atLimit, provesNone: true };
 }
 
 /** Two plans of the same view (reference, map, image) that differ at most in their limit. */

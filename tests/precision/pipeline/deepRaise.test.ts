@@ -211,7 +211,7 @@ describe('raising the limit of a double-delta frame', () => {
         return { plan: { ...plan, maxiter: 4000 }, gpu: noGpu };
       },
     });
-    expect(seen).toEqual([{ points: size.width * size.height, proven: 0, atLimit: 0 }]);
+    expect(seen).toEqual([{ points: size.width * size.height, proven: 0, atLimit: 0, provesNone: true }]);
     expect(channels.plan.maxiter).toBe(5000);
     expect(channels.raisedFrom).toBeUndefined();
   });
