@@ -12,10 +12,10 @@ import { keyframeScene, type SceneSpec } from './sceneSpec.ts';
  * grid, which misses thin filaments whose counts lie past its choice; the frame's pixels tell the truth.
  * While more of them reach the limit, not proven bounded, than `RAISE_SHARE` beyond the share the probe
  * accepted (points it judged interior but could not prove; for a frame that proves nothing, those it proved
- * too), the limit doubles and the backend continues only
- * the pixels at the limit; a view the probe proved bounded throughout is never raised. A doubling that lets almost none of the view escape (`STALL_SHARE`) ends the raise, since
- * what still runs behaves as interior; but while nothing has escaped at all, a few doublings are free: a deep
- * view's counts may all lie past a low start.
+ * too), the limit doubles and the backend continues only the pixels at the limit; a view the probe proved
+ * bounded throughout is never raised. A doubling that lets almost none of the view escape (`STALL_SHARE`)
+ * ends the raise, since what still runs behaves as interior; but while nothing has escaped at all, a few
+ * doublings are free: a deep view's counts may all lie past a low start.
  */
 
 /** A frame raises while more than this share of its open pixels, beyond the probe's own share, are at the limit. */
