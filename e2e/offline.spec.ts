@@ -1,4 +1,4 @@
-import { expect, test } from '@playwright/test';
+import { expect, test, type Request } from '@playwright/test';
 import { parseDocument } from '../src/document/document.ts';
 import { encodeShareHash } from '../src/document/shareUrl.ts';
 import { canvasPixels, distinctColors, waitRendered } from './appHelpers.ts';
@@ -24,6 +24,10 @@ test('after one visit the app opens offline, renders the default scene and opens
   page,
   context,
 }) => {
+  const inFlight = new Set<Request>();
+  context.on('request', (request) => inFlight.add(request));
+  context.on('requestfinished', (request) => inFlight.delete(request));
+  context.on('requestfailed', (request) => inFlight.delete(request));
   await page.goto('/');
   await waitRendered(page);
   // the service worker takes the page over; three.js, loaded after the first frame, is cached on use
@@ -44,6 +48,9 @@ test('after one visit the app opens offline, renders the default scene and opens
     )
     .toEqual({ precached: true, three: true, ffmpeg: false }); // the ffmpeg core only once a video is made
 
+  // the first visit's own fetches of what it loaded before the worker took over (`warmLoaded`) end before the
+  // network goes: one still in flight would fail offline, and is not the offline page's
+  await expect.poll(() => inFlight.size).toBe(0);
   const failed: string[] = [];
   context.on('requestfailed', (request) => failed.push(request.url()));
   await context.setOffline(true);
