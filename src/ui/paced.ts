@@ -9,44 +9,23 @@ export interface Paced<T> {
   now(value: T): void;
 }
 
-export interface PaceClock {
-  readonly now: () => number;
-  readonly later: (run: () => void, ms: number) => () => void;
-}
-
-const realClock: PaceClock = {
-  now: () => performance.now(),
-  later(run, ms) {
-    const timer = setTimeout(run, ms);
-    return () => clearTimeout(timer);
-  },
-};
-
-export function paced<T>(
-  show: (value: T) => void,
-  intervalMs: number,
-  clock: PaceClock = realClock,
-): Paced<T> {
+export function paced<T>(show: (value: T) => void, intervalMs: number): Paced<T> {
   let shownAt = -Infinity;
-  let waiting: { value: T } | undefined;
-  let cancel: (() => void) | undefined;
-  const showNow = (value: T): void => {
-    cancel?.();
-    cancel = undefined;
+  // the value to show at the interval's end, with its timer
+  let waiting: { value: T; readonly timer: ReturnType<typeof setTimeout> } | undefined;
+  const now = (value: T): void => {
+    if (waiting) clearTimeout(waiting.timer);
     waiting = undefined;
-    shownAt = clock.now();
+    shownAt = performance.now();
     show(value);
   };
   return {
     set(value) {
-      const since = clock.now() - shownAt;
-      if (since >= intervalMs) return showNow(value);
-      waiting = { value };
-      cancel ??= clock.later(() => {
-        cancel = undefined;
-        if (waiting) showNow(waiting.value);
-      }, intervalMs - since);
+      const since = performance.now() - shownAt;
+      if (since >= intervalMs) now(value);
+      else if (waiting) waiting.value = value;
+      else waiting = { value, timer: setTimeout(() => now(waiting!.value), intervalMs - since) };
     },
-    now: showNow,
+    now,
   };
 }

@@ -51,7 +51,6 @@ export function statusBar(view: RenderView): HTMLElement {
   const moves = paced((value: number) => {
     if (progress.value !== value) progress.value = value;
   }, PROGRESS_MS);
-  let shownState: RenderStatus['state'] | undefined;
   view.onStatus((s: RenderStatus) => {
     // the stats of the finished frame of the spec shown (a new frame clears them)
     setText(corrected, s.deep ? describeCorrected(s.deep) : '');
@@ -73,20 +72,21 @@ export function statusBar(view: RenderView): HTMLElement {
                   ? `rendering pass ${s.passes[0]}/${s.passes[1]}`
                   : 'rendering',
     );
-    if (bar.dataset.state !== s.state) bar.dataset.state = s.state;
     // a render's start and end show at once, the moves between them paced
     const value = s.state === 'done' ? 1 : total ? done / total : 0;
-    if (s.state !== shownState) moves.now(value);
-    else moves.set(value);
-    shownState = s.state;
-    if (progress.hidden !== (s.state !== 'rendering')) progress.hidden = s.state !== 'rendering';
+    if (bar.dataset.state === s.state) moves.set(value);
+    else {
+      bar.dataset.state = s.state;
+      moves.now(value);
+    }
+    const hidden = s.state !== 'rendering';
+    if (progress.hidden !== hidden) progress.hidden = hidden;
     setText(time, s.lastMs === undefined ? '' : `${s.lastMs.toFixed(0)} ms`);
     setText(precision, s.spec ? `precision: ${PRECISION_LABELS[s.spec.precision] ?? s.spec.precision}` : '');
     setText(backend, s.backend ? `backend: ${s.backend}` : '');
     // why auto drew with it, on the field itself: a line more would take the view's room
-    if (s.backendReason) {
-      if (backend.title !== s.backendReason) backend.title = s.backendReason;
-    } else backend.removeAttribute('title');
+    if (!s.backendReason) backend.removeAttribute('title');
+    else if (backend.title !== s.backendReason) backend.title = s.backendReason;
     setText(size, s.spec ? `${s.spec.width}×${s.spec.height}` : '');
     setText(limit, s.spec?.limit ? describeLimit(s.spec.limit) : '');
     const lines = [...(s.error ? [s.error] : []), ...(s.spec?.notices ?? [])];
