@@ -64,6 +64,14 @@ test('a GPU-delta frame shows a coarse first look before it is done, and finishe
   expect(differingFraction(final, await renderedApart(page, doc, final, 'perturbation'), 0)).toBe(0);
 });
 
+/** What the status bar's observer logs of a change: its time, and the value or whether the text stayed. */
+interface StatusChange {
+  readonly at: number;
+  readonly kind: 'value' | 'state' | 'text';
+  readonly value?: string | null;
+  readonly same?: boolean;
+}
+
 /**
  * Each change of the page is a frame the compositor draws whole (on a software GPU, on the cores the render
  * uses): the status bar moves its progress bar at most once per `PROGRESS_MS` between a render's start and
@@ -83,8 +91,8 @@ test('a deep render moves the progress bar at a paced rate and rewrites no statu
   };
   await page.evaluate(() => {
     const bar = document.querySelector('.status-bar')!;
-    const log: { at: number; kind: string; same?: boolean; value?: string | null }[] = [];
-    (window as unknown as { statusLog: typeof log }).statusLog = log;
+    const log: StatusChange[] = [];
+    (window as unknown as { statusLog: StatusChange[] }).statusLog = log;
     new MutationObserver((records) => {
       const at = performance.now();
       for (const r of records) {
@@ -105,14 +113,7 @@ test('a deep render moves the progress bar at a paced rate and rewrites no statu
   });
   await page.evaluate((d) => window.chaos!.setDocument(d), other);
   await waitRendered(page);
-  const log = await page.evaluate(
-    () =>
-      (
-        window as unknown as {
-          statusLog: { at: number; kind: string; same?: boolean; value?: string | null }[];
-        }
-      ).statusLog,
-  );
+  const log = await page.evaluate(() => (window as unknown as { statusLog: StatusChange[] }).statusLog);
   const started = log.find((e) => e.kind === 'state' && e.value === 'rendering');
   const ended = log.findLast((e) => e.kind === 'state' && e.value === 'done');
   expect([started?.value, ended?.value]).toEqual(['rendering', 'done']);

@@ -61,6 +61,14 @@ async function sampledPixels(page: Page, doc: ChaosDocument, t: number) {
 
 const label = (page: Page) => page.locator('[data-slot="playback"] .chaos-playback output');
 
+/** Drags the animation's time slider to `t` seconds: its `input` events, without the `change` of a release. */
+async function scrubTo(page: Page, t: number): Promise<void> {
+  await page.getByRole('slider', { name: 'Animation time' }).evaluate((input: HTMLInputElement, to) => {
+    input.value = String(to);
+    input.dispatchEvent(new Event('input', { bubbles: true }));
+  }, t);
+}
+
 test.describe('playback', () => {
   test('play advances through the frames to the last one, which is the last keyframe', async ({ page }) => {
     const doc = animation(320, 240, 10);
@@ -92,10 +100,7 @@ test.describe('playback', () => {
     const full = await canvasPixels(page);
     const slider = page.getByRole('slider', { name: 'Animation time' });
     // A drag fires `input` events; `change` comes when the pointer lets go.
-    await slider.evaluate((input: HTMLInputElement) => {
-      input.value = '0.5';
-      input.dispatchEvent(new Event('input', { bubbles: true }));
-    });
+    await scrubTo(page, 0.5);
     await expect(label(page)).toHaveText('0.5 s / 1.0 s · frame 6/11');
     await waitRendered(page);
     const shown = await canvasPixels(page);
@@ -120,10 +125,7 @@ test.describe('playback', () => {
     const there = animation(320, 240, 10);
     const doc = { ...there, keyframes: [...there.keyframes, there.keyframes[0]!] };
     await openApp(page, doc);
-    await page.getByRole('slider', { name: 'Animation time' }).evaluate((input: HTMLInputElement) => {
-      input.value = '1';
-      input.dispatchEvent(new Event('input', { bubbles: true }));
-    });
+    await scrubTo(page, 1);
     await expect(label(page)).toHaveText('1.0 s / 2.0 s · frame 11/21');
     await waitRendered(page);
     const shown = Buffer.from((await canvasPixels(page)).data);
