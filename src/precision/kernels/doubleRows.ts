@@ -6,6 +6,7 @@ import type { RowsJob, RowsResult } from './rowsJob.ts';
 import { U64, type PlainBla } from '../bla/plain.ts';
 import type { QuadBla } from '../bla/quadBla.ts';
 import { DIRECT_SLOTS, DIRECT_WEIGHT, directSimd } from './directSimd.ts';
+import { attractingPeriod } from './attractingCycle.ts';
 
 /**
  * Perturbation with double deltas over an image's pixels, as tight as JavaScript allows: the `perturbation-f64`
@@ -100,6 +101,7 @@ class Totals {
   steps = 0;
   direct = 0;
   resumed = 0;
+  proven = 0;
   private readonly unit: number;
   readonly limit2: number;
   private readonly logBailout: number;
@@ -119,7 +121,8 @@ class Totals {
 
   /**
    * `bound`: the lowest limit above the job's at which this pixel's path may differ (`RowsJob.reach`);
-   * a pixel still running at the limit differs at any higher one.
+   * a pixel still running at the limit differs at any higher one. `proven`: bounded at every limit (an
+   * attracting cycle), so it differs at none.
    */
   pixel(
     q: number,
@@ -130,14 +133,17 @@ class Totals {
     steps: number,
     direct: number,
     bound = Infinity,
+    proven = false,
   ) {
     this.steps += steps;
     this.direct += direct;
     // NaN (a vanishing derivative) counts as unreliable too
     const reliable = beta2 < this.limit2;
     const backward = beta2 >= 0 ? Math.sqrt(beta2) * this.unit : Infinity;
-    if (reliable) this.backwardMax = Math.max(this.backwardMax, backward);
-    else this.flagged++;
+    if (reliable) {
+      this.backwardMax = Math.max(this.backwardMax, backward);
+      if (proven) this.proven++;
+    } else this.flagged++;
     this.worstBackward = Math.max(this.worstBackward, backward);
     const o = (q - this.start) * 4;
     const out = this.out;
@@ -146,12 +152,23 @@ class Totals {
     out[o + 2] = count < 0 ? -1 : count - Math.log((0.5 * Math.log(r2)) / this.logBailout) / this.logP;
     out[o + 3] = this.job.keepTrap ? Math.sqrt(trap2) : 0;
     // float32 holds integers exactly below 2^24 (and Infinity): a larger bound is stored lowered to it
-    if (this.reach) this.reach[q - this.start] = count < 0 ? this.job.maxiter : Math.min(bound, REACH_CAP);
+    if (this.reach) {
+      this.reach[q - this.start] =
+        count >= 0 ? Math.min(bound, REACH_CAP) : proven ? REACH_CAP : this.job.maxiter;
+    }
   }
 
   result(): RowsResult {
-    const { backwardMax, worstBackward, flagged, steps, direct, resumed } = this;
-    return { backwardMax, worstBackward, flagged, steps, direct, ...(resumed > 0 ? { resumed } : {}) };
+    const { backwardMax, worstBackward, flagged, steps, direct, resumed, proven } = this;
+    return {
+      backwardMax,
+      worstBackward,
+      flagged,
+      steps,
+      direct,
+      proven,
+      ...(resumed > 0 ? { resumed } : {}),
+    };
   }
 }
 
@@ -197,11 +214,11 @@ let skipBound = Infinity;
 
 /**
  * A checkpoint (`RowsJob.horizon`): [place, it, m, on the rebase orbit, δ, D, β², trap², steps, direct
- * steps, the largest direct weight, the skip bound, the horizon], where `place` is where the loop goes on:
- * at a lookup (`CHECKPOINT_LOOP`), after a test (`CHECKPOINT_TEST`), or in the direct phase
- * (`CHECKPOINT_DIRECT`, whose δ slots hold z itself); 0: none.
+ * steps, the largest direct weight, the skip bound, the horizon, the next interior check], where `place` is
+ * where the loop goes on: at a lookup (`CHECKPOINT_LOOP`), after a test (`CHECKPOINT_TEST`), or in the
+ * direct phase (`CHECKPOINT_DIRECT`, whose δ slots hold z itself); 0: none.
  */
-export const CHECKPOINT = 15;
+export const CHECKPOINT = 16;
 const CHECKPOINT_LOOP = 1;
 const CHECKPOINT_TEST = 2;
 const CHECKPOINT_DIRECT = 3;
@@ -286,7 +303,9 @@ const S_TAKEN = S_Q + 22;
 const S_COUNT = S_Q + 24;
 const S_DCX = S_Q + 26;
 const S_DCY = S_Q + 28;
-const LANES_SIZE = S_Q + 30;
+/** the iteration of the pixel's next interior check (`INTERIOR_FIRST`; Infinity: none) */
+const S_CHECK = S_Q + 30;
+const LANES_SIZE = S_Q + 32;
 /** the second lane's offset */
 const LANE = 1;
 
@@ -313,6 +332,8 @@ interface QuadRange {
   readonly perStep: number;
   /** the derivative's constant: 1 (parameter plane), 0 (dynamical plane) */
   readonly one: number;
+  /** the direct phase looks for attracting cycles (`RowsJob.interior`) */
+  readonly proving: boolean;
   readonly main: ReturnType<typeof lookup>;
   readonly rebase: ReturnType<typeof lookup>;
 }
@@ -344,6 +365,7 @@ function quadratic(
     b2: job.bailout * job.bailout,
     perStep: job.direct === false ? -1 : totals.limit2 / (4 * job.maxiter),
     one: job.parameterPlane ? 1 : 0,
+    proving: job.interior === true && job.parameterPlane && job.direct !== false,
     main: lookup(job.quadMain, job.blaMain),
     rebase: lookup(job.quadRebase, job.blaRebase),
   };
@@ -357,40 +379,93 @@ function quadratic(
     lanes[at + S_PER_STEP] = range.perStep;
     lanes[at + S_B2] = range.b2;
   }
+  const { maxiter } = job;
+  const { perStep, b2, one } = range;
   let next = start;
+  // a pixel in the direct phase whose interior check is due takes it: false when that proved it bounded
+  const goesOn = (lane: number): boolean =>
+    !(lanes[lane + S_IT]! >= lanes[lane + S_CHECK]! && interiorCheck(range, lanes, lane));
   // fills a lane with the next pixel that reaches the direct phase, finishing those that end before it
   const fill = (lane: number): boolean => {
     while (next < end) {
       begin(range, lanes, lane, next++);
-      if (perturb(range, lanes, lane) === IN_DIRECT) return true;
+      if (perturb(range, lanes, lane) === IN_DIRECT && goesOn(lane)) return true;
     }
     return false;
   };
   // a pixel's direct loop ended: finish it, or back to perturbation after a refused step
   const settle = (lane: number, how: number): boolean => {
-    if (how === GOES_ON) return true;
-    if (how === REFUSED) {
+    if (how === GOES_ON) {
+      if (goesOn(lane)) return true;
+    } else if (how === REFUSED) {
       rebaseLane(lanes, lane);
-      if (perturb(range, lanes, lane) === IN_DIRECT) return true;
+      if (perturb(range, lanes, lane) === IN_DIRECT && goesOn(lane)) return true;
     } else finishDirect(range, lanes, lane, how);
     return fill(lane);
   };
+  // steps the lane's pixel may take before its limit or its next interior check
+  const room = (lane: number): number => Math.min(maxiter, lanes[lane + S_CHECK]!) - lanes[lane + S_IT]!;
   let a = fill(0);
   let b = a && fill(LANE);
-  const { maxiter } = job;
-  const { perStep, b2, one } = range;
   while (a || b) {
     if (a && b && pairs !== 'none') {
-      if (simd) {
-        const k = simd.pair(maxiter - Math.max(lanes[S_IT]!, lanes[LANE + S_IT]!));
-        advanced(lanes, k);
-      } else directPair(lanes, maxiter, perStep, b2, hx, hy, one);
-      // the steps the pair stopped at, one pixel at a time
-      a = settle(0, directSteps(lanes, 0, 1, maxiter, perStep, b2, hx, hy, one));
-      b = settle(LANE, directSteps(lanes, LANE, 1, maxiter, perStep, b2, hx, hy, one));
-    } else if (a) a = settle(0, directSteps(lanes, 0, Infinity, maxiter, perStep, b2, hx, hy, one));
-    else b = settle(LANE, directSteps(lanes, LANE, Infinity, maxiter, perStep, b2, hx, hy, one));
+      const n = Math.min(room(0), room(LANE));
+      if (simd) advanced(lanes, simd.pair(n));
+      else directPair(lanes, n, perStep, b2, hx, hy, one);
+      // the steps the pair stopped at, one pixel at a time (after a check the pair's end made due)
+      a = goesOn(0) ? settle(0, directSteps(lanes, 0, 1, maxiter, perStep, b2, hx, hy, one)) : fill(0);
+      b = goesOn(LANE)
+        ? settle(LANE, directSteps(lanes, LANE, 1, maxiter, perStep, b2, hx, hy, one))
+        : fill(LANE);
+    } else if (a) a = settle(0, directSteps(lanes, 0, room(0), maxiter, perStep, b2, hx, hy, one));
+    else b = settle(LANE, directSteps(lanes, LANE, room(LANE), maxiter, perStep, b2, hx, hy, one));
   }
+}
+
+/** First iteration of the direct phase's interior checks; each later one `INTERIOR_GROWTH` times further. */
+const INTERIOR_FIRST = 256;
+const INTERIOR_GROWTH = 4;
+/** A check looks this share of its iteration ahead for the cycle's period, at most `INTERIOR_PERIOD`. */
+const INTERIOR_LOOKAHEAD = 1 / 8;
+const INTERIOR_PERIOD = 1024;
+
+/**
+ * The interior check due at iteration `due` of a pixel at iteration `it` ≥ `due` whose orbit is at w, its c
+ * less the high part at (cx, cy): an attracting cycle (`attractingCycle.ts`) ends the pixel bounded, at
+ * any limit. Checks fall at fixed iterations (a pixel that passes one inside a skip takes it at the next
+ * test), so a pixel is checked alike at every limit and on every resume. `next`: the next check's iteration.
+ */
+function interiorCycle(
+  range: QuadRange,
+  due: number,
+  it: number,
+  wx: number,
+  wy: number,
+  cx: number,
+  cy: number,
+) {
+  let next = due;
+  while (next <= it) next *= INTERIOR_GROWTH;
+  const { hx, hy } = range.job.constant;
+  const most = Math.min(INTERIOR_PERIOD, Math.floor(due * INTERIOR_LOOKAHEAD));
+  return { next, ...attractingPeriod(wx, wy, cx, cy, hx, hy, most, range.b2) };
+}
+
+/**
+ * The due interior check of the direct-phase pixel in lane `at` (`interiorCycle`); true when it proved the
+ * pixel bounded, which it then finishes. The check's steps count with the pixel's.
+ */
+function interiorCheck(range: QuadRange, lanes: Float64Array, at: number): boolean {
+  const [it, wx, wy, cx, cy] = [S_IT, S_WX, S_WY, S_CX, S_CY].map((s) => lanes[at + s]!);
+  const cycle = interiorCycle(range, lanes[at + S_CHECK]!, it!, wx!, wy!, cx!, cy!);
+  lanes[at + S_CHECK] = cycle.next;
+  lanes[at + S_STEPS] += cycle.steps;
+  if (cycle.period === 0) return false;
+  // the orbit's least |z|² is on the cycle it came this close to: the search's steps went once round it
+  const trap2 = Math.min(lanes[at + S_TRAP2]!, cycle.trap2);
+  const [q, r2, beta2, steps, direct] = [S_Q, S_R2, S_BETA2, S_STEPS, S_DIRECT].map((s) => lanes[at + s]!);
+  range.totals.pixel(q!, -1, r2!, trap2, beta2!, steps!, direct!, Infinity, true);
+  return true;
 }
 
 /** A pixel's starting state in lane `at`: from the orbit's start, or from its checkpoint where that serves. */
@@ -427,6 +502,7 @@ function begin(range: QuadRange, lanes: Float64Array, at: number, q: number): vo
     lanes[at + S_DIRECT] = resume[c + 11]!;
     lanes[at + S_WORST] = resume[c + 12]!;
     lanes[at + S_SKIP] = resume[c + 13]!;
+    lanes[at + S_CHECK] = resume[c + 15]!;
     // what the last test left: z = Z_m + δ, as it computed them (the direct phase: z itself)
     const orbit = onRebase === 1 ? job.rebase : job.main;
     const wx = entry === CHECKPOINT_DIRECT ? dx : orbit.x[m]! + dx;
@@ -461,6 +537,7 @@ function begin(range: QuadRange, lanes: Float64Array, at: number, q: number): vo
   lanes[at + S_DIRECT] = 0;
   lanes[at + S_WORST] = 0;
   lanes[at + S_SKIP] = Infinity;
+  lanes[at + S_CHECK] = range.proving ? INTERIOR_FIRST : Infinity;
   lanes[at + S_COUNT] = r2 > range.b2 ? m : -1;
 }
 
@@ -493,7 +570,8 @@ function finishDirect(range: QuadRange, lanes: Float64Array, at: number, how: nu
     const Dx = lanes[at + S_DERX]!;
     const Dy = lanes[at + S_DERY]!;
     const c = [CHECKPOINT_DIRECT, it, m, onRebase, wx, wy, Dx, Dy, beta2, trap2, steps, direct];
-    range.checkpoints!.set([...c, worst, skip, range.horizon], (q - range.start) * CHECKPOINT);
+    const check = lanes[at + S_CHECK]!;
+    range.checkpoints!.set([...c, worst, skip, range.horizon, check], (q - range.start) * CHECKPOINT);
   }
   const count = how === ESCAPED ? it : -1;
   const bound = Math.min(skip, directBound(range.totals.limit2, worst));
@@ -550,6 +628,9 @@ function perturb(range: QuadRange, lanes: Float64Array, at: number): number {
   // the largest roundings over the derivative a direct step (or the phase's entry) had: `directBound`
   let worstDirect = lanes[at + S_WORST]!;
   let count = lanes[at + S_COUNT]!;
+  // the next interior check (`interiorCycle`), and whether one proved the pixel bounded
+  let check = lanes[at + S_CHECK]!;
+  let proven = false;
   // whether the pixel's checkpoint is taken (a closure writing it would move the loop's state to the heap)
   let taken = lanes[at + S_TAKEN] === 1;
   skipBound = lanes[at + S_SKIP]!;
@@ -569,7 +650,7 @@ function perturb(range: QuadRange, lanes: Float64Array, at: number): number {
     if (skipBound < bound && skipBound <= horizon && !taken) {
       taken = true;
       const state = [CHECKPOINT_LOOP, it, m, onRebase, dx, dy, Dx, Dy, beta2, trap2, steps, direct];
-      checkpoints!.set([...state, worstDirect, bound, horizon], c);
+      checkpoints!.set([...state, worstDirect, bound, horizon, lanes[at + S_CHECK]!], c);
     }
     if (level >= 0 && quad !== null) {
       steps++;
@@ -690,9 +771,20 @@ function perturb(range: QuadRange, lanes: Float64Array, at: number): number {
           if (!taken) {
             taken = true;
             const state = [CHECKPOINT_TEST, it, m, onRebase, dx, dy, Dx, Dy, beta2, trap2, steps, direct];
-            checkpoints!.set([...state, worstDirect, skipBound, horizon], c);
+            checkpoints!.set([...state, worstDirect, skipBound, horizon, lanes[at + S_CHECK]!], c);
           }
           break pixel;
+        }
+        if (it >= check) {
+          const cycle = interiorCycle(range, check, it, wx, wy, lanes[at + S_CX]!, lanes[at + S_CY]!);
+          check = cycle.next;
+          lanes[at + S_CHECK] = check;
+          steps += cycle.steps;
+          if (cycle.period > 0) {
+            if (cycle.trap2 < trap2) trap2 = cycle.trap2;
+            proven = true;
+            break pixel;
+          }
         }
       }
       const rebase = entry !== CHECKPOINT_DIRECT && (m === last || r2 < d2);
@@ -744,7 +836,7 @@ function perturb(range: QuadRange, lanes: Float64Array, at: number): number {
     } while (((m - 1) & 3) !== 0);
   }
   const bound = Math.min(skipBound, directBound(range.totals.limit2, worstDirect));
-  range.totals.pixel(q, count, r2, trap2, beta2, steps, direct, bound);
+  range.totals.pixel(q, count, r2, trap2, beta2, steps, direct, bound, proven);
   return FINISHED;
 }
 
@@ -823,12 +915,12 @@ function directSteps(
 }
 
 /**
- * The direct phases of both lanes' pixels together, `directSteps`'s arithmetic for each, for as long as
- * neither stops: a step either pixel would refuse or escape at, or the limit, is left to `directSteps`.
+ * The direct phases of both lanes' pixels together, `directSteps`'s arithmetic for each, at most n steps and
+ * for as long as neither stops: a step either pixel would refuse or escape at is left to `directSteps`.
  */
 function directPair(
   lanes: Float64Array,
-  maxiter: number,
+  n: number,
   perStep: number,
   b2: number,
   chx: number,
@@ -856,7 +948,6 @@ function directPair(
   let btrap2 = lanes[B + S_TRAP2]!;
   const bcx = lanes[B + S_CX]!;
   const bcy = lanes[B + S_CY]!;
-  const n = maxiter - Math.max(lanes[S_IT]!, lanes[B + S_IT]!);
   let k = 0;
   for (; k < n; k++) {
     const anx = 2 * (awx * aDx - awy * aDy) + one;

@@ -35,6 +35,11 @@ export interface RowsJob {
   readonly origin?: readonly [number, number];
   /** false: perturbation to the end, no direct phase (the per-pixel mirror's algorithm; the strict pass) */
   readonly direct?: boolean;
+  /**
+   * The direct phase checks its pixels for attracting cycles (`attractingCycle.ts`), which end them bounded
+   * at any limit: for z² + c on the parameter plane, where doubles hold c close enough (`provesInterior`).
+   */
+  readonly interior?: boolean;
   /** pixel indices (j·W + i) to compute instead of the whole image: the correction of flagged pixels */
   readonly only?: Int32Array;
   /**
@@ -111,6 +116,8 @@ export interface RowsResult {
   readonly steps: number;
   /** of those, direct steps (z² + c) */
   readonly direct: number;
+  /** pixels proven bounded (an attracting cycle, `RowsJob.interior`) with counts not flagged */
+  readonly proven: number;
   /** pixels resumed from their checkpoints (`RowsJob.resume`); absent: none */
   readonly resumed?: number;
 }

@@ -57,13 +57,15 @@ export interface DeepStats {
 
 /**
  * How a frame's pixels end at its limit, in the shape of `LimitCensus` (`scene/iterationLimit.ts`, which
- * precision/ does not import): perturbation proves no pixel bounded, so `proven` is 0 and says so.
+ * precision/ does not import): the pixels still running, and those proven bounded where the frame checks
+ * for attracting cycles (double deltas at views doubles resolve); elsewhere perturbation proves no pixel
+ * bounded, and says so.
  */
 export interface PixelCensus {
   readonly points: number;
   readonly proven: number;
   readonly atLimit: number;
-  readonly provesNone: true;
+  readonly provesNone?: true;
 }
 
 /** A raised limit of the same view: its plan and the backend's delta passes for its program. */
@@ -348,11 +350,16 @@ function unraised(channels: DeepChannels): DeepChannels {
   return { pixels, plan, census, orbit, ms, compileMs, draws, stats: raised ? own : stats };
 }
 
-/** The census of corrected channels: the pixels still running at the limit (count −1). */
-export function pixelCensus(pixels: Float32Array): PixelCensus {
-  let atLimit = 0;
-  for (let k = 0; k < pixels.length; k += 4) if (pixels[k]! < 0) atLimit++;
-  return { points: pixels.length / 4, proven: 0, atLimit, provesNone: true };
+/**
+ * The census of corrected channels: of the pixels with count −1, `proven` were proven bounded (undefined: the
+ * frame checks none) and the rest still running at the limit.
+ */
+export function pixelCensus(pixels: Float32Array, proven?: number): PixelCensus {
+  let bounded = 0;
+  for (let k = 0; k < pixels.length; k += 4) if (pixels[k]! < 0) bounded++;
+  const points = pixels.length / 4;
+  if (proven === undefined) return { points, proven: 0, atLimit: bounded, provesNone: true };
+  return { points, proven, atLimit: bounded - proven };
 }
 
 /** Two plans of the same view (reference, map, image) that differ at most in their limit. */
@@ -736,7 +743,7 @@ async function cpuChannels(
   const channels: DeepChannels = {
     pixels: result.pixels,
     plan: frame.plan,
-    census: pixelCensus(result.pixels),
+    census: pixelCensus(result.pixels, result.proves ? result.proven : undefined),
     orbit,
     ms: performance.now() - times.start,
     compileMs: 0,

@@ -5,6 +5,8 @@ import { renderRows } from './rowPool.ts';
 import { renderCoarseToFine, type CoarseOptions } from './coarsePasses.ts';
 import { directConstant, type RowsJob } from '../kernels/rowsJob.ts';
 import { CHECKPOINT } from '../kernels/doubleRows.ts';
+import { provesInterior } from '../kernels/attractingCycle.ts';
+import { BACKWARD_LIMIT } from './limits.ts';
 import {
   plainBlaSliced,
   rowsOrbitsSliced,
@@ -25,6 +27,10 @@ export interface DoubleDeltaChannels {
   readonly pixels: Float32Array;
   readonly corrected: number;
   readonly backwardMax: number;
+  /** whether the frame checked its pixels for attracting cycles (`RowsJob.interior`) */
+  readonly proves: boolean;
+  /** pixels the direct phase proved bounded, none of them corrected */
+  readonly proven: number;
   readonly blaLevels: number;
   /** the double-delta forms of the tables and the quadratic ones (the linear ones are the frame's) */
   readonly blaMs: number;
@@ -57,6 +63,8 @@ export interface DoubleDeltaState {
   /** which orbits had quadratic tables: a limit whose longer orbit changes that starts afresh */
   readonly quad: readonly [boolean, boolean];
   readonly backwardMax: number;
+  /** pixels proven bounded: their reach is past every limit, so a raise keeps them */
+  readonly proven: number;
 }
 
 interface Tables {
@@ -179,6 +187,13 @@ async function viewJob(
 ): Promise<{ job: RowsJob; prepared: Prepared }> {
   const g = pixelGeometry(view);
   const prepared = await prepare(orbit, plan, reference.logMaxDc, built, signal);
+  const pixel = g.mant * 2 ** g.exp;
+  const constant = directConstant(plan.plane, reference.center, plan.c);
+  // a cycle proven for c as doubles hold it speaks for the pixel within the budget its count may err by
+  const interior =
+    plan.plane === 'parameter' &&
+    Math.round(plan.power) === 2 &&
+    provesInterior(pixel, Math.hypot(constant.hx, constant.hy), BACKWARD_LIMIT);
   const job: RowsJob = {
     parameterPlane: plan.plane === 'parameter',
     power: plan.power,
@@ -186,7 +201,7 @@ async function viewJob(
     bailout: plan.bailout,
     width: view.width,
     height: view.height,
-    pixel: g.mant * 2 ** g.exp,
+    pixel,
     cos: g.cos,
     sin: g.sin,
     main: prepared.plain.main,
@@ -194,8 +209,9 @@ async function viewJob(
     blaMain: null,
     blaRebase: null,
     keepTrap,
-    constant: directConstant(plan.plane, reference.center, plan.c),
+    constant,
     ...(reference.origin ? { origin: reference.origin } : {}),
+    ...(interior ? { interior } : {}),
   };
   return { job, prepared };
 }
@@ -270,6 +286,8 @@ export async function doubleDeltaChannels(
       pixels: rows.pixels,
       corrected: flagged.length,
       backwardMax,
+      proves: job.interior === true,
+      proven: rows.proven,
       blaLevels: quad.main?.levels ?? prepared.levels,
       blaMs: tablesMs,
       iterateMs: correctStart - iterateStart,
@@ -283,6 +301,7 @@ export async function doubleDeltaChannels(
         strictReach,
         quad: quadKinds,
         backwardMax,
+        proven: rows.proven,
       },
     };
   }
@@ -294,6 +313,8 @@ export async function doubleDeltaChannels(
     pixels: rows.pixels,
     corrected: correction.corrected,
     backwardMax: Math.max(rows.backwardMax, correction.backwardMax),
+    proves: job.interior === true,
+    proven: rows.proven,
     // the levels of the table the pass read: the quadratic one where built
     blaLevels: quad.main?.levels ?? prepared.levels,
     blaMs: tablesMs,
@@ -350,6 +371,8 @@ async function continued(
   const only = Int32Array.from(again);
   let backwardMax = from.backwardMax;
   let resumed = 0;
+  // the pixels iterated again were not proven: a proven one's reach is past every limit
+  let proven = from.proven;
   if (only.length > 0) {
     // the pixels resume from their checkpoints where those lie on this limit's path (the kernel checks)
     const resume = from.checkpoints ? gathered(from.checkpoints, only) : undefined;
@@ -368,6 +391,7 @@ async function continued(
     }
     backwardMax = Math.max(backwardMax, rows.backwardMax);
     resumed = rows.resumed ?? 0;
+    proven += rows.proven;
   }
   const correctStart = performance.now();
   const redone = new Uint8Array(looseReach.length);
@@ -393,6 +417,8 @@ async function continued(
     pixels,
     corrected: flagged.length,
     backwardMax,
+    proves: job.interior === true,
+    proven,
     blaLevels: tables.levels,
     blaMs: tables.blaMs,
     iterateMs: correctStart - iterateStart,
@@ -408,6 +434,7 @@ async function continued(
       strictReach,
       quad: from.quad,
       backwardMax,
+      proven,
     },
   };
 }

@@ -189,17 +189,30 @@ export interface Accumulator {
   steps: number;
   direct: number;
   resumed: number;
+  proven: number;
   done: number;
 }
 
 export function accumulator(): Accumulator {
-  return { backwardMax: 0, worstBackward: 0, flagged: 0, steps: 0, direct: 0, resumed: 0, done: 0 };
+  return {
+    backwardMax: 0,
+    worstBackward: 0,
+    flagged: 0,
+    steps: 0,
+    direct: 0,
+    resumed: 0,
+    proven: 0,
+    done: 0,
+  };
 }
 
 /** Adds a part's statistics and its `pixels` to `acc`. */
 export function tally(
   acc: Accumulator,
-  r: Pick<RowsResult, 'backwardMax' | 'worstBackward' | 'flagged' | 'steps' | 'direct' | 'resumed'>,
+  r: Pick<
+    RowsResult,
+    'backwardMax' | 'worstBackward' | 'flagged' | 'steps' | 'direct' | 'resumed' | 'proven'
+  >,
   pixels: number,
 ): void {
   acc.backwardMax = Math.max(acc.backwardMax, r.backwardMax);
@@ -208,6 +221,7 @@ export function tally(
   acc.steps += r.steps;
   acc.direct += r.direct;
   acc.resumed += r.resumed ?? 0;
+  acc.proven += r.proven;
   acc.done += pixels;
 }
 
@@ -244,7 +258,7 @@ function place(
 
 /** A render of `into`'s arrays with the statistics `acc` summed and the `workers` it took. */
 export function rowsRender(into: Outputs, acc: Accumulator, workers: number): RowsRender {
-  const { backwardMax, worstBackward, flagged, steps, direct, resumed } = acc;
+  const { backwardMax, worstBackward, flagged, steps, direct, resumed, proven } = acc;
   const { pixels, reach, checkpoints } = into;
   return {
     pixels,
@@ -255,6 +269,7 @@ export function rowsRender(into: Outputs, acc: Accumulator, workers: number): Ro
     flagged,
     steps,
     direct,
+    proven,
     ...(resumed > 0 ? { resumed } : {}),
     workers,
   };

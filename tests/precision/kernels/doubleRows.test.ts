@@ -430,6 +430,78 @@ describe('the direct phase two pixels at a time', () => {
   });
 });
 
+describe('interior checks in the direct phase (attracting cycles)', () => {
+  // the seahorse valley at 4.6e-6: a period-39 minibrot and its satellites take much of the view, and the
+  // pixels beside the reference orbit stay in deltas throughout
+  const c: CaseView = {
+    fractal: 'mandelbrot',
+    center: SEAHORSE,
+    scale: '4.6e-6',
+    width: 40,
+    height: 24,
+    maxiter: 20_000,
+    bailout: 2,
+  };
+  const n = c.width * c.height;
+  function run(job: RowsJob, pairs: DirectPairs = 'simd') {
+    const out = new Float32Array(n * 4);
+    const reach = new Float32Array(n);
+    const checkpoints = new Float64Array(n * CHECKPOINT);
+    const r = perturbRange(job, 0, n, out, reach, checkpoints, undefined, pairs);
+    return { r, out, reach, checkpoints };
+  }
+  const base = { ...setup(c, 'loose', 2, true, true).job, reach: true, horizon: 2 * c.maxiter };
+
+  it('end bounded pixels early, with the channels of iterating them to the limit', () => {
+    const plain = run(base);
+    const checked = run({ ...base, interior: true });
+    let bounded = 0;
+    for (let p = 0; p < n; p++) {
+      if (plain.out[4 * p]! < 0) bounded++;
+      // count, class and smooth count as the full iteration gives them; the trap from the cycle's points
+      expect(checked.out.subarray(4 * p, 4 * p + 3), `pixel ${p}`).toEqual(
+        plain.out.subarray(4 * p, 4 * p + 3),
+      );
+      expect(checked.out[4 * p + 3]).toBeCloseTo(plain.out[4 * p + 3]!, 3);
+    }
+    expect(bounded).toBeGreaterThan(n / 8);
+    expect(plain.r.proven).toBe(0);
+    // checked in either phase, deltas and direct
+    expect(checked.r.proven).toBeGreaterThan(0.97 * bounded);
+    expect(checked.r.steps).toBeLessThan(plain.r.steps / 4);
+    // a proven pixel differs at no higher limit (its reach the float32 cap); one still running differs at any
+    let proven = 0;
+    for (let p = 0; p < n; p++) {
+      if (checked.out[4 * p]! >= 0) continue;
+      expect([2 ** 24, c.maxiter]).toContain(checked.reach[p]);
+      if (checked.reach[p] === 2 ** 24 && checked.out[4 * p + 1]! < 2) proven++;
+    }
+    expect(proven).toBe(checked.r.proven);
+  });
+
+  it('check alike one pixel at a time and in pairs', () => {
+    const job = { ...base, interior: true };
+    const single = run(job, 'none');
+    for (const pairs of ['simd', 'scalar'] as const) {
+      const paired = run(job, pairs);
+      expect(paired.r, pairs).toEqual(single.r);
+      expect(paired.out, pairs).toEqual(single.out);
+      expect(paired.reach, pairs).toEqual(single.reach);
+      expect(paired.checkpoints, pairs).toEqual(single.checkpoints);
+    }
+  });
+
+  it('a raised limit resumed from checkpoints ends every pixel as a frame computed at it', () => {
+    const low = { ...base, interior: true, maxiter: 3000, horizon: 2 * 3000 };
+    const first = run(low);
+    const resumed = run({ ...low, maxiter: 6000, horizon: 12_000, resume: first.checkpoints });
+    const fresh = run({ ...low, maxiter: 6000, horizon: 12_000 });
+    expect(resumed.r.resumed).toBeGreaterThan(0);
+    expect(resumed.out).toEqual(fresh.out);
+    expect(resumed.r.proven).toBe(fresh.r.proven);
+  });
+});
+
 describe('quadratic skips (z² + c past the linear radius)', () => {
   const target = seahorseTarget(32, 18);
   // as for the direct phase: unstable pixels may differ between two counts each within β of the pixel

@@ -117,6 +117,25 @@ describe('raising the limit of a double-delta frame', () => {
     }
   });
 
+  it('at a view doubles resolve, counts the pixels it proved bounded, and a raise never iterates them again', async () => {
+    // 4.6e-6: a period-39 minibrot and its satellites, interior near the boundary that 3000 iterations do not
+    // all settle
+    const frame = { ...size, plan: seahorse('4.6e-6', 3000) };
+    const { raised, censuses } = await raisedEqualsSingle(frame, [6000, 12_000]);
+    const [first] = censuses;
+    expect(first!.provesNone).toBeUndefined();
+    expect(first!.proven).toBeGreaterThan(size.width * size.height * 0.1);
+    let bounded = 0;
+    for (let k = 0; k < raised.pixels.length; k += 4) if (raised.pixels[k]! < 0) bounded++;
+    expect(raised.census.proven + raised.census.atLimit).toBe(bounded);
+    expect(raised.census.proven).toBeGreaterThanOrEqual(first!.proven);
+    // only pixels at the limit or whose path the raise changes are iterated again: not the proven ones
+    expect(raised.stats.reiterated).toBeLessThan(size.width * size.height - first!.proven);
+    // deeper than doubles place c within the backward error's budget, a frame proves nothing
+    const deep = await deepChannels({ ...size, plan: seahorse('1e-14', 3000) }, noGpu);
+    expect(deep.census.provesNone).toBe(true);
+  });
+
   it('keeps a reference that escaped before the old limit and continues against it', async () => {
     // this center escapes after about 13,000 iterations
     const center = ['-0.74364388703715870475219', '0.13182590420531197049313'] as const;
