@@ -1,8 +1,13 @@
 import { pixelOffsetUnits } from '../core/pixelContract.ts';
 import type { Keyframe } from '../document/schema.ts';
 import type { EscapeFractalPlugin, FractalContext, MapExpr, ViewSize } from '../plugins/types.ts';
-import { viewBla } from '../precision/bla/linearBla.ts';
+import { viewBla, type BlaPair } from '../precision/bla/linearBla.ts';
+import { plainBla, rowsOrbits } from '../precision/bla/plain.ts';
+import { PLAIN_F64_MIN_LOG2 } from '../precision/choose.ts';
+import { perturbRange } from '../precision/kernels/doubleRows.ts';
 import { perturbPixel } from '../precision/kernels/pixelMirror.ts';
+import { directConstant, type RowsJob } from '../precision/kernels/rowsJob.ts';
+import type { ReferenceOrbit } from '../precision/orbit/referenceOrbit.ts';
 import { referenceFor } from '../precision/maps/mapBla.ts';
 import { compileDeltaStep, perturbMapPoint, type MapPointResult } from '../precision/maps/mapPerturbation.ts';
 import { referencesOf } from '../precision/maps/mapRows.ts';
@@ -97,7 +102,7 @@ function mapProbe(
 }
 
 /** Perturbation on the grid, for views deeper than doubles resolve; undefined where the fractal has none. */
-const deepProbe: DeepProbe = ({ fractal, params, ctx, frame }, g) => {
+export const deepProbe: DeepProbe = ({ fractal, params, ctx, frame }, g) => {
   const support = fractal.deep?.(fractal.withLimit(params, 1));
   if (support === undefined || typeof support === 'string' || typeof support.map === 'string')
     return undefined;
@@ -113,6 +118,7 @@ const deepProbe: DeepProbe = ({ fractal, params, ctx, frame }, g) => {
   const { plane, power, bailout, steps } = map;
   const interior = (limit: number) => insideComponent(fractal, params, ctx, frame, limit);
   if (steps) return mapProbe(steps, bailout, frame, g, geometry, interior);
+  const plain = Math.log2(geometry.mant) + geometry.exp >= PLAIN_F64_MIN_LOG2;
   return (limit, indices) => {
     if (interior(limit)) return indices.map((): PointEnd => 'proven');
     const orbit = referenceOrbit({
@@ -125,17 +131,63 @@ const deepProbe: DeepProbe = ({ fractal, params, ctx, frame }, g) => {
       bits: geometry.bits,
     });
     const bla = viewBla(orbit, plane === 'parameter', power, maxOffsetLog2(g.columns, g.rows, geometry));
-    const pixel = { mant: geometry.mant, exp: geometry.exp };
-    return indices.map((k): PointEnd => {
+    const params = { plane, power, maxiter: limit, bailout };
+    // the per-pixel mirror with the strict tables: deeper than doubles hold a pixel, and for the points
+    // the double-delta pass flags
+    const mirror = (k: number): PointEnd => {
       const dc = pixelOffset(view, geometry, k % g.columns, Math.floor(k / g.columns));
-      const end = perturbPixel(orbit, { plane, power, maxiter: limit, bailout }, dc, 'f64', {
+      const end = perturbPixel(orbit, params, dc, 'f64', {
         bla: bla.tables,
-        pixel,
+        pixel: { mant: geometry.mant, exp: geometry.exp },
       });
       return end.count >= 0 ? end.count : 'limit';
+    };
+    if (!plain) return indices.map(mirror);
+    // as a frame's pixels are iterated (`precision/kernels/doubleRows.ts`), far faster than the mirror
+    const job = {
+      ...gridJob(orbit, bla.tables, params, view, geometry, map.c),
+      only: Int32Array.from(indices),
+    };
+    const out = new Float32Array(indices.length * 4);
+    perturbRange(job, 0, indices.length, out);
+    return indices.map((k, q): PointEnd => {
+      if (out[4 * q + 1]! >= 2) return mirror(k);
+      return out[4 * q]! >= 0 ? out[4 * q]! : 'limit';
     });
   };
 };
+
+/** The double-delta job of the probe's grid (an image of `view`'s size) with the loose linear tables. */
+function gridJob(
+  orbit: ReferenceOrbit,
+  tables: BlaPair,
+  params: { plane: 'parameter' | 'dynamical'; power: number; maxiter: number; bailout: number },
+  view: DeepView,
+  geometry: PixelGeometry,
+  c?: readonly [number, number],
+): RowsJob {
+  const orbits = rowsOrbits(orbit);
+  const main = tables.main.levels > 0 ? plainBla(tables.main, 'loose') : null;
+  const rebase =
+    tables.rebase === tables.main ? main : tables.rebase.levels > 0 ? plainBla(tables.rebase, 'loose') : null;
+  return {
+    parameterPlane: params.plane === 'parameter',
+    power: params.power,
+    maxiter: params.maxiter,
+    bailout: params.bailout,
+    width: view.width,
+    height: view.height,
+    pixel: geometry.mant * 2 ** geometry.exp,
+    cos: geometry.cos,
+    sin: geometry.sin,
+    main: orbits.main,
+    rebase: orbits.rebase,
+    blaMain: main,
+    blaRebase: rebase,
+    keepTrap: false,
+    constant: directConstant(params.plane, view.center, c),
+  };
+}
 
 /** The limit of a keyframe's view at an output size, perturbation probe included (`chooseIterations`). */
 export function deepChoice(keyframe: Keyframe, size: ViewSize): IterationChoice | undefined {

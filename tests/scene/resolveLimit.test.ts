@@ -37,7 +37,7 @@ function keyframe(scale: string, iterations: number | 'auto' = 'auto'): Keyframe
   return parsed.doc.keyframes[0]!;
 }
 
-/** What `keyframeScene` chose for these views while it ran the perturbation probe itself, on the main thread. */
+/** What `keyframeScene` chooses for these views when it runs the perturbation probe itself, on the main thread. */
 const SYNCHRONOUS: readonly [string, number | 'auto', IterationChoice][] = [
   [
     '1e-12',
@@ -52,7 +52,7 @@ const SYNCHRONOUS: readonly [string, number | 'auto', IterationChoice][] = [
   [
     '1e-30',
     'auto',
-    { mode: 'auto', iterations: 58787, census: { points: 112, proven: 0, atLimit: 0 }, capped: false },
+    { mode: 'auto', iterations: 58790, census: { points: 112, proven: 0, atLimit: 0 }, capped: false },
   ],
   [
     '1e-20',
