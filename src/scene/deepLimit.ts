@@ -6,7 +6,7 @@ import { plainBla, rowsOrbits } from '../precision/bla/plain.ts';
 import { PLAIN_F64_MIN_LOG2 } from '../precision/choose.ts';
 import { perturbRange } from '../precision/kernels/doubleRows.ts';
 import { perturbPixel } from '../precision/kernels/pixelMirror.ts';
-import { directConstant, type RowsJob } from '../precision/kernels/rowsJob.ts';
+import { directConstant, imageFields, type RowsJob } from '../precision/kernels/rowsJob.ts';
 import type { ReferenceOrbit } from '../precision/orbit/referenceOrbit.ts';
 import { referenceFor } from '../precision/maps/mapBla.ts';
 import { compileDeltaStep, perturbMapPoint, type MapPointResult } from '../precision/maps/mapPerturbation.ts';
@@ -118,7 +118,7 @@ export const deepProbe: DeepProbe = ({ fractal, params, ctx, frame }, g) => {
   const { plane, power, bailout, steps } = map;
   const interior = (limit: number) => insideComponent(fractal, params, ctx, frame, limit);
   if (steps) return mapProbe(steps, bailout, frame, g, geometry, interior);
-  const plain = Math.log2(geometry.mant) + geometry.exp >= PLAIN_F64_MIN_LOG2;
+  const doubles = Math.log2(geometry.mant) + geometry.exp >= PLAIN_F64_MIN_LOG2;
   return (limit, indices) => {
     if (interior(limit)) return indices.map((): PointEnd => 'proven');
     const orbit = referenceOrbit({
@@ -142,7 +142,7 @@ export const deepProbe: DeepProbe = ({ fractal, params, ctx, frame }, g) => {
       });
       return end.count >= 0 ? end.count : 'limit';
     };
-    if (!plain) return indices.map(mirror);
+    if (!doubles) return indices.map(mirror);
     // as a frame's pixels are iterated (`precision/kernels/doubleRows.ts`), far faster than the mirror
     const job = {
       ...gridJob(orbit, bla.tables, params, view, geometry, map.c),
@@ -161,7 +161,7 @@ export const deepProbe: DeepProbe = ({ fractal, params, ctx, frame }, g) => {
 function gridJob(
   orbit: ReferenceOrbit,
   tables: BlaPair,
-  params: { plane: 'parameter' | 'dynamical'; power: number; maxiter: number; bailout: number },
+  params: Parameters<typeof imageFields>[0],
   view: DeepView,
   geometry: PixelGeometry,
   c?: readonly [number, number],
@@ -171,15 +171,7 @@ function gridJob(
   const rebase =
     tables.rebase === tables.main ? main : tables.rebase.levels > 0 ? plainBla(tables.rebase, 'loose') : null;
   return {
-    parameterPlane: params.plane === 'parameter',
-    power: params.power,
-    maxiter: params.maxiter,
-    bailout: params.bailout,
-    width: view.width,
-    height: view.height,
-    pixel: geometry.mant * 2 ** geometry.exp,
-    cos: geometry.cos,
-    sin: geometry.sin,
+    ...imageFields(params, view, geometry),
     main: orbits.main,
     rebase: orbits.rebase,
     blaMain: main,

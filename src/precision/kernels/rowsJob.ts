@@ -85,6 +85,33 @@ export function applyJobUpdate(update: JobUpdate, previous: RowsJob | undefined)
   return { ...update.job, ...kept } as RowsJob;
 }
 
+/**
+ * The fields of a rows job its map, limit and image give (pixel size and rotation as `PixelGeometry` holds
+ * them); its orbits, tables, constant and options are the caller's.
+ */
+export function imageFields(
+  map: {
+    readonly plane: DeepPlane;
+    readonly power: number;
+    readonly maxiter: number;
+    readonly bailout: number;
+  },
+  size: { readonly width: number; readonly height: number },
+  g: { readonly mant: number; readonly exp: number; readonly cos: number; readonly sin: number },
+) {
+  return {
+    parameterPlane: map.plane === 'parameter',
+    power: map.power,
+    maxiter: map.maxiter,
+    bailout: map.bailout,
+    width: size.width,
+    height: size.height,
+    pixel: g.mant * 2 ** g.exp,
+    cos: g.cos,
+    sin: g.sin,
+  } satisfies Partial<RowsJob>;
+}
+
 /** A constant as hi + lo doubles: x = hx + lx, y = hy + ly to ~2^-106. */
 export interface DirectConstant {
   readonly hx: number;

@@ -3,7 +3,7 @@ import type { DeepPlan } from './plan.ts';
 import { maxOffsetLog2, pixelGeometry, type DeepReference, type DeepView } from './view.ts';
 import { renderRows } from './rowPool.ts';
 import { renderCoarseToFine, type CoarseOptions } from './coarsePasses.ts';
-import { directConstant, type RowsJob } from '../kernels/rowsJob.ts';
+import { directConstant, imageFields, type RowsJob } from '../kernels/rowsJob.ts';
 import { CHECKPOINT } from '../kernels/doubleRows.ts';
 import { provesInterior } from '../kernels/attractingCycle.ts';
 import { BACKWARD_LIMIT } from './limits.ts';
@@ -187,23 +187,15 @@ async function viewJob(
 ): Promise<{ job: RowsJob; prepared: Prepared }> {
   const g = pixelGeometry(view);
   const prepared = await prepare(orbit, plan, reference.logMaxDc, built, signal);
-  const pixel = g.mant * 2 ** g.exp;
+  const fields = imageFields(plan, view, g);
   const constant = directConstant(plan.plane, reference.center, plan.c);
   // a cycle proven for c as doubles hold it speaks for the pixel within the budget its count may err by
   const interior =
     plan.plane === 'parameter' &&
     Math.round(plan.power) === 2 &&
-    provesInterior(pixel, Math.hypot(constant.hx, constant.hy), BACKWARD_LIMIT);
+    provesInterior(fields.pixel, Math.hypot(constant.hx, constant.hy), BACKWARD_LIMIT);
   const job: RowsJob = {
-    parameterPlane: plan.plane === 'parameter',
-    power: plan.power,
-    maxiter: plan.maxiter,
-    bailout: plan.bailout,
-    width: view.width,
-    height: view.height,
-    pixel,
-    cos: g.cos,
-    sin: g.sin,
+    ...fields,
     main: prepared.plain.main,
     rebase: prepared.plain.rebase,
     blaMain: null,
