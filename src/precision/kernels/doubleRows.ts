@@ -423,7 +423,7 @@ function quadratic(
 }
 
 /** First iteration of the direct phase's interior checks; each later one `INTERIOR_GROWTH` times further. */
-const INTERIOR_FIRST = 256;
+const INTERIOR_FIRST = 1024;
 const INTERIOR_GROWTH = 4;
 /** A check looks this share of its iteration ahead for the cycle's period, at most `INTERIOR_PERIOD`. */
 const INTERIOR_LOOKAHEAD = 1 / 8;

@@ -76,8 +76,10 @@ describe('the attracting-cycle proof of z² + c', () => {
           const [cx, cy] = pixelToPoint(i, j, columns, rows, center, scale, 0);
           const truth = escapeCount(cx, cy, 300_000);
           if (truth < 0) bounded++;
-          // the checks the direct phase takes: at 256, 1024, 4096 and 16384 iterations
-          const found = [256, 1024, 4096, 16_384].some((n) => periodAt(cx, cy, n, Math.min(1024, n / 8)) > 0);
+          // the checks the double-delta kernel takes: at 1024, 4096, 16384 and 65536 iterations
+          const found = [1024, 4096, 16_384, 65_536].some(
+            (n) => periodAt(cx, cy, n, Math.min(1024, n / 8)) > 0,
+          );
           if (found) {
             proven++;
             expect(truth, `point (${i}, ${j})`).toBe(-1);
