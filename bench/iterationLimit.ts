@@ -21,7 +21,7 @@ import { complexPlotSchema } from '../src/renderMethods/complexPlot.ts';
 import { writeSection } from './results.ts';
 import { resolvedScene } from '../tests/support/resolvedScene.ts';
 
-const ROUNDS = 3;
+const ROUNDS = 9;
 const FULL = { center: ['-0.5', '0'], scale: '3' };
 /** The zoom's keyframes, and the limits a user who checked each segment's deepest frame would type. */
 const ZOOM = [
