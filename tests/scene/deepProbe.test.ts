@@ -1,25 +1,10 @@
 import { describe, expect, it } from 'vitest';
-import { parseDocument } from '../../src/document/document.ts';
 import { deepProbe } from '../../src/scene/deepLimit.ts';
 import { limitView } from '../../src/scene/limitProbe.ts';
 import type { PointEnd } from '../../src/scene/iterationLimit.ts';
 import { perturbPixel } from '../../src/precision/kernels/pixelMirror.ts';
 import { pixelOffset } from '../../src/precision/pipeline/view.ts';
-import { caseOrbit, SEAHORSE, type CaseView } from '../support/referenceCases.ts';
-
-/** A seahorse keyframe at `scale` with a fixed limit, as a document holds it. */
-function keyframe(scale: string, iterations: number) {
-  const parsed = parseDocument({
-    keyframes: [
-      {
-        fractal: { type: 'mandelbrot', iterations },
-        render: { method: 'complexPlot', center: SEAHORSE, scale },
-      },
-    ],
-  });
-  if (!parsed.ok) throw new Error(parsed.errors.join('; '));
-  return parsed.doc.keyframes[0]!;
-}
+import { caseOrbit, SEAHORSE, seahorseKeyframe, type CaseView } from '../support/referenceCases.ts';
 
 describe('the perturbation probe of a deep view', () => {
   // the grid the probe takes for a 320×180 frame: 8 rows, 14 columns
@@ -29,7 +14,7 @@ describe('the perturbation probe of a deep view', () => {
     ['1e-30', 50_000],
   ] as const) {
     it(`at ${scale}: its points end as the per-pixel mirror iterates them`, () => {
-      const view = limitView(keyframe(scale, limit), { width: 320, height: 180 })!;
+      const view = limitView(seahorseKeyframe(scale, limit), { width: 320, height: 180 })!;
       const probe = deepProbe(view, grid)!;
       const indices = Array.from({ length: grid.rows * grid.columns }, (_, k) => k);
       const ends = probe(limit, indices);

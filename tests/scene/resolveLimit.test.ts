@@ -1,5 +1,4 @@
 import { afterEach, beforeEach, describe, expect, it, vi } from 'vitest';
-import { parseDocument } from '../../src/document/document.ts';
 import type { Keyframe } from '../../src/document/schema.ts';
 import type { ViewSize } from '../../src/plugins/types.ts';
 import { probeLimit } from '../../src/scene/limitChoice.ts';
@@ -8,7 +7,7 @@ import { depthLimit, type IterationChoice } from '../../src/scene/iterationLimit
 import { resolveLimit } from '../../src/scene/resolveLimit.ts';
 import { keyframeScene } from '../../src/scene/sceneSpec.ts';
 import { FakeWorker as BaseWorker } from '../support/fakeWorker.ts';
-import { SEAHORSE } from '../support/referenceCases.ts';
+import { seahorseKeyframe } from '../support/referenceCases.ts';
 
 /** A Worker stand-in that runs the limit worker's probe and replies a few milliseconds after. */
 class FakeWorker extends BaseWorker {
@@ -24,18 +23,7 @@ class FakeWorker extends BaseWorker {
 
 const SIZE = { width: 320, height: 180 };
 
-function keyframe(scale: string, iterations: number | 'auto' = 'auto'): Keyframe {
-  const parsed = parseDocument({
-    keyframes: [
-      {
-        fractal: { type: 'mandelbrot', iterations },
-        render: { method: 'complexPlot', center: SEAHORSE, scale },
-      },
-    ],
-  });
-  if (!parsed.ok) throw new Error(parsed.errors.join('; '));
-  return parsed.doc.keyframes[0]!;
-}
+const keyframe = seahorseKeyframe;
 
 /** What `keyframeScene` chooses for these views when it runs the perturbation probe itself, on the main thread. */
 const SYNCHRONOUS: readonly [string, number | 'auto', IterationChoice][] = [

@@ -5,6 +5,8 @@ import { pixelGeometry, type DeepView } from '../../src/precision/pipeline/view.
 import type { PerturbParams } from '../../src/precision/kernels/pixelMirror.ts';
 import { referenceOrbit } from '../../src/precision/orbit/referenceOrbit.ts';
 import { pixelToPoint } from '../../src/core/pixelContract.ts';
+import { parseDocument } from '../../src/document/document.ts';
+import type { Keyframe } from '../../src/document/schema.ts';
 import { supportOf } from './deepSupport.ts';
 import { fractalReference } from './fractalReference.ts';
 
@@ -64,6 +66,20 @@ export interface CaseView {
   readonly height: number;
   readonly maxiter: number;
   readonly bailout: number;
+}
+
+/** A Mandelbrot keyframe at the seahorse point at `scale`, as a parsed document holds it. */
+export function seahorseKeyframe(scale: string, iterations: number | 'auto' = 'auto'): Keyframe {
+  const parsed = parseDocument({
+    keyframes: [
+      {
+        fractal: { type: 'mandelbrot', iterations },
+        render: { method: 'complexPlot', center: SEAHORSE, scale },
+      },
+    ],
+  });
+  if (!parsed.ok) throw new Error(parsed.errors.join('; '));
+  return parsed.doc.keyframes[0]!;
 }
 
 /** The issue's 1e-12 target view (seahorse point, 5000 iterations) at a test's size. */

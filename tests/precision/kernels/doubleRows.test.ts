@@ -129,6 +129,29 @@ const JULIA3: CaseView = {
   bailout: 2,
 };
 
+/** Every array a range over the whole image gives (channels, reaches, checkpoints) and its statistics. */
+function runRange(job: RowsJob, pairs: DirectPairs) {
+  const n = job.width * job.height;
+  const out = new Float32Array(n * 4);
+  const reach = new Float32Array(n);
+  const checkpoints = new Float64Array(n * CHECKPOINT);
+  const r = perturbRange(job, 0, n, out, reach, checkpoints, undefined, pairs);
+  return { r, out, reach, checkpoints };
+}
+
+/** The job's image in WebAssembly SIMD and JavaScript pairs equals one pixel at a time; that one's arrays. */
+function expectPairsAlike(job: RowsJob) {
+  const single = runRange(job, 'none');
+  for (const pairs of ['simd', 'scalar'] as const) {
+    const paired = runRange(job, pairs);
+    expect(paired.r, pairs).toEqual(single.r);
+    expect(paired.out, pairs).toEqual(single.out);
+    expect(paired.reach, pairs).toEqual(single.reach);
+    expect(paired.checkpoints, pairs).toEqual(single.checkpoints);
+  }
+  return single;
+}
+
 describe('double-delta rows against the per-pixel mirror', () => {
   const views: [string, CaseView, number][] = [
     ['seahorse 1e-14', small('pub-seahorse-1e-14'), 2],
@@ -366,16 +389,7 @@ describe('the direct phase (z² + c once δ is as large as z)', () => {
 });
 
 describe('the direct phase two pixels at a time', () => {
-  const PAIRS: DirectPairs[] = ['simd', 'scalar'];
-  /** Every array a range gives (channels, reaches, checkpoints) and its statistics, with `pairs`. */
-  function run(job: RowsJob, pairs: DirectPairs) {
-    const n = job.width * job.height;
-    const out = new Float32Array(n * 4);
-    const reach = new Float32Array(n);
-    const checkpoints = new Float64Array(n * CHECKPOINT);
-    const r = perturbRange(job, 0, n, out, reach, checkpoints, undefined, pairs);
-    return { r, out, reach, checkpoints };
-  }
+  const run = runRange;
 
   it('has WebAssembly SIMD here, so the pairs below run in it', () => {
     expect(directSimd()).not.toBeNull();
@@ -392,16 +406,8 @@ describe('the direct phase two pixels at a time', () => {
   for (const [name, c] of cases) {
     it(`${name}: the channels, reaches and checkpoints of one pixel at a time`, () => {
       const { job } = setup(c, 'loose', 2, true, true);
-      const checked = { ...job, reach: true, horizon: 2 * c.maxiter };
-      const single = run(checked, 'none');
+      const single = expectPairsAlike({ ...job, reach: true, horizon: 2 * c.maxiter });
       expect(single.r.direct).toBeGreaterThan(0);
-      for (const pairs of PAIRS) {
-        const paired = run(checked, pairs);
-        expect(paired.r, pairs).toEqual(single.r);
-        expect(paired.out, pairs).toEqual(single.out);
-        expect(paired.reach, pairs).toEqual(single.reach);
-        expect(paired.checkpoints, pairs).toEqual(single.checkpoints);
-      }
     });
   }
 
@@ -419,14 +425,7 @@ describe('the direct phase two pixels at a time', () => {
     expect(inPhase).toBeGreaterThan(0);
     // a raised limit resumes pixels from those checkpoints, paired as one at a time
     const raised = { ...job, maxiter: 4500, reach: true, horizon: 2 * c.maxiter, resume: first.checkpoints };
-    const single = run(raised, 'none');
-    expect(single.r.resumed).toBeGreaterThan(0);
-    for (const pairs of PAIRS) {
-      const paired = run(raised, pairs);
-      expect(paired.r, pairs).toEqual(single.r);
-      expect(paired.out, pairs).toEqual(single.out);
-      expect(paired.checkpoints, pairs).toEqual(single.checkpoints);
-    }
+    expect(expectPairsAlike(raised).r.resumed).toBeGreaterThan(0);
   });
 });
 
@@ -443,13 +442,7 @@ describe('interior checks in the direct phase (attracting cycles)', () => {
     bailout: 2,
   };
   const n = c.width * c.height;
-  function run(job: RowsJob, pairs: DirectPairs = 'simd') {
-    const out = new Float32Array(n * 4);
-    const reach = new Float32Array(n);
-    const checkpoints = new Float64Array(n * CHECKPOINT);
-    const r = perturbRange(job, 0, n, out, reach, checkpoints, undefined, pairs);
-    return { r, out, reach, checkpoints };
-  }
+  const run = (job: RowsJob) => runRange(job, 'simd');
   const base = { ...setup(c, 'loose', 2, true, true).job, reach: true, horizon: 2 * c.maxiter };
 
   it('end bounded pixels early, with the channels of iterating them to the limit', () => {
@@ -480,15 +473,8 @@ describe('interior checks in the direct phase (attracting cycles)', () => {
   });
 
   it('check alike one pixel at a time and in pairs', () => {
-    const job = { ...base, interior: true };
-    const single = run(job, 'none');
-    for (const pairs of ['simd', 'scalar'] as const) {
-      const paired = run(job, pairs);
-      expect(paired.r, pairs).toEqual(single.r);
-      expect(paired.out, pairs).toEqual(single.out);
-      expect(paired.reach, pairs).toEqual(single.reach);
-      expect(paired.checkpoints, pairs).toEqual(single.checkpoints);
-    }
+    const single = expectPairsAlike({ ...base, interior: true });
+    expect(single.r.proven).toBeGreaterThan(0);
   });
 
   it('a raised limit resumed from checkpoints ends every pixel as a frame computed at it', () => {
