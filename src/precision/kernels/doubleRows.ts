@@ -42,6 +42,10 @@ import { attractingPeriod } from './attractingCycle.ts';
  * add more (right after z passes near 0, or all along a parabolic crawl) is not taken; the loop rebases to
  * the orbit's start instead, where a delta relative to a small z is exact again.
  *
+ * Interior checks (z² + c on the parameter plane, `RowsJob.interior`): at fixed iterations a pixel still
+ * running, in either phase, is checked for an attracting cycle (`attractingCycle.ts`); one found ends it
+ * bounded, with the channels iterating it to any limit gives, and its reach past every limit.
+ *
  * Norms are Euclidean and squared (no square roots or max-norms in the loop): β² += 2k²(|a|² + |b|²)/|D|²
  * bounds (k(|a| + |b|)/|D|)².
  */
@@ -303,7 +307,7 @@ const S_TAKEN = S_Q + 22;
 const S_COUNT = S_Q + 24;
 const S_DCX = S_Q + 26;
 const S_DCY = S_Q + 28;
-/** the iteration of the pixel's next interior check (`INTERIOR_FIRST`; Infinity: none) */
+/** the iteration of the pixel's next interior check (`interiorCycle`; Infinity: none) */
 const S_CHECK = S_Q + 30;
 const LANES_SIZE = S_Q + 32;
 /** the second lane's offset */
@@ -332,7 +336,7 @@ interface QuadRange {
   readonly perStep: number;
   /** the derivative's constant: 1 (parameter plane), 0 (dynamical plane) */
   readonly one: number;
-  /** the direct phase looks for attracting cycles (`RowsJob.interior`) */
+  /** the loop looks for attracting cycles (`RowsJob.interior`) */
   readonly proving: boolean;
   readonly main: ReturnType<typeof lookup>;
   readonly rebase: ReturnType<typeof lookup>;
@@ -422,7 +426,7 @@ function quadratic(
   }
 }
 
-/** First iteration of the direct phase's interior checks; each later one `INTERIOR_GROWTH` times further. */
+/** First iteration of the interior checks (either phase); each later one `INTERIOR_GROWTH` times further. */
 const INTERIOR_FIRST = 1024;
 const INTERIOR_GROWTH = 4;
 /** A check looks this share of its iteration ahead for the cycle's period, at most `INTERIOR_PERIOD`. */

@@ -36,8 +36,8 @@ export interface RowsJob {
   /** false: perturbation to the end, no direct phase (the per-pixel mirror's algorithm; the strict pass) */
   readonly direct?: boolean;
   /**
-   * The direct phase checks its pixels for attracting cycles (`attractingCycle.ts`), which end them bounded
-   * at any limit: for z² + c on the parameter plane, where doubles hold c close enough (`provesInterior`).
+   * The loop checks its pixels for attracting cycles (`attractingCycle.ts`), which end them bounded at any
+   * limit: for z² + c on the parameter plane, where doubles hold c close enough (`provesInterior`).
    */
   readonly interior?: boolean;
   /** pixel indices (j·W + i) to compute instead of the whole image: the correction of flagged pixels */

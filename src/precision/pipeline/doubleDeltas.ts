@@ -29,7 +29,7 @@ export interface DoubleDeltaChannels {
   readonly backwardMax: number;
   /** whether the frame checked its pixels for attracting cycles (`RowsJob.interior`) */
   readonly proves: boolean;
-  /** pixels the direct phase proved bounded, none of them corrected */
+  /** pixels the loop proved bounded, none of them corrected */
   readonly proven: number;
   readonly blaLevels: number;
   /** the double-delta forms of the tables and the quadratic ones (the linear ones are the frame's) */
