@@ -78,6 +78,24 @@ test('the app at a shallow view loads no deep-zoom code; a deep auto view choose
   page,
 }) => {
   await page.setViewportSize({ width: 320, height: 220 });
+  // the limit worker is handed its probe 2 s late, so the page is watched while a limit is being chosen
+  // (the probe itself takes a fraction of a second)
+  await page.addInitScript(() => {
+    const Base = window.Worker;
+    window.Worker = class extends Base {
+      late: boolean;
+      constructor(url: string | URL, options?: WorkerOptions) {
+        super(url, options);
+        this.late = String(url).includes('limitProbe');
+      }
+      override postMessage(message: unknown, options?: StructuredSerializeOptions | Transferable[]): void {
+        const post = () =>
+          Array.isArray(options) ? super.postMessage(message, options) : super.postMessage(message, options);
+        if (this.late) setTimeout(post, 2000);
+        else post();
+      }
+    };
+  });
   const loaded = scripts(page);
   await page.goto('/');
   await waitRendered(page);
@@ -91,7 +109,7 @@ test('the app at a shallow view loads no deep-zoom code; a deep auto view choose
   expect(texts.length).toBeGreaterThan(0);
   expect(texts.filter((t) => t.includes(DEEP_MARKER))).toEqual([]);
 
-  // a parabolic point deep down: the probe raises its limit for seconds
+  // a parabolic point deep down: the probe raises its limit until its doublings stall
   const state = page.locator('.status-bar [data-field="state"]');
   await page.evaluate(() => {
     // the state shown when each key press is handled
