@@ -89,6 +89,7 @@ test('the app at a shallow view loads no deep-zoom code; a deep auto view choose
         this.late = String(url).includes('limitProbe');
       }
       override postMessage(message: unknown, options?: StructuredSerializeOptions | Transferable[]): void {
+        // one call per overload of postMessage (a transfer list or options), for the type checker
         const post = () =>
           Array.isArray(options) ? super.postMessage(message, options) : super.postMessage(message, options);
         if (this.late) setTimeout(post, 2000);

@@ -460,15 +460,33 @@ function interiorCycle(
  * pixel bounded, which it then finishes. The check's steps count with the pixel's.
  */
 function interiorCheck(range: QuadRange, lanes: Float64Array, at: number): boolean {
-  const [it, wx, wy, cx, cy] = [S_IT, S_WX, S_WY, S_CX, S_CY].map((s) => lanes[at + s]!);
-  const cycle = interiorCycle(range, lanes[at + S_CHECK]!, it!, wx!, wy!, cx!, cy!);
+  const cycle = interiorCycle(
+    range,
+    lanes[at + S_CHECK]!,
+    lanes[at + S_IT]!,
+    lanes[at + S_WX]!,
+    lanes[at + S_WY]!,
+    lanes[at + S_CX]!,
+    lanes[at + S_CY]!,
+  );
   lanes[at + S_CHECK] = cycle.next;
   lanes[at + S_STEPS] += cycle.steps;
   if (cycle.period === 0) return false;
   // the orbit's least |z|² is on the cycle it came this close to: the search's steps went once round it
   const trap2 = Math.min(lanes[at + S_TRAP2]!, cycle.trap2);
-  const [q, r2, beta2, steps, direct] = [S_Q, S_R2, S_BETA2, S_STEPS, S_DIRECT].map((s) => lanes[at + s]!);
-  range.totals.pixel(q!, -1, r2!, trap2, beta2!, steps!, direct!, Infinity, true);
+  const q = lanes[at + S_Q]!;
+  const r2 = lanes[at + S_R2]!;
+  range.totals.pixel(
+    q,
+    -1,
+    r2,
+    trap2,
+    lanes[at + S_BETA2]!,
+    lanes[at + S_STEPS]!,
+    lanes[at + S_DIRECT]!,
+    Infinity,
+    true,
+  );
   return true;
 }
 

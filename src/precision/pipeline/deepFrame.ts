@@ -743,7 +743,7 @@ async function cpuChannels(
   const channels: DeepChannels = {
     pixels: result.pixels,
     plan: frame.plan,
-    census: pixelCensus(result.pixels, result.proves ? result.proven : undefined),
+    census: pixelCensus(result.pixels, result.proven),
     orbit,
     ms: performance.now() - times.start,
     compileMs: 0,

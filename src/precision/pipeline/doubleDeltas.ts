@@ -27,10 +27,11 @@ export interface DoubleDeltaChannels {
   readonly pixels: Float32Array;
   readonly corrected: number;
   readonly backwardMax: number;
-  /** whether the frame checked its pixels for attracting cycles (`RowsJob.interior`) */
-  readonly proves: boolean;
-  /** pixels the loop proved bounded, none of them corrected */
-  readonly proven: number;
+  /**
+   * Pixels the loop proved bounded, none of them corrected; absent where the frame checks none for
+   * attracting cycles (`RowsJob.interior`).
+   */
+  readonly proven?: number;
   readonly blaLevels: number;
   /** the double-delta forms of the tables and the quadratic ones (the linear ones are the frame's) */
   readonly blaMs: number;
@@ -278,8 +279,7 @@ export async function doubleDeltaChannels(
       pixels: rows.pixels,
       corrected: flagged.length,
       backwardMax,
-      proves: job.interior === true,
-      proven: rows.proven,
+      ...provenOf(job, rows.proven),
       blaLevels: quad.main?.levels ?? prepared.levels,
       blaMs: tablesMs,
       iterateMs: correctStart - iterateStart,
@@ -305,14 +305,18 @@ export async function doubleDeltaChannels(
     pixels: rows.pixels,
     corrected: correction.corrected,
     backwardMax: Math.max(rows.backwardMax, correction.backwardMax),
-    proves: job.interior === true,
-    proven: rows.proven,
+    ...provenOf(job, rows.proven),
     // the levels of the table the pass read: the quadratic one where built
     blaLevels: quad.main?.levels ?? prepared.levels,
     blaMs: tablesMs,
     iterateMs: correctStart - iterateStart,
     correctMs: performance.now() - correctStart,
   };
+}
+
+/** A frame's `proven` field: its count where its job checks for attracting cycles. */
+function provenOf(job: RowsJob, proven: number): { proven?: number } {
+  return job.interior ? { proven } : {};
 }
 
 /**
@@ -409,8 +413,7 @@ async function continued(
     pixels,
     corrected: flagged.length,
     backwardMax,
-    proves: job.interior === true,
-    proven,
+    ...provenOf(job, proven),
     blaLevels: tables.levels,
     blaMs: tables.blaMs,
     iterateMs: correctStart - iterateStart,

@@ -207,14 +207,7 @@ export function accumulator(): Accumulator {
 }
 
 /** Adds a part's statistics and its `pixels` to `acc`. */
-export function tally(
-  acc: Accumulator,
-  r: Pick<
-    RowsResult,
-    'backwardMax' | 'worstBackward' | 'flagged' | 'steps' | 'direct' | 'resumed' | 'proven'
-  >,
-  pixels: number,
-): void {
+export function tally(acc: Accumulator, r: RowsResult, pixels: number): void {
   acc.backwardMax = Math.max(acc.backwardMax, r.backwardMax);
   acc.worstBackward = Math.max(acc.worstBackward, r.worstBackward);
   acc.flagged += r.flagged;
