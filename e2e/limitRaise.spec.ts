@@ -37,6 +37,34 @@ function doc(iterations: number | 'auto', width = 320, height = 180, scale = FIL
   };
 }
 
+/**
+ * A tall view of the period-998 minibrot near the seahorse point, float32 deltas forced: the minibrot lies
+ * between the two columns of the deep limit probe's grid, so the probe sees no interior and its limit is
+ * raised for the minibrot's pixels, which stay at every limit (a GPU frame proves none bounded).
+ */
+function minibrot(iterations: number | 'auto') {
+  return {
+    format: 'chaos',
+    version: 1,
+    settings: { width: 90, height: 320 },
+    keyframes: [
+      {
+        fractal: { type: 'mandelbrot', iterations },
+        render: {
+          method: 'complexPlot',
+          center: [
+            '-0.7436438870371588707780645434936425750476',
+            '0.131825904205312292821097354874767265263',
+          ],
+          scale: '1.2e-14',
+          precision: 'perturbation',
+        },
+        shader: { type: 'smooth' },
+      },
+    ],
+  };
+}
+
 interface Limit {
   readonly iterations: number;
   readonly mode: string;
@@ -189,6 +217,51 @@ test.describe('raising an auto limit from the frame', () => {
       const fixed = await callRender(page, 'rgba', at(limit.iterations));
       if (!fixed.ok) throw new Error(fixed.error);
       expect(Buffer.from(auto.base64, 'base64').equals(Buffer.from(fixed.base64, 'base64'))).toBe(true);
+    }
+  });
+
+  test('a float32-delta deep frame continues only the pixels a raise needs, and equals a single render at its final limit', async ({
+    page,
+  }) => {
+    test.slow();
+    await openRenderPage(page);
+    for (const backend of ['webgl2', 'webgpu'] as const) {
+      const auto = await callRender(page, 'channels', minibrot('auto'), { backend });
+      if (!auto.ok) throw new Error(auto.error);
+      expect([auto.backend, auto.precision]).toEqual([backend, 'perturbation']);
+      const limit = auto.limit as Limit;
+      expect(limit.raisedFrom, backend).toBeGreaterThan(0);
+      const raises = Math.log2(limit.iterations / limit.raisedFrom!);
+      expect(raises % 1).toBe(0);
+      expect(raises).toBeGreaterThan(0);
+
+      // another view between them, so the fixed render computes its own channels rather than finding these
+      const other = await callRender(page, 'channels', minibrot(500), { backend });
+      expect(other.ok).toBe(true);
+      const fixed = await callRender(page, 'channels', minibrot(limit.iterations), { backend });
+      if (!fixed.ok) throw new Error(fixed.error);
+      expect(fixed.deep!.iterateMs, 'the fixed render iterated its own frame').toBeGreaterThan(0);
+      const a = float32s(auto.base64);
+      const b = float32s(fixed.base64);
+      expect(a.length).toBe(b.length);
+      let differ = 0;
+      for (let k = 0; k < b.length; k++) if (!Object.is(a[k], b[k])) differ++;
+      expect(differ, `${backend}: channels differing from the fixed render`).toBe(0);
+
+      // Continued, not restarted: each raise from L continued every pixel at L's limit (those escaping after
+      // L among them), and besides those only pixels whose path L's limit cut, within a skip of it. Rendering
+      // again would iterate every pixel at each raise.
+      const points = b.length / 4;
+      let least = 0;
+      let most = 0;
+      for (let from = limit.raisedFrom!; from < limit.iterations; from *= 2) {
+        least += escapedBetween(b, from, Infinity);
+        for (let p = 0; p < b.length; p += 4) if (b[p]! < 0 || b[p]! > from / 2) most++;
+      }
+      expect(least, backend).toBeGreaterThan(0);
+      expect(auto.resumedPixels, backend).toBeGreaterThanOrEqual(least);
+      expect(auto.resumedPixels, backend).toBeLessThanOrEqual(most);
+      expect(most, backend).toBeLessThan(0.1 * points * raises);
     }
   });
 

@@ -9,6 +9,7 @@ export function deepRenderStats(channels: LimitedChannels, colorMs: number, read
   return {
     ...(channels.limit ? { limit: channels.limit } : {}),
     ...(channels.raisedFrom !== undefined ? { raisedFrom: channels.raisedFrom } : {}),
+    ...(channels.stats.resumed !== undefined ? { resumedPixels: channels.stats.resumed } : {}),
     ms: channels.ms + colorMs + readbackMs,
     compileMs: channels.compileMs,
     tiles: channels.draws,

@@ -71,8 +71,8 @@ export interface RenderStats {
   /** the limit a frame raised by `RenderOptions.raise` started at */
   readonly raisedFrom?: number;
   /**
-   * A raised frame whose pixels continued from their kept state (WebGPU): the pixels its raises continued,
-   * summed over the raises; a frame raised by rendering again reports none.
+   * A raised frame whose pixels continued from their kept state (WebGPU's float32 plot, and deep frames):
+   * the pixels its raises continued, summed over the raises; a frame raised by rendering again reports none.
    */
   readonly resumedPixels?: number;
 }

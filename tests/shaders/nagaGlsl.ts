@@ -2,8 +2,9 @@ import { execFileSync } from 'node:child_process';
 import { existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { sceneProgram } from '../../src/renderers/webgl2/sceneProgram.ts';
+import { keptDeltaProgram, sceneProgram } from '../../src/renderers/webgl2/sceneProgram.ts';
 import type { SceneSpec } from '../../src/scene/sceneSpec.ts';
+import type { AssembledProgram } from '../../src/shaders/assemble.ts';
 
 /**
  * Rewrites an assembled WebGL2 fragment program (GLSL ES 3.00 as three.js compiles it) into the Vulkan-style
@@ -79,8 +80,14 @@ export function nagaErrors(source: string, name: string): string | undefined {
 
 /** naga's complaints about both programs of a scene (raw and color output); empty when both validate. */
 export function sceneNagaErrors(spec: SceneSpec, name: string): string[] {
-  return (['raw', 'color'] as const).flatMap((output) => {
-    const error = nagaErrors(sceneProgram(spec, output).source, `${name} ${output}`);
+  const programs: [string, AssembledProgram][] = (['raw', 'color'] as const).map((output) => [
+    output,
+    sceneProgram(spec, output),
+  ]);
+  // float32 deltas also run as the pass that keeps checkpoints for a raise of the limit
+  if (spec.deep && spec.deep.deltas !== 'double') programs.push(['kept', keptDeltaProgram(spec)]);
+  return programs.flatMap(([output, program]) => {
+    const error = nagaErrors(program.source, `${name} ${output}`);
     return error === undefined ? [] : [error];
   });
 }

@@ -3,7 +3,7 @@ import { colorings, fractals } from '../../src/registry/registry.ts';
 import { assemble, type AssembledProgram } from '../../src/shaders/assemble.ts';
 import { chunkLibraries } from '../../src/shaders/library.ts';
 import { keyframeScene, type OutputMode } from '../../src/scene/sceneSpec.ts';
-import { wgslSceneProgram } from '../../src/renderers/webgpu/sceneProgram.ts';
+import { wgslKeptDeltaProgram, wgslSceneProgram } from '../../src/renderers/webgpu/sceneProgram.ts';
 
 /** The GLSL program the WebGL2 renderer would build for a keyframe (what `GLRenderer.program` does). */
 export function programOf(keyframe: Record<string, unknown>, output: OutputMode = 'color'): AssembledProgram {
@@ -46,10 +46,11 @@ export const DEFINE_VARIANTS: readonly Record<string, unknown>[] = [
 /** The WGSL module the WebGPU renderer would build for a keyframe. */
 export function wgslProgramOf(
   keyframe: Record<string, unknown>,
-  output: OutputMode = 'color',
+  output: OutputMode | 'kept' = 'color',
 ): AssembledProgram {
   const parsed = parseDocument({ keyframes: [keyframe] });
   if (!parsed.ok) throw new Error(parsed.errors.join('; '));
   const spec = keyframeScene(parsed.doc.keyframes[0]!, { width: 64, height: 36 });
-  return wgslSceneProgram(spec, output);
+  // `kept`: a deep scene's delta pass that keeps checkpoints for a raise of its limit
+  return output === 'kept' ? wgslKeptDeltaProgram(spec) : wgslSceneProgram(spec, output);
 }

@@ -219,7 +219,7 @@ describe('deep WGSL modules', () => {
   it.skipIf(!nagaWgslAvailable)('naga validates every deep raw and color module', () => {
     const failures: string[] = [];
     for (const view of DEEP_VIEWS)
-      for (const output of ['raw', 'color'] as const) {
+      for (const output of ['raw', 'kept', 'color'] as const) {
         const name = `${JSON.stringify(view)} ${output}`;
         const error = wgslErrors(wgslProgramOf(deepKeyframe(view), output).source, name);
         if (error) failures.push(error);
@@ -230,7 +230,7 @@ describe('deep WGSL modules', () => {
   it.skipIf(!tintAvailable)('tint (the browser compiler) accepts every deep raw and color module', () => {
     const failures: string[] = [];
     for (const view of DEEP_VIEWS)
-      for (const output of ['raw', 'color'] as const) {
+      for (const output of ['raw', 'kept', 'color'] as const) {
         const name = `${JSON.stringify(view)} ${output}`;
         const error = wgslErrors(wgslProgramOf(deepKeyframe(view), output).source, name, 'tint');
         if (error) failures.push(error);

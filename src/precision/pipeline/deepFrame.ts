@@ -87,7 +87,8 @@ export interface DeepOptions {
    * Raises the limit from the finished channels' census: a plan returned (the same view, a higher limit)
    * continues the frame, until undefined. Double deltas iterate again only the pixels whose reach the
    * new limit attains (`RowsJob.reach`), from their checkpoints where those serve (`RowsJob.horizon`);
-   * the GPU deltas and map frames compute the view again at it.
+   * float32 deltas only the pixels their kept states continue (`KeptDeltas`); map frames compute the view
+   * again at it.
    * Either way the channels are those of a frame computed at the final limit from the start.
    */
   readonly raiseLimit?: (census: PixelCensus) => DeepRaised | undefined;
@@ -100,12 +101,35 @@ export interface DeltaPasses {
    * which pixels they flag), so channels one computed are never handed to the other's frame.
    */
   readonly backend: string;
+  /**
+   * `keep`: the frame's limit may be raised, so the passes keep what a raise continues from (`kept` in the
+   * result, where the device can keep it), and with `from` continue a lower limit's frame of the same view.
+   */
   iterate(
     frame: DeepFrame,
     orbit: ReferenceOrbit,
     tables: ViewBla,
     opts: DeepOptions,
+    keep?: { readonly from?: KeptDeltas },
   ): Promise<DeltaPassResult>;
+}
+
+/**
+ * What float32 delta passes keep for a raise of their frame's limit. A pixel's path at any higher limit is
+ * its path at this one up to the first BLA skip this limit refused (`deep/perturbation`'s checkpoint), so a
+ * raise iterates again only the pixels with such a checkpoint or still at the limit, from that state; the
+ * rest end alike at every higher limit.
+ */
+export interface KeptDeltas {
+  /** the limit the passes ran to */
+  readonly limit: number;
+  /** [count, class, nu, trap] rows from the top, as the passes left them (before any correction) */
+  readonly channels: Float32Array;
+  /** per pixel its entry in `states`, or −1 (none: it ends alike at every higher limit) */
+  readonly entry: Int32Array;
+  /** per entry the passes' three states (12 numbers) to continue from: the checkpoint, or the state at the limit */
+  readonly states: Float32Array;
+  readonly count: number;
 }
 
 export interface DeltaPassResult {
@@ -118,6 +142,8 @@ export interface DeltaPassResult {
   readonly compileMs: number;
   /** of the passes' time, the read-backs of their channels */
   readonly readbackMs: number;
+  /** what a raise of the limit continues from, where `keep` asked and the device keeps it */
+  readonly kept?: KeptDeltas;
 }
 
 export interface DeepChannels {
@@ -170,6 +196,7 @@ interface Cached {
   /** false: computed without a raise, whose steps are then unknown */
   readonly raised: boolean;
   readonly resume?: Resume;
+  readonly kept?: KeptFrame;
 }
 
 interface RaiseStep {
@@ -194,6 +221,15 @@ interface Resume {
 interface Computed {
   readonly channels: DeepChannels;
   readonly resume?: Resume;
+  readonly kept?: KeptFrame;
+}
+
+/** What a float32-delta frame continues from at a higher limit: its orbit and the passes' kept states. */
+interface KeptFrame {
+  readonly orbit: ReferenceOrbit;
+  readonly deltas: KeptDeltas;
+  /** the backend whose passes kept them (`DeltaPasses.backend`) */
+  readonly backend: string;
 }
 
 /**
@@ -300,7 +336,11 @@ export async function deepChannels(
     first = await computeChannels(at ? { ...frame, plan: at.plan } : frame, at?.gpu ?? gpu, opts, true);
     raising = diverged.answer !== undefined;
   } else if (hit?.final === key && raise) {
-    first = { channels: unraised(again(hit.channels)), ...(hit.resume ? { resume: hit.resume } : {}) };
+    first = {
+      channels: unraised(again(hit.channels)),
+      ...(hit.resume ? { resume: hit.resume } : {}),
+      ...(hit.kept ? { kept: hit.kept } : {}),
+    };
   } else {
     first = await computeChannels(frame, gpu, opts, raise !== undefined);
   }
@@ -312,6 +352,7 @@ export async function deepChannels(
     steps,
     raised: raise !== undefined,
     ...(done.resume ? { resume: done.resume } : {}),
+    ...(done.kept ? { kept: done.kept } : {}),
   };
   return done.channels;
 }
@@ -394,10 +435,13 @@ async function raised(
     const plan = current.channels.plan;
     if (!next || !(next.plan.maxiter > plan.maxiter)) break;
     const nextFrame = { ...frame, plan: next.plan };
+    const same = sameViewBut(plan, next.plan);
     const computed =
-      current.resume && sameViewBut(plan, next.plan)
+      current.resume && same
         ? await continueDoubles(nextFrame, current.resume, quiet)
-        : await computeChannels(nextFrame, next.gpu, quiet, true);
+        : current.kept && same && current.kept.backend === next.gpu.backend
+          ? await continueDeltas(nextFrame, next.gpu, current.kept, quiet)
+          : await computeChannels(nextFrame, next.gpu, quiet, true);
     reiterated += computed.channels.stats.reiterated ?? frame.width * frame.height;
     resumed += computed.channels.stats.resumed ?? 0;
     current = { ...computed, channels: summed(current.channels, computed.channels) };
@@ -443,13 +487,7 @@ async function continueDoubles(frame: DeepFrame, resume: Resume, opts: DeepOptio
   const { plan } = frame;
   const { ref, state, bits, orbit: before } = resume;
   const start = performance.now();
-  const orbitOf = async (): Promise<ReferenceOrbit> => {
-    const escaped = (o: ReferenceOrbit) =>
-      o.main.length - 1 < state.maxiter && o.rebase.length - 1 < state.maxiter;
-    if (escaped(before)) return before;
-    return planOrbit(plan, ref.center, bits, opts.signal);
-  };
-  const orbit = await orbitOf();
+  const orbit = await longerOrbit(plan, before, state.maxiter, ref.center, bits, opts.signal);
   throwIfAborted(opts.signal);
   const referenceMs = orbit === before ? 0 : performance.now() - start;
   const tablesStart = performance.now();
@@ -462,6 +500,49 @@ async function continueDoubles(frame: DeepFrame, resume: Resume, opts: DeepOptio
   return cpuChannels(frame, orbit, ref, opts, { start, referenceMs, blaMs, tablesReused: false }, bits, {
     from: state,
   });
+}
+
+/**
+ * The reference orbit of `before` (computed to `limit`) for the plan's higher limit: the same, where it
+ * escaped before `limit` (it then serves any limit), else run again to the new limit.
+ */
+function longerOrbit(
+  plan: DeepPlan,
+  before: ReferenceOrbit,
+  limit: number,
+  center: DeepPlan['center'],
+  bits: number,
+  signal: AbortSignal | undefined,
+): Promise<ReferenceOrbit> {
+  const escaped = before.main.length - 1 < limit && before.rebase.length - 1 < limit;
+  return escaped ? Promise.resolve(before) : planOrbit(plan, center, bits, signal);
+}
+
+/**
+ * A float32-delta frame continued at a higher limit of the same view by the same backend's passes: against
+ * the same reference (the view's center), iterating again only the pixels the kept states continue; the
+ * rest keep their channels, and the flagged pixels are corrected at the new limit.
+ */
+async function continueDeltas(
+  frame: DeepFrame,
+  gpu: DeltaPasses,
+  kept: KeptFrame,
+  opts: DeepOptions,
+): Promise<Computed> {
+  const { plan } = frame;
+  const start = performance.now();
+  const bits = pixelGeometry(viewOf(frame)).bits;
+  const orbit = await longerOrbit(plan, kept.orbit, kept.deltas.limit, plan.center, bits, opts.signal);
+  throwIfAborted(opts.signal);
+  const referenceMs = orbit === kept.orbit ? 0 : performance.now() - start;
+  const tablesStart = performance.now();
+  const logMaxDc = maxOffsetLog2(frame.width, frame.height, pixelGeometry(viewOf(frame)));
+  const tables = await planTables(plan, orbit, logMaxDc, opts.signal);
+  const times = { start, referenceMs, blaMs: performance.now() - tablesStart };
+  const computed = await deltaChannels(frame, gpu, orbit, tables, times, opts, { from: kept.deltas });
+  const { count } = kept.deltas;
+  const stats = { ...computed.channels.stats, reiterated: count, resumed: count };
+  return { ...computed, channels: { ...computed.channels, stats } };
 }
 
 /**
@@ -528,7 +609,7 @@ function planOrbit(
   ).catch(abortedAs(signal));
 }
 
-/** `keep`: a double-delta frame keeps what a raise of its limit continues from. */
+/** `keep`: the frame keeps what a raise of its limit continues from (double deltas, and float32 ones). */
 async function computeChannels(
   frame: DeepFrame,
   gpu: DeltaPasses,
@@ -564,15 +645,34 @@ async function computeChannels(
     reference.orbit = orbit;
     reference.tables = tables;
   }
-  const total = frame.width * frame.height;
   if (plan.deltas === 'double') {
     const times = { start, referenceMs, blaMs, tablesReused };
     return cpuChannels(frame, orbit, ref, opts, times, bits, { keep });
   }
 
+  const times = { start, referenceMs, blaMs };
+  return deltaChannels(frame, gpu, orbit, tables, times, opts, keep ? {} : undefined);
+}
+
+/**
+ * The channels of a float32-delta frame: the backend's passes (shown first as a coarse image where asked),
+ * then the CPU's correction of the pixels they flag. `keep`: as `DeltaPasses.iterate`'s.
+ */
+async function deltaChannels(
+  frame: DeepFrame,
+  gpu: DeltaPasses,
+  orbit: ReferenceOrbit,
+  tables: ViewBla,
+  times: { readonly start: number; readonly referenceMs: number; readonly blaMs: number },
+  opts: DeepOptions,
+  keep: { readonly from?: KeptDeltas } | undefined,
+): Promise<Computed> {
+  const { plan } = frame;
+  const { start, referenceMs, blaMs } = times;
+  const total = frame.width * frame.height;
   const iterateStart = performance.now();
-  if (opts.onCoarse) await gpuFirstLook(frame, gpu, orbit, tables, opts);
-  const passes = await gpu.iterate(frame, orbit, tables, opts);
+  if (opts.onCoarse && !keep?.from) await gpuFirstLook(frame, gpu, orbit, tables, opts);
+  const passes = await gpu.iterate(frame, orbit, tables, opts, keep);
   const correctStart = performance.now();
   const correction =
     passes.flagged > 0
@@ -603,7 +703,8 @@ async function computeChannels(
       readbackMs: passes.readbackMs,
     },
   };
-  return { channels };
+  const kept = passes.kept && { orbit, deltas: passes.kept, backend: gpu.backend };
+  return { channels, ...(kept ? { kept } : {}) };
 }
 
 /**

@@ -94,6 +94,7 @@ export function deepRawPart(
         D_STEP_ROUNDINGS: STEP_ROUNDINGS,
         D_BLA_ROUNDINGS: BLA_ROUNDINGS,
         D_REBASE_ROUNDINGS: REBASE_ROUNDINGS,
+        D_KEEP: false,
       },
       slots: {
         ...orbitSlots,
@@ -108,6 +109,16 @@ export function deepRawPart(
       },
     },
   ];
+}
+
+/**
+ * The perturbation pass of `parts` (`deepRawPart`'s) keeping each pixel's checkpoint, which a raise of the
+ * frame's limit continues from (`KeptDeltas`).
+ */
+export function keptRawParts(parts: readonly ShaderPart[]): ShaderPart[] {
+  return parts.map((part) =>
+    part.defines && 'D_KEEP' in part.defines ? { ...part, defines: { ...part.defines, D_KEEP: true } } : part,
+  );
 }
 
 /** The progress probe between passes: running pixels per 8×8 block of the tile. */

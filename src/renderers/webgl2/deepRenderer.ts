@@ -7,6 +7,7 @@ import type {
   DeltaPasses,
   DeltaPassResult,
   DeepOptions,
+  KeptDeltas,
 } from '../../precision/pipeline/deepFrame.ts';
 import { deepProbeParts, ORBIT_TEXTURE_WIDTH } from '../../precision/pipeline/plan.ts';
 import { pixelGeometry } from '../../precision/pipeline/view.ts';
@@ -17,6 +18,13 @@ import { TilePace } from '../tilePace.ts';
 import { MAX_TILE_SIDE, planTiles, type TileRect } from '../tiles.ts';
 import { passTarget, type PassHost } from './passes.ts';
 import { DEEP_COST, DEEP_PASS_TARGET_MS, MIN_PASS_STEPS, passLength } from '../deepPace.ts';
+import {
+  KeptDeltasBuilder,
+  noCheckpoints,
+  resumedTile,
+  type KeptTile,
+  type TileStates,
+} from '../keptDeltas.ts';
 
 /**
  * The WebGL2 part of a perturbation frame, loaded only for deep views: the reference orbit and BLA tables
@@ -59,8 +67,8 @@ function resourcesOf(host: PassHost): Resources {
   return res;
 }
 
-function floatTexture(data: Float32Array, rows: number): THREE.DataTexture {
-  const texture = new THREE.DataTexture(data, ORBIT_TEXTURE_WIDTH, rows, THREE.RGBAFormat, THREE.FloatType);
+function floatTexture(data: Float32Array, rows: number, width = ORBIT_TEXTURE_WIDTH): THREE.DataTexture {
+  const texture = new THREE.DataTexture(data, width, rows, THREE.RGBAFormat, THREE.FloatType);
   texture.minFilter = THREE.NearestFilter;
   texture.magFilter = THREE.NearestFilter;
   texture.generateMipmaps = false;
@@ -186,20 +194,38 @@ function readProbe(host: PassHost, target: THREE.WebGLRenderTarget, tile: TileRe
   return running;
 }
 
+/** States a pass reads and writes: its own three, and with checkpoints (`KeptDeltas`) three more. */
+const STATES = 3;
+const KEPT_STATES = 6;
+
 /**
- * The float32 delta passes of one scene (`program`: its perturbation pass, assembled on first use; a
- * double-delta frame never asks). The orbit and table textures stay with the host between frames.
+ * The float32 delta passes of one scene (`program`: its perturbation pass, assembled on first use, keeping
+ * checkpoints where `keep`; a double-delta frame never asks). The orbit and table textures stay with the
+ * host between frames.
  */
 export function glDeltaPasses(
   host: PassHost,
-  program: () => AssembledProgram,
+  program: (keep: boolean) => AssembledProgram,
   tileBudget?: number,
 ): DeltaPasses {
   // a fixed budget (tests, exports) sizes every pass alike; else the measured pace does
   return {
     backend: 'webgl2',
-    iterate: (frame, orbit, tables, opts) => iterate(host, program(), frame, orbit, tables, opts, tileBudget),
+    iterate: (frame, orbit, tables, opts, keep) => {
+      // a device with too few draw buffers for the checkpoints keeps nothing: a raise computes the view again
+      const kept = keep && host.maxDrawBuffers >= KEPT_STATES ? keep : undefined;
+      return iterate(host, program(kept !== undefined), frame, orbit, tables, opts, tileBudget, kept);
+    },
   };
+}
+
+/** Tile-sized float textures of a raise's first pass: the states it starts from, and no checkpoints. */
+function resumeTextures(from: KeptDeltas, tile: TileRect, top: number, width: number): THREE.DataTexture[] {
+  const place: KeptTile = { x: tile.x, top, width: tile.width, height: tile.height, bottomUp: true };
+  const n = tile.width * tile.height;
+  const [s0, s1, s2] = resumedTile(from, place, width);
+  const arrays = [s0, s1, s2, new Float32Array(n * 4), noCheckpoints(n), new Float32Array(n * 4)];
+  return arrays.map((data) => floatTexture(data, tile.height, tile.width));
 }
 
 async function iterate(
@@ -210,6 +236,7 @@ async function iterate(
   view: ViewBla,
   opts: DeepOptions,
   tileBudget: number | undefined,
+  keep: { readonly from?: KeptDeltas } | undefined,
 ): Promise<DeltaPassResult> {
   const { plan, width, height } = frame;
   const geometry = pixelGeometry({
@@ -229,6 +256,7 @@ async function iterate(
     'd_state0',
     'd_state1',
     'd_state2',
+    ...(keep ? ['d_state3', 'd_state4', 'd_state5'] : []),
     'd_mainLength',
     'd_rebaseStart',
     'd_rebaseLength',
@@ -268,8 +296,9 @@ async function iterate(
   // a program's first draw links it on a software rasterizer: timed as a pass, the link would crush the
   // pace and cut the frame into tiny tiles and passes
   const warmed = (res.warmed ??= new WeakSet());
+  const states = keep ? KEPT_STATES : STATES;
   if (!warmed.has(mat)) {
-    const target = passTarget(1, 1, THREE.FloatType, 3);
+    const target = passTarget(1, 1, THREE.FloatType, states);
     try {
       u.d_passSteps!.value = 1;
       u.d_firstPass!.value = 1;
@@ -291,9 +320,11 @@ async function iterate(
   const tileH = Math.max(...tiles.map((t) => t.height));
   // two states, ping-ponged: a pass reads one and writes the other
   const targets = [
-    passTarget(tileW, tileH, THREE.FloatType, 3),
-    passTarget(tileW, tileH, THREE.FloatType, 3),
+    passTarget(tileW, tileH, THREE.FloatType, states),
+    passTarget(tileW, tileH, THREE.FloatType, states),
   ] as const;
+  const kept = keep ? new KeptDeltasBuilder(width, height, plan.maxiter) : undefined;
+  const from = keep?.from;
   const probeTarget = passTarget(
     Math.ceil(tileW / PROBE_BLOCK),
     Math.ceil(tileH / PROBE_BLOCK),
@@ -311,6 +342,10 @@ async function iterate(
       u.u_tileOrigin!.value = new THREE.Vector2(tile.x, tile.y);
       let read = 0;
       const tilePixels = tile.width * tile.height;
+      // GL rows run from the bottom; the output runs from the top
+      const top = height - tile.y - tile.height;
+      // a raise's first pass starts from the kept states, not from each pixel's start
+      const resumed = from && resumeTextures(from, tile, top, width);
       // every step advances a pixel by at least one iteration, so passes totalling maxiter steps finish
       // every pixel; the probe usually stops far earlier
       for (let pass = 0, stepped = 0; stepped < plan.maxiter; pass++) {
@@ -320,10 +355,9 @@ async function iterate(
         stepped += steps;
         u.d_passSteps!.value = steps;
         const write = 1 - read;
-        u.d_state0!.value = targets[read].textures[0];
-        u.d_state1!.value = targets[read].textures[1];
-        u.d_state2!.value = targets[read].textures[2];
-        u.d_firstPass!.value = pass === 0 ? 1 : 0;
+        const sources = pass === 0 && resumed ? resumed : targets[read].textures;
+        for (let k = 0; k < states; k++) u[`d_state${k}`]!.value = sources[k];
+        u.d_firstPass!.value = pass === 0 && !resumed ? 1 : 0;
         // drawn with the material set again each pass: other work may have run on this context meanwhile
         host.drawPass(mat, targets[write], { x: 0, y: 0, width: tile.width, height: tile.height });
         draws++;
@@ -338,6 +372,7 @@ async function iterate(
         opts.onProgress?.(donePixels + tilePixels - running, totalPixels + 1);
         if (running === 0) break;
       }
+      for (const texture of resumed ?? []) texture.dispose();
       donePixels += tilePixels;
       const readStart = performance.now();
       const data = new Float32Array(tile.width * tile.height * 4);
@@ -349,9 +384,18 @@ async function iterate(
       for (let k = 0; k < tile.width * tile.height; k++)
         if (data[4 * k + 1]! < 2) gpuBackward = Math.max(gpuBackward, errors[4 * k + 3]!);
         else flagged++;
+      if (kept) {
+        const last = targets[read];
+        const attachment = (index: number): Float32Array => {
+          const out = new Float32Array(tilePixels * 4);
+          host.three.readRenderTargetPixels(last, 0, 0, tile.width, tile.height, out, undefined, index);
+          return out;
+        };
+        const place = { x: tile.x, top, width: tile.width, height: tile.height, bottomUp: true };
+        const states: TileStates = [attachment(0), data, errors, attachment(3), attachment(4), attachment(5)];
+        kept.add(place, states);
+      }
       readbackMs += performance.now() - readStart;
-      // GL rows run from the bottom; the output runs from the top
-      const top = height - tile.y - tile.height;
       for (let row = 0; row < tile.height; row++) {
         const src = (tile.height - 1 - row) * tile.width * 4;
         all.set(data.subarray(src, src + tile.width * 4), ((top + row) * width + tile.x) * 4);
@@ -361,7 +405,15 @@ async function iterate(
     host.three.setRenderTarget(null);
     for (const target of [...targets, probeTarget]) target.dispose();
   }
-  return { pixels: all, flagged, backwardMax: Math.sqrt(gpuBackward), draws, compileMs, readbackMs };
+  return {
+    pixels: all,
+    flagged,
+    backwardMax: Math.sqrt(gpuBackward),
+    draws,
+    compileMs,
+    readbackMs,
+    ...(kept ? { kept: kept.finish() } : {}),
+  };
 }
 
 /** The colorize pass's own uniforms (`deep/colorize.glsl`), beside its program's. */

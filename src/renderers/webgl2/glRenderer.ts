@@ -24,7 +24,7 @@ import type { Accumulator } from './accumulate.ts';
 import { glDeviceProfile } from './device.ts';
 import { fencePassed, FULL_SCREEN_TRIANGLE, FULL_SCREEN_VERTEX } from './fullScreen.ts';
 import { fitCanvas, passTarget, type PassHost, type Viewport } from './passes.ts';
-import { sceneProgram } from './sceneProgram.ts';
+import { keptDeltaProgram, sceneProgram } from './sceneProgram.ts';
 import {
   keptSliceLength,
   SLICE_UNIFORMS,
@@ -126,6 +126,12 @@ export class GLRenderer implements Renderer, PassHost {
 
   get maxTextureSize(): number {
     return this.three.capabilities.maxTextureSize;
+  }
+
+  get maxDrawBuffers(): number {
+    const gl = this.three.getContext() as WebGL2RenderingContext;
+    const buffers = gl.getParameter(gl.MAX_DRAW_BUFFERS) as number;
+    return Math.min(buffers, gl.getParameter(gl.MAX_COLOR_ATTACHMENTS) as number);
   }
 
   /** The assembled program of a scene (pure; exposed for tests and diagnostics). */
@@ -531,7 +537,11 @@ export class GLRenderer implements Renderer, PassHost {
       keepTrap: spec.coloring.needs.includes('trap'),
     };
     const passesOf = (s: SceneSpec) =>
-      glDeltaPasses(this, () => GLRenderer.program(s, 'raw'), opts.tileBudget);
+      glDeltaPasses(
+        this,
+        (keep) => (keep ? keptDeltaProgram(s) : GLRenderer.program(s, 'raw')),
+        opts.tileBudget,
+      );
     const raise = deepLimitRaise(spec, opts.raise, passesOf);
     const first = GLRenderer.program(spec, 'color');
     // The coloring program links while the orbit, the tables and the first pass run; a coarse image that

@@ -11,6 +11,8 @@ import type { TilePace } from '../tilePace.ts';
 export interface PassHost {
   readonly three: THREE.WebGLRenderer;
   readonly maxTextureSize: number;
+  /** the color attachments one draw may write (MAX_DRAW_BUFFERS) */
+  readonly maxDrawBuffers: number;
   readonly contextLost: boolean;
   /**
    * The full-screen material of `program` from the renderer's cache (so a restored context recompiles it

@@ -1,5 +1,6 @@
 import { assemble, type AssembledProgram } from '../../shaders/assemble.ts';
 import { chunkLibraries } from '../../shaders/library.ts';
+import { keptRawParts } from '../../precision/pipeline/plan.ts';
 import type { OutputMode, SceneSpec } from '../../scene/sceneSpec.ts';
 
 /**
@@ -11,4 +12,10 @@ import type { OutputMode, SceneSpec } from '../../scene/sceneSpec.ts';
 export function sceneProgram(spec: SceneSpec, output: OutputMode): AssembledProgram {
   if (!spec.program) throw new Error(`${spec.method.id} does not render on the GPU`);
   return assemble(chunkLibraries.glsl, { language: 'glsl', parts: spec.program[output] });
+}
+
+/** A deep scene's float32 delta pass keeping the checkpoints a raise of its limit continues from. */
+export function keptDeltaProgram(spec: SceneSpec): AssembledProgram {
+  if (!spec.program) throw new Error(`${spec.method.id} does not render on the GPU`);
+  return assemble(chunkLibraries.glsl, { language: 'glsl', parts: keptRawParts(spec.program.raw) });
 }

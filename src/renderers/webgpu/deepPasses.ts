@@ -5,6 +5,7 @@ import type {
   DeepOptions,
   DeltaPasses,
   DeltaPassResult,
+  KeptDeltas,
 } from '../../precision/pipeline/deepFrame.ts';
 import { BLA_MAX_LEVELS } from '../../precision/pipeline/limits.ts';
 import { pixelGeometry } from '../../precision/pipeline/view.ts';
@@ -31,6 +32,7 @@ import {
 } from './gpuTypes.ts';
 import { packUniforms, uniformLayout } from './uniformLayout.ts';
 import { DEEP_COST, DEEP_PASS_TARGET_MS, MIN_PASS_STEPS, passLength } from '../deepPace.ts';
+import { KeptDeltasBuilder, noCheckpoints, resumedTile, type TileStates } from '../keptDeltas.ts';
 
 /**
  * The WebGPU part of a perturbation frame, loaded only for deep views: the reference orbit, the BLA tables
@@ -182,19 +184,27 @@ async function mapped(host: DeepGpuHost, buffer: GpuBuffer): Promise<ArrayBuffer
   return copy;
 }
 
+/** Storage buffers of the pass that keeps checkpoints (`deep/perturbation`'s bindings 1–8). */
+const KEPT_STORAGE_BUFFERS = 8;
+
 /**
- * The float32 delta passes of one scene (`program`: its raw compute module, assembled on first use; a
- * double-delta frame never asks).
+ * The float32 delta passes of one scene (`program`: its raw compute module, assembled on first use, keeping
+ * checkpoints where `keep`; a double-delta frame never asks).
  */
 export function gpuDeltaPasses(
   host: DeepGpuHost,
-  program: () => AssembledProgram,
+  program: (keep: boolean) => AssembledProgram,
   tileBudget?: number,
 ): DeltaPasses {
   // a fixed budget (tests, exports) sizes every pass alike; else the measured pace does
   return {
     backend: 'webgpu',
-    iterate: (frame, orbit, tables, opts) => iterate(host, program(), frame, orbit, tables, opts, tileBudget),
+    iterate: (frame, orbit, tables, opts, keep) => {
+      // a device that binds too few storage buffers keeps nothing: a raise computes the view again
+      const room = host.device.limits.maxStorageBuffersPerShaderStage >= KEPT_STORAGE_BUFFERS;
+      const kept = keep && room ? keep : undefined;
+      return iterate(host, program(kept !== undefined), frame, orbit, tables, opts, tileBudget, kept);
+    },
   };
 }
 
@@ -206,6 +216,7 @@ async function iterate(
   view: ViewBla,
   opts: DeepOptions,
   tileBudget: number | undefined,
+  keep: { readonly from?: KeptDeltas } | undefined,
 ): Promise<DeltaPassResult> {
   const { device } = host;
   const { plan, width, height } = frame;
@@ -240,7 +251,7 @@ async function iterate(
   const blaBuffer = own(storageBuffer(device, bla.data));
   const levelBuffer = own(storageBuffer(device, bla.levels));
   const states = [0, 1, 2].map(() =>
-    own(device.createBuffer({ size: stateBytes, usage: BUFFER_STORAGE | BUFFER_COPY_SRC })),
+    own(device.createBuffer({ size: stateBytes, usage: BUFFER_STORAGE | BUFFER_COPY_SRC | BUFFER_COPY_DST })),
   );
   const running = own(storageBuffer(device, new Uint32Array(4), BUFFER_COPY_SRC));
   const runningRead = own(device.createBuffer({ size: 4, usage: BUFFER_MAP_READ | BUFFER_COPY_DST }));
@@ -248,13 +259,27 @@ async function iterate(
     device.createBuffer({ size: stateBytes, usage: BUFFER_MAP_READ | BUFFER_COPY_DST }),
   );
   const errorsRead = own(device.createBuffer({ size: stateBytes, usage: BUFFER_MAP_READ | BUFFER_COPY_DST }));
+  // with `keep`: the checkpoints (three vec4f a pixel), and read-backs of them and of state 0
+  const keptBuffers = keep && {
+    checkpoints: own(
+      device.createBuffer({
+        size: 3 * stateBytes,
+        usage: BUFFER_STORAGE | BUFFER_COPY_SRC | BUFFER_COPY_DST,
+      }),
+    ),
+    checkpointsRead: own(
+      device.createBuffer({ size: 3 * stateBytes, usage: BUFFER_MAP_READ | BUFFER_COPY_DST }),
+    ),
+    deltasRead: own(device.createBuffer({ size: stateBytes, usage: BUFFER_MAP_READ | BUFFER_COPY_DST })),
+  };
+  const bound = [uniforms, orbitBuffer, blaBuffer, levelBuffer, ...states, running];
+  if (keptBuffers) bound.push(keptBuffers.checkpoints);
   const bindGroup = device.createBindGroup({
     layout: pipeline.getBindGroupLayout(0),
-    entries: [uniforms, orbitBuffer, blaBuffer, levelBuffer, ...states, running].map((buffer, binding) => ({
-      binding,
-      resource: { buffer },
-    })),
+    entries: bound.map((buffer, binding) => ({ binding, resource: { buffer } })),
   });
+  const kept = keep && new KeptDeltasBuilder(width, height, plan.maxiter);
+  const from = keep?.from;
   const fixed = {
     ...program.uniforms,
     u_imageSize: [width, height],
@@ -280,6 +305,18 @@ async function iterate(
       // tiles are planned with rows from the bottom; the state buffers and the output run from the top
       const top = height - tile.y - tile.height;
       const tilePixels = tile.width * tile.height;
+      const place = { x: tile.x, top, width: tile.width, height: tile.height, bottomUp: false };
+      if (from) {
+        // a raise's first pass starts from the kept states, not from each pixel's start
+        resumedTile(from, place, width).forEach((data, k) =>
+          device.queue.writeBuffer(states[k]!, 0, data.buffer as ArrayBuffer),
+        );
+        device.queue.writeBuffer(
+          keptBuffers!.checkpoints,
+          0,
+          noCheckpoints(3 * tilePixels).buffer as ArrayBuffer,
+        );
+      }
       // every step advances a pixel by at least one iteration, so passes totalling maxiter steps finish
       // every pixel; the running count usually stops far earlier
       for (let pass = 0, stepped = 0; stepped < plan.maxiter; pass++) {
@@ -292,7 +329,7 @@ async function iterate(
           ...fixed,
           u_tileOrigin: [tile.x, top],
           d_tileSize: [tile.width, tile.height],
-          d_firstPass: pass === 0 ? 1 : 0,
+          d_firstPass: pass === 0 && !from ? 1 : 0,
           d_passSteps: steps,
         };
         device.queue.writeBuffer(uniforms, 0, packUniforms(layout, values));
@@ -321,9 +358,33 @@ async function iterate(
       const encoder = device.createCommandEncoder();
       encoder.copyBufferToBuffer(states[1]!, 0, channelsRead, 0, bytes);
       encoder.copyBufferToBuffer(states[2]!, 0, errorsRead, 0, bytes);
+      if (keptBuffers) {
+        encoder.copyBufferToBuffer(states[0]!, 0, keptBuffers.deltasRead, 0, bytes);
+        encoder.copyBufferToBuffer(keptBuffers.checkpoints, 0, keptBuffers.checkpointsRead, 0, 3 * bytes);
+      }
       device.queue.submit([encoder.finish()]);
       const data = new Float32Array(await mapped(host, channelsRead), 0, tilePixels * 4);
       const errors = new Float32Array(await mapped(host, errorsRead), 0, tilePixels * 4);
+      if (kept && keptBuffers) {
+        const deltas = new Float32Array(await mapped(host, keptBuffers.deltasRead), 0, tilePixels * 4);
+        const both = new Float32Array(await mapped(host, keptBuffers.checkpointsRead), 0, 12 * tilePixels);
+        // the checkpoints interleaved, three vec4f a pixel: one array per state
+        const checkpoints = [0, 1, 2].map((c) => {
+          const out = new Float32Array(tilePixels * 4);
+          for (let k = 0; k < tilePixels; k++)
+            out.set(both.subarray(12 * k + 4 * c, 12 * k + 4 * c + 4), 4 * k);
+          return out;
+        });
+        const tileStates: TileStates = [
+          deltas,
+          data,
+          errors,
+          checkpoints[0]!,
+          checkpoints[1]!,
+          checkpoints[2]!,
+        ];
+        kept.add(place, tileStates);
+      }
       // the counts the CPU will not recompute keep the GPU's backward error (β² in state 2's .w)
       for (let k = 0; k < tilePixels; k++)
         if (data[4 * k + 1]! < 2) gpuBackward = Math.max(gpuBackward, errors[4 * k + 3]!);
@@ -338,7 +399,15 @@ async function iterate(
   } finally {
     if (!host.lost()) for (const buffer of buffers) buffer.destroy();
   }
-  return { pixels: all, flagged, backwardMax: Math.sqrt(gpuBackward), draws, compileMs, readbackMs };
+  return {
+    pixels: all,
+    flagged,
+    backwardMax: Math.sqrt(gpuBackward),
+    draws,
+    compileMs,
+    readbackMs,
+    ...(kept ? { kept: kept.finish() } : {}),
+  };
 }
 
 /**

@@ -45,7 +45,7 @@ import {
   type KeptPlan,
   type SliceUniforms,
 } from './keptFrame.ts';
-import { wgslSceneProgram } from './sceneProgram.ts';
+import { wgslKeptDeltaProgram, wgslSceneProgram } from './sceneProgram.ts';
 import { packUniforms, uniformLayout, type UniformLayout } from './uniformLayout.ts';
 
 /** WebGPU is missing, or offers no adapter: a forced `webgpu` request fails with this, never falls back. */
@@ -697,7 +697,11 @@ export class GPURenderer implements Renderer {
       const host = { device: context.device, lost: () => context.lost, softwareGpu: this.#device.softwareGl };
       try {
         const passesOf = (s: SceneSpec) =>
-          gpuDeltaPasses(host, () => GPURenderer.program(s, 'raw'), opts.tileBudget);
+          gpuDeltaPasses(
+            host,
+            (keep) => (keep ? wgslKeptDeltaProgram(s) : GPURenderer.program(s, 'raw')),
+            opts.tileBudget,
+          );
         const raise = deepLimitRaise(spec, opts.raise, passesOf);
         const channels = raise.limited(
           await deepChannels(frame, passesOf(spec), { ...opts, ...raise.options }),

@@ -103,7 +103,11 @@ export interface GpuErrorLike {
 export interface GpuDevice extends EventTarget {
   readonly queue: GpuQueue;
   readonly lost: Promise<GpuDeviceLostInfo>;
-  readonly limits: { readonly maxTextureDimension2D: number; readonly maxStorageBufferBindingSize: number };
+  readonly limits: {
+    readonly maxTextureDimension2D: number;
+    readonly maxStorageBufferBindingSize: number;
+    readonly maxStorageBuffersPerShaderStage: number;
+  };
   createShaderModule(descriptor: { code: string }): GpuShaderModule;
   createRenderPipelineAsync(descriptor: {
     layout: 'auto';

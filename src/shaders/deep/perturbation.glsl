@@ -12,12 +12,21 @@
 //   state 1: (count, class + 2 if unreliable, nu, trap); count ≥ 0 escaped, −1 bounded, ≤ −2 still running
 //            at iteration −count − 2
 //   state 2: (D.m, D.e, β²)
+// With D_KEEP (a frame whose limit may be raised), states 3–5 hold a checkpoint in the same form: the state
+// before the first BLA skip the limit refused (state 3–5 count 1: none). A higher limit's path is the same up
+// to there, so a raise continues the pixel from it; a pixel at the limit with none refused continues from its
+// own state, marked class 4: its rebase test, which the last iteration leaves out, comes first.
 precision highp sampler2D;
 uniform sampler2D d_orbit;  // RGBA32F (m.x, m.y, e, 0), D_ORBIT_WIDTH texels a row
 uniform sampler2D d_bla;    // RGBA32F, two texels an entry: (A.m, B.m), (A.e, B.e, log2 R, min |Z|)
 uniform sampler2D d_state0; // the previous pass's state, tile-sized (ignored by the first pass)
 uniform sampler2D d_state1;
 uniform sampler2D d_state2;
+#if D_KEEP
+uniform sampler2D d_state3;
+uniform sampler2D d_state4;
+uniform sampler2D d_state5;
+#endif
 uniform int d_mainLength;   // points of the main orbit, Z_0..Z_{len-1}
 uniform int d_rebaseStart;  // first texel of the rebase orbit
 uniform int d_rebaseLength;
@@ -43,6 +52,23 @@ uniform int r_pixelExp;
 
 layout(location = 1) out vec4 d_fragState1;
 layout(location = 2) out vec4 d_fragState2;
+#if D_KEEP
+layout(location = 3) out vec4 d_fragState3;
+layout(location = 4) out vec4 d_fragState4;
+layout(location = 5) out vec4 d_fragState5;
+// the pixel's checkpoint, and where the last lookup's refused skip would have landed (D_NO_LANDING: none)
+vec4 d_keep0;
+vec4 d_keep1;
+vec4 d_keep2;
+const int D_NO_LANDING = 0x7fffffff;
+int d_landing;
+
+// A skip refused by the limit, the end of its table or its last level: a limit past its landing may take it
+// (an entry a shorter orbit's table lacks ends past that orbit, so past the limit).
+void d_refuse(int landing) {
+  if (landing > f_iterations) d_landing = landing;
+}
+#endif
 
 const float D_U = 5.9604645e-8;  // unit roundoff of float32, 2^-24
 
@@ -104,25 +130,55 @@ Deriv derivativeStep(vec2 z, Deriv D) {
 // The longest valid BLA skip from orbit index m at iteration it: its entry and length (0: none).
 int blaSkip(int m, int it, Delta d, bool onRebase, out int entry) {
   entry = -1;
+#if D_KEEP
+  d_landing = D_NO_LANDING;
+#endif
   int s = m - 1;
   int levels = onRebase ? d_blaLevelsB : d_blaLevels;
-  // most steps start unaligned (or have no table): leave before taking a logarithm
-  if (m < 1 || levels == 0 || (s & ((1 << D_BLA_MIN_LEVEL) - 1)) != 0) return 0;
+  // most steps start unaligned: leave before taking a logarithm
+  if (m < 1 || (s & ((1 << D_BLA_MIN_LEVEL) - 1)) != 0) return 0;
+  if (levels == 0) {
+#if D_KEEP
+    d_refuse(it + (1 << D_BLA_MIN_LEVEL));
+#endif
+    return 0;
+  }
   float logD = dl_log2(d);
   int len = 0;
   for (int k = 0; k < D_BLA_MAX_LEVELS; k++) {
-    if (k >= levels) break;
     int lev = D_BLA_MIN_LEVEL + k;
     if ((s & ((1 << lev) - 1)) != 0) break;
     int j = s >> lev;
     int count = onRebase ? d_blaCountB[k >> 2][k & 3] : d_blaCount[k >> 2][k & 3];
-    if (j >= count || it + (1 << lev) > f_iterations) break;
+    if (k >= levels || j >= count || it + (1 << lev) > f_iterations) {
+#if D_KEEP
+      d_refuse(it + (1 << lev));
+#endif
+      break;
+    }
     int q = (onRebase ? d_blaOffsetB[k >> 2][k & 3] : d_blaOffset[k >> 2][k & 3]) + j;
     if (!(logD < texelFetch(d_bla, d_texel(2 * q + 1), 0).z)) break;
     entry = q;
     len = 1 << lev;
   }
   return len;
+}
+
+// Rebasing (Zhuoran) after a step: where |z| < |δ| or the reference ends, δ becomes z and the orbit goes on
+// from the rebase orbit's start. Not after the last iteration: a rebase there would only add rounding.
+void rebaseTest(int it, Deriv D, inout Delta Z, inout Delta d, inout Delta w, inout int base, inout int len,
+                inout int m, inout bool onRebase, inout float beta2) {
+  if (it < f_iterations && (m == len - 1 || dl_less(w, d))) {
+    // δ becomes Z + δ: that sum rounds, and Z itself is stored rounded
+    beta2 = d_commit(beta2, float(D_REBASE_ROUNDINGS), Z, w, D);
+    d = w;
+    base = d_rebaseStart;
+    len = d_rebaseLength;
+    m = 0;
+    onRebase = true;
+    Z = orbitAt(base);
+    w = dl_add(Z, d);
+  }
 }
 
 // One pass of one pixel: the state it leaves for the next pass (state 1 holds the raw channels).
@@ -134,6 +190,10 @@ void fractalPass(Delta dc, out vec4 state0, out vec4 state1, out vec4 state2) {
   int it = 0;
   bool onRebase = false;
   float beta2 = 0.0;
+  bool testFirst = false;
+#if D_KEEP
+  d_keep1 = vec4(1.0, 0.0, 0.0, 0.0);
+#endif
   if (d_firstPass != 0) {
 #slot orbit_init
 #if D_DYNAMICAL
@@ -145,6 +205,13 @@ void fractalPass(Delta dc, out vec4 state0, out vec4 state1, out vec4 state2) {
     state0 = texelFetch(d_state0, p, 0);
     state1 = texelFetch(d_state1, p, 0);
     state2 = texelFetch(d_state2, p, 0);
+#if D_KEEP
+    d_keep0 = texelFetch(d_state3, p, 0);
+    d_keep1 = texelFetch(d_state4, p, 0);
+    d_keep2 = texelFetch(d_state5, p, 0);
+    testFirst = state1.y > 3.5;
+    if (testFirst) state1.y = 1.0;
+#endif
     if (state1.x > -1.5) return;  // finished in an earlier pass
     ch = Channels(state1.x, state1.y, state1.z, state1.w);
     it = int(-state1.x) - 2;
@@ -158,6 +225,7 @@ void fractalPass(Delta dc, out vec4 state0, out vec4 state1, out vec4 state2) {
   int len = onRebase ? d_rebaseLength : d_mainLength;
   Delta Z = orbitAt(base + m);
   Delta w = dl_add(Z, d);
+  if (testFirst) rebaseTest(it, D, Z, d, w, base, len, m, onRebase, beta2);
   bool escaped = false;
   float r2 = 0.0;
 #if D_DYNAMICAL
@@ -172,6 +240,13 @@ void fractalPass(Delta dc, out vec4 state0, out vec4 state1, out vec4 state2) {
     if (escaped || it >= f_iterations) break;
     int entry;
     int skip = blaSkip(m, it, d, onRebase, entry);
+#if D_KEEP
+    if (d_landing != D_NO_LANDING && d_keep1.x > -1.5) {
+      d_keep0 = dl_pack(d, onRebase ? -float(m + 1) : float(m));
+      d_keep1 = vec4(-float(it) - 2.0, ch.cls, ch.nu, ch.trap);
+      d_keep2 = dv_pack(D, beta2);
+    }
+#endif
     if (skip > 0) {
       vec4 t0 = texelFetch(d_bla, d_texel(2 * entry), 0);
       vec4 t1 = texelFetch(d_bla, d_texel(2 * entry + 1), 0);
@@ -207,18 +282,7 @@ void fractalPass(Delta dc, out vec4 state0, out vec4 state1, out vec4 state2) {
       escaped = true;
       break;
     }
-    // (not after the last iteration: a rebase there would only add rounding)
-    if (it < f_iterations && (m == len - 1 || dl_less(w, d))) {
-      // δ becomes Z + δ: that sum rounds, and Z itself is stored rounded
-      beta2 = d_commit(beta2, float(D_REBASE_ROUNDINGS), Z, w, D);
-      d = w;
-      base = d_rebaseStart;
-      len = d_rebaseLength;
-      m = 0;
-      onRebase = true;
-      Z = orbitAt(base);
-      w = dl_add(Z, d);
-    }
+    rebaseTest(it, D, Z, d, w, base, len, m, onRebase, beta2);
   }
   bool unreliable = !(beta2 < D_BACKWARD_LIMIT * D_BACKWARD_LIMIT);
   if (escaped) {

@@ -12,6 +12,11 @@
 //   state 1: (count, class + 2 if unreliable, nu, trap); count ≥ 0 escaped, −1 bounded, ≤ −2 still running
 //            at iteration −count − 2
 //   state 2: (D.m, D.e, β²)
+// With D_KEEP (a frame whose limit may be raised), a fourth buffer holds a checkpoint per pixel, three vec4f
+// in the same form: the state before the first BLA skip the limit refused (its count 1: none). A higher
+// limit's path is the same up to there, so a raise continues the pixel from it; a pixel at the limit with none
+// refused continues from its own state, marked class 4: its rebase test, which the last iteration leaves out,
+// comes first.
 #uniform d_mainLength: i32;   // points of the main orbit, Z_0..Z_{len-1}
 #uniform d_rebaseStart: i32;  // first point of the rebase orbit in the orbit buffer
 #uniform d_rebaseLength: i32;
@@ -36,6 +41,22 @@
 @group(0) @binding(6) var<storage, read_write> d_state2: array<vec4f>;
 // pixels still iterating after this pass (the renderer clears it before each pass)
 @group(0) @binding(7) var<storage, read_write> d_running: atomic<u32>;
+#if D_KEEP
+// three vec4f a pixel: the checkpoint a raise of the limit continues from
+@group(0) @binding(8) var<storage, read_write> d_kept: array<vec4f>;
+var<private> d_keep0: vec4f;
+var<private> d_keep1: vec4f;
+var<private> d_keep2: vec4f;
+const D_NO_LANDING: i32 = 0x7fffffff;
+// where the last lookup's refused skip would have landed (D_NO_LANDING: none)
+var<private> d_landing: i32;
+
+// A skip refused by the limit, the end of its table or its last level: a limit past its landing may take it
+// (an entry a shorter orbit's table lacks ends past that orbit, so past the limit).
+fn d_refuse(landing: i32) {
+  if (landing > u.f_iterations) { d_landing = landing; }
+}
+#endif
 
 // the delta arithmetic: plain float32 or extended exponent, chosen by the scene for the view's depth
 #slot delta
@@ -97,23 +118,58 @@ struct BlaSkip {
 }
 fn blaSkip(m: i32, it: i32, d: Delta, onRebase: bool) -> BlaSkip {
   var found = BlaSkip(0, -1);
+#if D_KEEP
+  d_landing = D_NO_LANDING;
+#endif
   let s = m - 1;
   let levels = select(u.d_blaLevels, u.d_blaLevelsB, onRebase);
-  // most steps start unaligned (or have no table): leave before taking a logarithm
-  if (m < 1 || levels == 0 || (s & ((1 << D_BLA_MIN_LEVEL) - 1)) != 0) { return found; }
+  // most steps start unaligned: leave before taking a logarithm
+  if (m < 1 || (s & ((1 << D_BLA_MIN_LEVEL) - 1)) != 0) { return found; }
+  if (levels == 0) {
+#if D_KEEP
+    d_refuse(it + (1 << D_BLA_MIN_LEVEL));
+#endif
+    return found;
+  }
   let logD = dl_log2(d);
   let table = select(0, 2 * D_BLA_MAX_LEVELS, onRebase);
   for (var k = 0; k < D_BLA_MAX_LEVELS; k++) {
-    if (k >= levels) { break; }
     let lev = u32(D_BLA_MIN_LEVEL + k);
     if ((s & ((1 << lev) - 1)) != 0) { break; }
     let j = s >> lev;
-    if (j >= d_levels[table + k] || it + (1 << lev) > u.f_iterations) { break; }
+    if (k >= levels || j >= d_levels[table + k] || it + (1 << lev) > u.f_iterations) {
+#if D_KEEP
+      d_refuse(it + (1 << lev));
+#endif
+      break;
+    }
     let q = d_levels[table + D_BLA_MAX_LEVELS + k] + j;
     if (!(logD < d_bla[2 * q + 1].z)) { break; }
     found = BlaSkip(1 << lev, q);
   }
   return found;
+}
+
+// Where the pixel is on the reference: orbit index, first point of its orbit, that orbit's length.
+struct OrbitPlace {
+  m: i32,
+  base: i32,
+  len: i32,
+  onRebase: bool,
+}
+
+// Rebasing (Zhuoran) after a step: where |z| < |δ| or the reference ends, δ becomes z and the orbit goes on
+// from the rebase orbit's start. Not after the last iteration: a rebase there would only add rounding.
+fn rebaseTest(it: i32, D: Deriv, Z: ptr<function, Delta>, d: ptr<function, Delta>, w: ptr<function, Delta>,
+              at: ptr<function, OrbitPlace>, beta2: ptr<function, f32>) {
+  if (it < u.f_iterations && ((*at).m == (*at).len - 1 || dl_less(*w, *d))) {
+    // δ becomes Z + δ: that sum rounds, and Z itself is stored rounded
+    *beta2 = d_commit(*beta2, f32(D_REBASE_ROUNDINGS), *Z, *w, D);
+    *d = *w;
+    *at = OrbitPlace(0, u.d_rebaseStart, u.d_rebaseLength, true);
+    *Z = orbitAt(u.d_rebaseStart);
+    *w = dl_add(*Z, *d);
+  }
 }
 
 struct PassState {
@@ -131,6 +187,10 @@ fn fractalPass(dc: Delta, p: u32) -> PassState {
   var it = 0;
   var onRebase = false;
   var beta2 = 0.0;
+  var testFirst = false;
+#if D_KEEP
+  d_keep1 = vec4f(1.0, 0.0, 0.0, 0.0);
+#endif
   if (u.d_firstPass != 0) {
 #slot orbit_init
 #if D_DYNAMICAL
@@ -139,8 +199,15 @@ fn fractalPass(dc: Delta, p: u32) -> PassState {
 #endif
   } else {
     let s0 = d_state0[p];
-    let s1 = d_state1[p];
+    var s1 = d_state1[p];
     let s2 = d_state2[p];
+#if D_KEEP
+    d_keep0 = d_kept[3u * p];
+    d_keep1 = d_kept[3u * p + 1u];
+    d_keep2 = d_kept[3u * p + 2u];
+    testFirst = s1.y > 3.5;
+    if (testFirst) { s1.y = 1.0; }
+#endif
     if (s1.x > -1.5) { return PassState(s0, s1, s2); }  // finished in an earlier pass
     ch = Channels(s1.x, s1.y, s1.z, s1.w);
     it = i32(-s1.x) - 2;
@@ -150,10 +217,15 @@ fn fractalPass(dc: Delta, p: u32) -> PassState {
     D = dv_unpack(s2);
     beta2 = s2.w;
   }
-  var base = select(0, u.d_rebaseStart, onRebase);
-  var len = select(u.d_mainLength, u.d_rebaseLength, onRebase);
-  var Z = orbitAt(base + m);
+  var at = OrbitPlace(
+    m,
+    select(0, u.d_rebaseStart, onRebase),
+    select(u.d_mainLength, u.d_rebaseLength, onRebase),
+    onRebase,
+  );
+  var Z = orbitAt(at.base + at.m);
   var w = dl_add(Z, d);
+  if (testFirst) { rebaseTest(it, D, &Z, &d, &w, &at, &beta2); }
   var escaped = false;
   var r2 = 0.0;
 #if D_DYNAMICAL
@@ -166,7 +238,14 @@ fn fractalPass(dc: Delta, p: u32) -> PassState {
 #endif
   for (var k = 0; k < u.d_passSteps; k++) {
     if (escaped || it >= u.f_iterations) { break; }
-    let skip = blaSkip(m, it, d, onRebase);
+    let skip = blaSkip(at.m, it, d, at.onRebase);
+#if D_KEEP
+    if (d_landing != D_NO_LANDING && d_keep1.x > -1.5) {
+      d_keep0 = dl_pack(d, select(f32(at.m), -f32(at.m + 1), at.onRebase));
+      d_keep1 = vec4f(-f32(it) - 2.0, ch.cls, ch.nu, ch.trap);
+      d_keep2 = dv_pack(D, beta2);
+    }
+#endif
     if (skip.len > 0) {
       let t0 = d_bla[2 * skip.entry];
       let t1 = d_bla[2 * skip.entry + 1];
@@ -183,7 +262,7 @@ fn fractalPass(dc: Delta, p: u32) -> PassState {
       beta2 = d_commit(beta2, f32(D_BLA_ROUNDINGS) + sqrt(f32(skip.len)), Ad, Bc, D);
 #endif
       ch.trap = min(ch.trap, t1.w);
-      m += skip.len;
+      at.m += skip.len;
       it += skip.len;
     } else {
       // z_0 = 0 on the parameter plane: D_1 = 1
@@ -193,10 +272,10 @@ fn fractalPass(dc: Delta, p: u32) -> PassState {
         D = derivativeStep(dl_vec(w), D);
       }
       d = perturbStep(Z, d, dc, D, &beta2);
-      m++;
+      at.m++;
       it++;
     }
-    Z = orbitAt(base + m);
+    Z = orbitAt(at.base + at.m);
     w = dl_add(Z, d);
     let z = dl_vec(w);
     r2 = dot(z, z);
@@ -205,18 +284,7 @@ fn fractalPass(dc: Delta, p: u32) -> PassState {
       escaped = true;
       break;
     }
-    // (not after the last iteration: a rebase there would only add rounding)
-    if (it < u.f_iterations && (m == len - 1 || dl_less(w, d))) {
-      // δ becomes Z + δ: that sum rounds, and Z itself is stored rounded
-      beta2 = d_commit(beta2, f32(D_REBASE_ROUNDINGS), Z, w, D);
-      d = w;
-      base = u.d_rebaseStart;
-      len = u.d_rebaseLength;
-      m = 0;
-      onRebase = true;
-      Z = orbitAt(base);
-      w = dl_add(Z, d);
-    }
+    rebaseTest(it, D, &Z, &d, &w, &at, &beta2);
   }
   let unreliable = !(beta2 < D_BACKWARD_LIMIT * D_BACKWARD_LIMIT);
   if (escaped) {
@@ -230,7 +298,7 @@ fn fractalPass(dc: Delta, p: u32) -> PassState {
     ch.count = -f32(it) - 2.0;
   }
   return PassState(
-    dl_pack(d, select(f32(m), -f32(m + 1), onRebase)),
+    dl_pack(d, select(f32(at.m), -f32(at.m + 1), at.onRebase)),
     vec4f(ch.count, ch.cls, ch.nu, ch.trap),
     dv_pack(D, beta2),
   );

@@ -237,7 +237,7 @@ describe('raising the limit of a double-delta frame', () => {
 });
 
 describe('raising the limit of a GPU-delta frame or a map frame', () => {
-  it('computes the view again at each raised limit, with that limit’s passes', async () => {
+  it('computes the view again at each raised limit, with that limit’s passes, where the passes keep nothing', async () => {
     const calls: [string, number][] = [];
     /** passes whose counts depend on the pixel alone, cut at the plan's limit */
     const passes = (name: string): DeltaPasses => ({
