@@ -5,6 +5,9 @@ import { frexp } from '../numbers/bigFixed.ts';
 import { ZERO_EXP, type OrbitArrays, type ReferenceOrbit } from '../orbit/referenceOrbit.ts';
 import type { DeepPlan } from '../pipeline/plan.ts';
 import { pixelGeometry } from '../pipeline/view.ts';
+import type { MapReferences } from './mapBla.ts';
+import { bandFrom, MapKeptBuilder, type MapKept } from './mapKept.ts';
+import { MAP_STATE } from './mapPerturbation.ts';
 import { mapPool } from './mapPool.ts';
 import { mapRows, referencesOf, type MapReferencesRequest, type MapRowsJob } from './mapRows.ts';
 import type { MapOrbit } from './mapOrbit.ts';
@@ -53,6 +56,16 @@ export interface MapPixels {
   readonly pixels: Float32Array;
   readonly orbit: ReferenceOrbit;
   readonly referenceMs: number;
+  /** with `keep`: what a raise of the limit continues */
+  readonly kept?: MapKept;
+  /** the pixels continued from `keep.from` (absent: every pixel iterated from its start) */
+  readonly resumed?: number;
+}
+
+/** Which references a frame ran against: where each sits, and the region the second serves. */
+function referencesKey(refs: MapReferences): string {
+  const region = refs.region && { offset: refs.region.orbit.offset, signs: refs.region.signs };
+  return JSON.stringify({ main: refs.main.orbit.offset, region });
 }
 
 export async function mapPixels(
@@ -64,6 +77,7 @@ export async function mapPixels(
   },
   steps: readonly MapExpr[],
   opts: { readonly signal?: AbortSignal; readonly onProgress?: (done: number, total: number) => void },
+  keep?: { readonly from?: MapKept },
 ): Promise<MapPixels> {
   const { plan, width, height } = frame;
   const start = performance.now();
@@ -102,8 +116,13 @@ export async function mapPixels(
     power: plan.power,
     keepTrap: frame.keepTrap,
   };
+  // a raise continues the kept frame where it ran against the same references, else starts over
+  const key = referencesKey(refs);
+  const from = keep?.from?.references === key ? keep.from : undefined;
+  const builder = keep && new MapKeptBuilder(width, height, plan.maxiter, key);
+  const raise = { ...(from ? { from } : {}), ...(builder ? { keep: builder } : {}) };
   let pixels: Float32Array;
-  if (mapPool) pixels = await mapPool.rows(job, opts.signal, opts.onProgress);
+  if (mapPool) pixels = await mapPool.rows(job, opts.signal, opts.onProgress, raise);
   else {
     pixels = new Float32Array(width * height * 4);
     for (let j = 0; j < height; j += BAND_ROWS) {
@@ -112,8 +131,19 @@ export async function mapPixels(
       // let the page breathe between bands of rows
       await new Promise((resolve) => setTimeout(resolve, 0));
       const j1 = Math.min(height, j + BAND_ROWS);
-      mapRows(job, j, j1, pixels.subarray(j * width * 4, j1 * width * 4));
+      const kept = builder && new Float64Array((j1 - j) * width * MAP_STATE);
+      mapRows(job, j, j1, pixels.subarray(j * width * 4, j1 * width * 4), {
+        ...(from ? { from: bandFrom(from, j, j1, width) } : {}),
+        ...(kept ? { kept } : {}),
+      });
+      if (kept) builder!.add(j, j1, kept);
     }
   }
-  return { pixels, orbit: asReferenceOrbit(orbit, referenceMs), referenceMs };
+  return {
+    pixels,
+    orbit: asReferenceOrbit(orbit, referenceMs),
+    referenceMs,
+    ...(builder ? { kept: builder.finish(pixels) } : {}),
+    ...(from ? { resumed: from.count } : {}),
+  };
 }

@@ -397,6 +397,23 @@ export interface MapPointResult {
   minR2: number;
 }
 
+/**
+ * A point's state where a raise of the limit continues it: [n, m, δx, δy, min |z|², phase], n the iteration
+ * the loop goes on with; n = 0: none, the point ends alike at every higher limit. A point's path at a higher
+ * limit is its path at this one up to the first step this limit decided (a skip refused by the limit, or near
+ * the end of an orbit the limit cut, where a longer orbit's table and rebases differ), so the state is the
+ * one before that step; a point at the limit with no such step continues from its state there.
+ */
+export const MAP_STATE = 6;
+
+/** What a point loop continues from and keeps (`MAP_STATE` numbers each; null: from the start, nothing kept). */
+export interface MapPointKeep {
+  readonly from: Float64Array | null;
+  readonly kept: Float64Array | null;
+}
+
+const NO_KEEP: MapPointKeep = { from: null, kept: null };
+
 /** A generated point loop (`pointLoopOf`): perturbMapPoint's loop with the map's steps inline. */
 type PointLoop = (
   X: Float64Array,
@@ -411,6 +428,8 @@ type PointLoop = (
   maxiter: number,
   limit: number,
   result: MapPointResult,
+  from: Float64Array | null,
+  kept: Float64Array | null,
 ) => number;
 
 const loops = new WeakMap<readonly DeltaStep[], PointLoop | null>();
@@ -451,10 +470,12 @@ export function pointLoopSource(steps: readonly DeltaStep[]): string | undefined
 }
 
 /** The template of a point loop: STEP sets ex, ey from zx, zy (Z_m), dx, dy, cx, cy, dcx, dcy. */
-const POINT_LOOP = `return function pointLoop(X, Y, cx, cy, last, levels, reach, dcx, dcy, maxiter, limit, result) {
+const POINT_LOOP = `return function pointLoop(X, Y, cx, cy, last, levels, reach, dcx, dcy, maxiter, limit, result, from, kept) {
 const period = PERIOD;
 const top0 = levels.length - 1;
 const dcNorm = Math.abs(dcx) + Math.abs(dcy);
+const cut = last >= maxiter;
+let taken = kept === null;
 let m = 0;
 let dx = 0;
 let dy = 0;
@@ -463,21 +484,49 @@ let count = -1;
 let wx = 0;
 let wy = 0;
 let phase = 0;
-for (let n = 1; n <= maxiter; n++) {
+let n = 1;
+if (from !== null) {
+n = from[0];
+m = from[1];
+dx = from[2];
+dy = from[3];
+minR2 = from[4];
+phase = from[5];
+}
+for (; n <= maxiter; n++) {
 let o = -1;
 let k = 0;
+let decided = cut && m + 4 > last;
 const norm = Math.abs(dx) + Math.abs(dy);
 if (norm < reach && m > 0) {
 const tz = m - 1 === 0 ? 31 : 31 - Math.clz32((m - 1) & -(m - 1));
 const top = Math.min(tz - 1, top0);
 for (; k <= top; k++) {
 const l = 2 << k;
-if (m + l > last || n - 1 + l > maxiter) break;
+if (m + l > last || n - 1 + l > maxiter) {
+if (cut || n - 1 + l > maxiter) decided = true;
+break;
+}
 const table = levels[k];
 const at = ((m - 1) >> (k + 1)) * ENTRY;
-if (at >= table.length || !(norm < table[at + 8] - table[at + 10] * dcNorm)) break;
+if (at >= table.length) {
+if (cut) decided = true;
+break;
+}
+if (!(norm < table[at + 8] - table[at + 10] * dcNorm)) break;
 o = at;
 }
+if (k > top && top < tz - 1 && cut && m + (4 << top) > last) decided = true;
+}
+if (o >= 0 ? cut && m + (1 << k) >= last : cut && m + 1 >= last) decided = true;
+if (decided && !taken) {
+taken = true;
+kept[0] = n;
+kept[1] = m;
+kept[2] = dx;
+kept[3] = dy;
+kept[4] = minR2;
+kept[5] = phase;
 }
 if (o >= 0) {
 const table = levels[k - 1];
@@ -520,6 +569,16 @@ dy = wy - Y[phase];
 m = phase;
 }
 }
+if (!taken) {
+if (count < 0 && n > maxiter) {
+kept[0] = n;
+kept[1] = m;
+kept[2] = dx;
+kept[3] = dy;
+kept[4] = minR2;
+kept[5] = phase;
+} else kept[0] = 0;
+}
 result.count = count;
 result.zx = wx;
 result.zy = wy;
@@ -545,6 +604,7 @@ export function perturbMapPoint(
   bailout: number,
   result: MapPointResult = { count: -1, zx: 0, zy: 0, minR2: Infinity },
   bla?: MapBla,
+  keep: MapPointKeep = NO_KEEP,
 ): number {
   const limit = bailout * bailout;
   const levels = bla?.levels ?? NO_LEVELS;
@@ -568,6 +628,8 @@ export function perturbMapPoint(
       maxiter,
       limit,
       result,
+      keep.from,
+      keep.kept,
     );
   }
   const period = steps.length;
@@ -577,10 +639,14 @@ export function perturbMapPoint(
   // the point's offset from the reference, which need not be the view's center
   dcx -= orbit.offset[0];
   dcy -= orbit.offset[1];
-  let m = 0;
-  let dx = 0;
-  let dy = 0;
-  let minR2 = Infinity;
+  // an orbit that ran to the limit without escaping: a higher limit's runs on, with a longer table
+  const cut = last >= maxiter;
+  const { from, kept } = keep;
+  let taken = kept === null;
+  let m = from ? from[1]! : 0;
+  let dx = from ? from[2]! : 0;
+  let dy = from ? from[3]! : 0;
+  let minR2 = from ? from[4]! : Infinity;
   let count = -1;
   let zx = 0;
   let zy = 0;
@@ -588,10 +654,13 @@ export function perturbMapPoint(
   const X = orbit.x;
   const Y = orbit.y;
   // (n − 1) mod period, the step about to apply, kept as a counter
-  let phase = 0;
-  for (let n = 1; n <= maxiter; n++) {
+  let phase = from ? from[5]! : 0;
+  let n = from ? from[0]! : 1;
+  for (; n <= maxiter; n++) {
     let o = -1;
     let k = 0;
+    // whether the limit decides this step (`MAP_STATE`): near a cut orbit's end, or a skip it refuses
+    let decided = cut && m + 4 > last;
     const norm = Math.abs(dx) + Math.abs(dy);
     if (norm < reach && m > 0) {
       // up the levels whose grid m − 1 lies on while the radius holds δ: a longer skip from the same start
@@ -600,12 +669,28 @@ export function perturbMapPoint(
       const top = Math.min(tz - 1, levels.length - 1);
       for (; k <= top; k++) {
         const l = 2 << k;
-        if (m + l > last || n - 1 + l > maxiter) break;
+        if (m + l > last || n - 1 + l > maxiter) {
+          if (cut || n - 1 + l > maxiter) decided = true;
+          break;
+        }
         const table = levels[k]!;
         const at = ((m - 1) >> (k + 1)) * ENTRY;
-        if (at >= table.length || !(norm < table[at + 8]! - table[at + 10]! * dcNorm)) break;
+        // an entry or a level a cut orbit's table lacks, a longer one's may have
+        if (at >= table.length) {
+          if (cut) decided = true;
+          break;
+        }
+        if (!(norm < table[at + 8]! - table[at + 10]! * dcNorm)) break;
         o = at;
       }
+      // past the table's last level: the next one's skip, where it would cross a cut orbit's end
+      if (k > top && top < tz - 1 && cut && m + (4 << top) > last) decided = true;
+    }
+    // a move to a cut orbit's end: there it rebases or rejoins, where a longer orbit goes on
+    if (o >= 0 ? cut && m + (1 << k) >= last : cut && m + 1 >= last) decided = true;
+    if (decided && !taken) {
+      taken = true;
+      kept!.set([n, m, dx, dy, minR2, phase]);
     }
     if (o >= 0) {
       const table = levels[k - 1]!;
@@ -647,6 +732,11 @@ export function perturbMapPoint(
       dy = zy - Y[phase]!;
       m = phase;
     }
+  }
+  if (!taken) {
+    // at the limit with no step it decided: its state there; else the point ends alike at any limit
+    if (count < 0 && n > maxiter) kept!.set([n, m, dx, dy, minR2, phase]);
+    else kept![0] = 0;
   }
   result.count = count;
   result.zx = zx;

@@ -1,5 +1,6 @@
 import { RenderAborted } from '../../core/work.ts';
 import type { MapReferences } from './mapBla.ts';
+import { bandFrom, type MapKept, type MapKeptBuilder } from './mapKept.ts';
 import type { MapReferencesRequest, MapRowsJob, MapWorkerMessage, MapWorkerReply } from './mapRows.ts';
 
 /**
@@ -33,11 +34,19 @@ function stop(): void {
 
 export interface MapPool {
   references(request: MapReferencesRequest, signal?: AbortSignal): Promise<MapReferences>;
+  /** `raise`: the kept frame this one continues, and where its own kept states go (`mapKept.ts`) */
   rows(
     job: MapRowsJob,
     signal?: AbortSignal,
     onProgress?: (done: number, total: number) => void,
+    raise?: MapRaise,
   ): Promise<Float32Array>;
+}
+
+/** A map frame's part in raises of its limit: the frame it continues, and the states it keeps. */
+export interface MapRaise {
+  readonly from?: MapKept;
+  readonly keep?: MapKeptBuilder;
 }
 
 /** Runs one request on the pool, frames one after another; rejects with RenderAborted once `signal` fires. */
@@ -95,7 +104,7 @@ export const mapPool: MapPool | undefined =
             const message: MapWorkerMessage = { type: 'refs', id, request };
             ws[0]!.postMessage(message);
           }),
-        rows: (job, signal, onProgress) =>
+        rows: (job, signal, onProgress, raise = {}) =>
           exclusive<Float32Array>(signal, (ws, settle) => {
             const id = nextId++;
             const pixels = new Float32Array(job.width * job.height * 4);
@@ -106,7 +115,14 @@ export const mapPool: MapPool | undefined =
               if (next >= job.height) return;
               const j0 = next;
               next = Math.min(job.height, next + BAND_ROWS);
-              const message: MapWorkerMessage = { type: 'rows', id, j0, j1: next };
+              const message: MapWorkerMessage = {
+                type: 'rows',
+                id,
+                j0,
+                j1: next,
+                ...(raise.from ? { from: bandFrom(raise.from, j0, next, job.width) } : {}),
+                keep: raise.keep !== undefined,
+              };
               w.postMessage(message);
             };
             for (const w of ws) {
@@ -116,6 +132,7 @@ export const mapPool: MapPool | undefined =
                 if (reply.type === 'error') return settle.reject(new Error(reply.error));
                 if (reply.type !== 'rows') return;
                 pixels.set(reply.out, reply.j0 * job.width * 4);
+                if (reply.kept) raise.keep?.add(reply.j0, reply.j1, reply.kept);
                 doneRows += reply.j1 - reply.j0;
                 onProgress?.(doneRows * job.width, total + 1);
                 if (doneRows === job.height) settle.resolve(pixels);

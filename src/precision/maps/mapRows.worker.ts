@@ -6,6 +6,7 @@ import {
   type MapWorkerMessage,
   type MapWorkerReply,
 } from './mapRows.ts';
+import { MAP_STATE } from './mapPerturbation.ts';
 
 /**
  * A map frame off the main thread (`mapPool.ts`): a view's references (fixed-point orbits and their tables)
@@ -24,9 +25,18 @@ scope.onmessage = (event: MessageEvent<MapWorkerMessage>) => {
       current = { id: message.id, job: message.job };
     } else {
       if (current?.id !== message.id) throw new Error(`rows for job ${message.id} arrived before the job`);
-      const out = new Float32Array((message.j1 - message.j0) * current.job.width * 4);
-      mapRows(current.job, message.j0, message.j1, out);
-      reply({ type: 'rows', id: message.id, j0: message.j0, j1: message.j1, out }, [out.buffer]);
+      const pixels = (message.j1 - message.j0) * current.job.width;
+      const out = new Float32Array(pixels * 4);
+      const kept = message.keep ? new Float64Array(pixels * MAP_STATE) : undefined;
+      mapRows(current.job, message.j0, message.j1, out, {
+        ...(message.from ? { from: message.from } : {}),
+        ...(kept ? { kept } : {}),
+      });
+      const { id, j0, j1 } = message;
+      reply(
+        { type: 'rows', id, j0, j1, out, ...(kept ? { kept } : {}) },
+        kept ? [out.buffer, kept.buffer] : [out.buffer],
+      );
     }
   } catch (error) {
     reply({ type: 'error', id: message.id, error: error instanceof Error ? error.message : String(error) });

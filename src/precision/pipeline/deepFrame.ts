@@ -7,6 +7,7 @@ import { COARSE_STEPS, gridFill, type CoarseImage } from './coarseImage.ts';
 import type { DeepPlan } from './plan.ts';
 import type { DoubleDeltaState, RaiseState } from './doubleDeltas.ts';
 import { decimalToFixed, fixedToNumber } from '../numbers/bigFixed.ts';
+import type { MapKept } from '../maps/mapKept.ts';
 import {
   maxOffsetLog2,
   pixelGeometry,
@@ -87,8 +88,7 @@ export interface DeepOptions {
    * Raises the limit from the finished channels' census: a plan returned (the same view, a higher limit)
    * continues the frame, until undefined. Double deltas iterate again only the pixels whose reach the
    * new limit attains (`RowsJob.reach`), from their checkpoints where those serve (`RowsJob.horizon`);
-   * float32 deltas only the pixels their kept states continue (`KeptDeltas`); map frames compute the view
-   * again at it.
+   * float32 deltas and map frames only the pixels their kept states continue (`KeptDeltas`, `MapKept`).
    * Either way the channels are those of a frame computed at the final limit from the start.
    */
   readonly raiseLimit?: (census: PixelCensus) => DeepRaised | undefined;
@@ -197,6 +197,7 @@ interface Cached {
   readonly raised: boolean;
   readonly resume?: Resume;
   readonly kept?: KeptFrame;
+  readonly mapKept?: MapKept;
 }
 
 interface RaiseStep {
@@ -222,6 +223,7 @@ interface Computed {
   readonly channels: DeepChannels;
   readonly resume?: Resume;
   readonly kept?: KeptFrame;
+  readonly mapKept?: MapKept;
 }
 
 /** What a float32-delta frame continues from at a higher limit: its orbit and the passes' kept states. */
@@ -340,6 +342,7 @@ export async function deepChannels(
       channels: unraised(again(hit.channels)),
       ...(hit.resume ? { resume: hit.resume } : {}),
       ...(hit.kept ? { kept: hit.kept } : {}),
+      ...(hit.mapKept ? { mapKept: hit.mapKept } : {}),
     };
   } else {
     first = await computeChannels(frame, gpu, opts, raise !== undefined);
@@ -353,6 +356,7 @@ export async function deepChannels(
     raised: raise !== undefined,
     ...(done.resume ? { resume: done.resume } : {}),
     ...(done.kept ? { kept: done.kept } : {}),
+    ...(done.mapKept ? { mapKept: done.mapKept } : {}),
   };
   return done.channels;
 }
@@ -441,7 +445,9 @@ async function raised(
         ? await continueDoubles(nextFrame, current.resume, quiet)
         : current.kept && same && current.kept.backend === next.gpu.backend
           ? await continueDeltas(nextFrame, next.gpu, current.kept, quiet)
-          : await computeChannels(nextFrame, next.gpu, quiet, true);
+          : current.mapKept && same && next.plan.steps
+            ? await mapChannels(nextFrame, next.plan.steps, quiet, { from: current.mapKept })
+            : await computeChannels(nextFrame, next.gpu, quiet, true);
     reiterated += computed.channels.stats.reiterated ?? frame.width * frame.height;
     resumed += computed.channels.stats.resumed ?? 0;
     current = { ...computed, channels: summed(current.channels, computed.channels) };
@@ -618,7 +624,7 @@ async function computeChannels(
 ): Promise<Computed> {
   const { plan } = frame;
   // a map given as opcodes has its own reference and delta step (`precision/maps`)
-  if (plan.steps) return { channels: await mapChannels(frame, plan.steps, opts) };
+  if (plan.steps) return mapChannels(frame, plan.steps, opts, keep ? {} : undefined);
   const view = viewOf(frame);
   const geometry = pixelGeometry(view);
   const start = performance.now();
@@ -768,18 +774,24 @@ async function correct(
   );
 }
 
-/** The channels of a double-delta plan, iterated by the CPU's worker pool (`doubleDeltas.ts`). */
+/**
+ * The channels of a map plan, iterated by the CPU's map workers (`maps/mapFrame.ts`). `keep`: keep what a
+ * raise of the limit continues (`MapKept`), and with `from` continue a lower limit's frame of the view.
+ */
 async function mapChannels(
   frame: DeepFrame,
   steps: NonNullable<DeepPlan['steps']>,
   opts: DeepOptions,
-): Promise<DeepChannels> {
+  keep?: { readonly from?: MapKept },
+): Promise<Computed> {
   const start = performance.now();
   const { mapPixels } = await import('../maps/mapFrame.ts');
   const total = frame.width * frame.height;
-  const result = await mapPixels(frame, steps, opts).catch(abortedAs(opts.signal));
+  const result = await mapPixels(frame, steps, opts, keep).catch(abortedAs(opts.signal));
   opts.onProgress?.(total + 1, total + 1);
-  return {
+  const continued =
+    result.resumed !== undefined ? { reiterated: result.resumed, resumed: result.resumed } : {};
+  const channels: DeepChannels = {
     pixels: result.pixels,
     plan: frame.plan,
     census: pixelCensus(result.pixels),
@@ -801,8 +813,10 @@ async function mapChannels(
       correctMs: 0,
       colorMs: 0,
       readbackMs: 0,
+      ...continued,
     },
   };
+  return { channels, ...(result.kept ? { mapKept: result.kept } : {}) };
 }
 
 /**

@@ -8,6 +8,7 @@ import {
   compileDeltaStep,
   deltaStepSource,
   interpretDeltaStep,
+  MAP_STATE,
   perturbMapPoint,
   pointLoopSource,
   type DeltaStep,
@@ -75,7 +76,7 @@ const WORDS = /^(?:return|function|deltaStep|const|Math|abs|out|zx|zy|dx|dy|cx|c
 const LOOP_WORDS = new RegExp(
   `${WORDS.source}|^(?:pointLoop|X|Y|last|levels|reach|maxiter|limit|result|let|for|if|else|break|switch|case|` +
     `Infinity|length|clz32|period|top0|top|dcNorm|m|wx|wy|phase|n|o|k|norm|tz|l|table|at|sx|trap|ex|ey|r2|count|` +
-    `minR2|min)$`,
+    `minR2|min|from|kept|cut|taken|decided|null|true)$`,
 );
 
 describe('generated delta steps', () => {
@@ -175,6 +176,8 @@ describe('generated point loops', () => {
         const [u, v] = pixelOffsetUnits(i, j, c.width, c.height, 1, 0);
         const ref = withBla ? referenceFor(refs, center, u * pixel, v * pixel) : refs.main;
         const result: MapPointResult = { count: -1, zx: 0, zy: 0, minR2: Infinity };
+        // the state a raise of the limit continues from, kept alike by both loops
+        const kept = new Float64Array(MAP_STATE);
         perturbMapPoint(
           s,
           ref.orbit,
@@ -184,8 +187,26 @@ describe('generated point loops', () => {
           c.bailout,
           result,
           withBla ? ref.bla : undefined,
+          { from: null, kept },
         );
-        return result;
+        const first = { ...result, kept: Array.from(kept) };
+        // and continued from it at a doubled limit
+        if (kept[0] !== 0)
+          perturbMapPoint(
+            s,
+            ref.orbit,
+            u * pixel,
+            v * pixel,
+            2 * c.maxiter,
+            c.bailout,
+            result,
+            withBla ? ref.bla : undefined,
+            {
+              from: kept,
+              kept: null,
+            },
+          );
+        return { first, continued: { ...result } };
       });
     // the generated loop serves the generated steps; the wrapped ones have no source and take the plain loop
     expect(typeof pointLoopSource(deltas)).toBe('string');
@@ -199,7 +220,7 @@ describe('generated point loops', () => {
         const { inline, plain } = both(id, withBla);
         expect(inline).toEqual(plain);
         // not a loop that ends at once: counts vary, and some pixels stay bounded or escape late
-        expect(new Set(inline.map((r) => r.count)).size).toBeGreaterThan(20);
+        expect(new Set(inline.map((r) => r.first.count)).size).toBeGreaterThan(20);
       }
     });
 });

@@ -276,23 +276,50 @@ describe('raising the limit of a GPU-delta frame or a map frame', () => {
     expect(calls.length).toBe(3);
   });
 
-  it('gives a formula’s map frame the counts of a frame at the final limit', async () => {
-    const c = formulaCase('ship-1e-40');
-    const plan: DeepPlan = {
-      ...base,
-      plane: 'parameter',
-      power: 2,
-      center: c.center,
-      scale: c.scale,
-      maxiter: 200,
-      bailout: c.bailout,
-      steps: formulaForm(c.formula).formula.steps,
+  it('gives a formula’s map frame the counts of a frame at the final limit, continuing its pixels', async () => {
+    const size = { width: 64, height: 36, keepTrap: true };
+    const points = size.width * size.height;
+    /** The case's map at `maxiter`, raised through `limits`: checked against the final limit's frame. */
+    const raisedCase = (id: string, maxiter: number, limits: readonly number[]) => {
+      const c = formulaCase(id);
+      const plan: DeepPlan = {
+        ...base,
+        plane: 'parameter',
+        power: 2,
+        center: c.center,
+        scale: c.scale,
+        maxiter,
+        bailout: c.bailout,
+        steps: formulaForm(c.formula).formula.steps,
+      };
+      return raisedEqualsSingle({ ...size, plan }, limits);
     };
-    const { censuses } = await raisedEqualsSingle(
-      { width: 32, height: 18, keepTrap: true, plan },
-      [400, 800],
-    );
-    expect(censuses[0]!.atLimit).toBeGreaterThan(censuses.at(-1)!.atLimit);
+    const escapedIn = (pixels: Float32Array, after: number, by: number) => {
+      let n = 0;
+      for (let k = 0; k < pixels.length; k += 4) if (pixels[k]! > after && pixels[k]! <= by) n++;
+      return n;
+    };
+
+    // A hybrid, every pixel past 160 and most within a few steps of a skip 160 refused: continued from
+    // their checkpoints before it (from their states at the limit instead, 98 channels differ)
+    const early = await raisedCase('hybrid-1e-20', 160, [200, 240]);
+    expect(early.censuses[0]!.atLimit).toBe(points);
+    expect(early.raised.stats.resumed).toBe(2 * points);
+    expect(early.raised.stats.reiterated).toBe(2 * points);
+    // from 320, against a longer-lasting reference than 240's: its last pixels at the limit escape by 400
+    const late = await raisedCase('hybrid-1e-20', 320, [400]);
+    const [atLimit320] = late.censuses;
+    expect(atLimit320!.atLimit).toBeGreaterThan(0);
+    expect(late.raised.census.atLimit).toBe(0);
+    expect(escapedIn(late.raised.pixels, 320, 400)).toBe(atLimit320!.atLimit);
+    expect(late.raised.stats.resumed).toBe(atLimit320!.atLimit);
+
+    // Burning Ship: against the same reference, only the pixels at the limit (some escape after it) go on
+    const ship = await raisedCase('ship-1e-12', 200, [240]);
+    const [first] = ship.censuses;
+    expect(escapedIn(ship.raised.pixels, 200, 240)).toBeGreaterThan(0);
+    expect(ship.raised.stats.resumed).toBe(first!.atLimit);
+    expect(ship.raised.stats.reiterated).toBe(first!.atLimit);
   });
 });
 
