@@ -2,6 +2,7 @@ import { expect, test, type BrowserContext, type Page } from '@playwright/test';
 import { canvasPixels, foldPanel, shareUrl, waitRendered } from './appHelpers.ts';
 import { CENSUS_PIXELS, censusSize, MAX_SLICED_PIXELS } from '../src/scene/limitRaise.ts';
 import { callRender, float32s, openRenderPage, SEAHORSE } from './renderPageClient.ts';
+import { minibrotRaiseDocument } from '../tests/support/referenceCases.ts';
 
 /**
  * Raising an auto limit from a frame's own pixels (`scene/limitRaise.ts`, the WebGL2 backend's kept slice
@@ -31,34 +32,6 @@ function doc(iterations: number | 'auto', width = 320, height = 180, scale = FIL
       {
         fractal: { type: 'mandelbrot', iterations },
         render: { method: 'complexPlot', center: [...SEAHORSE], scale, precision: 'f32' },
-        shader: { type: 'smooth' },
-      },
-    ],
-  };
-}
-
-/**
- * A tall view of the period-998 minibrot near the seahorse point, float32 deltas forced: the minibrot lies
- * between the two columns of the deep limit probe's grid, so the probe sees no interior and its limit is
- * raised for the minibrot's pixels, which stay at every limit (a GPU frame proves none bounded).
- */
-function minibrot(iterations: number | 'auto') {
-  return {
-    format: 'chaos',
-    version: 1,
-    settings: { width: 90, height: 320 },
-    keyframes: [
-      {
-        fractal: { type: 'mandelbrot', iterations },
-        render: {
-          method: 'complexPlot',
-          center: [
-            '-0.7436438870371588707780645434936425750476',
-            '0.131825904205312292821097354874767265263',
-          ],
-          scale: '1.2e-14',
-          precision: 'perturbation',
-        },
         shader: { type: 'smooth' },
       },
     ],
@@ -226,7 +199,7 @@ test.describe('raising an auto limit from the frame', () => {
     test.slow();
     await openRenderPage(page);
     for (const backend of ['webgl2', 'webgpu'] as const) {
-      const auto = await callRender(page, 'channels', minibrot('auto'), { backend });
+      const auto = await callRender(page, 'channels', minibrotRaiseDocument('auto'), { backend });
       if (!auto.ok) throw new Error(auto.error);
       expect([auto.backend, auto.precision]).toEqual([backend, 'perturbation']);
       const limit = auto.limit as Limit;
@@ -236,9 +209,9 @@ test.describe('raising an auto limit from the frame', () => {
       expect(raises).toBeGreaterThan(0);
 
       // another view between them, so the fixed render computes its own channels rather than finding these
-      const other = await callRender(page, 'channels', minibrot(500), { backend });
+      const other = await callRender(page, 'channels', minibrotRaiseDocument(500), { backend });
       expect(other.ok).toBe(true);
-      const fixed = await callRender(page, 'channels', minibrot(limit.iterations), { backend });
+      const fixed = await callRender(page, 'channels', minibrotRaiseDocument(limit.iterations), { backend });
       if (!fixed.ok) throw new Error(fixed.error);
       expect(fixed.deep!.iterateMs, 'the fixed render iterated its own frame').toBeGreaterThan(0);
       const a = float32s(auto.base64);

@@ -41,6 +41,35 @@ export const SEAHORSE = [
   '0.131825904205311970493132056385139',
 ] as const;
 
+/**
+ * A tall view (90×320, height 1.2e-14) of the period-998 minibrot next to the seahorse point (its nucleus by
+ * Newton's method in arbitrary precision), float32 deltas forced: the minibrot lies between the two columns
+ * of the deep limit probe's grid, so the probe sees no interior and the frame's own pixels raise its auto
+ * limit (a GPU frame proves none bounded, so the minibrot stays at every limit).
+ */
+export function minibrotRaiseDocument(iterations: number | 'auto') {
+  return {
+    format: 'chaos',
+    version: 1,
+    settings: { width: 90, height: 320 },
+    keyframes: [
+      {
+        fractal: { type: 'mandelbrot', iterations },
+        render: {
+          method: 'complexPlot',
+          center: [
+            '-0.7436438870371588707780645434936425750476',
+            '0.131825904205312292821097354874767265263',
+          ],
+          scale: '1.2e-14',
+          precision: 'perturbation',
+        },
+        shader: { type: 'smooth' },
+      },
+    ],
+  };
+}
+
 const PATH = resolve(import.meta.dirname, '../../../shared/reference/escape-reference.json');
 let cached: ReferenceCase[] | undefined;
 
