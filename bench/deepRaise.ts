@@ -4,7 +4,9 @@
  * seahorse view starts at the limit auto resolved for it divided by `under` (a probe that under-chose) and raises with the scene's own raise
  * (`scene/limitRaise.ts`); against it, in the same run and alternating: the frame at the final limit
  * computed once, and the raise computed without reuse (every limit's frame whole, as a restart does). The
- * raised counts are checked against the single frame's. Prints a table; it writes no results section.
+ * raised counts are checked against the single frame's. Then formula views the same way (map frames, which
+ * continue where the raised limit's references are the frame's). Prints a table; it writes no results
+ * section.
  */
 import { parseDocument } from '../src/document/document.ts';
 import { deepChannels, type DeltaPasses } from '../src/precision/pipeline/deepFrame.ts';
@@ -12,6 +14,7 @@ import { deepLimitRaise } from '../src/renderers/deepRaise.ts';
 import { limitRaiser } from '../src/scene/limitRaise.ts';
 import { keyframeScene, type SceneSpec } from '../src/scene/sceneSpec.ts';
 import { resolveLimit } from '../src/scene/resolveLimit.ts';
+import { formulaCase } from '../tests/support/formulaCases.ts';
 import { SEAHORSE } from '../tests/support/referenceCases.ts';
 import { median } from './stats.ts';
 
@@ -45,11 +48,27 @@ async function timed<T>(run: () => Promise<T>): Promise<{ ms: number; value: T }
   return { ms: performance.now() - start, value };
 }
 
+/** The seahorse views, and formula views (map frames) of the formula reference. */
+const views: { readonly name: string; readonly keyframe: Record<string, unknown> }[] = [
+  ...['1e-12', '1e-20', '1e-30'].map((scale) => ({
+    name: scale,
+    keyframe: { render: { method: 'complexPlot', center: SEAHORSE, scale } },
+  })),
+  ...['ship-1e-12', 'hybrid-1e-20', 'ship-1e-40'].map((id) => {
+    const c = formulaCase(id);
+    return {
+      name: id,
+      keyframe: {
+        fractal: { type: 'formula', formula: c.formula, iterations: 'auto', bailout: c.bailout },
+        render: { method: 'complexPlot', center: c.center, scale: c.scale },
+      },
+    };
+  }),
+];
+
 const rows: string[] = [];
-for (const scale of ['1e-12', '1e-20', '1e-30']) {
-  const parsed = parseDocument({
-    keyframes: [{ render: { method: 'complexPlot', center: SEAHORSE, scale } }],
-  });
+for (const { name: scale, keyframe: view } of views) {
+  const parsed = parseDocument({ keyframes: [view] });
   if (!parsed.ok) throw new Error(parsed.errors.join('; '));
   const keyframe = parsed.doc.keyframes[0]!;
   const auto = await resolveLimit(keyframe, size);
@@ -93,10 +112,10 @@ for (const scale of ['1e-12', '1e-20', '1e-30']) {
   );
 }
 console.log(
-  `${width}×${height}, start at auto / ${under}, ${rounds} rounds, medians (ms), double deltas inline in Node`,
+  `${width}×${height}, start at auto / ${under}, ${rounds} rounds, medians (ms), double deltas and maps inline in Node`,
 );
 console.log(
-  '| scale | start limit | limits | at final limit | pixels iterated again (resumed) | raise | single at final | restart | raise / single |',
+  '| view | start limit | limits | at final limit | pixels iterated again (resumed) | raise | single at final | restart | raise / single |',
 );
 console.log('|---|---|---|---|---|---|---|---|---|');
 for (const row of rows) console.log(row);
