@@ -537,12 +537,19 @@ async function continueDeltas(
 ): Promise<Computed> {
   const { plan } = frame;
   const start = performance.now();
-  const bits = pixelGeometry(viewOf(frame)).bits;
-  const orbit = await longerOrbit(plan, kept.orbit, kept.deltas.limit, plan.center, bits, opts.signal);
+  const geometry = pixelGeometry(viewOf(frame));
+  const orbit = await longerOrbit(
+    plan,
+    kept.orbit,
+    kept.deltas.limit,
+    plan.center,
+    geometry.bits,
+    opts.signal,
+  );
   throwIfAborted(opts.signal);
   const referenceMs = orbit === kept.orbit ? 0 : performance.now() - start;
   const tablesStart = performance.now();
-  const logMaxDc = maxOffsetLog2(frame.width, frame.height, pixelGeometry(viewOf(frame)));
+  const logMaxDc = maxOffsetLog2(frame.width, frame.height, geometry);
   const tables = await planTables(plan, orbit, logMaxDc, opts.signal);
   const times = { start, referenceMs, blaMs: performance.now() - tablesStart };
   const computed = await deltaChannels(frame, gpu, orbit, tables, times, opts, { from: kept.deltas });
@@ -615,7 +622,7 @@ function planOrbit(
   ).catch(abortedAs(signal));
 }
 
-/** `keep`: the frame keeps what a raise of its limit continues from (double deltas, and float32 ones). */
+/** `keep`: the frame keeps what a raise of its limit continues from (double deltas, float32 ones, maps). */
 async function computeChannels(
   frame: DeepFrame,
   gpu: DeltaPasses,
