@@ -470,7 +470,15 @@ export function pointLoopSource(steps: readonly DeltaStep[]): string | undefined
 }
 
 /** The template of a point loop: STEP sets ex, ey from zx, zy (Z_m), dx, dy, cx, cy, dcx, dcy. */
-const POINT_LOOP = `return function pointLoop(X, Y, cx, cy, last, levels, reach, dcx, dcy, maxiter, limit, result, from, kept) {
+const POINT_LOOP = `function save(kept, n, m, dx, dy, minR2, phase) {
+kept[0] = n;
+kept[1] = m;
+kept[2] = dx;
+kept[3] = dy;
+kept[4] = minR2;
+kept[5] = phase;
+}
+return function pointLoop(X, Y, cx, cy, last, levels, reach, dcx, dcy, maxiter, limit, result, from, kept) {
 const period = PERIOD;
 const top0 = levels.length - 1;
 const dcNorm = Math.abs(dcx) + Math.abs(dcy);
@@ -521,12 +529,7 @@ if (k > top && top < tz - 1 && cut && m + (4 << top) > last) decided = true;
 if (o >= 0 ? cut && m + (1 << k) >= last : cut && m + 1 >= last) decided = true;
 if (decided && !taken) {
 taken = true;
-kept[0] = n;
-kept[1] = m;
-kept[2] = dx;
-kept[3] = dy;
-kept[4] = minR2;
-kept[5] = phase;
+save(kept, n, m, dx, dy, minR2, phase);
 }
 if (o >= 0) {
 const table = levels[k - 1];
@@ -570,14 +573,8 @@ m = phase;
 }
 }
 if (!taken) {
-if (count < 0 && n > maxiter) {
-kept[0] = n;
-kept[1] = m;
-kept[2] = dx;
-kept[3] = dy;
-kept[4] = minR2;
-kept[5] = phase;
-} else kept[0] = 0;
+if (count < 0 && n > maxiter) save(kept, n, m, dx, dy, minR2, phase);
+else kept[0] = 0;
 }
 result.count = count;
 result.zx = wx;

@@ -405,15 +405,8 @@ async function iterate(
     host.three.setRenderTarget(null);
     for (const target of [...targets, probeTarget]) target.dispose();
   }
-  return {
-    pixels: all,
-    flagged,
-    backwardMax: Math.sqrt(gpuBackward),
-    draws,
-    compileMs,
-    readbackMs,
-    ...(kept ? { kept: kept.finish() } : {}),
-  };
+  const result = { pixels: all, flagged, backwardMax: Math.sqrt(gpuBackward), draws, compileMs, readbackMs };
+  return kept ? { ...result, kept: kept.finish() } : result;
 }
 
 /** The colorize pass's own uniforms (`deep/colorize.glsl`), beside its program's. */

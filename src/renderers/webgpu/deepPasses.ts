@@ -399,15 +399,8 @@ async function iterate(
   } finally {
     if (!host.lost()) for (const buffer of buffers) buffer.destroy();
   }
-  return {
-    pixels: all,
-    flagged,
-    backwardMax: Math.sqrt(gpuBackward),
-    draws,
-    compileMs,
-    readbackMs,
-    ...(kept ? { kept: kept.finish() } : {}),
-  };
+  const result = { pixels: all, flagged, backwardMax: Math.sqrt(gpuBackward), draws, compileMs, readbackMs };
+  return kept ? { ...result, kept: kept.finish() } : result;
 }
 
 /**

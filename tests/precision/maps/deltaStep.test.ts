@@ -76,7 +76,7 @@ const WORDS = /^(?:return|function|deltaStep|const|Math|abs|out|zx|zy|dx|dy|cx|c
 const LOOP_WORDS = new RegExp(
   `${WORDS.source}|^(?:pointLoop|X|Y|last|levels|reach|maxiter|limit|result|let|for|if|else|break|switch|case|` +
     `Infinity|length|clz32|period|top0|top|dcNorm|m|wx|wy|phase|n|o|k|norm|tz|l|table|at|sx|trap|ex|ey|r2|count|` +
-    `minR2|min|from|kept|cut|taken|decided|null|true)$`,
+    `minR2|min|from|kept|cut|taken|decided|null|true|save)$`,
 );
 
 describe('generated delta steps', () => {
