@@ -1,4 +1,4 @@
-import type { KeptDeltas } from '../precision/pipeline/deepFrame.ts';
+import { KEPT_ENTRY as ENTRY, type KeptDeltas } from '../precision/pipeline/deepFrame.ts';
 
 /**
  * The float32 delta passes' kept states (`KeptDeltas`), shared by both backends: gathered tile by tile from
@@ -27,8 +27,6 @@ export type TileStates = readonly [
 
 /** Class mark of a state at the limit that continues: its rebase test comes first (`deep/perturbation`). */
 const TEST_FIRST = 4;
-/** Numbers of an entry: three vec4 states. */
-const ENTRY = 12;
 
 /** Frame index of the tile's pixel k (its arrays' order). */
 function frameIndex(tile: KeptTile, k: number, width: number): number {
@@ -93,7 +91,6 @@ export class KeptDeltasBuilder {
       channels: this.#channels,
       entry: this.#entry,
       states,
-      count: this.#count,
     };
   }
 }

@@ -144,6 +144,6 @@ export async function mapPixels(
     orbit: asReferenceOrbit(orbit, referenceMs),
     referenceMs,
     ...(builder ? { kept: builder.finish(pixels) } : {}),
-    ...(from ? { resumed: from.count } : {}),
+    ...(from ? { resumed: from.states.length / MAP_STATE } : {}),
   };
 }

@@ -14,8 +14,8 @@ export interface MapKept {
   readonly pixels: Float32Array;
   /** per pixel its entry in `states`, or −1 */
   readonly entry: Int32Array;
+  /** `MAP_STATE` numbers an entry */
   readonly states: Float64Array;
-  readonly count: number;
 }
 
 /** Gathers a frame's kept states band by band (`MapBand.kept`, dense), keeping the pixels a raise continues. */
@@ -61,7 +61,7 @@ export class MapKeptBuilder {
       at += chunk.length;
     }
     const { limit, references } = this;
-    return { limit, references, pixels, entry: this.#entry, states, count: this.#count };
+    return { limit, references, pixels, entry: this.#entry, states };
   }
 }
 

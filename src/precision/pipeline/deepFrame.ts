@@ -110,8 +110,13 @@ export interface DeltaPasses {
     orbit: ReferenceOrbit,
     tables: ViewBla,
     opts: DeepOptions,
-    keep?: { readonly from?: KeptDeltas },
+    keep?: DeltaKeep,
   ): Promise<DeltaPassResult>;
+}
+
+/** `DeltaPasses.iterate`'s `keep`: keep what a raise continues, and continue `from` a lower limit's frame. */
+export interface DeltaKeep {
+  readonly from?: KeptDeltas;
 }
 
 /**
@@ -127,10 +132,12 @@ export interface KeptDeltas {
   readonly channels: Float32Array;
   /** per pixel its entry in `states`, or −1 (none: it ends alike at every higher limit) */
   readonly entry: Int32Array;
-  /** per entry the passes' three states (12 numbers) to continue from: the checkpoint, or the state at the limit */
+  /** per entry the passes' three states (`KEPT_ENTRY` numbers) to continue from: the checkpoint, or the state at the limit */
   readonly states: Float32Array;
-  readonly count: number;
 }
+
+/** Numbers of a `KeptDeltas` entry: three vec4 states. */
+export const KEPT_ENTRY = 12;
 
 export interface DeltaPassResult {
   /** [count, class, nu, trap] rows from the top; class + 2 marks a pixel the CPU must recompute */
@@ -553,7 +560,7 @@ async function continueDeltas(
   const tables = await planTables(plan, orbit, logMaxDc, opts.signal);
   const times = { start, referenceMs, blaMs: performance.now() - tablesStart };
   const computed = await deltaChannels(frame, gpu, orbit, tables, times, opts, { from: kept.deltas });
-  const { count } = kept.deltas;
+  const count = kept.deltas.states.length / KEPT_ENTRY;
   const stats = { ...computed.channels.stats, reiterated: count, resumed: count };
   return { ...computed, channels: { ...computed.channels, stats } };
 }
@@ -678,7 +685,7 @@ async function deltaChannels(
   tables: ViewBla,
   times: { readonly start: number; readonly referenceMs: number; readonly blaMs: number },
   opts: DeepOptions,
-  keep: { readonly from?: KeptDeltas } | undefined,
+  keep: DeltaKeep | undefined,
 ): Promise<Computed> {
   const { plan } = frame;
   const { start, referenceMs, blaMs } = times;

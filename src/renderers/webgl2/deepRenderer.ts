@@ -7,6 +7,7 @@ import type {
   DeltaPasses,
   DeltaPassResult,
   DeepOptions,
+  DeltaKeep,
   KeptDeltas,
 } from '../../precision/pipeline/deepFrame.ts';
 import { deepProbeParts, ORBIT_TEXTURE_WIDTH } from '../../precision/pipeline/plan.ts';
@@ -236,7 +237,7 @@ async function iterate(
   view: ViewBla,
   opts: DeepOptions,
   tileBudget: number | undefined,
-  keep: { readonly from?: KeptDeltas } | undefined,
+  keep: DeltaKeep | undefined,
 ): Promise<DeltaPassResult> {
   const { plan, width, height } = frame;
   const geometry = pixelGeometry({

@@ -5,7 +5,7 @@ import type {
   DeepOptions,
   DeltaPasses,
   DeltaPassResult,
-  KeptDeltas,
+  DeltaKeep,
 } from '../../precision/pipeline/deepFrame.ts';
 import { BLA_MAX_LEVELS } from '../../precision/pipeline/limits.ts';
 import { pixelGeometry } from '../../precision/pipeline/view.ts';
@@ -216,7 +216,7 @@ async function iterate(
   view: ViewBla,
   opts: DeepOptions,
   tileBudget: number | undefined,
-  keep: { readonly from?: KeptDeltas } | undefined,
+  keep: DeltaKeep | undefined,
 ): Promise<DeltaPassResult> {
   const { device } = host;
   const { plan, width, height } = frame;
